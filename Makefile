@@ -1,0 +1,38 @@
+# cardinal: natural-bias cardinal splines.  `make` lists the targets.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.DEFAULT_GOAL := help
+.PHONY: help setup rsvg test lint demo bench fuzz figures clean
+
+help: ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	touch $@
+
+setup: $(STAMP) ## create .venv and install the project with its test extra
+
+rsvg: ## install rsvg-convert (Debian librsvg2-bin) when missing
+	@command -v rsvg-convert >/dev/null 2>&1 || { \
+	  echo "installing librsvg2-bin"; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq librsvg2-bin >/dev/null) \
+	  || echo "warning: could not install librsvg2-bin; render tests will be skipped"; }
+
+lint: $(STAMP) ## ruff and mypy
+	$(VENV)/bin/ruff check spline cli tests
+	$(VENV)/bin/mypy spline cli
+
+test: $(STAMP) rsvg lint ## run ruff, mypy and the test suite (what CI runs)
+	$(PY) -m pytest
+
+demo: $(STAMP) ## render every sample into build/ (SVG and check report)
+	$(PY) -m tests.render_samples
+
+clean: ## remove build outputs (keeps .venv)
+	rm -rf build .pytest_cache .mypy_cache .ruff_cache .hypothesis

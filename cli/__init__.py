@@ -1,0 +1,1 @@
+"""cardinal's command line: a thin click front end over :mod:`spline`."""

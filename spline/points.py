@@ -1,0 +1,110 @@
+"""The door: validate and normalise points and per-point arrays, once.
+
+Notation: ``p`` points ``(n, 2)``, ``t`` tension.  Everything after this module
+trusts its input: finite float64 arrays of the right shapes.
+
+Decisions (documented in the README):
+
+* A closed curve given with its closing duplicate (last point equal to the
+  first) loses that duplicate.
+* Repeated consecutive points (exactly equal, wrap-around included for closed
+  curves) are dropped and reported in ``index`` / ``dropped``: a zero-length
+  chord has no direction and would give NaN (the classic d3-shape #20 bug).
+  Per-point values of a dropped point are those of the first copy kept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import SplineError
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """Validated points: ``p`` the kept points, ``index`` their input indices."""
+
+    p: Array
+    index: NDArray[np.intp]
+    n_input: int
+
+
+def _float_array(value: ArrayLike, name: str) -> Array:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise SplineError(f"`{name}` must be an array of numbers, got {_short(value)}") from exc
+    return arr
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _check_finite(arr: Array, name: str) -> None:
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        where = np.argwhere(bad)[0]
+        at = tuple(int(i) for i in where)
+        raise SplineError(f"`{name}` must be finite, got {arr[at]!r} at index {at}")
+
+
+def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
+    """Validate ``points`` ``(n, 2)``; drop the closing and repeated points."""
+    p = _float_array(points, "points")
+    if p.ndim != 2 or p.shape[1] != 2:
+        if p.ndim == 1 and p.size == 0:
+            p = p.reshape(0, 2)
+        else:
+            raise SplineError(f"`points` must have shape (n, 2), got shape {p.shape}")
+    _check_finite(p, "points")
+    n_input = len(p)
+    if n_input < 2:
+        raise SplineError(f"`points` needs at least 2 points, got {n_input}")
+    keep = np.ones(n_input, dtype=bool)
+    keep[1:] = np.any(p[1:] != p[:-1], axis=1)
+    if closed:
+        # the closing duplicate, and any run of copies of P_0 at the end
+        last = np.flatnonzero(keep)
+        tail = np.all(p[last] == p[0], axis=1)
+        tail[0] = False
+        keep[last[tail]] = False
+    index = np.flatnonzero(keep)
+    need = 3 if closed else 2
+    if len(index) < need:
+        kind = "a closed curve" if closed else "an open curve"
+        raise SplineError(
+            f"`points` needs at least {need} distinct points for {kind}, got {len(index)}"
+        )
+    return Prepared(p=np.ascontiguousarray(p[index]), index=index, n_input=n_input)
+
+
+def per_point(value: ArrayLike, name: str, prep: Prepared) -> Array:
+    """A scalar or one value per input point, taken at the kept points: ``(n,)``."""
+    arr = _float_array(value, name)
+    n = len(prep.index)
+    if arr.ndim == 0:
+        _check_finite(arr, name)
+        return np.full(n, float(arr))
+    if arr.ndim != 1 or len(arr) not in (prep.n_input, n):
+        raise SplineError(
+            f"`{name}` must be a number or have one value per point ({prep.n_input}), "
+            f"got shape {arr.shape}"
+        )
+    _check_finite(arr, name)
+    return arr[prep.index] if len(arr) == prep.n_input else arr
+
+
+def per_point_vectors(value: ArrayLike, name: str, prep: Prepared) -> Array:
+    """One 2-vector per input point, taken at the kept points: ``(n, 2)``."""
+    arr = _float_array(value, name)
+    if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) not in (prep.n_input, len(prep.index)):
+        raise SplineError(f"`{name}` must have shape ({prep.n_input}, 2), got shape {arr.shape}")
+    _check_finite(arr, name)
+    return arr[prep.index] if len(arr) == prep.n_input else arr
