@@ -84,6 +84,17 @@ class Curve:
         return mask
 
     @property
+    def apex(self) -> Array:
+        """Apex ``(k, 2)`` of each case i segment's tangent triangle (NaN elsewhere).
+
+        It is the control point of the quadratic segments (:attr:`quadratic`).
+        """
+        p0 = self.points[self.start]
+        a: Array = p0 + self.natural[:, :1] * self.directions[:, 0]
+        a[self.case != 1] = np.nan
+        return a
+
+    @property
     def dropped(self) -> tuple[int, ...]:
         """Input indices of the points dropped (repeats, closing duplicate)."""
         n_in = int(self.index[-1]) + 1 if len(self.index) else 0
