@@ -31,8 +31,20 @@ lint: $(STAMP) ## ruff and mypy
 test: $(STAMP) rsvg lint ## run ruff, mypy and the test suite (what CI runs)
 	$(PY) -m pytest
 
-demo: $(STAMP) ## render every sample into build/ (SVG and check report)
-	$(PY) -m tests.render_samples
+SAMPLES := $(sort $(wildcard $(addprefix samples/*.,csv tsv txt json geojson)))
+DEMO := $(patsubst samples/%,build/%.svg,$(SAMPLES)) $(patsubst samples/%,build/%.check.txt,$(SAMPLES))
+CARDINAL := $(VENV)/bin/cardinal
+
+demo: $(DEMO) ## render every sample into build/ (SVG and check report)
+	@echo "rendered $(words $(SAMPLES)) samples: build/*.svg and build/*.check.txt"
+
+build/%.svg: samples/% $(STAMP)
+	@mkdir -p build
+	$(CARDINAL) svg $< -o $@
+
+build/%.check.txt: samples/% $(STAMP)
+	@mkdir -p build
+	$(CARDINAL) check $< -o $@
 
 clean: ## remove build outputs (keeps .venv)
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache .hypothesis

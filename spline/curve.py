@@ -8,7 +8,7 @@ segments (:mod:`spline.hermite`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -65,6 +65,8 @@ class Curve:
     xy: Array
     mode: str
     heuristic: str
+    dropped: tuple[int, ...] = ()
+    """Input indices of the points dropped (repeats, a closed curve's closing duplicate)."""
 
     @property
     def end(self) -> NDArray[np.intp]:
@@ -93,15 +95,6 @@ class Curve:
         a: Array = p0 + self.natural[:, :1] * self.directions[:, 0]
         a[self.case != 1] = np.nan
         return a
-
-    @property
-    def dropped(self) -> tuple[int, ...]:
-        """Input indices of the points dropped (repeats, closing duplicate)."""
-        n_in = int(self.index[-1]) + 1 if len(self.index) else 0
-        mask = np.ones(n_in, dtype=bool)
-        mask[self.index] = False
-        return tuple(int(i) for i in np.flatnonzero(mask))
-
 
 def _choice(value: object, name: str, allowed: tuple[str, ...]) -> str:
     if not isinstance(value, str) or value not in allowed:
@@ -189,7 +182,10 @@ def build(
         m = per_point_vectors(given_tangents, "given_tangents", prep)
     elif given_tangents is not None:
         raise SplineError(f"`given_tangents` needs tangents='given', got tangents={heuristic!r}")
-    return _assemble(p, prep.index, closed, heuristic, mode, ends, t, b, m)
+    curve = _assemble(p, prep.index, closed, heuristic, mode, ends, t, b, m)
+    kept = np.zeros(prep.n_input, dtype=bool)
+    kept[prep.index] = True
+    return replace(curve, dropped=tuple(int(i) for i in np.flatnonzero(~kept)))
 
 
 def _assemble(

@@ -1,0 +1,146 @@
+"""The four commands: read, build, format, write.  No maths here.
+
+Outputs are computed whole before anything is written.  ``path``, ``sample``
+and ``check`` write every curve of every input to one output; when any input
+is bad, every bad input is reported, nothing is written and the exit code is 2
+(an incomplete file would look up to date to Make).  ``svg --out-dir`` writes
+one file per good input and still exits 2 when any input was bad.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .errors import REQUIRE, USAGE, UsageProblem, say
+from .inputs import ReadOptions
+from .output import out_dir_targets, refuse_overwriting_inputs, write_output
+from .pipeline import Built, CurveOptions, each_input, shown
+from .progress import Progress
+
+
+def curve_options(opts: dict[str, Any]) -> CurveOptions:
+    """The library's keywords from the command line's options."""
+    read = ReadOptions(
+        input_format=opts["input_format"],
+        x=opts["x_column"],
+        y=opts["y_column"],
+        closed=opts["closed"],
+        need_tangents=opts["tangents"] == "given",
+    )
+    return CurveOptions(
+        tangents=opts["tangents"],
+        bias=opts["bias"],
+        tension=opts["tension"],
+        bias_value=opts["bias_value"],
+        ends=opts["ends"],
+        read=read,
+    )
+
+
+def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
+    if quiet:
+        return
+    for item in built:
+        dropped = item.curve.dropped
+        if dropped:
+            say(
+                f"warning: {shown(source)}: curve {item.name!r}: dropped {len(dropped)} "
+                "repeated point(s)"
+            )
+
+
+def _gather(
+    sources: list[str], opts: dict[str, Any], quiet: bool
+) -> tuple[list[tuple[str, list[Built]]], list[str]]:
+    """Every good input's curves, and the messages of the bad ones."""
+    errors: list[str] = []
+    good = []
+    progress = Progress(len(sources), quiet)
+    for source, built in each_input(sources, curve_options(opts), errors):
+        _warn_dropped(source, built, quiet)
+        good.append((source, built))
+        progress.step()
+    progress.done()
+    return good, errors
+
+
+def _fail(errors: list[str]) -> int:
+    for message in errors:
+        say(message)
+    return USAGE
+
+
+def _precision(built: list[Built], opts: dict[str, Any]) -> int:
+    from .numbers import default_precision
+    from .render import extent
+
+    given: int | None = opts.get("precision")
+    return default_precision(extent(built)) if given is None else given
+
+
+def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+    """``cardinal path``: one line of path data per curve."""
+    from .render import path_bytes
+
+    refuse_overwriting_inputs(opts["output"], sources)
+    good, errors = _gather(sources, opts, quiet)
+    if errors:
+        return _fail(errors)
+    lines: list[bytes] = []
+    for _, built in good:
+        precision = _precision(built, opts)
+        lines.extend(path_bytes(item, precision, opts["y_down"]) + b"\n" for item in built)
+    write_output(opts["output"], lines)
+    return 0
+
+
+def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+    """``cardinal svg``: an SVG document per input."""
+    from .render import svg_bytes, svg_options
+
+    out_dir = opts["out_dir"]
+    if out_dir is None and len(sources) > 1:
+        raise UsageProblem("several inputs need --out-dir DIR (one SVG per input)")
+    if out_dir is not None and opts["output"] != "-":
+        raise UsageProblem("use either -o/--output or --out-dir, not both")
+    settings = svg_options(opts)
+    targets = out_dir_targets(out_dir, sources, ".svg") if out_dir is not None else [opts["output"]]
+    for target in targets:
+        refuse_overwriting_inputs(target, sources)
+    where = dict(zip(sources, targets, strict=True))
+    good, errors = _gather(sources, opts, quiet)
+    if errors and out_dir is None:
+        return _fail(errors)
+    for source, built in good:
+        write_output(where[source], [svg_bytes(built, _precision(built, opts), opts, settings)])
+    return _fail(errors) if errors else 0
+
+
+def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+    """``cardinal sample``: sampled polylines."""
+    from .samples import sample_bytes, sampling_of
+
+    refuse_overwriting_inputs(opts["output"], sources)
+    how = sampling_of(opts)
+    good, errors = _gather(sources, opts, quiet)
+    if errors:
+        return _fail(errors)
+    named = [(item, _precision(built, opts)) for _, built in good for item in built]
+    write_output(opts["output"], [sample_bytes(named, how, opts)])
+    return 0
+
+
+def run_check(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+    """``cardinal check``: the geometry report, and ``--require``."""
+    from .checks import failed_requirements, report_bytes, reports_of
+
+    refuse_overwriting_inputs(opts["output"], sources)
+    good, errors = _gather(sources, opts, quiet)
+    if errors:
+        return _fail(errors)
+    reports = reports_of(good)
+    write_output(opts["output"], [report_bytes(reports, opts["fmt"])])
+    failures = failed_requirements(reports, opts["require"])
+    for message in failures:
+        say(message)
+    return REQUIRE if failures else 0

@@ -1,0 +1,106 @@
+"""Where output goes: stdout or an atomically replaced file, and safe names.
+
+A file is written to a temporary sibling named ``.<name>.cardinal-partial-*``
+and renamed over the target with ``os.replace`` once complete, so a killed or
+failed run leaves the old file (or none), never a partial one.  A stale
+partial file left by ``kill -9`` is never read or reused: each run makes a new
+one.  This protects against the process dying, not against power loss.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+
+PARTIAL = ".cardinal-partial"
+_UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
+MAX_NAME = 120
+
+
+class OutputError(Exception):
+    """A refused or failed output; the message is one line for people."""
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_atomic(path: str, chunks: Iterable[bytes]) -> None:
+    """Write ``chunks`` to ``path`` via a temporary sibling and ``os.replace``."""
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=PARTIAL, dir=folder)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
+    try:
+        with os.fdopen(fd, "wb") as out:
+            for chunk in chunks:
+                out.write(chunk)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, target)
+    except BaseException as exc:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(exc, OSError):
+            raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
+        raise
+
+
+def write_output(path: str, chunks: Iterable[bytes]) -> None:
+    """Write to stdout for ``-``, else atomically to the file."""
+    if path == "-":
+        out = sys.stdout.buffer
+        for chunk in chunks:
+            out.write(chunk)
+        out.flush()
+    else:
+        write_atomic(path, chunks)
+
+
+def refuse_overwriting_inputs(output: str, inputs: Iterable[str]) -> None:
+    """``-o`` naming one of the inputs would destroy it: refuse."""
+    if output == "-" or not os.path.exists(output):
+        return
+    for name in inputs:
+        if name != "-" and os.path.exists(name) and os.path.samefile(name, output):
+            raise OutputError(f"{output}: refusing to overwrite an input file")
+
+
+def safe_stem(source: str) -> str:
+    """A file name stem from an input name that cannot leave the output folder."""
+    base = "stdin" if source == "-" else os.path.basename(source.replace("\\", "/"))
+    stem = base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
+    stem = _UNSAFE.sub("_", stem).strip("._") or "curve"
+    return stem[:MAX_NAME]
+
+
+def out_dir_targets(out_dir: str, sources: list[str], suffix: str) -> list[str]:
+    """One path per input inside ``out_dir``; two inputs with one stem are refused."""
+    folder = Path(out_dir)
+    if not folder.is_dir():
+        raise OutputError(f"{out_dir}: not a folder (create it first)")
+    seen: dict[str, str] = {}
+    targets = []
+    root = folder.resolve()
+    for source in sources:
+        stem = safe_stem(source)
+        if stem in seen:
+            shown = "<stdin>" if source == "-" else source
+            raise OutputError(
+                f"{shown}: same output name {stem + suffix!r} as {seen[stem]}; rename one input"
+            )
+        seen[stem] = "<stdin>" if source == "-" else source
+        target = folder / (stem + suffix)
+        if target.resolve().parent != root:
+            raise OutputError(f"{source}: output name {stem!r} leaves {out_dir}")
+        targets.append(str(target))
+    return targets

@@ -1,0 +1,103 @@
+"""The one-way pipeline of every command: source bytes -> input curves -> built curves.
+
+Errors of one input are collected, not raised, so that a batch reports every
+bad input and still handles the good ones; the command decides what a failure
+means for its output.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from .inputs import InputCurve, InputError, ReadOptions, check_size, read_input
+
+if TYPE_CHECKING:
+    import spline
+
+
+@dataclass(frozen=True)
+class CurveOptions:
+    """The library's keywords, as given on the command line."""
+
+    tangents: str = "catmull-rom"
+    bias: str = "natural"
+    tension: float | None = None
+    bias_value: float = 0.0
+    ends: str = "parabola"
+    read: ReadOptions = field(default_factory=ReadOptions)
+
+
+@dataclass(frozen=True)
+class Built:
+    """One input curve and the library's curve built from it."""
+
+    source: InputCurve
+    curve: spline.Curve
+
+    @property
+    def name(self) -> str:
+        return self.source.name
+
+
+def shown(source: str) -> str:
+    """The name of a source in messages."""
+    return "<stdin>" if source == "-" else source
+
+
+def read_bytes(source: str) -> bytes:
+    """The whole input, refusing inputs above the documented size limit."""
+    if source == "-":
+        data = sys.stdin.buffer.read()
+        check_size(shown(source), len(data))
+        return data
+    try:
+        with open(source, "rb") as handle:
+            handle.seek(0, 2)
+            check_size(source, handle.tell())
+            handle.seek(0)
+            return handle.read()
+    except OSError as exc:
+        raise InputError(source, None, f"cannot read: {exc.strerror}") from None
+
+
+def build_curve(item: InputCurve, options: CurveOptions) -> Built:
+    """Call the library; its errors become input errors naming the curve."""
+    import spline
+
+    kwargs: dict[str, Any] = {
+        "closed": item.closed,
+        "tangents": options.tangents,
+        "bias": options.bias,
+        "tension": options.tension if item.tension is None else item.tension,
+        "ends": options.ends,
+    }
+    if options.bias == "manual":
+        kwargs["bias_value"] = options.bias_value if item.bias is None else item.bias
+    if options.tangents == "given":
+        kwargs["given_tangents"] = item.tangents
+    try:
+        curve = spline.build(item.points, **kwargs)
+    except spline.SplineError as exc:
+        raise InputError(item.source, item.place, f"curve {item.name!r}: {exc}") from None
+    return Built(item, curve)
+
+
+def curves_of(source: str, options: CurveOptions) -> list[Built]:
+    """Every curve of one input, built; raises InputError for the first problem."""
+    data = read_bytes(source)
+    items = read_input(shown(source), data, options.read)
+    return [build_curve(item, options) for item in items]
+
+
+def each_input(
+    sources: list[str], options: CurveOptions, errors: list[str]
+) -> Iterator[tuple[str, list[Built]]]:
+    """(source, curves) per good input; each bad input's message goes to ``errors``."""
+    for source in sources:
+        try:
+            yield source, curves_of(source, options)
+        except InputError as exc:
+            errors.append(str(exc))

@@ -1,0 +1,68 @@
+"""``svg`` and ``path``: built curves to path data and SVG documents.
+
+The drawing's extent (for the default precision) and the bounding boxes come
+from the library; here they are only passed on.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .pathdata import drawn_bbox, path_data, split_path
+from .pipeline import Built
+
+
+def extent(built: list[Built]) -> float:
+    """The larger side of the union of the curves' exact bounding boxes."""
+    from spline.region import bbox
+
+    boxes = [bbox(item.curve.segments) for item in built]
+    x0 = min(float(b[0]) for b in boxes)
+    y0 = min(float(b[1]) for b in boxes)
+    x1 = max(float(b[2]) for b in boxes)
+    y1 = max(float(b[3]) for b in boxes)
+    return max(x1 - x0, y1 - y0)
+
+
+def path_bytes(item: Built, precision: int, y_down: bool) -> bytes:
+    """The whole ``d`` of one curve, never split: what ``svg`` writes."""
+    c = item.curve
+    return path_data(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
+
+
+def svg_options(opts: dict[str, Any]) -> Any:
+    """Validated drawing options (colours, widths) before any input is read."""
+    from .svgdoc import SvgOptions, parse_colour, parse_length, parse_stroke_width
+
+    def checked(flag: str, parse: Any, value: Any) -> Any:
+        try:
+            return None if value is None else parse(value)
+        except ValueError as exc:
+            from .errors import UsageProblem
+
+            raise UsageProblem(f"{flag}: {exc}") from None
+
+    return SvgOptions(
+        stroke=checked("--stroke", parse_colour, opts["stroke"]),
+        fill=checked("--fill", parse_colour, opts["fill"]),
+        stroke_width=checked("--stroke-width", parse_stroke_width, opts["stroke_width"]),
+        width=checked("--width", parse_length, opts["width"]),
+        height=checked("--height", parse_length, opts["height"]),
+    )
+
+
+def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings: Any) -> bytes:
+    """One SVG document with a path per curve (split when too long for one attribute)."""
+    from dataclasses import replace
+
+    from spline.region import bbox
+
+    from .svgdoc import DrawnCurve, svg_document
+
+    y_down = opts["y_down"]
+    drawn = []
+    for item in built:
+        c = item.curve
+        chunks = split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
+        drawn.append(DrawnCurve(item.name, chunks, drawn_bbox(bbox(c.segments), y_down)))
+    return svg_document(drawn, replace(settings, precision=precision))

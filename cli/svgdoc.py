@@ -1,0 +1,318 @@
+"""The SVG document: curves as ``<path>`` elements in a fitted viewBox (the one svgwrite user).
+
+Notation: ``bbox`` ``(xmin, ymin, xmax, ymax)`` in drawn coordinates (y down),
+``sw`` the stroke width, ``P`` the decimals of the viewBox; path data ``d``
+comes ready made from :mod:`cli.pathdata`.
+
+svgwrite builds the structure with its validator off (``debug=False``: it costs
+seconds on large paths) and without automatic ids (a process-wide counter):
+every id is given, derived from the curve name.  The ``d`` values do not go
+through svgwrite or ElementTree: each path gets a placeholder and the real
+bytes are spliced into the serialised document at the ``<path d="`` markers
+(``<`` is always escaped in text and attribute values, so only tags hold
+them).  Path data is plain ASCII that needs no escaping, and copying tens of
+megabytes through str, escaping and encoding would cost more than the rest.
+
+Defaults make a drawing visible at any scale: black stroke of width 1/500 of
+the larger side of the curves' box, no fill, round joins and caps; the margin
+is the larger of the stroke width and 1/100 of that side, and the viewBox is
+rounded outward, so the stroke always fits.  A fill on a curve split into
+several paths is refused: each subpath would be filled on its own.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from xml.etree import ElementTree
+
+import svgwrite
+from svgwrite.data.colors import colornames
+
+from .numbers import MAX_PRECISION, default_precision
+
+COLOURS = frozenset(colornames) | {"rebeccapurple"}  # CSS Color 4 named colours
+UNITS = ("px", "mm", "cm", "in", "pt", "pc", "%")
+_HEX = re.compile(r"#(?:[0-9a-f]{3}|[0-9a-f]{6}|[0-9a-f]{8})")
+_RGB = re.compile(r"rgb\(\s*(\d{1,3})\s*,\s*(\d{1,3})\s*,\s*(\d{1,3})\s*\)")
+_NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?"
+_LENGTH = re.compile(rf"({_NUMBER})\s*(px|mm|cm|in|pt|pc|%)?")
+_NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+_MARK = b'<path d="'
+_PLACEHOLDER = "M0,0"
+
+
+@dataclass(frozen=True)
+class DrawnCurve:
+    """One curve to draw: its name, its path data chunks and its box as drawn."""
+
+    name: str
+    chunks: Sequence[bytes]  # from cli.pathdata.split_path: one, or several subpaths
+    bbox: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax, y down
+
+
+@dataclass(frozen=True)
+class SvgOptions:
+    """How to draw: colours, stroke width (None: 1/500 of the box), size, viewBox decimals."""
+
+    stroke: str | None = "black"  # None: the default
+    fill: str | None = "none"
+    stroke_width: float | None = None
+    width: str | None = None  # a length: number and optional unit; None: from the viewBox
+    height: str | None = None
+    precision: int | None = None  # None: default_precision of the box
+
+
+def parse_colour(text: str) -> str:
+    """A colour for ``stroke`` or ``fill``, normalised, or ValueError.
+
+    Accepted: CSS named colours, ``#rgb``, ``#rrggbb``, ``#rrggbbaa``,
+    ``rgb(r, g, b)`` with integers 0-255, and ``none`` (ASCII case ignored).
+
+    >>> parse_colour(" Red "), parse_colour("#A0B"), parse_colour("rgb(0,128, 255)")
+    ('red', '#a0b', 'rgb(0, 128, 255)')
+    """
+    if not isinstance(text, str):
+        raise ValueError(f"colour must be a string, got {text!r}")
+    c = text.strip().lower()
+    if c == "none" or c in COLOURS or _HEX.fullmatch(c):
+        return c
+    rgb = _RGB.fullmatch(c)
+    if rgb and all(int(v) <= 255 for v in rgb.groups()):
+        return "rgb({}, {}, {})".format(*(int(v) for v in rgb.groups()))
+    raise ValueError(
+        f"invalid colour {text!r}: use a CSS colour name, #rgb, #rrggbb, #rrggbbaa, "
+        "rgb(r, g, b) with 0-255, or none"
+    )
+
+
+def parse_stroke_width(text: str | float) -> float:
+    """A stroke width: a positive finite number, or ValueError.
+
+    >>> parse_stroke_width("0.5")
+    0.5
+    """
+    try:
+        if isinstance(text, bool):
+            raise TypeError
+        value = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"stroke width must be a positive number, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(f"stroke width must be a positive finite number, got {text!r}")
+    return value
+
+
+def parse_length(text: str) -> str:
+    """A width or height: a positive finite number and an optional unit, normalised.
+
+    Units: px, mm, cm, in, pt, pc, %.  The number is rewritten in fixed point.
+
+    >>> parse_length("210mm"), parse_length(" 1.5e2 "), parse_length("50 %")
+    ('210mm', '150', '50%')
+    """
+    m = _LENGTH.fullmatch(text.strip().lower()) if isinstance(text, str) else None
+    value = Fraction(m.group(1)) if m else Fraction(0)
+    if m is None or value <= 0 or value > 1e300:
+        raise ValueError(
+            f"invalid length {text!r}: use a positive number with an optional unit "
+            f"({', '.join(UNITS)})"
+        )
+    return _exact_text(value) + (m.group(2) or "")
+
+
+def curve_ids(names: Sequence[str]) -> list[str]:
+    """XML ids for curve names: ``curve-`` + the name lowercased, other than [a-z0-9_-] -> '-'.
+
+    Repeats get ``-2``, ``-3``...; the same names always give the same ids.
+
+    >>> curve_ids(["Outline", "outline", "a b", '"><script>'])
+    ['curve-outline', 'curve-outline-2', 'curve-a-b', 'curve----script-']
+    """
+    used: set[str] = set()
+    return [_unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower()), used) for name in names]
+
+
+def svg_document(curves: Sequence[DrawnCurve], options: SvgOptions) -> bytes:
+    """The SVG document (UTF-8 bytes) drawing ``curves``: the same input, the same bytes.
+
+    One ``<path>`` per curve with a ``<title>`` holding its name; a curve split
+    in chunks becomes a ``<g>`` (id and title) of ``<path>`` elements.
+
+    >>> doc = svg_document([DrawnCurve("c", [b"M0,0L10,5"], (0.0, 0.0, 10.0, 5.0))], SvgOptions())
+    >>> b'viewBox="-0.1 -0.1 10.2 5.2"' in doc, b'stroke-width="0.02"' in doc
+    (True, True)
+    """
+    opts = _checked_options(options)
+    if not curves:
+        raise ValueError("`curves` must hold at least one curve, got none")
+    for c in curves:
+        _check_curve(c, opts.fill or "none")
+    frame = _Frame.fit([c.bbox for c in curves], opts)
+    drawing = svgwrite.Drawing(size=frame.size, viewBox=frame.view_box, debug=False)
+    group = drawing.g(
+        fill=opts.fill,
+        stroke=opts.stroke,
+        stroke_width=frame.stroke_width,
+        stroke_linecap="round",
+        stroke_linejoin="round",
+    )
+    ids = curve_ids([c.name for c in curves])
+    used = set(ids)  # part ids come after every curve id: a split never renames a curve
+    for curve, cid in zip(curves, ids, strict=True):
+        group.add(_element(drawing, curve, cid, used))
+    drawing.add(group)
+    return _spliced(_serialised(drawing), [d for c in curves for d in c.chunks])
+
+
+def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: set[str]) -> object:
+    """A ``<path>`` (or a ``<g>`` of them when split) with the name as its title."""
+    if len(curve.chunks) == 1:
+        element = drawing.path(d=_PLACEHOLDER, id=cid)
+    else:
+        element = drawing.g(id=cid)
+        for j in range(len(curve.chunks)):
+            element.add(drawing.path(d=_PLACEHOLDER, id=_unique(f"{cid}-part-{j + 1}", used)))
+    element.set_desc(title=_NOT_XML.sub("\ufffd", curve.name))  # escaped by ElementTree
+    return element
+
+
+def _unique(base: str, used: set[str]) -> str:
+    name, k = base, 1
+    while name in used:
+        k += 1
+        name = f"{base}-{k}"
+    used.add(name)
+    return name
+
+
+def _checked_options(options: SvgOptions) -> SvgOptions:
+    if not isinstance(options, SvgOptions):
+        raise ValueError(f"`options` must be SvgOptions, got {options!r}")
+    p = options.precision
+    if p is not None and (
+        isinstance(p, bool) or not isinstance(p, int) or not 0 <= p <= MAX_PRECISION
+    ):
+        raise ValueError(f"`precision` must be None or an int in [0, {MAX_PRECISION}], got {p!r}")
+    sw = options.stroke_width
+    return SvgOptions(  # a colour left None takes its default
+        stroke=parse_colour("black" if options.stroke is None else options.stroke),
+        fill=parse_colour("none" if options.fill is None else options.fill),
+        stroke_width=None if sw is None else parse_stroke_width(sw),
+        width=None if options.width is None else parse_length(options.width),
+        height=None if options.height is None else parse_length(options.height),
+        precision=p,
+    )
+
+
+def _check_curve(curve: DrawnCurve, fill: str) -> None:
+    if not isinstance(curve, DrawnCurve) or not isinstance(curve.name, str):
+        raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
+    if not curve.chunks:
+        raise ValueError(f"curve {curve.name!r} has no path data")
+    if fill != "none" and len(curve.chunks) > 1:
+        raise ValueError(
+            f"a fill needs each curve in one <path>, but curve {curve.name!r} is split into "
+            f"{len(curve.chunks)} paths (its path data is too long for one attribute)"
+        )
+    for d in curve.chunks:
+        if not isinstance(d, bytes) or not d.isascii() or b'"' in d or b"<" in d or b"&" in d:
+            raise ValueError(f'curve {curve.name!r}: path data must be ASCII without " < &')
+    b = curve.bbox
+    if len(b) != 4 or not all(math.isfinite(v) for v in b) or b[0] > b[2] or b[1] > b[3]:
+        raise ValueError(f"curve {curve.name!r}: bbox must be finite (xmin, ymin, xmax, ymax)")
+
+
+def _serialised(drawing: svgwrite.Drawing) -> bytes:
+    root = drawing.get_xml()
+    for child in list(root):
+        if child.tag == "defs" and len(child) == 0:
+            root.remove(child)  # svgwrite always adds an empty <defs>
+    for element in root.iter():
+        if element.tag in ("g", "path"):
+            element.tail = "\n"  # one element a line: readable, diffable
+    root[0].text = "\n"
+    text = ElementTree.tostring(root, encoding="unicode")
+    return ('<?xml version="1.0" encoding="utf-8"?>\n' + text + "\n").encode("utf-8")
+
+
+def _spliced(document: bytes, chunks: list[bytes]) -> bytes:
+    """The document with the path data put in place of the placeholders, in order."""
+    parts = document.split(_MARK)
+    if len(parts) != len(chunks) + 1:
+        raise RuntimeError(f"expected {len(chunks)} paths in the document, found {len(parts) - 1}")
+    out = [parts[0]]
+    for d, part in zip(chunks, parts[1:], strict=True):
+        out += [_MARK, d, part[part.index(b'"') :]]
+    return b"".join(out)
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """The viewBox, size and stroke width as text, computed exactly with fractions."""
+
+    view_box: str
+    size: tuple[str | None, str | None]
+    stroke_width: str
+
+    @staticmethod
+    def fit(boxes: list[tuple[float, float, float, float]], opts: SvgOptions) -> _Frame:
+        x0, y0 = (min(Fraction(b[i]) for b in boxes) for i in (0, 1))
+        x1, y1 = (max(Fraction(b[i]) for b in boxes) for i in (2, 3))
+        extent = max(x1 - x0, y1 - y0) or Fraction(1)  # a single point: a unit box
+        if opts.stroke_width is None:
+            sw = _significant(extent / 500, 3)
+        else:
+            sw = Fraction(repr(opts.stroke_width))
+        margin = max(sw, extent / 100)
+        p = default_precision(float(extent)) if opts.precision is None else opts.precision
+        scale = 10**p
+        left, top = math.floor((x0 - margin) * scale), math.floor((y0 - margin) * scale)
+        right, bottom = math.ceil((x1 + margin) * scale), math.ceil((y1 + margin) * scale)
+        w, h = Fraction(right - left, scale), Fraction(bottom - top, scale)
+        box = (Fraction(left, scale), Fraction(top, scale), w, h)
+        view_box = " ".join(_exact_text(v) for v in box)
+        return _Frame(view_box, _size(opts.width, opts.height, w, h), _exact_text(sw))
+
+
+def _size(
+    width: str | None, height: str | None, w: Fraction, h: Fraction
+) -> tuple[str | None, str | None]:
+    """``width`` and ``height``: as given, or from the viewBox (one given: the other to scale)."""
+    if width is None and height is None:
+        return _exact_text(w), _exact_text(h)
+    if width is not None and height is not None:
+        return width, height
+    given = width if width is not None else height
+    assert given is not None
+    m = _LENGTH.fullmatch(given)
+    assert m is not None  # parse_length made it
+    if m.group(2) == "%":
+        return width, height  # a percentage keeps the other side to the viewer
+    ratio = h / w if width is not None else w / h
+    other = _exact_text(_significant(Fraction(m.group(1)) * ratio, 6)) + (m.group(2) or "")
+    return (width, other) if width is not None else (other, height)
+
+
+def _significant(x: Fraction, digits: int) -> Fraction:
+    """``x > 0`` rounded to ``digits`` significant digits (half to even)."""
+    e = math.floor(math.log10(x)) - digits + 1
+    return Fraction(round(x / Fraction(10) ** e)) * Fraction(10) ** e
+
+
+def _exact_text(x: Fraction) -> str:
+    """Fixed-point text of a fraction with a finite decimal expansion, every digit kept."""
+    d = x.denominator
+    twos = (d & -d).bit_length() - 1
+    fives, rest = 0, d >> twos
+    while rest % 5 == 0:
+        fives, rest = fives + 1, rest // 5
+    if rest != 1:
+        raise ValueError(f"{x} has no finite decimal expansion")
+    k = max(twos, fives)
+    digits = str(abs(x.numerator) * (10**k // d)).rjust(k + 1, "0")
+    whole, frac = digits[: len(digits) - k], digits[len(digits) - k :].rstrip("0")
+    return ("-" if x < 0 else "") + whole + ("." + frac if frac else "")

@@ -1,0 +1,302 @@
+"""Arc length of Bezier segments and its inverse, cusps included.
+
+Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``s`` the segment
+parameter, ``h`` the hodograph: ``B'(s)`` is the quadratic Bezier over
+``3 (c1 - p0), 3 (c2 - c1), 3 (p1 - c2)``, stored as rows
+``x0, y0, x1, y1, x2, y2`` ``(6, k)``.  Only differences of control points
+enter, so a translation of the curve changes nothing.
+
+Method.  With ``q = B'_x + i B'_y`` a complex quadratic, the speed is
+``|B'(s)| = |q(s)| = |a| |s - r1| |s - r2|``: its only singularities are the
+roots ``r`` of ``q`` (a cusp when ``r`` is real) and their conjugates.
+Gauss-Legendre with 16 nodes on a piece converges like ``rho^-32``, ``rho``
+the Bernstein ellipse of the piece through the nearest root.  A root with
+``rho < 3`` on [0, 1] gets breakpoints ``c`` and ``c +- d 4^j``, with
+``c = clip(Re r, 0, 1)`` and ``d = |r - c|``, so every piece keeps
+``rho >= 3`` (error about 1e-15); for ``d < 1e-7`` the split at ``c`` alone
+leaves an error ``O(d^2 log d)``, below 1e-13.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import SplineError
+
+Array = NDArray[np.float64]
+Index = NDArray[np.intp]
+
+_X, _WX = np.polynomial.legendre.leggauss(16)
+NODES, WEIGHTS = (_X + 1.0) / 2.0, _WX / 2.0  # Gauss-Legendre on [0, 1]
+RHO_MIN = 3.0
+D_NEGLECT = 1e-7
+HUGE = 1e100  # coordinates beyond this could overflow the squared speeds
+_REACH = (RHO_MIN + 1.0 / RHO_MIN) / 4.0  # largest |z - 1/2| inside the ellipse
+_LEVELS = 4.0 ** np.arange(12)  # D_NEGLECT * 4^12 > 1
+_ROUNDS = 60
+_BLOCK = 1 << 13
+# (32, 6): hodograph rows to x (first 16) and y (last 16) at the nodes
+_B2 = np.stack([(1.0 - NODES) ** 2, 2.0 * NODES * (1.0 - NODES), NODES**2], axis=1)
+_SPEED_BASIS = np.ascontiguousarray(np.kron(np.eye(2), _B2.T)[[0, 3, 1, 4, 2, 5]].T)
+
+
+class ArcTable(NamedTuple):
+    """Segments cut into Gauss pieces, with their arc lengths.
+
+    Piece ``j`` is ``[lo[j], hi[j]]`` of segment ``owner[j]``, of length
+    ``piece[j]``; segment ``i`` owns pieces ``first[i]:first[i+1]`` and has
+    length ``segment[i]``; ``cum`` ``(k+1,)`` runs over segments.
+    """
+
+    h: Array
+    owner: Index
+    lo: Array
+    hi: Array
+    first: Index
+    piece: Array
+    segment: Array
+    cum: Array
+
+
+def checked_segments(segments: ArrayLike) -> Array:
+    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e100``.
+
+    >>> checked_segments([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
+    (1, 4, 2)
+    """
+    try:
+        p = np.asarray(segments, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        text = repr(segments)[:60]
+        raise SplineError(f"`segments` must be an array of numbers, got {text}") from exc
+    if p.ndim != 3 or p.shape[1:] != (4, 2) or len(p) == 0:
+        raise SplineError(f"`segments` must have shape (k, 4, 2) with k >= 1, got {p.shape}")
+    bad = ~(np.abs(p) <= HUGE)
+    if bad.any():
+        at = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise SplineError(f"`segments` must be finite and <= {HUGE:g}, got {p[at]!r} at {at}")
+    return np.ascontiguousarray(p)
+
+
+def _roots(h: Array) -> NDArray[np.complex128]:
+    """Roots ``(2, k)`` of ``q = a s^2 + b s + c``, cancellation-free; inf/NaN if absent."""
+    z0, z1, z2 = h[0] + 1j * h[1], h[2] + 1j * h[3], h[4] + 1j * h[5]
+    a, b, c = z0 - 2.0 * z1 + z2, 2.0 * (z1 - z0), z0
+    with np.errstate(all="ignore"):
+        sq = np.sqrt(b * b - 4.0 * a * c)
+        sq = np.where((b.conj() * sq).real < 0, -sq, sq)
+        u = -0.5 * (b + sq)
+        return np.stack([u / a, c / u])
+
+
+def _rho(r: NDArray[np.complex128]) -> Array:
+    """Bernstein ellipse parameter of [0, 1] through ``r`` (NaN for infinite ``r``)."""
+    with np.errstate(all="ignore"):
+        z = 2.0 * r - 1.0
+        w = np.sqrt(z * z - 1.0)
+        rho: Array = np.maximum(np.abs(z + w), np.abs(z - w))
+    return rho
+
+
+def _suspects(h: Array) -> Index:
+    """Segments whose ``q`` may vanish inside the ``rho = 3`` ellipse.
+
+    ``|q(z)| >= |q(1/2)| - |q'(1/2)| R - |a| R^2`` with ``R`` the ellipse's
+    reach from ``1/2``: a positive bound rules out a root, in real arithmetic.
+    """
+    mid = np.hypot(h[0] + 2.0 * h[2] + h[4], h[1] + 2.0 * h[3] + h[5]) / 4.0
+    slope = np.hypot(h[4] - h[0], h[5] - h[1])
+    bend = np.hypot(h[0] - 2.0 * h[2] + h[4], h[1] - 2.0 * h[3] + h[5])
+    return np.flatnonzero(mid <= 1.01 * (slope * _REACH + bend * _REACH**2))
+
+
+def _cuts(h: Array) -> tuple[Index, Array]:
+    """Interior breakpoints ``(owner, s)``, sorted by owner then ``s``, no repeats."""
+    suspect = _suspects(h)
+    r = _roots(h[:, suspect]).ravel()
+    owner = np.tile(suspect, 2)
+    near = _rho(r) < RHO_MIN
+    owner, r = owner[near], r[near]
+    c = np.clip(r.real, 0.0, 1.0)
+    d = np.abs(r - c)
+    graded = d >= D_NEGLECT
+    steps = (d[graded, None] * _LEVELS).ravel()
+    cg = np.repeat(c[graded], len(_LEVELS))
+    og = np.repeat(owner[graded], len(_LEVELS))
+    cuts = np.concatenate([c, cg + steps, cg - steps])
+    who = np.concatenate([owner, og, og])
+    inside = (cuts > 0.0) & (cuts < 1.0)
+    who, cuts = who[inside], cuts[inside]
+    order = np.lexsort((cuts, who))
+    who, cuts = who[order], cuts[order]
+    new = np.ones(len(cuts), dtype=bool)
+    new[1:] = (cuts[1:] != cuts[:-1]) | (who[1:] != who[:-1])
+    return who[new], cuts[new]
+
+
+def blossoms(h: Array, owner: Index, a: Array, b: Array) -> Array:
+    """Hodograph rows ``(6, q)`` of segment ``owner`` restricted to ``[a, b]``.
+
+    They are the blossoms ``B'(a, a), B'(a, b), B'(b, b)`` of the quadratic
+    ``B'``: on ``[a, b]``, ``B'(a + (b - a) u)`` is the Bezier over them in ``u``.
+
+    >>> h = np.array([[3.0], [0.0], [0.0], [3.0], [-3.0], [0.0]])
+    >>> blossoms(h, np.array([0]), np.array([0.0]), np.array([0.5])).ravel().tolist()
+    [3.0, 0.0, 1.5, 1.5, 0.0, 1.5]
+    """
+    g = h[:, owner]
+    ua, ub = 1.0 - a, 1.0 - b
+    w = [(ua * ua, 2.0 * ua * a, a * a), (ua * ub, ua * b + a * ub, a * b)]
+    w.append((ub * ub, 2.0 * ub * b, b * b))
+    e = np.empty_like(g)
+    for j, (w0, w1, w2) in enumerate(w):
+        e[2 * j] = w0 * g[0] + w1 * g[2] + w2 * g[4]
+        e[2 * j + 1] = w0 * g[1] + w1 * g[3] + w2 * g[5]
+    return e
+
+
+def speed_integrals(e: Array) -> Array:
+    """``int_0^1 |sum_j b_j(u) e_j| du`` ``(q,)`` for hodograph rows ``e`` ``(6, q)``.
+
+    16-node Gauss-Legendre; the node velocities are ``(32, 6) @ (6, cols)``
+    per block of columns (einsum: single-threaded, faster than BLAS at this shape).
+
+    >>> speed_integrals(np.array([[3.0], [4.0]] * 3)).round(12).tolist()
+    [5.0]
+    """
+    out = np.empty(e.shape[1])
+    for i in range(0, e.shape[1], _BLOCK):
+        v = np.einsum("nk,kq->nq", _SPEED_BASIS, e[:, i : i + _BLOCK])
+        v *= v
+        sq = v[:16] + v[16:]
+        out[i : i + _BLOCK] = np.einsum("n,nq->q", WEIGHTS, np.sqrt(sq, out=sq))
+    return out
+
+
+def arc_table(segments: ArrayLike) -> ArcTable:
+    """Validate ``segments`` and cut them into Gauss pieces with their lengths.
+
+    >>> arc_table([[[0, 0], [1, 1], [0, 1], [1, 0]]]).lo.tolist()  # a cusp at s = 1/2
+    [0.0, 0.5]
+    """
+    return tabulate(checked_segments(segments))
+
+
+def tabulate(p: Array) -> ArcTable:
+    """Kernel of :func:`arc_table` for validated segments ``(k, 4, 2)``."""
+    k = len(p)
+    h = np.ascontiguousarray(3.0 * np.diff(p, axis=1).reshape(k, 6).T)
+    who, cuts = _cuts(h)
+    count = np.bincount(who, minlength=k)
+    first = np.zeros(k + 1, dtype=np.intp)
+    np.cumsum(count + 1, out=first[1:])
+    owner = np.repeat(np.arange(k), count + 1)
+    lo, hi = np.zeros(first[-1]), np.ones(first[-1])
+    cut_first = np.cumsum(count) - count
+    at = first[who] + np.arange(len(cuts)) - cut_first[who]
+    hi[at], lo[at + 1] = cuts, cuts
+    e = h[:, owner]
+    split = np.flatnonzero((lo > 0.0) | (hi < 1.0))
+    e[:, split] = blossoms(h, owner[split], lo[split], hi[split])
+    piece = (hi - lo) * speed_integrals(e)
+    seg = np.add.reduceat(piece, first[:-1])
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    return ArcTable(h, owner, lo, hi, first, piece, seg, cum)
+
+
+def segment_lengths(segments: ArrayLike) -> Array:
+    """Arc length ``(k,)`` of each segment, ``int_0^1 |B'(s)| ds``, to about 1e-13.
+
+    >>> segment_lengths([[[0, 0], [1, 0], [2, 0], [3, 0]], [[0, 0], [0, 0], [0, 0], [3, 4]]])
+    array([3., 5.])
+    """
+    return arc_table(segments).segment
+
+
+def cumulative(segments: ArrayLike) -> Array:
+    """Running arc length ``(k+1,)``: ``0``, then ``L_0``, ``L_0 + L_1``, ...
+
+    >>> line = [[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [3, 1], [3, 2], [3, 3]]]
+    >>> cumulative(line).round(12).tolist()
+    [0.0, 3.0, 6.0]
+    """
+    return arc_table(segments).cum
+
+
+def length(segments: ArrayLike) -> float:
+    """Total arc length, ``cumulative(segments)[-1]``.
+
+    >>> round(length([[[0, 0], [1, 1], [0, 1], [1, 0]]]), 12)  # a cusp: 2 sqrt(2) - 1
+    1.828427124746
+    """
+    return float(arc_table(segments).cum[-1])
+
+
+def parameter_at_length(segments: ArrayLike, lengths: ArrayLike) -> tuple[Index, Array]:
+    """The ``(index, s)`` pairs ``(q,)`` at arc lengths ``lengths`` from the start.
+
+    Solves ``cum[i] + int_0^s |B_i'| = L`` by Newton steps kept inside a
+    bisection bracket, within the Gauss piece holding ``L``.  ``lengths`` must
+    lie in ``[0, length]`` (1e-9 relative slack, clipped); the total maps to
+    ``(k - 1, 1)``.
+
+    >>> index, s = parameter_at_length([[[0, 0], [1, 0], [2, 0], [3, 0]]] * 2, [1.5, 4.5])
+    >>> index.tolist(), s.round(12).tolist()
+    ([0, 1], [0.5, 0.5])
+    """
+    table = arc_table(segments)
+    try:
+        target = np.atleast_1d(np.asarray(lengths, dtype=np.float64))
+    except (TypeError, ValueError) as exc:
+        text = repr(lengths)[:60]
+        raise SplineError(f"`lengths` must be an array of numbers, got {text}") from exc
+    total = table.cum[-1]
+    slack = 1e-9 * total
+    bad = ~((target >= -slack) & (target <= total + slack))
+    if target.ndim != 1 or bad.any():
+        what = f"shape {target.shape}" if target.ndim != 1 else repr(target[bad][0])
+        raise SplineError(f"`lengths` must be a (q,) array in [0, {total!r}], got {what}")
+    return locate(table, np.clip(target, 0.0, total))
+
+
+def locate(table: ArcTable, target: Array) -> tuple[Index, Array]:
+    """Kernel of :func:`parameter_at_length`: ``target`` ``(q,)`` in ``[0, total]``."""
+    k = len(table.segment)
+    i = np.clip(np.searchsorted(table.cum, target, side="right") - 1, 0, k - 1)
+    rem = target - table.cum[i]
+    gp = np.concatenate([[0.0], np.cumsum(table.piece)])
+    base = gp[table.first[i]]
+    p = np.searchsorted(gp, base + rem, side="right") - 1
+    p = np.clip(p, table.first[i], table.first[i + 1] - 1)
+    r = np.clip(rem - (gp[p] - base), 0.0, table.piece[p])
+    s = _newton(table, p, r)
+    s = np.where(rem >= table.segment[i], 1.0, s)
+    return i.astype(np.intp), s
+
+
+def _newton(table: ArcTable, p: Index, r: Array) -> Array:
+    """``s`` in piece ``p`` with ``int_lo^s |B'| = r``: Newton inside a bisection bracket."""
+    owner, a, piece = table.owner[p], table.lo[p], table.piece[p]
+    lo, hi = a.copy(), table.hi[p].copy()
+    with np.errstate(all="ignore"):
+        s = lo + (hi - lo) * np.where(piece > 0, r / piece, 0.0)
+    tol = 1e-15 * table.segment[owner]
+    live = np.flatnonzero(piece > 0)
+    for _ in range(_ROUNDS):
+        sl, al = s[live], a[live]
+        e = blossoms(table.h, owner[live], al, sl)
+        f = (sl - al) * speed_integrals(e) - r[live]
+        lo[live] = np.where(f <= 0, sl, lo[live])
+        hi[live] = np.where(f >= 0, sl, hi[live])
+        with np.errstate(all="ignore"):
+            step = sl - f / np.hypot(e[4], e[5])
+        inside = (step > lo[live]) & (step < hi[live])
+        going = (np.abs(f) > tol[live]) & (hi[live] - lo[live] > 1e-16)
+        s[live] = np.where(going, np.where(inside, step, 0.5 * (lo[live] + hi[live])), sl)
+        live = live[going]
+        if len(live) == 0:
+            break
+    return s

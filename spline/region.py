@@ -1,0 +1,179 @@
+"""Area, bounding box and containment of the control polygon, on the exact Beziers.
+
+Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``s`` the segment
+parameter, ``d`` the control polygon's edge vectors (``d_i`` from point ``i``
+to ``i + 1``, the chord of segment ``i``), ``m`` unit tangent directions,
+``E`` the extent (bounding box diagonal).
+
+Area: Green's theorem, ``A = 1/2 sum_i int x dy - y dx``, which for a cubic is
+``(6 c01 + 3 c02 + c03 + 3 c12 + 3 c13 + 6 c23) / 20`` in the cross products
+``c_ab = cross(P_a, P_b)`` of its control points.  They are taken relative to
+``segments[0, 0]``: a translation then changes nothing but rounding.  The
+area is signed (positive counter-clockwise).
+
+Containment (closed curves): is every vertex and edge of the control polygon
+in the closed region bounded by the curve, within ``CONTAIN * E``?  Vertices
+are on the curve.  A self-crossing curve bounds no single region: False.
+Otherwise every segment must keep to the outer side of its own edge (exact:
+the cubic ``n . (B(s) - P_i)`` in Bernstein form, its maximum from its
+derivative's roots).  Then:
+
+* a convex polygon is contained (exactly): its interior lies on the inner side
+  of every edge, so no segment enters it, and each segment winds around an
+  interior point as its edge does, so the curve winds as the polygon;
+* otherwise each polygon edge must leave its vertices into the curve's side
+  (exact; at a smooth point of the curve that side is a half-plane, so a
+  reflex vertex fails unless the curve has a corner there), and the region of
+  the flattening (within ``tolerance``) must cover the polygon: far-away
+  intrusions shallower than ``tolerance`` are not seen.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .convexity import angles, end_directions
+from .crossings import region_covers
+from .inflection import quadratic_roots
+from .points import Array
+from .sample import flatten
+
+CONTAIN = 1e-9
+_W = np.array([[0, 1, 6.0], [0, 2, 3.0], [0, 3, 1.0], [1, 2, 3.0], [1, 3, 3.0], [2, 3, 6.0]])
+
+
+def _cross(a: Array, b: Array) -> Array:
+    out: Array = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
+def signed_area(segments: Array) -> float:
+    """Signed area enclosed by a closed curve (positive when counter-clockwise).
+
+    >>> square = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [3, 1], [3, 2], [3, 3]],
+    ...                    [[3, 3], [2, 3], [1, 3], [0, 3]], [[0, 3], [0, 2], [0, 1], [0, 0]]])
+    >>> signed_area(square + 1e8)
+    9.0
+    """
+    q = segments - segments[0, 0]
+    a, b, w = _W[:, 0].astype(int), _W[:, 1].astype(int), _W[:, 2]
+    c = _cross(q[:, a], q[:, b])
+    return float(np.sum(c @ w) / 20.0)
+
+
+def bbox(segments: Array) -> Array:
+    """Exact bounding box ``[xmin, ymin, xmax, ymax]`` ``(4,)``.
+
+    Per coordinate the extremes are at the ends or at the roots in (0, 1) of
+    ``B'(s) = 3 (c1 - p0) (1-s)^2 + 6 (c2 - c1) (1-s) s + 3 (p1 - c2) s^2``.
+
+    >>> bbox(np.array([[[0, 0], [0, 1], [1, 1], [1, 0]]], dtype=float)).tolist()
+    [0.0, 0.0, 1.0, 0.75]
+    """
+    p0 = segments[:, 0]
+    d = segments[:, 1:] - segments[:, :-1]  # (k, 3, 2)
+    roots = quadratic_roots(d[:, 0], 2.0 * (d[:, 1] - d[:, 0]), d[:, 0] - 2.0 * d[:, 1] + d[:, 2])
+    s = np.where((roots > 0) & (roots < 1), roots, 0.0)  # (k, 2 roots, 2 coords)
+    u = 1.0 - s
+    rel = segments - p0[:, None]
+    inner = 3.0 * u * u * s * rel[:, None, 1] + 3.0 * u * s * s * rel[:, None, 2]
+    inner = p0[:, None] + (inner + s**3 * rel[:, None, 3])
+    ends = segments[:, [0, 3]]
+    low = np.minimum(ends.min(axis=1), inner.min(axis=1))
+    high = np.maximum(ends.max(axis=1), inner.max(axis=1))
+    return np.concatenate([low.min(axis=0), high.max(axis=0)])
+
+
+def extent(segments: Array) -> float:
+    """The bounding box diagonal ``E``.
+
+    >>> extent(np.array([[[0, 0], [1, 0], [2, 0], [3, 4]]], dtype=float))
+    5.0
+    """
+    b = bbox(segments)
+    return float(np.hypot(b[2] - b[0], b[3] - b[1]))
+
+
+def _inward(segments: Array, sign: float) -> Array:
+    """Largest step ``(k,)`` of each segment to the inner side of its own edge.
+
+    ``w(s) = sign cross(d, B(s) - P_i) / |d|`` has Bernstein coefficients
+    ``0, w1, w2, 0``; its maximum on [0, 1] is at a root of
+    ``w' / 3 = w1 + (2 w2 - 4 w1) s + 3 (w1 - w2) s^2`` (or 0 at the ends).
+    """
+    d = segments[:, 3] - segments[:, 0]
+    h = np.hypot(d[:, 0], d[:, 1])
+    w = sign * _cross(d[:, None], segments[:, 1:3] - segments[:, :1]) / h[:, None]
+    w1, w2 = w[:, 0], w[:, 1]
+    s = quadratic_roots(w1, 2.0 * w2 - 4.0 * w1, 3.0 * (w1 - w2))
+    s = np.where((s > 0) & (s < 1), s, 0.0)
+    u = 1.0 - s
+    value = 3.0 * u * s * (u * w1[:, None] + s * w2[:, None])
+    top: Array = np.maximum(value.max(axis=1), 0.0)
+    return top
+
+
+def _turns(polygon: Array) -> Array:
+    """Exterior angles ``(n,)`` of the closed polygon at its vertices."""
+    d = np.roll(polygon, -1, axis=0) - polygon
+    return angles(np.roll(d, 1, axis=0), d)
+
+
+def _sectors(segments: Array, polygon: Array, sign: float) -> NDArray[np.bool_]:
+    """Whether both polygon edges at each vertex leave into the curve's side ``(n,)``.
+
+    Directions are measured the way the curve turns (``sign``) from the tangent
+    leaving the vertex: the next edge, then the previous one, must come no
+    later than the tangent arriving, reversed.
+    """
+    m = end_directions(segments)
+    leave, back = m[:, 0], -np.roll(m[:, 1], 1, axis=0)
+    nxt, prev = np.roll(polygon, -1, axis=0) - polygon, np.roll(polygon, 1, axis=0) - polygon
+    tol = 1e-9
+
+    def around(v: Array) -> Array:
+        a = np.mod(sign * angles(leave, v), 2.0 * np.pi)
+        out: Array = np.where(a > 2.0 * np.pi - tol, a - 2.0 * np.pi, a)
+        return out
+
+    a_next, a_prev, a_back = around(nxt), around(prev), around(back)
+    ok: NDArray[np.bool_] = (a_next <= a_prev + tol) & (a_prev <= a_back + tol)
+    return ok
+
+
+def contains_polygon(segments: Array, points: Array, *, simple: bool, tolerance: float) -> bool:
+    """Whether the closed curve's region holds its control polygon ``points`` (module notes).
+
+    ``segments[i]`` runs from ``points[i]`` to ``points[i + 1]`` (cyclically);
+    ``simple`` says whether the curve is simple, ``tolerance`` is the
+    flattening's for the non-convex case.
+
+    >>> from spline import build
+    >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    >>> c = build(square, closed=True)
+    >>> contains_polygon(c.segments, square, simple=True, tolerance=1e-6)
+    True
+    >>> dart = np.array([[0, 0], [2, 0], [2, 2], [1, 0.5], [0, 2]])  # reflex at (1, 0.5)
+    >>> contains_polygon(build(dart, closed=True).segments, dart, simple=True, tolerance=1e-6)
+    False
+    >>> contains_polygon(build(dart, closed=True, tension=0).segments, dart, simple=True,
+    ...                  tolerance=1e-6)  # tension 0: the curve is the polygon
+    True
+    """
+    if not simple:
+        return False
+    size = extent(segments)
+    q = points - points[0]
+    area = float(np.sum(_cross(q, np.roll(q, -1, axis=0)))) / 2.0
+    curve_sign = 1.0 if signed_area(segments) >= 0 else -1.0
+    sign = curve_sign if area == 0 else float(np.sign(area))
+    if (_inward(segments, sign) > CONTAIN * size).any():
+        return False
+    turns = _turns(points)
+    flat = np.abs(turns) <= 1e-12
+    if (np.sign(turns[~flat]) == sign).all() and abs(abs(turns.sum()) - 2 * np.pi) <= 1e-6:
+        return True
+    if not _sectors(segments, points, curve_sign).all():
+        return False
+    return region_covers(flatten(segments, tolerance).points, points, tolerance)

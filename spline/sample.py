@@ -1,0 +1,193 @@
+"""Polylines on Bezier segments: uniform in ``s``, equal arc length, or adaptive.
+
+Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``s`` the segment
+parameter, ``n`` samples per segment, ``D`` the arc-length spacing, ``tol``
+the flattening tolerance.  Every polyline records the ``(segment, s)`` of each
+point; the last point is ``(k - 1, 1)``, the end of the curve, so a closed
+curve's polyline ends at its first point.  Points are evaluated in the
+Bernstein form, a convex combination of the control points.
+"""
+
+from __future__ import annotations
+
+from numbers import Integral, Real
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import SplineError
+from .length import checked_segments, locate, tabulate
+
+Array = NDArray[np.float64]
+Index = NDArray[np.intp]
+
+MAX_POINTS = 10**8  # refuse larger polylines rather than exhaust memory
+
+
+class Polyline(NamedTuple):
+    """Sampled points ``(N, 2)`` with their ``segment`` ``(N,)`` and ``s`` ``(N,)``."""
+
+    points: Array
+    segment: Index
+    s: Array
+
+
+def bernstein(s: Array) -> Array:
+    """Cubic Bernstein weights ``(m, 4)``: ``(1-s)^3, 3(1-s)^2 s, 3(1-s) s^2, s^3``.
+
+    >>> bernstein(np.array([0.5])).tolist()
+    [[0.125, 0.375, 0.375, 0.125]]
+    """
+    u = 1.0 - s
+    b: Array = np.stack([u * u * u, 3.0 * u * u * s, 3.0 * u * s * s, s * s * s], axis=-1)
+    return b
+
+
+def positions(segments: Array, index: Index, s: Array) -> Array:
+    """Points ``(q, 2)`` of segment ``index[j]`` at ``s[j]`` (trusted input).
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], dtype=float)
+    >>> positions(seg, np.array([0, 0]), np.array([0.0, 1.0])).tolist()
+    [[0.0, 0.0], [3.0, 3.0]]
+    """
+    b = bernstein(s)
+    out: Array = b[:, :1] * segments[index, 0]
+    for j in (1, 2, 3):
+        out += b[:, j : j + 1] * segments[index, j]
+    return out
+
+
+def checked_curve(segments: ArrayLike) -> Array:
+    """The door for polylines: valid segments where segment ``i`` ends at ``i + 1``'s start.
+
+    Ends may differ by rounding (``1e-12`` of the largest coordinate); the
+    polyline then uses the next segment's start.
+
+    >>> checked_curve([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]]).shape
+    (2, 4, 2)
+    """
+    p = checked_segments(segments)
+    gap = np.hypot(*(p[1:, 0] - p[:-1, 3]).T)
+    if len(gap) and gap.max() > 1e-12 * max(float(np.abs(p).max()), 1e-300):
+        i = int(np.argmax(gap))
+        raise SplineError(
+            f"`segments` must join up (segment i ends where i + 1 starts), "
+            f"got a gap of {float(gap[i])!r} after segment {i}"
+        )
+    return p
+
+
+def _count(n: int, name: str) -> None:
+    if n > MAX_POINTS:
+        raise SplineError(f"`{name}` asks for {n} points, more than the limit {MAX_POINTS}")
+
+
+def _positive(value: object, name: str) -> float:
+    ok = isinstance(value, Real) and not isinstance(value, bool)
+    if not ok or not np.isfinite(float(value)) or float(value) <= 0:  # type: ignore[arg-type]
+        raise SplineError(f"`{name}` must be a finite number > 0, got {value!r}")
+    return float(value)  # type: ignore[arg-type]
+
+
+def per_segment(segments: ArrayLike, n: int) -> Polyline:
+    """``n`` samples per segment at ``s = j / n``: ``k n + 1`` points.
+
+    One matrix product: ``(k, 8)`` control points times the ``(8, 2n)``
+    Bernstein matrix ``kron(B^T, I_2)``, written straight into the output.
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]])
+    >>> line = per_segment(seg, 2)
+    >>> line.points[:, 0].tolist(), line.segment.tolist(), line.s.tolist()
+    ([0.0, 1.5, 3.0, 4.5, 6.0], [0, 0, 1, 1, 1], [0.0, 0.5, 0.0, 0.5, 1.0])
+    """
+    p = checked_curve(segments)
+    if not isinstance(n, Integral) or isinstance(n, bool) or n < 1:
+        raise SplineError(f"`n` must be an integer >= 1, got {n!r}")
+    k, n = len(p), int(n)
+    _count(k * n + 1, "n")
+    s = np.arange(n) / n
+    basis = np.kron(bernstein(s).T, np.eye(2))
+    points = np.empty((k * n + 1, 2))
+    np.matmul(p.reshape(k, 8), basis, out=points[:-1].reshape(k, 2 * n))
+    points[-1] = p[-1, 3]
+    segment = np.repeat(np.arange(k), n)
+    segment = np.append(segment, k - 1)
+    ss = np.append(np.tile(s, k), 1.0)
+    return Polyline(points, segment, ss)
+
+
+def _ended(p: Array, index: Index, s: Array) -> Polyline:
+    """The polyline through ``(index, s)``, then the curve's end ``(k - 1, 1)``."""
+    index = np.append(index, len(p) - 1)
+    s = np.append(s, 1.0)
+    points = positions(p, index, s)
+    points[-1] = p[-1, 3]
+    return Polyline(points, index, s)
+
+
+def by_spacing(segments: ArrayLike, spacing: float) -> Polyline:
+    """Points at arc length ``0, D, 2D, ...`` from the start, then the end.
+
+    The remainder: the last point is always the curve's end, so the final
+    interval is in ``(0, D]`` (a remainder below ``1e-9 D`` is absorbed by the
+    previous interval rather than making a near-duplicate point).
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]]], dtype=float)
+    >>> by_spacing(seg, 1.25).points[:, 0].round(12).tolist()
+    [0.0, 1.25, 2.5, 3.0]
+    """
+    d = _positive(spacing, "spacing")
+    p = checked_curve(segments)
+    table = tabulate(p)
+    total = float(table.cum[-1])
+    count = max(int(np.ceil((total - 1e-9 * d) / d)), 1)
+    _count(count + 1, "spacing")
+    index, s = locate(table, np.minimum(d * np.arange(count), total))
+    index[0], s[0] = 0, 0.0
+    return _ended(p, index, s)
+
+
+def pieces(segments: Array, tol: float) -> Array:
+    """Uniform pieces per segment ``(k,)`` for a chord distance ``<= tol`` (trusted).
+
+    On a piece of parameter length ``1/m`` the curve leaves its chord by at
+    most ``max|B''| / (8 m^2)``; ``B''`` is linear, so its maximum is at an
+    end: ``6 |p0 - 2 c1 + c2|`` or ``6 |c1 - 2 c2 + p1|``.
+
+    >>> pieces(np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float), 0.01).tolist()
+    [9.0]
+    """
+    a = segments[:, 0] - 2.0 * segments[:, 1] + segments[:, 2]
+    b = segments[:, 1] - 2.0 * segments[:, 2] + segments[:, 3]
+    top = 6.0 * np.maximum(np.hypot(a[:, 0], a[:, 1]), np.hypot(b[:, 0], b[:, 1]))
+    with np.errstate(over="ignore"):
+        m: Array = np.maximum(np.ceil(np.sqrt(top / (8.0 * tol)) * (1.0 + 1e-12)), 1.0)
+    return m
+
+
+def flatten(segments: ArrayLike, tolerance: float) -> Polyline:
+    """Adaptive polyline within ``tolerance`` of the exact curve (guaranteed).
+
+    Segment ``i`` gets ``m_i = ceil(sqrt(max|B_i''| / (8 tol)))`` uniform
+    pieces (:func:`pieces`), so the count grows like ``tol^(-1/2)``.  The
+    bound holds both ways (curve to polyline and back), up to rounding of
+    the coordinates.
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]]], dtype=float)
+    >>> flatten(seg, 0.1).points.tolist()
+    [[0.0, 0.0], [3.0, 0.0]]
+    """
+    tol = _positive(tolerance, "tolerance")
+    p = checked_curve(segments)
+    m = pieces(p, tol)
+    total = float(np.sum(m))
+    if not total + 1 <= MAX_POINTS:
+        raise SplineError(
+            f"`tolerance` {tol!r} asks for {total + 1:.3g} points, more than the limit {MAX_POINTS}"
+        )
+    mi = m.astype(np.intp)
+    index = np.repeat(np.arange(len(p)), mi)
+    start = np.cumsum(mi) - mi
+    s = (np.arange(len(index)) - start[index]) / m[index]
+    return _ended(p, index, s)

@@ -1,0 +1,221 @@
+"""Self-intersections: known crossings, loops, overlaps; shapely on fine flattenings."""
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import spline
+from spline.crossings import loops, refine, region_covers, self_intersections
+from spline.region import extent
+from spline.sample import flatten
+
+# point symmetric segments 2 and 5 both pass through the origin at s = 1/2
+EIGHT = [[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]]
+
+
+def bezier(seg, s):
+    p0, c1, c2, p1 = seg
+    s = np.asarray(s, dtype=float)[:, None]
+    u = 1 - s
+    return u**3 * p0 + 3 * u * u * s * c1 + 3 * u * s * s * c2 + s**3 * p1
+
+
+def found(curve, tol=None):
+    size = extent(curve.segments)
+    return self_intersections(curve.segments, curve.closed, tol or 1e-6 * size, size)
+
+
+def fine_crossings(curve, tol):
+    """Crossing points of a fine flattening, by shapely alone (test-only reference)."""
+    pts = flatten(curve.segments, tol).points
+    keep = np.ones(len(pts), dtype=bool)
+    keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+    noded = shapely.get_parts(shapely.node(shapely.LineString(pts[keep])))
+    ends = np.concatenate([shapely.get_coordinates(shapely.get_point(noded, e)) for e in (0, -1)])
+    uniq, count = np.unique(ends, axis=0, return_counts=True)
+    return uniq[count >= 4]  # a crossing ends two pieces and starts two
+
+
+def split(seg, t):
+    """de Casteljau: one segment (4, 2) as two, the same curve."""
+    p0, c1, c2, p1 = seg
+    a, b, c = p0 + (c1 - p0) * t, c1 + (c2 - c1) * t, c2 + (p1 - c2) * t
+    d, e = a + (b - a) * t, b + (c - b) * t
+    f = d + (e - d) * t
+    return np.array([[p0, a, d, f], [f, e, c, p1]])
+
+
+def test_figure_eight_has_one_crossing_at_its_centre():
+    c = spline.build(EIGHT, closed=True)
+    hit = found(c)
+    assert hit.point.shape == (1, 2)
+    np.testing.assert_allclose(hit.point[0], [0.0, 0.0], atol=1e-9)
+    assert (hit.first[0], hit.second[0]) == (2, 5)
+    np.testing.assert_allclose([hit.s[0], hit.u[0]], [0.5, 0.5], atol=1e-9)
+    assert not hit.overlap
+
+
+@pytest.mark.parametrize("tol", [1e-2, 1e-4, 1e-8])
+def test_figure_eight_is_refined_whatever_the_flattening(tol):
+    hit = found(spline.build(EIGHT, closed=True), tol)
+    np.testing.assert_allclose(hit.point, [[0.0, 0.0]], atol=1e-9)
+
+
+@pytest.mark.parametrize("offset", [1e3, -1e6, 1e8])
+def test_translation_moves_the_crossing_only(offset):
+    c = spline.build(EIGHT, closed=True)
+    size = extent(c.segments)
+    hit = self_intersections(c.segments + offset, True, 1e-6 * size, size)
+    assert len(hit.point) == 1
+    # the centre to the rounding of the shifted coordinates
+    np.testing.assert_allclose(hit.point[0] - offset, [0.0, 0.0], atol=4 * np.spacing(offset))
+
+
+def test_simple_curves_have_none():
+    theta = 2 * np.pi * np.arange(40) / 40
+    circle = spline.build(np.c_[np.cos(theta), np.sin(theta)], closed=True)
+    wobbly = spline.build(
+        np.c_[np.cos(theta), np.sin(theta)] * (1 + 0.2 * np.sin(5 * theta))[:, None], closed=True
+    )
+    for c in (
+        circle,
+        wobbly,
+        spline.build([[0, 0], [1, 0]]),
+        spline.build([[0, 0], [1, 1], [2, 0]]),
+    ):
+        hit = found(c)
+        assert len(hit.point) == 0 and not hit.overlap
+
+
+def test_loop_inside_one_segment_closed_form():
+    # symmetric about x = 1/2: s + u = 1, y = 6 s (1 - s) = 0.6 at the crossing
+    seg = np.array([[[0, 0], [2, 2], [-1, 2], [1, 0]]], dtype=float)
+    index, s, u = loops(seg)
+    assert index.tolist() == [0]
+    np.testing.assert_allclose([s[0], u[0]], [(1 + np.sqrt(0.6)) / 2, (1 - np.sqrt(0.6)) / 2])
+    np.testing.assert_allclose(bezier(seg[0], s), bezier(seg[0], u), atol=1e-14)
+
+
+def test_tension_8_loops_at_any_flattening():
+    # natural case i at tension 8 (> 6): each segment makes a loop
+    c = spline.build([[0, 0], [1, 1], [2, 0]], tension=8.0)
+    for tol in (0.5, 1e-6):
+        hit = found(c, tol)
+        assert hit.first.tolist() == hit.second.tolist() == [0, 1]
+        for i, s, u, p in zip(hit.first, hit.s, hit.u, hit.point, strict=True):
+            np.testing.assert_allclose(bezier(c.segments[i], [s, u]), [p, p], atol=1e-12)
+    np.testing.assert_allclose(found(c).point, fine_crossings(c, 1e-9), atol=1e-7)
+
+
+def test_tiny_single_segment_loop_is_found():
+    a = 1e-6  # [0,0],[1,-1],[0,-1],[1,0] is a cusp; this opens a loop of width ~1e-6
+    seg = np.array([[[0, 0], [1 + a, -1], [-a, -1], [1, 0]]])
+    hit = self_intersections(seg, False, 1e-2, 1.5)
+    assert len(hit.point) == 1
+    np.testing.assert_allclose(bezier(seg[0], [hit.s[0]]), bezier(seg[0], [hit.u[0]]), atol=1e-12)
+
+
+@pytest.mark.parametrize("a", [0.003, 0.01, 0.1])
+def test_loop_through_a_joint_wider_than_the_tolerance(a):
+    # the same loop split in two segments: only the flattening can see it
+    seg = np.array([[0, 0], [1 + a, -1], [-a, -1], [1, 0]], dtype=float)
+    (i, s, u) = loops(seg[None])
+    width = np.ptp(bezier(seg, np.linspace(u[0], s[0], 2001)), axis=0).max()
+    tol = width / 3
+    for t in (0.3, 0.5, 0.7):
+        hit = self_intersections(split(seg, t), False, tol, 1.5)
+        assert len(hit.point) == 1
+        np.testing.assert_allclose(hit.point[0], bezier(seg, s)[0], atol=1e-12)
+
+
+def test_loop_through_joints_matches_a_fine_flattening():
+    c = spline.build([[0, 0], [2, 0], [2, 1], [1, 1], [1, -1]])
+    hit = found(c)
+    assert len(hit.point) == 1 and (hit.first[0], hit.second[0]) == (0, 3)
+    np.testing.assert_allclose(hit.point, fine_crossings(c, 1e-10), atol=1e-8)
+    p = bezier(c.segments[0], hit.s)[0]
+    np.testing.assert_allclose(p, bezier(c.segments[3], hit.u)[0], atol=1e-12)
+
+
+def test_crossing_at_a_point_visited_twice():
+    # the closed curve passes through (0, 0) twice: a crossing at a joint
+    c = spline.build(
+        [[0, 0], [1, 1], [2, 0], [1, -1], [0, 0], [-1, 1], [-2, 0], [-1, -1]], closed=True
+    )
+    hit = found(c)
+    np.testing.assert_allclose(hit.point, [[0.0, 0.0]], atol=1e-12)
+
+
+def test_open_curve_returning_to_its_start_touches_itself():
+    theta = 2 * np.pi * np.arange(9) / 8
+    c = spline.build(np.c_[np.cos(theta), np.sin(theta)])
+    hit = found(c)
+    np.testing.assert_allclose(hit.point, [[1.0, 0.0]], atol=1e-15)
+
+
+def test_tangential_touch():
+    # two round lobes touching at the origin (y -> -y symmetric pieces, same tangent)
+    c = spline.build(
+        [[0, 0], [1, 1], [2, 0], [1, -1], [0, 0], [-1, -1], [-2, 0], [-1, 1]], closed=True
+    )
+    hit = found(c)
+    np.testing.assert_allclose(hit.point, [[0.0, 0.0]], atol=1e-12)
+
+
+def test_retraced_stretches_are_overlaps():
+    back = found(spline.build([[0, 0], [2, 0], [1, 0]]))  # goes out along the x axis and back
+    assert back.overlap and len(back.point) == 0
+    straight = found(spline.build([[0, 0], [1, 0], [2, 0]], tension=7.0))  # turns back twice
+    assert straight.overlap
+    assert not found(spline.build([[0, 0], [1, 0], [2, 0]])).overlap
+
+
+def test_refine_converges_from_a_rough_start():
+    c = spline.build(EIGHT, closed=True)
+    i, s, j, u, ok = refine(
+        c.segments,
+        True,
+        np.array([2, 1]),
+        np.array([0.3, 0.9]),
+        np.array([5, 4]),
+        np.array([0.8, 0.9]),
+        4.0,
+    )
+    assert ok[0] and (i[0], j[0]) == (2, 5)
+    np.testing.assert_allclose([s[0], u[0]], [0.5, 0.5], atol=1e-12)
+
+
+def test_region_covers():
+    square = np.array([[0, 0], [2, 0], [2, 2], [0, 2], [0, 0]], dtype=float)
+    assert region_covers(square, np.array([[0, 0], [2, 0], [2, 2], [0, 2]]), 1e-12)  # itself
+    assert not region_covers(square, np.array([[0, 0], [2, 0], [2.1, 1]]), 1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(-5, 5), st.floats(-5, 5)), min_size=3, max_size=7),
+    st.floats(0.5, 3.0),
+    st.booleans(),
+)
+def test_same_crossings_as_a_fine_flattening(points, t, closed):
+    pts = np.array(points)
+    assume(np.hypot(*np.diff(np.concatenate([pts, pts[:1]]), axis=0).T).min() > 0.1)
+    c = spline.build(pts, closed=closed, tension=t)
+    size = extent(c.segments)
+    reference = fine_crossings(c, 1e-9 * size)
+    # leave out near-tangencies: crossings closer together than the coarse search sees
+    if len(reference) > 1:
+        gaps = np.hypot(*(reference[:, None] - reference[None]).transpose(2, 0, 1))
+        assume(gaps[np.triu_indices(len(reference), 1)].min() > 1e-3 * size)
+    hit = found(c)
+    assume(not hit.overlap)
+    assert len(hit.point) == len(reference)
+    if len(reference):
+        order = np.lexsort(hit.point.T[::-1])
+        ref = reference[np.lexsort(reference.T[::-1])]
+        np.testing.assert_allclose(hit.point[order], ref, atol=1e-6 * size)
+    for i, s, j, u in zip(hit.first, hit.s, hit.second, hit.u, strict=True):
+        p, q = bezier(c.segments[i], [s])[0], bezier(c.segments[j], [u])[0]
+        assert np.hypot(*(p - q)) <= 1e-10 * size
