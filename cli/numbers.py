@@ -136,13 +136,12 @@ def format_rows(
     groups = [(p, [j for j, d in enumerate(digits) if d == p]) for p in sorted(set(digits))]
     pieces: list[bytes | bytearray] = []
     step = max(1, _BLOCK // max(1, v.shape[1]))
-    scratch: dict[int, bytearray] = {}  # one matrix buffer per size, reused block after block
     for lo in range(0, len(v), step):
         hi = lo + step
         block = _Block(v[lo:hi], digits, groups, tuple(seps))
         block_keep = None if keep_arr is None else keep_arr[lo:hi]
         block_prefix = prefix_arr if prefix_arr.shape[0] == 1 else prefix_arr[lo:hi]
-        pieces.append(_block(block, block_prefix, block_keep, scratch))
+        pieces.append(_block(block, block_prefix, block_keep))
     return b"".join(pieces)
 
 
@@ -282,14 +281,8 @@ def _tail_quads(r: Floats, lay: _Layout) -> list[Quads]:
     return out[::-1]
 
 
-def _block(
-    b: _Block, prefix: Bytes, keep: Mask | None, scratch: dict[int, bytearray]
-) -> bytes | bytearray:
-    """Text of a block of rows: a quad matrix, its NUL bytes squeezed out.
-
-    Every byte of the matrix is written for every block, but for the pad before
-    the prefix, which stays zero: ``scratch`` buffers can be reused as they are.
-    """
+def _block(b: _Block, prefix: Bytes, keep: Mask | None) -> bytes | bytearray:
+    """Text of a block of rows: a quad matrix, its NUL bytes squeezed out."""
     rows, columns = b.v.shape
     parts = [_group_quads(b.v[:, cols], p, tuple(b.seps[j] for j in cols)) for p, cols in b.groups]
     width = [0] * columns
@@ -297,10 +290,7 @@ def _block(
         for j in cols:
             width[j] = len(quads)
     lead = (prefix.shape[1] + 3) // 4
-    size = 4 * rows * (lead + sum(width))
-    if size not in scratch:
-        scratch[size] = bytearray(size)
-    raw = scratch[size]  # squeezed in place, without a copy
+    raw = bytearray(4 * rows * (lead + sum(width)))  # squeezed in place, without a copy
     text = np.frombuffer(raw, dtype=np.uint32).reshape(rows, lead + sum(width))
     chars = text.view(np.uint8)
     chars[:, 4 * lead - prefix.shape[1] : 4 * lead] = prefix

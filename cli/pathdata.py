@@ -102,7 +102,9 @@ def split_path(
     chunks = []
     pos = index = 0  # where the chunk starts in `rows`, and its first segment
     while pos < len(rows):
-        move = b"M" + format_rows(_drawn(seg[index : index + 1, 0], y_down), precision, _M_SEPS)
+        move = b"M" + format_rows(
+            _drawn_table(seg[index : index + 1, 0], y_down), precision, _M_SEPS
+        )
         room = limit - len(move)
         end = len(rows)
         if end - pos > room:  # cut before the last command letter that leaves the chunk in room
@@ -135,18 +137,13 @@ def _flag(value: object, name: str) -> bool:
     return bool(value)
 
 
-def _drawn(p: Floats, y_down: bool) -> Floats:
-    """Points ``(m, 2)`` as drawn: y negated unless ``y_down``."""
-    return p if y_down else p * np.array([1.0, -1.0])
-
-
 def _pieces(
     segments: ArrayLike, quadratic: ArrayLike, apex: ArrayLike, precision: int, y_down: bool
 ) -> tuple[bytes, bytes]:
     """``M x,y`` and the segment commands (``C`` and ``Q`` appear nowhere else)."""
     seg, quad, top = _checked(segments, quadratic, apex)
     y_down = _flag(y_down, "y_down")
-    start = b"M" + format_rows(_drawn(seg[:1, 0], y_down), precision, _M_SEPS)
+    start = b"M" + format_rows(_drawn_table(seg[:1, 0], y_down), precision, _M_SEPS)
     cuts = np.flatnonzero(quad[1:] != quad[:-1]) + 1
     if len(cuts) >= _MAX_RUNS:
         return start, _mixed(seg, quad, top, precision, y_down)

@@ -58,7 +58,8 @@ def directions(d: Array, m: Array) -> tuple[Array, Array]:
     """Unit direction of ``m``, the chord's where ``m`` is zero; and ``|m|``."""
     n = _norm(m)
     h = _norm(d)
-    zero = n <= 0.0
+    # a tangent this short is zero up to rounding (centripetal hairpins give ~1e-16)
+    zero = n <= EPS * h
     with np.errstate(invalid="ignore", divide="ignore"):
         e = np.where(zero[:, None], d / h[:, None], m / n[:, None])
     return e, n
@@ -88,9 +89,9 @@ def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
     x, y, _ = _solve(e0, e1, d)
     case_i = (x > 0) & (y > 0) & ~parallel
     mirrored = 2.0 * np.einsum("ij,ij->i", e0, u)[:, None] * u - e0
-    xr, yr, _ = _solve(mirrored, e1, d)
+    xr, yr, det_r = _solve(mirrored, e1, d)
     s_shape = ((x > 0) & (y < 0)) | ((x < 0) & (y > 0)) | (parallel & ~anti)
-    reflected = s_shape & (xr > 0) & (yr > 0) & ~case_i
+    reflected = s_shape & (np.abs(det_r) > EPS) & (xr > 0) & (yr > 0) & ~case_i
 
     kind = np.full(len(d), BEHIND, dtype=np.int8)
     kind[anti] = ANTI
@@ -104,7 +105,8 @@ def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
 
     case = np.zeros(len(d), dtype=np.int8)
     case[case_i] = 1
-    case[reflected] = np.where(x[reflected] < 0, 3, 2)
+    # parallel tangents are the limit of both; they are labelled case ii
+    case[reflected] = np.where((x < 0) & ~parallel, 3, 2)[reflected]
     a0 = np.where(case_i, x, np.where(reflected, xr, 0.5 * h))
     a1 = np.where(case_i, y, np.where(reflected, yr, 0.5 * h))
     # x and y as multiples of the heuristic's tangents (a = x |m|)

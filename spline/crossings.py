@@ -32,7 +32,8 @@ touches or crosses there (Newton then converges linearly, to the same
 residual); a near miss closer than ``tol`` whose flattening crosses is
 rejected by Newton.  An overlap (a stretch traced twice: a straight segment
 turning back, or collinear pieces) gives ``overlap=True`` and no points.  An
-open curve whose end returns to its start touches itself there.
+open curve whose end returns to its start (within ``1e-9 E``) touches
+itself there.
 """
 
 from __future__ import annotations
@@ -296,7 +297,7 @@ def self_intersections(segments: Array, closed: bool, tolerance: float, extent: 
         i, si, j, uj, over = _flat_crossings(segments, closed, v, seg, s, extent)
         parts.append((i, si, j, uj))
         overlap = overlap or over
-    if not closed and np.array_equal(segments[0, 0], segments[-1, 3]):
+    if not closed and np.hypot(*segments[-1, 3]) <= NEAR * extent:  # back at the start
         parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
     i, si, j, uj = (np.concatenate([p[n] for p in parts]) for n in range(4))
     found = _merged(segments, i.astype(np.intp), si, j.astype(np.intp), uj, extent)

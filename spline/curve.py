@@ -96,6 +96,7 @@ class Curve:
         a[self.case != 1] = np.nan
         return a
 
+
 def _choice(value: object, name: str, allowed: tuple[str, ...]) -> str:
     if not isinstance(value, str) or value not in allowed:
         raise SplineError(f"`{name}` must be one of {', '.join(allowed)}; got {value!r}")
@@ -168,12 +169,14 @@ def build(
     t = per_point(DEFAULT_TENSION[mode] if tension is None else tension, "tension", prep)
     if (t < 0).any():
         i = int(np.argmax(t < 0))
-        raise SplineError(f"`tension` must be >= 0, got {t[i]!r} at point {int(prep.index[i])}")
+        raise SplineError(
+            f"`tension` must be >= 0, got {float(t[i])!r} at point {int(prep.index[i])}"
+        )
     b = per_point(bias_value, "bias_value", prep)
     if (np.abs(b) >= 1).any():
         i = int(np.argmax(np.abs(b) >= 1))
         raise SplineError(
-            f"`bias_value` must be in (-1, 1), got {b[i]!r} at point {int(prep.index[i])}"
+            f"`bias_value` must be in (-1, 1), got {float(b[i])!r} at point {int(prep.index[i])}"
         )
     m = None
     if heuristic == "given":

@@ -52,7 +52,8 @@ def _check_finite(arr: Array, name: str) -> None:
     if bad.any():
         where = np.argwhere(bad)[0]
         at = tuple(int(i) for i in where)
-        raise SplineError(f"`{name}` must be finite, got {arr[at]!r} at index {at}")
+        place = f" at point {at[0]}" if at else ""
+        raise SplineError(f"`{name}` must be finite, got {float(arr[at])!r}{place}")
 
 
 def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
@@ -70,11 +71,10 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
     keep = np.ones(n_input, dtype=bool)
     keep[1:] = np.any(p[1:] != p[:-1], axis=1)
     if closed:
-        # the closing duplicate, and any run of copies of P_0 at the end
-        last = np.flatnonzero(keep)
-        tail = np.all(p[last] == p[0], axis=1)
-        tail[0] = False
-        keep[last[tail]] = False
+        # the closing duplicate: the run of copies of P_0 at the end, and only that run
+        kept = np.flatnonzero(keep)
+        other = np.flatnonzero(~np.all(p[kept] == p[0], axis=1))
+        keep[kept[other[-1] + 1 :] if len(other) else kept[1:]] = False
     index = np.flatnonzero(keep)
     need = 3 if closed else 2
     if len(index) < need:

@@ -62,7 +62,8 @@ def bisector(p: Array, closed: bool) -> Array:
     u = d_in / h_in + d_out / h_out
     norm = np.hypot(u[:, 0], u[:, 1])[:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
-        m = np.where(norm > 0, u * (0.5 * (h_in + h_out) / norm), 0.0)
+        # the sum of two unit vectors is at least 1e-10 unless the chords reverse
+        m = np.where(norm > 1e-10, u * (0.5 * (h_in + h_out) / norm), 0.0)
     return _pairs_from_points(m if closed else _with_parabola_ends(p, m), closed)
 
 

@@ -94,7 +94,6 @@ def test_natural_magnitudes_do_not_depend_on_the_tangent_lengths() -> None:
     np.testing.assert_allclose([scaled.a0, scaled.a1], [base.a0, base.a1], rtol=1e-14)
 
 
-@pytest.mark.xfail(strict=True, reason="mirrored solve not tested for singularity: inf magnitudes")
 @pytest.mark.parametrize(
     ("m0", "m1"),
     [
@@ -110,12 +109,15 @@ def test_singular_mirrored_solve_is_degenerate(m0: list, m1: list) -> None:
 
 
 def test_singular_mirrored_solve_through_build() -> None:
-    # a closed Catmull-Rom quadrilateral whose segment 1 has m0 = (1,1), m1 = (-1,1)
+    # a closed Catmull-Rom quadrilateral whose segment 1 has T0 = (1,1), T1 = (-1,1)
+    # over the chord (0,0)-(1,0): degenerate, magnitudes 1/2, tension 2, so the
+    # handles are the unit directions / 3: r = 1 / (3 sqrt 2)
     c = spline.build([[-1, -2], [0, 0], [1, 0], [-2, 2]], closed=True)
-    assert not np.isfinite(c.segments[1]).all()  # the defect, pinned (see the xfail above)
+    assert c.case[1] == 0
+    r = 1 / (3 * R2)
+    np.testing.assert_allclose(c.segments[1], [[0, 0], [r, r], [1 + r, -r], [1, 0]])
 
 
-@pytest.mark.xfail(strict=True, reason="same-direction parallel tangents labelled iii when x < 0")
 def test_parallel_same_direction_is_case_ii() -> None:
     # specification: "T0 parallel to T1 (same direction), not along C -> reflected
     # solve (case ii, the limit)"; (1,-1), (1,-1) over (1,0): x' = y' = 1/2

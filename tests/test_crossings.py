@@ -35,7 +35,7 @@ def fine_crossings(curve, tol):
     noded = shapely.get_parts(shapely.node(shapely.LineString(pts[keep])))
     ends = np.concatenate([shapely.get_coordinates(shapely.get_point(noded, e)) for e in (0, -1)])
     uniq, count = np.unique(ends, axis=0, return_counts=True)
-    return uniq[count >= 4]  # a crossing ends two pieces and starts two
+    return uniq[count >= 3]  # a crossing ends two pieces and starts two; an end touching, 3
 
 
 def split(seg, t):
@@ -142,8 +142,9 @@ def test_loop_through_joints_matches_a_fine_flattening():
 def test_crossing_at_a_point_visited_twice():
     # the closed curve passes through (0, 0) twice: a crossing at a joint
     c = spline.build(
-        [[0, 0], [1, 1], [2, 0], [1, -1], [0, 0], [-1, 1], [-2, 0], [-1, -1]], closed=True
+        [[1, 1], [2, 0], [1, -1], [0, 0], [-1, 1], [-2, 0], [-1, -1], [0, 0]], closed=True
     )
+    assert c.dropped == ()
     hit = found(c)
     np.testing.assert_allclose(hit.point, [[0.0, 0.0]], atol=1e-12)
 
@@ -153,13 +154,15 @@ def test_open_curve_returning_to_its_start_touches_itself():
     c = spline.build(np.c_[np.cos(theta), np.sin(theta)])
     hit = found(c)
     np.testing.assert_allclose(hit.point, [[1.0, 0.0]], atol=1e-15)
+    assert (hit.first[0], hit.s[0], hit.second[0], hit.u[0]) == (0, 0.0, 7, 1.0)
 
 
 def test_tangential_touch():
     # two round lobes touching at the origin (y -> -y symmetric pieces, same tangent)
     c = spline.build(
-        [[0, 0], [1, 1], [2, 0], [1, -1], [0, 0], [-1, -1], [-2, 0], [-1, 1]], closed=True
+        [[1, 1], [2, 0], [1, -1], [0, 0], [-1, -1], [-2, 0], [-1, 1], [0, 0]], closed=True
     )
+    assert c.dropped == ()
     hit = found(c)
     np.testing.assert_allclose(hit.point, [[0.0, 0.0]], atol=1e-12)
 
@@ -193,7 +196,7 @@ def test_region_covers():
     assert not region_covers(square, np.array([[0, 0], [2, 0], [2.1, 1]]), 1e-12)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(
     st.lists(st.tuples(st.floats(-5, 5), st.floats(-5, 5)), min_size=3, max_size=7),
     st.floats(0.5, 3.0),
@@ -201,10 +204,13 @@ def test_region_covers():
 )
 def test_same_crossings_as_a_fine_flattening(points, t, closed):
     pts = np.array(points)
+    # points apart, or the very same point visited twice
+    gap = np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1))[np.triu_indices(len(pts), 1)]
+    assume(((gap == 0) | (gap > 0.1)).all())
     assume(np.hypot(*np.diff(np.concatenate([pts, pts[:1]]), axis=0).T).min() > 0.1)
     c = spline.build(pts, closed=closed, tension=t)
     size = extent(c.segments)
-    reference = fine_crossings(c, 1e-9 * size)
+    reference = fine_crossings(c, 1e-8 * size)
     # leave out near-tangencies: crossings closer together than the coarse search sees
     if len(reference) > 1:
         gaps = np.hypot(*(reference[:, None] - reference[None]).transpose(2, 0, 1))

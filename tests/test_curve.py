@@ -189,7 +189,7 @@ ERRORS = [
     (dict(points=[1, 2, 3]), "`points` must have shape (n, 2), got shape (3,)"),
     (
         dict(points=[[0, 0], [np.inf, 1]]),
-        "`points` must be finite, got np.float64(inf) at index (1, 0)",
+        "`points` must be finite, got inf at point 1",
     ),
     (dict(points=P3, closed=1), "`closed` must be a bool, got 1"),
     (
@@ -198,24 +198,24 @@ ERRORS = [
     ),
     (dict(points=P3, bias="auto"), "`bias` must be one of natural, none, manual; got 'auto'"),
     (dict(points=P3, ends="clamped"), "`ends` must be one of parabola, paper; got 'clamped'"),
-    (dict(points=P3, tension=-1), "`tension` must be >= 0, got np.float64(-1.0) at point 0"),
+    (dict(points=P3, tension=-1), "`tension` must be >= 0, got -1.0 at point 0"),
     (
         dict(points=P3, tension=[1, -0.5, 1]),
-        "`tension` must be >= 0, got np.float64(-0.5) at point 1",
+        "`tension` must be >= 0, got -0.5 at point 1",
     ),
     (
         dict(points=P3, tension=[1, 2]),
         "`tension` must be a number or have one value per point (3), got shape (2,)",
     ),
-    (dict(points=P3, tension=np.nan), "`tension` must be finite, got np.float64(nan) at index ()"),
+    (dict(points=P3, tension=np.nan), "`tension` must be finite, got nan"),
     (dict(points=P3, tension="x"), "`tension` must be an array of numbers, got 'x'"),
     (
         dict(points=P3, bias="manual", bias_value=1),
-        "`bias_value` must be in (-1, 1), got np.float64(1.0) at point 0",
+        "`bias_value` must be in (-1, 1), got 1.0 at point 0",
     ),
     (
         dict(points=P3, bias="manual", bias_value=[0, -1.5, 0]),
-        "`bias_value` must be in (-1, 1), got np.float64(-1.5) at point 1",
+        "`bias_value` must be in (-1, 1), got -1.5 at point 1",
     ),
     (
         dict(points=P3, tangents="given"),
@@ -231,7 +231,7 @@ ERRORS = [
     ),
     (
         dict(points=P3, tangents="given", given_tangents=[[1, 0], [1, np.nan], [0, 1]]),
-        "`given_tangents` must be finite, got np.float64(nan) at index (1, 1)",
+        "`given_tangents` must be finite, got nan at point 1",
     ),
     (dict(points=P3, ends="paper"), "`ends='paper'` needs at least 4 distinct points, got 3"),
     (
@@ -274,15 +274,11 @@ def test_closing_duplicate_is_dropped() -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True, reason="Curve.dropped stops at the last kept index: trailing drops lost"
-)
 def test_trailing_dropped_points_are_reported() -> None:
     assert spline.build([[0, 0], [2, 0], [0, 2], [0, 0]], closed=True).dropped == (3,)
     assert spline.build([[0, 0], [1, 1], [1, 1]]).dropped == (2,)
 
 
-@pytest.mark.xfail(strict=True, reason="prepare_points drops every copy of P0 in a closed curve")
 def test_closed_curve_keeps_inner_copies_of_the_first_point() -> None:
     # a figure eight through the origin twice: only a trailing copy may go
     eight = [[0, 0], [1, 1], [2, 0], [1, -1], [0, 0], [-1, 1], [-2, 0], [-1, -1]]
@@ -309,16 +305,14 @@ def hairpin(p: np.ndarray, closed: bool) -> bool:
 
 
 def built(p: np.ndarray, **kw: object) -> spline.Curve:
-    """``build`` with inputs outside the engine's known defects assumed away."""
+    """``build``, with inputs that drop points assumed away (index-to-index comparisons)."""
     try:
         c = spline.build(p, **kw)  # type: ignore[arg-type]
     except spline.SplineError:
         assume(False)
         raise
     assume(len(c.points) == len(p))  # nothing dropped: comparisons stay index to index
-    # a singular mirrored solve gives inf, or huge values after rounding: xfail in test_bias
-    h = np.hypot(*(c.segments[:, 3] - c.segments[:, 0]).T)
-    assume(np.isfinite(c.segments).all() and (c.natural <= 1e6 * h[:, None]).all())
+    assert np.isfinite(c.segments).all()
     return c
 
 
@@ -379,8 +373,6 @@ def test_similarity_commutes_with_build(
     shift: tuple,
     mirror: bool,
 ) -> None:
-    # hairpin tangents are rounding noise for centripetal and bisector: xfail in test_tangents
-    assume(not hairpin(p, closed))
     c = built(p, closed=closed, tangents=tangents, bias=bias)
     moved = built(
         similarity(p, angle, scale, shift, mirror), closed=closed, tangents=tangents, bias=bias
@@ -395,7 +387,6 @@ def test_similarity_commutes_with_build(
 def test_reversed_points_give_the_reversed_curve(
     p: np.ndarray, closed: bool, tangents: str, bias: str
 ) -> None:
-    assume(not hairpin(p, closed))  # see test_similarity_commutes_with_build
     c = built(p, closed=closed, tangents=tangents, bias=bias)
     r = built(p[::-1].copy(), closed=closed, tangents=tangents, bias=bias)
     n = len(p)
@@ -403,7 +394,7 @@ def test_reversed_points_give_the_reversed_curve(
     want = c.segments[order][:, ::-1]
     np.testing.assert_allclose(r.segments, want, atol=1e-9 * (np.abs(want).max() + 1))
     # case ii and iii swap, case i and degenerate stay (same-direction parallel
-    # tangents aside: their label is the xfail in test_bias)
+    # tangents aside: they are labelled ii both ways)
     swap = np.array([0, 1, 3, 2])
     e = c.directions[order]
     keep = np.abs(e[:, 0, 0] * e[:, 1, 1] - e[:, 0, 1] * e[:, 1, 0]) > 1e-9

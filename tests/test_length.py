@@ -222,10 +222,24 @@ def test_parameter_at_length_ends_and_order():
 
 
 def test_parameter_at_length_skips_zero_length_segments():
-    seg = [[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0]] * 4, [[3, 0], [3, 1], [3, 2], [3, 3]]]
-    index, s = L.parameter_at_length(seg, [1.5, 3.0, 4.5, 6.0])
-    assert index.tolist() == [0, 2, 2, 2]
-    np.testing.assert_allclose(s, [0.5, 0.0, 0.5, 1.0], atol=1e-12)
+    seg = np.array(
+        [[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0]] * 4, [[3, 0], [3, 1], [3, 2], [3, 3]]]
+    )
+    targets = [1.5, 3.0 - 1e-9, 3.0, 3.0 + 1e-9, 4.5, 6.0]
+    index, s = L.parameter_at_length(seg, targets)
+    assert 1 not in index.tolist()
+    assert index.tolist()[:2] + index.tolist()[3:] == [0, 0, 2, 2, 2]
+    x = [casteljau(seg[i], si) for i, si in zip(index, s, strict=True)]
+    np.testing.assert_allclose(
+        x, [[1.5, 0], [3 - 1e-9, 0], [3, 0], [3, 1e-9], [3, 1.5], [3, 3]], atol=1e-12
+    )
+
+
+def casteljau(seg, s):
+    p = np.asarray(seg, dtype=float)
+    for _ in range(3):
+        p = (1 - s) * p[:-1] + s * p[1:]
+    return p[0]
 
 
 # --------------------------------------------------------------- validation

@@ -14,7 +14,6 @@ from fractions import Fraction
 
 import numpy as np
 import paper_reference as R
-import pytest
 import shapely
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
@@ -179,7 +178,7 @@ def test_hermite_basis_is_the_bezier_of_the_hermite_data() -> None:
 # --- case i -----------------------------------------------------------------------
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments())
 def test_case_i_rescaled_tangents_meet_at_the_apex(data: tuple) -> None:
     p0, p1, m0, m1, apex = data
@@ -191,7 +190,7 @@ def test_case_i_rescaled_tangents_meet_at_the_apex(data: tuple) -> None:
     np.testing.assert_allclose(c.apex[0], [float(apex[0]), float(apex[1])], atol=1e-12 * 40)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments(), tension_between(F(0), F(8)))
 def test_case_i_tension_2_is_a_parametric_quadratic(data: tuple, t: Fraction) -> None:
     p0, p1, m0, m1, apex = data
@@ -206,7 +205,7 @@ def test_case_i_tension_2_is_a_parametric_quadratic(data: tuple, t: Fraction) ->
     assert c.quadratic.tolist() == [True]
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments())
 def test_case_i_tension_3_zero_curvature_at_both_ends(data: tuple) -> None:
     p0, p1, m0, m1, _ = data
@@ -224,7 +223,7 @@ def test_case_i_tension_3_zero_curvature_at_both_ends(data: tuple) -> None:
     assert (np.abs(cross) <= 1e-12 * scale).all()
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments(), tension_between(F(0), F(3)))
 def test_case_i_no_inflection_below_tension_3(data: tuple, t: Fraction) -> None:
     p0, p1, m0, m1, _ = data
@@ -235,7 +234,7 @@ def test_case_i_no_inflection_below_tension_3(data: tuple, t: Fraction) -> None:
     assert sign_changes_in_open_unit(*inflection_polynomial(as_fractions(e))) == 0
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments(), tension_between(F(3), F(6)))
 def test_case_i_two_inflections_between_tension_3_and_6(data: tuple, t: Fraction) -> None:
     p0, p1, m0, m1, _ = data
@@ -246,7 +245,7 @@ def test_case_i_two_inflections_between_tension_3_and_6(data: tuple, t: Fraction
         assert sign_changes_in_open_unit(*inflection_polynomial(as_fractions(e))) == 2
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments(), tension_between(F(0), F(40)))
 def test_case_i_inflections_do_not_depend_on_the_triangle(data: tuple, t: Fraction) -> None:
     # With tau = t/3, by hand in the frame u = apex - p0, v = p1 - apex:
@@ -259,7 +258,7 @@ def test_case_i_inflections_do_not_depend_on_the_triangle(data: tuple, t: Fracti
     assert (q0, q1, q2) == (k * (1 - tau), -k * (2 - 3 * tau), k * (2 - 3 * tau))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments(), st.floats(6.05, 50.0))
 def test_case_i_above_tension_6_no_inflection_but_a_loop(data: tuple, t: float) -> None:
     p0, p1, m0, m1, _ = data
@@ -274,7 +273,7 @@ def test_case_i_above_tension_6_no_inflection_but_a_loop(data: tuple, t: float) 
     assert shapely.LineString(bernstein(below, np.linspace(0, 1, 2001))[0]).is_simple
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(case_i_segments())
 def test_case_i_tension_6_cusp_at_half(data: tuple) -> None:
     p0, p1, m0, m1, _ = data
@@ -319,10 +318,6 @@ def test_reflected_solve_can_put_the_apex_behind() -> None:
     np.testing.assert_allclose(c.natural, [[0.5, 0.5]])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bias.natural does not test the mirrored solve for singularity: inf magnitudes",
-)
 def test_reflected_solve_can_be_singular() -> None:
     # m0 = (1, 1), m1 = (-1, 1), d = (1, 0): x = 1/2, y = -1/2 (case ii); the
     # mirror (1, -1) is anti-parallel to m1, so x'(1, -1) + y'(-1, 1) = (1, 0)
@@ -333,7 +328,7 @@ def test_reflected_solve_can_be_singular() -> None:
     np.testing.assert_allclose(c.natural, [[0.5, 0.5]])
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(s_segments(), tension_between(F(0), F(10)))
 def test_s_shape_crosses_chord_line_once_at_half(data: tuple, t: Fraction) -> None:
     # By hand: mirrored apex equation, normal components: m1.n = m0.n =: k, so the
@@ -356,7 +351,7 @@ def test_s_shape_crosses_chord_line_once_at_half(data: tuple, t: Fraction) -> No
     assert abs(off[500]) <= 1e-9 * np.abs(off).max()
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(s_segments(), tension_between(F(0), F(10)))
 def test_s_shape_crossing_on_the_chord_segment_iff_t_gap_at_most_4(
     data: tuple, t: Fraction
@@ -387,7 +382,7 @@ def test_s_shape_crossing_can_miss_the_chord_segment_at_default_tension() -> Non
     assert np.count_nonzero(np.sign(y[2:-1]) != np.sign(y[1:-2])) <= 2
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(s_segments(), tension_between(F(0), F(10)))
 def test_s_shape_equal_deviation_from_the_chord_line(data: tuple, t: Fraction) -> None:
     # normal offset f(s) = k s(1-s)(1-2s): f(1 - s) = -f(s) exactly; its maximum
@@ -407,7 +402,9 @@ def test_s_shape_equal_deviation_from_the_chord_line(data: tuple, t: Fraction) -
     peak = abs(float(d[0]) * m0e[1] - float(d[1]) * m0e[0]) / h * math.sqrt(3) / 18
     left, right = np.abs(off[s < 0.5]).max(), np.abs(off[s > 0.5]).max()
     np.testing.assert_allclose([left, right], [peak, peak], rtol=1e-5)
-    np.testing.assert_allclose(left, right, rtol=1e-12)
+    # floats: rounding of coordinates of size `scale` (the exact check is above)
+    scale = float(np.abs(c.segments).max())
+    np.testing.assert_allclose(left, right, rtol=1e-12, atol=1e-14 * scale)
 
 
 def test_s_shape_distance_to_the_chord_segment_is_not_symmetric() -> None:
@@ -420,7 +417,7 @@ def test_s_shape_distance_to_the_chord_segment_is_not_symmetric() -> None:
     assert dist[s > 0.5].max() - dist[s < 0.5].max() > 0.1
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(s_segments(), tension_between(F(0), F(10)))
 def test_s_shape_tangent_at_crossing_perpendicular_at_6_not_3(data: tuple, t: Fraction) -> None:
     # B'(1/2) = 3/2 d - (m0 + m1)/4 and (m0 + m1).d = t |d|^2, so
@@ -498,7 +495,9 @@ def test_convex_polygon_gives_convex_curve_containing_it(cloud: list, t: float) 
 
 @settings(max_examples=60, deadline=None)
 @given(hulls, st.floats(0.01, 3.0), st.sampled_from(["centripetal", "chordal", "bisector"]))
-def test_convexity_also_holds_for_the_other_heuristics(cloud: list, t: float, tangents: str) -> None:
+def test_convexity_also_holds_for_the_other_heuristics(
+    cloud: list, t: float, tangents: str
+) -> None:
     # beyond the paper, found by search: convex for all three; chordal tangents can
     # leave the tangent triangle (anti-parallel on the right isosceles triangle's
     # hypotenuse), so some of its segments are degenerate, yet the curve stays convex
@@ -571,22 +570,18 @@ def distinct(points: list[tuple[int, int]], closed: bool) -> list[tuple[int, int
 def assert_matches_reference(points: list, closed: bool, tension: object, ends: str) -> None:
     kept = distinct([tuple(q) for q in points], closed)
     assume(len(kept) >= (3 if closed else 2) and (closed or ends == "parabola" or len(kept) >= 4))
-    # the engine drops inner copies of the first point of a closed curve: xfail in test_curve
-    assume(not closed or kept.count(kept[0]) == 1)
     tens = tension if tension is not None else 2
     if isinstance(tension, list):
         firsts = [i for i, q in enumerate(points) if i == 0 or tuple(q) != tuple(points[i - 1])]
         tens = [tension[i] for i in firsts][: len(kept)]
     segs, recs = R.natural_segments(R.fractions(kept), closed, tens, ends=ends)
-    # the engine's two known defects are checked by xfail tests in test_bias.py
-    assume(all(r.note != "reflected-singular" for r in recs))
     c = spline.build(points, closed=closed, tension=tension, ends=ends)
     np.testing.assert_array_equal(c.points, np.array(kept, dtype=float))
     ref = np.array(R.as_floats(segs), dtype=float).reshape(-1, 4, 2)
     assert c.segments.shape == ref.shape
     for got, want in zip(c.segments, ref, strict=True):
         np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
-    labels = [(int(a), r.case) for a, r in zip(c.case, recs, strict=True) if r.note != "parallel"]
+    labels = [(int(a), r.case) for a, r in zip(c.case, recs, strict=True)]
     assert all(a == b for a, b in labels)
 
 

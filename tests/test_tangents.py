@@ -105,9 +105,6 @@ def test_bisector_open_ends_and_exact_hairpin() -> None:
     np.testing.assert_allclose(got, [[[4, 0], [0, 0]], [[0, 0], [-2, 0]]])
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bisector keeps rounding noise of a zero unit sum (norm > 0)"
-)
 def test_bisector_hairpin_off_axis_is_a_zero_tangent() -> None:
     # (0,0), (0.3,0.7), (-0.6,-1.4): the chords reverse exactly, so the unit sum is
     # zero; in floats it is ~1e-17 and gets the full mean length in its own direction
@@ -115,9 +112,6 @@ def test_bisector_hairpin_off_axis_is_a_zero_tangent() -> None:
     assert np.hypot(*got[0, 1]) < 1e-12 and np.hypot(*got[1, 0]) < 1e-12
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bias.directions takes the chord's direction only for exactly zero tangents"
-)
 def test_centripetal_hairpin_tangent_takes_the_chord_direction() -> None:
     # centripetal at a hairpin: d_in = a e, d_out = -b e gives
     # g = e (sqrt a - sqrt b - (a - b)/(sqrt a + sqrt b)) = 0 exactly, ~1e-16 in floats.
