@@ -11,6 +11,8 @@ from typing import Any
 from .pathdata import drawn_bbox, path_data, split_path
 from .pipeline import Built
 
+DEFAULT_SIZE = "800"  # pixels, the larger side, when neither --width nor --height is given
+
 
 def extent(built: list[Built]) -> float:
     """The larger side of the union of the curves' exact bounding boxes."""
@@ -65,4 +67,10 @@ def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings
         c = item.curve
         chunks = split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
         drawn.append(DrawnCurve(item.name, chunks, drawn_bbox(bbox(c.segments), y_down)))
+    if settings.width is None and settings.height is None:
+        # a document's user units would make a unit-sized drawing a few pixels wide
+        wide = max(d.bbox[2] for d in drawn) - min(d.bbox[0] for d in drawn)
+        tall = max(d.bbox[3] for d in drawn) - min(d.bbox[1] for d in drawn)
+        size = {"width": DEFAULT_SIZE} if wide >= tall else {"height": DEFAULT_SIZE}
+        settings = replace(settings, **size)
     return svg_document(drawn, replace(settings, precision=precision))

@@ -22,7 +22,10 @@ Method:
 
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
-not a crossing.  Crossings are merged when within ``MERGE * E`` (a triple
+not a crossing.  Nor is a meeting of two neighbouring segments within
+``JOINT * E`` of their joint: at a kink turning back (a zero tangent between
+opposite chords) the branches leave the joint tangent to each other, closer
+than rounding can separate.  Crossings are merged when within ``MERGE * E`` (a triple
 point is one point).
 
 Limits: a loop through a joint is found when the flattening crosses itself
@@ -50,6 +53,7 @@ from .sample import flatten, positions
 RESIDUAL = 1e-12
 MERGE = 1e-9
 NEAR = 1e-9
+JOINT = 1e-6
 ITERATIONS = 60
 _BLOCK = 1 << 16
 
@@ -188,12 +192,19 @@ def _pairs(node: Index, edge: Index) -> tuple[Index, Index]:
     return order[first], order[second]
 
 
-def _trivial(i: Index, s: Array, j: Index, u: Array, k: int, closed: bool) -> NDArray[np.bool_]:
-    """Pairs naming one point of the curve twice (same global parameter)."""
+def _trivial(
+    segments: Array, closed: bool, i: Index, s: Array, j: Index, u: Array, extent: float
+) -> NDArray[np.bool_]:
+    """Pairs naming one point twice, or meeting within ``JOINT * E`` of their shared joint."""
+    k = len(segments)
     gap = np.abs((i + s) - (j + u))
     if closed:
         gap = np.minimum(gap, k - gap)
-    same: NDArray[np.bool_] = gap <= NEAR
+    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    joint = np.where(hi - lo == 1, hi, np.where(closed & (lo == 0) & (hi == k - 1), 0, -1))
+    near = positions(segments, i, s) - segments[joint, 0]
+    close = (joint >= 0) & (np.hypot(near[:, 0], near[:, 1]) <= JOINT * extent)
+    same: NDArray[np.bool_] = (gap <= NEAR) | close
     return same
 
 
@@ -223,7 +234,7 @@ def _flat_crossings(
     i, si, j, uj, ok = refine(segments, closed, i, si, j, uj, extent)
     d1, d2 = v[e1 + 1] - v[e1], v[e2 + 1] - v[e2]
     parallel = np.abs(_cross(d1, d2)) <= 1e-9 * np.hypot(*d1.T) * np.hypot(*d2.T)
-    keep = ok & ~_trivial(i, si, j, uj, len(segments), closed)
+    keep = ok & ~_trivial(segments, closed, i, si, j, uj, extent)
     same = _osculating(segments, i, si, j, uj, extent)
     over = (~ok & parallel) | (keep & same)
     keep &= ~same

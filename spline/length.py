@@ -74,9 +74,8 @@ def checked_segments(segments: ArrayLike) -> Array:
         raise SplineError(f"`segments` must be an array of numbers, got {text}") from exc
     if p.ndim != 3 or p.shape[1:] != (4, 2) or len(p) == 0:
         raise SplineError(f"`segments` must have shape (k, 4, 2) with k >= 1, got {p.shape}")
-    bad = ~(np.abs(p) <= HUGE)
-    if bad.any():
-        at = tuple(int(i) for i in np.argwhere(bad)[0])
+    if not (-HUGE <= p.min() and p.max() <= HUGE):  # NaN fails too
+        at = tuple(int(i) for i in np.argwhere(~(np.abs(p) <= HUGE))[0])
         raise SplineError(f"`segments` must be finite and <= {HUGE:g}, got {p[at]!r} at {at}")
     return np.ascontiguousarray(p)
 

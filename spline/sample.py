@@ -68,8 +68,8 @@ def checked_curve(segments: ArrayLike) -> Array:
     (2, 4, 2)
     """
     p = checked_segments(segments)
-    gap = np.hypot(*(p[1:, 0] - p[:-1, 3]).T)
-    if len(gap) and gap.max() > 1e-12 * max(float(np.abs(p).max()), 1e-300):
+    gap = np.abs(p[1:, 0] - p[:-1, 3]).max(axis=1, initial=0.0)
+    if len(gap) and gap.max() > 1e-12 * max(float(p.max()), -float(p.min()), 1e-300):
         i = int(np.argmax(gap))
         raise SplineError(
             f"`segments` must join up (segment i ends where i + 1 starts), "
@@ -111,9 +111,12 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     points = np.empty((k * n + 1, 2))
     np.matmul(p.reshape(k, 8), basis, out=points[:-1].reshape(k, 2 * n))
     points[-1] = p[-1, 3]
-    segment = np.repeat(np.arange(k), n)
-    segment = np.append(segment, k - 1)
-    ss = np.append(np.tile(s, k), 1.0)
+    segment = np.empty(k * n + 1, dtype=np.intp)
+    segment[:-1].reshape(k, n)[:] = np.arange(k)[:, None]
+    segment[-1] = k - 1
+    ss = np.empty(k * n + 1)
+    ss[:-1].reshape(k, n)[:] = s
+    ss[-1] = 1.0
     return Polyline(points, segment, ss)
 
 

@@ -23,8 +23,6 @@ from hypothesis import strategies as st
 
 import spline
 
-FIGURE8_BUG = "spline.points drops every copy of P0 in a closed curve, not only the tail"
-
 # an open curve with one case ii segment and distinct coordinates
 POINTS = [(0.0, 0.0), (1.0, 2.0), (3.0, 1.0), (4.0, 3.0)]
 
@@ -42,6 +40,12 @@ def reference(points: list[tuple[float, float]], closed: bool, **kw: object) -> 
 
 def drawn(segments: np.ndarray) -> np.ndarray:
     return segments * np.array([1.0, -1.0])
+
+
+def nodes(d: str) -> np.ndarray:
+    """The points a path passes through: segment starts, and the end when open."""
+    segments, closed, _ = parse_path(d)
+    return segments[:, 0] if closed else np.concatenate([segments[:, 0], segments[-1:, 3]])
 
 
 def lines(text: str) -> list[str]:
@@ -142,7 +146,7 @@ def test_several_inputs_write_one_line_per_curve_in_order(cli):
     run = cli("path", *(str(SAMPLES / n) for n in names), "--precision", "9")
     assert run.code == 0
     expected = [p for n in names for p, _ in sample_curves(n)]
-    got = [parse_path(d)[0][:, 0] for d in lines(run.text)]
+    got = [nodes(d) for d in lines(run.text)]
     assert len(got) == len(expected) == 7
     for starts, pts in zip(got, expected, strict=True):
         np.testing.assert_allclose(starts, drawn(np.array(pts)), atol=1e-9)
@@ -155,9 +159,7 @@ def test_several_inputs_write_one_line_per_curve_in_order(cli):
 
 
 @pytest.mark.parametrize("name", SAMPLE_NAMES)
-def test_samples_match_the_independent_reference(cli, name, request):
-    if name == "figure8.csv":
-        request.applymarker(pytest.mark.xfail(strict=True, reason=FIGURE8_BUG))
+def test_samples_match_the_independent_reference(cli, name):
     run = cli("path", "--precision", "12", "-q", str(SAMPLES / name))
     assert run.code == 0
     curves = sample_curves(name)
@@ -208,7 +210,7 @@ def test_y_down_keeps_y_and_the_default_negates_it(cli, name):
         assert (ca, la) == (cb, lb)
         np.testing.assert_array_equal(sa[..., 0], sb[..., 0])
         np.testing.assert_array_equal(sa[..., 1], -sb[..., 1])
-    first = parse_path(lines(down.text)[0])[0][:, 0]
+    first = nodes(lines(down.text)[0])
     np.testing.assert_array_equal(first, np.array(sample_curves(name)[0][0]))
 
 

@@ -209,6 +209,7 @@ def test_same_crossings_as_a_fine_flattening(points, t, closed):
     assume(((gap == 0) | (gap > 0.1)).all())
     assume(np.hypot(*np.diff(np.concatenate([pts, pts[:1]]), axis=0).T).min() > 0.1)
     c = spline.build(pts, closed=closed, tension=t)
+    assume((c.kind != 5).all())  # no zero tangent: no kink turning back, tangent to itself
     size = extent(c.segments)
     reference = fine_crossings(c, 1e-8 * size)
     # leave out near-tangencies: crossings closer together than the coarse search sees

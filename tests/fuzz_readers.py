@@ -1,0 +1,80 @@
+"""Coverage-guided fuzz target for the input readers (atheris; not collected by pytest).
+
+Every input is read with each ``--input-format`` (auto, csv, json, geojson);
+the closed override and ``--tangents given`` are chosen from a checksum of the
+bytes, so a crash replays from its file alone.  ``cli.inputs.InputError`` is
+the only failure allowed: any other exception is a crash.
+
+Run it (``atheris==3.0.0``, the last release with a wheel for Python 3.11)::
+
+    .venv/bin/pip install atheris==3.0.0
+    mkdir -p build/fuzz-corpus build/fuzz-crashes
+    .venv/bin/python tests/fuzz_readers.py -max_total_time=120 -timeout=20 \
+        -rss_limit_mb=3072 -artifact_prefix=build/fuzz-crashes/ build/fuzz-corpus samples
+
+A crash file goes to ``tests/regressions/`` (``tests/test_fuzz_inputs.py``
+replays every file there through :func:`read_every_way` and the command line).
+"""
+
+from __future__ import annotations
+
+import sys
+import zlib
+from typing import Any
+
+FORMATS = ("auto", "csv", "json", "geojson")
+CLOSED = (None, True, False)
+
+
+def options_for(data: bytes) -> list[Any]:
+    """The ReadOptions to try on ``data``: each format, one closed/tangents choice."""
+    from cli.inputs import ReadOptions
+
+    key = zlib.crc32(data)
+    closed, tangents = CLOSED[key % 3], bool(key // 3 % 2)
+    return [ReadOptions(input_format=f, closed=closed, need_tangents=tangents) for f in FORMATS]
+
+
+def read_every_way(data: bytes, source: str = "fuzz.csv") -> list[str]:
+    """Read ``data`` with every option set; the outcome of each, ``ok`` or the message.
+
+    Raises whatever the readers raise other than ``InputError`` (a crash).
+    """
+    from cli.inputs import InputError, read_input
+
+    outcomes = []
+    for options in options_for(data):
+        try:
+            curves = read_input(source, data, options)
+        except InputError as exc:
+            text = str(exc)
+            if "\n" in text or not text.startswith(f"{source}:"):
+                raise AssertionError(f"bad message: {text!r}") from None
+            outcomes.append(text)
+        else:
+            assert curves, "a successful read gives at least one curve"
+            outcomes.append("ok")
+    return outcomes
+
+
+def _one_input(data: bytes) -> None:
+    read_every_way(data)
+
+
+def main() -> None:
+    import atheris  # only here: pytest's doctest collection imports this module
+
+    import numpy  # noqa: F401 - loaded first: only cli/ is instrumented
+
+    with atheris.instrument_imports(include=["cli"]):
+        import cli.inputs
+        import cli.read_csv
+        import cli.read_geojson
+        import cli.read_json  # noqa: F401
+
+    atheris.Setup(sys.argv, _one_input)
+    atheris.Fuzz()
+
+
+if __name__ == "__main__":
+    main()
