@@ -71,11 +71,23 @@ def _fail(errors: list[str]) -> int:
 
 
 def _precision(built: list[Built], opts: dict[str, Any]) -> int:
-    from .numbers import default_precision
+    """``--precision``, else the fewest decimals that keep 1e-4 of the extent."""
+    from .inputs import InputError
+    from .numbers import MAX_PRECISION, default_precision
     from .render import extent
 
     given: int | None = opts.get("precision")
-    return default_precision(extent(built)) if given is None else given
+    if given is not None:
+        return given
+    size = extent(built)
+    if 0.5 * 10.0**-MAX_PRECISION > 1e-4 * size:
+        raise InputError(
+            built[0].source.source,
+            None,
+            f"the drawing's extent {size:.3g} is too small for fixed-point output with at most "
+            f"{MAX_PRECISION} decimals; scale the input",
+        )
+    return default_precision(size)
 
 
 def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:

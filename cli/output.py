@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 import sys
 import tempfile
 from collections.abc import Iterable
@@ -32,8 +33,15 @@ def _umask() -> int:
 
 
 def write_atomic(path: str, chunks: Iterable[bytes]) -> None:
-    """Write ``chunks`` to ``path`` via a temporary sibling and ``os.replace``."""
-    target = Path(path)
+    """Write ``chunks`` to ``path`` via a temporary sibling and ``os.replace``.
+
+    A symlink is followed (its target is replaced); a FIFO or a device such as
+    ``/dev/null`` is written directly, since renaming over it would replace it.
+    """
+    target = Path(os.path.realpath(path))
+    if target.exists() and not stat.S_ISREG(target.stat().st_mode):
+        _write_special(path, target, chunks)
+        return
     folder = target.parent if str(target.parent) else Path(".")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=PARTIAL, dir=folder)
@@ -53,6 +61,15 @@ def write_atomic(path: str, chunks: Iterable[bytes]) -> None:
         if isinstance(exc, OSError):
             raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
         raise
+
+
+def _write_special(path: str, target: Path, chunks: Iterable[bytes]) -> None:
+    try:
+        with open(target, "wb") as out:
+            for chunk in chunks:
+                out.write(chunk)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
 
 
 def write_output(path: str, chunks: Iterable[bytes]) -> None:

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from .errors import UsageProblem
+from .inputs import InputError
 from .numbers import format_rows
 from .pipeline import Built
 
@@ -35,15 +36,20 @@ def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
 
 
 def _polyline(item: Built, how: tuple[str, float]) -> Any:
-    from spline import sample
+    """The library's polyline; its refusals (too many points) name the file and curve."""
+    from spline import SplineError, sample
 
     kind, value = how
     seg = item.curve.segments
-    if kind == "per_segment":
-        return sample.per_segment(seg, int(value))
-    if kind == "spacing":
-        return sample.by_spacing(seg, value)
-    return sample.flatten(seg, value)
+    try:
+        if kind == "per_segment":
+            return sample.per_segment(seg, int(value))
+        if kind == "spacing":
+            return sample.by_spacing(seg, value)
+        return sample.flatten(seg, value)
+    except SplineError as exc:
+        where = item.source
+        raise InputError(where.source, where.place, f"curve {item.name!r}: {exc}") from None
 
 
 def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[Any, list[int]]:
@@ -108,7 +114,7 @@ def _wkt(item: Built, table: Any, digits: list[int]) -> bytes:
 
 
 def _coords(table: Any, digits: list[int]) -> bytes:
-    return b"[" + format_rows(table[:, :2], digits[:2], [b", ", b"], ["], prefix=b"[")[:-2] + b"]"
+    return b"[" + format_rows(table[:, :2], digits[:2], [b", ", b"], "], prefix=b"[")[:-2] + b"]"
 
 
 def _json_numbers(values: Any, digits: int) -> bytes:

@@ -160,6 +160,8 @@ def svg_document(curves: Sequence[DrawnCurve], options: SvgOptions) -> bytes:
         stroke_linecap="round",
         stroke_linejoin="round",
     )
+    if frame.transform is not None:
+        group["transform"] = frame.transform
     ids = curve_ids([c.name for c in curves])
     used = set(ids)  # part ids come after every curve id: a split never renames a curve
     for curve, cid in zip(curves, ids, strict=True):
@@ -257,6 +259,7 @@ class _Frame:
     view_box: str
     size: tuple[str | None, str | None]
     stroke_width: str
+    transform: str | None = None
 
     @staticmethod
     def fit(boxes: list[tuple[float, float, float, float]], opts: SvgOptions) -> _Frame:
@@ -273,9 +276,15 @@ class _Frame:
         left, top = math.floor((x0 - margin) * scale), math.floor((y0 - margin) * scale)
         right, bottom = math.ceil((x1 + margin) * scale), math.ceil((y1 + margin) * scale)
         w, h = Fraction(right - left, scale), Fraction(bottom - top, scale)
-        box = (Fraction(left, scale), Fraction(top, scale), w, h)
+        # librsvg draws nothing in a viewBox smaller than about 5e-3: below a unit
+        # extent the view is magnified by a power of ten and the curves' group
+        # scaled to match, so the path data keeps the input's coordinates
+        zoom = Fraction(10) ** max(0, -math.floor(math.log10(extent))) if extent < 1 else 1
+        box = (Fraction(left, scale) * zoom, Fraction(top, scale) * zoom, w * zoom, h * zoom)
         view_box = " ".join(_exact_text(v) for v in box)
-        return _Frame(view_box, _size(opts.width, opts.height, w, h), _exact_text(sw))
+        transform = None if zoom == 1 else f"scale({_exact_text(Fraction(zoom))})"
+        size = _size(opts.width, opts.height, w * zoom, h * zoom)
+        return _Frame(view_box, size, _exact_text(sw), transform)
 
 
 def _size(

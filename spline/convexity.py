@@ -29,22 +29,37 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .inflection import numerator_of, power_basis, special_points, straight_of
+from .inflection import Located, Shape, as_shape, special_points
 from .points import Array
 
 ANGLE = 1e-9
 TOTAL = 1e-6
 APART = 1e-12
 
-
-def _unit(v: Array) -> Array:
-    n = np.hypot(v[..., 0], v[..., 1])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u: Array = v / n[..., None]
-    return u
+Directions = tuple[Array, Array, Array, Array]  # leaving x, y; arriving x, y
 
 
-def end_directions(segments: Array) -> Array:
+def _directions(sh: Shape) -> Directions:
+    """Unit directions leaving and arriving, as component rows ``(k,)``: lx, ly, rx, ry."""
+    x, y = sh.x, sh.y
+    size = np.zeros_like(x[0])
+    for j in (1, 2, 3):
+        size = np.maximum(size, np.maximum(np.abs(x[j] - x[0]), np.abs(y[j] - y[0])))
+    out = []
+    for end, near in ((0, (1, 2, 3)), (3, (2, 1, 0))):
+        # the first control point apart from the end, last choice the other end
+        ux, uy = x[near[2]] - x[end], y[near[2]] - y[end]
+        for j in near[1::-1]:
+            vx, vy = x[j] - x[end], y[j] - y[end]
+            far = np.maximum(np.abs(vx), np.abs(vy)) > APART * size
+            ux, uy = np.where(far, vx, ux), np.where(far, vy, uy)
+        n = np.hypot(ux, uy) * (1.0 if end == 0 else -1.0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out += [ux / n, uy / n]
+    return out[0], out[1], out[2], out[3]
+
+
+def end_directions(segments: Array | Shape) -> Array:
     """Unit tangent directions ``(k, 2, 2)`` leaving ``s = 0`` and arriving at ``s = 1``.
 
     The direction at ``p0`` is that of the first of ``c1 - p0``, ``c2 - p0``,
@@ -55,15 +70,12 @@ def end_directions(segments: Array) -> Array:
     >>> end_directions(seg).round(6).tolist()
     [[[0.707107, 0.707107], [0.707107, 0.707107]]]
     """
-    p0, c1, c2, p1 = (segments[:, j] for j in range(4))
-    size = np.abs(segments - p0[:, None]).max(axis=(1, 2))
-    out = np.empty((len(segments), 2, 2))
-    for end, options in ((0, (c1 - p0, c2 - p0, p1 - p0)), (1, (p1 - c2, p1 - c1, p1 - p0))):
-        chosen = options[2]
-        for v in options[1::-1]:
-            far = np.abs(v).max(axis=1) > APART * size
-            chosen = np.where(far[:, None], v, chosen)
-        out[:, end] = _unit(chosen)
+    lx, ly, rx, ry = _directions(as_shape(segments))
+    return np.stack([np.stack([lx, ly], axis=-1), np.stack([rx, ry], axis=-1)], axis=1)
+
+
+def _angles(ux: Array, uy: Array, vx: Array, vy: Array) -> Array:
+    out: Array = np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
     return out
 
 
@@ -73,13 +85,10 @@ def angles(u: Array, v: Array) -> Array:
     >>> angles(np.array([[1.0, 0.0]]), np.array([[0.0, 2.0]])).tolist() == [np.pi / 2]
     True
     """
-    cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-    dot = u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1]
-    out: Array = np.arctan2(cross, dot)
-    return out
+    return _angles(u[:, 0], u[:, 1], v[:, 0], v[:, 1])
 
 
-def curvature_signs(segments: Array) -> NDArray[np.int8]:
+def curvature_signs(segments: Array | Shape) -> NDArray[np.int8]:
     """Sign ``(k,)`` of ``cross(B', B'')`` at ``s = 1/2``; 0 for straight segments.
 
     It is the sign of the whole segment when it has no inflection or cusp.
@@ -88,15 +97,14 @@ def curvature_signs(segments: Array) -> NDArray[np.int8]:
     >>> curvature_signs(seg).tolist()
     [-1, 0]
     """
-    a = power_basis(segments)
-    c = numerator_of(a)
-    mid = c[:, 0] + 0.5 * c[:, 1] + 0.25 * c[:, 2]
-    sign = np.sign(mid).astype(np.int8)
-    sign[straight_of(a, c)] = 0
+    sh = as_shape(segments)
+    c = sh.coef
+    sign: NDArray[np.int8] = np.sign(c[0] + 0.5 * c[1] + 0.25 * c[2]).astype(np.int8)
+    sign[sh.flat] = 0
     return sign
 
 
-def segment_turning(segments: Array) -> Array:
+def segment_turning(segments: Array | Shape) -> Array:
     """Turning angle ``(k,)`` of each segment whose curvature keeps one sign.
 
     ``phi`` the angle from ``B'(0)`` to ``B'(1)`` in (-pi, pi]; the turning is
@@ -107,15 +115,19 @@ def segment_turning(segments: Array) -> Array:
     >>> round(float(segment_turning(seg)[0] / np.pi), 12)
     1.0
     """
-    m = end_directions(segments)
-    phi = angles(m[:, 0], m[:, 1])
-    sigma = curvature_signs(segments)
+    sh = as_shape(segments)
+    return _turning(sh, _directions(sh))
+
+
+def _turning(sh: Shape, dirs: Directions) -> Array:
+    phi = _angles(*dirs)
+    sigma = curvature_signs(sh)
     wrong = (sigma != 0) & (np.sign(phi) != sigma)
     out: Array = np.where(wrong, phi + 2.0 * np.pi * sigma, phi)
     return out
 
 
-def joint_turning(segments: Array, closed: bool) -> tuple[Array, Array]:
+def joint_turning(segments: Array | Shape, closed: bool) -> tuple[Array, Array]:
     """Turning at the joints ``(j,)`` and, for an open curve, at its chord's ends.
 
     Closed: ``k`` joints, joint ``i`` from segment ``i`` to ``i + 1`` (mod k).
@@ -126,21 +138,32 @@ def joint_turning(segments: Array, closed: bool) -> tuple[Array, Array]:
     >>> (inner / np.pi).round(12).tolist(), (chord / np.pi).round(12).tolist()
     ([0.5], [0.75, 0.75])
     """
-    m = end_directions(segments)
-    arrive, leave = m[:, 1], m[:, 0]
+    sh = as_shape(segments)
+    return _joints(sh, _directions(sh), closed)
+
+
+def _joints(sh: Shape, dirs: Directions, closed: bool) -> tuple[Array, Array]:
+    lx, ly, rx, ry = dirs
     if closed:
-        return angles(arrive, np.roll(leave, -1, axis=0)), np.zeros(0)
-    inner = angles(arrive[:-1], leave[1:])
-    d = segments[0, 0] - segments[-1, 3]
-    size = np.abs(segments - segments[0, 0]).max()
-    if np.abs(d).max() <= APART * size:
-        return inner, angles(arrive[-1:], leave[:1])
-    u = _unit(d[None])
-    return inner, np.concatenate([angles(arrive[-1:], u), angles(u, leave[:1])])
+        return _angles(rx, ry, np.roll(lx, -1), np.roll(ly, -1)), np.zeros(0)
+    inner = _angles(rx[:-1], ry[:-1], lx[1:], ly[1:])
+    dx, dy = sh.x[0, 0] - sh.x[3, -1], sh.y[0, 0] - sh.y[3, -1]
+    size = max(np.ptp(sh.x), np.ptp(sh.y))
+    if max(abs(dx), abs(dy)) <= APART * size:
+        return inner, _angles(rx[-1:], ry[-1:], lx[:1], ly[:1])
+    h = np.hypot(dx, dy)
+    ux, uy = np.array([dx / h]), np.array([dy / h])
+    chord = [_angles(rx[-1:], ry[-1:], ux, uy), _angles(ux, uy, lx[:1], ly[:1])]
+    return inner, np.concatenate(chord)
 
 
-def convex(segments: Array, closed: bool) -> bool:
+def convex(
+    segments: Array | Shape, closed: bool, special: tuple[Located, Located] | None = None
+) -> bool:
     """Whether the curve (with its chord if open) bounds a convex set (module notes).
+
+    ``special``: the inflections and cusps (:func:`spline.inflection.special_points`)
+    if already known.
 
     >>> square = [[0, 0], [1, 0], [1, 1], [0, 1]]
     >>> from spline import build
@@ -149,17 +172,19 @@ def convex(segments: Array, closed: bool) -> bool:
     >>> convex(build(square, closed=True, tension=5).segments, True)
     False
     """
-    bends, stops = special_points(segments)
+    sh = as_shape(segments)
+    bends, stops = special_points(sh) if special is None else special
     if len(bends.segment) or len(stops.segment):
         return False
-    theta = segment_turning(segments)
-    inner, chord = joint_turning(segments, closed)
+    dirs = _directions(sh)
+    theta = _turning(sh, dirs)
+    inner, chord = _joints(sh, dirs, closed)
     if (np.abs(inner) > np.pi - ANGLE).any():
         return False
     flat = np.abs(chord) > np.pi - ANGLE
     signs = np.concatenate(
         [
-            curvature_signs(segments),
+            curvature_signs(sh),
             np.sign(inner[np.abs(inner) > ANGLE]),
             np.sign(chord[~flat & (np.abs(chord) > ANGLE)]),
         ]

@@ -15,7 +15,8 @@ Method:
    ``is_simple`` (a closed curve's closing vertex is a legitimate self-touch
    of the ring);
 3. only when it is not simple, ``shapely.node`` gives the crossing points of
-   the polyline; the polyline edges through each (within ``1e-9 E``) pair
+   the polyline (if floating noding fails, as it can on overlaps, a union
+   snap-rounded to a grid of ``1e-10 E`` does); the polyline edges through each (within ``1e-9 E``) pair
    up, and every pair of non-adjacent edges starts Newton's method on
    ``B_i(s) - B_j(u) = 0`` (vectorised; a branch leaving its segment moves to
    the next one), accepted at a residual below ``RESIDUAL * E``.
@@ -23,14 +24,15 @@ Method:
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
 not a crossing.  Nor is a meeting of two neighbouring segments within
-``JOINT * E`` of their joint: at a kink turning back (a zero tangent between
-opposite chords) the branches leave the joint tangent to each other, closer
-than rounding can separate.  Crossings are merged when within ``MERGE * E`` (a triple
-point is one point).
+``JOINT * E`` of their joint and ``1e-3`` of it in both parameters: at a kink
+turning back (a zero tangent between opposite chords) the branches leave the
+joint tangent to each other, closer than rounding can separate.  Crossings
+closer than ``MERGE * E`` merge (a triple point is one point).
 
 Limits: a loop through a joint is found when the flattening crosses itself
-too, i.e. when the loop is wider than about ``tol``; loops inside a segment
-are found at any size.  A tangential touch is found when the flattening
+too: measured on a cusp loop cut in two, loops wider than ``2.2 tol`` were
+found, those of ``1.1`` to ``1.6 tol`` missed or found by where the cut fell.
+Loops inside a segment are found at any size.  A tangential touch is found when the flattening
 touches or crosses there (Newton then converges linearly, to the same
 residual); a near miss closer than ``tol`` whose flattening crosses is
 rejected by Newton.  An overlap (a stretch traced twice: a straight segment
@@ -46,7 +48,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .inflection import power_basis, reversals, speed_vectors
+from .inflection import Shape, as_shape, power_basis, reversals, speed_vectors
 from .points import Array
 from .sample import flatten, positions
 
@@ -55,7 +57,7 @@ MERGE = 1e-9
 NEAR = 1e-9
 JOINT = 1e-6
 ITERATIONS = 60
-_BLOCK = 1 << 16
+_CELLS = 16
 
 Index = NDArray[np.intp]
 
@@ -76,7 +78,7 @@ def _cross(a: Array, b: Array) -> Array:
     return out
 
 
-def loops(segments: Array) -> tuple[Index, Array, Array]:
+def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:
     """Self-intersections inside single segments: ``(segment, s, u)`` with ``u < s``.
 
     ``S = cross(a1, a3) / cross(a3, a2)``, ``P = S^2 + (a3.a1 + S a3.a2) / |a3|^2``,
@@ -87,15 +89,13 @@ def loops(segments: Array) -> tuple[Index, Array, Array]:
     >>> index.tolist(), (s + u).round(12).tolist(), positions(seg, index, s).round(12).tolist()
     ([0], [1.0], [[0.5, 0.6]])
     """
-    a = power_basis(segments)
-    a1, a2, a3 = a[:, 1], a[:, 2], a[:, 3]
-    c = _cross(a3, a2)
-    n2, n3 = np.hypot(a2[:, 0], a2[:, 1]), np.hypot(a3[:, 0], a3[:, 1])
+    sh = as_shape(segments)
+    (x1, x2, x3), (y1, y2, y3) = sh.ax[1:], sh.ay[1:]
+    c = x3 * y2 - y3 * x2
+    n2, n3 = np.hypot(x2, y2), np.hypot(x3, y3)
     with np.errstate(invalid="ignore", divide="ignore"):
-        big = -_cross(a3, a1) / c
-        prod = big**2 + (np.einsum("kd,kd->k", a3, a1) + big * np.einsum("kd,kd->k", a3, a2)) / (
-            n3**2
-        )
+        big = -(x3 * y1 - y3 * x1) / c
+        prod = big**2 + (x3 * x1 + y3 * y1 + big * (x3 * x2 + y3 * y2)) / n3**2
         root = np.sqrt(big**2 - 4.0 * prod)
         s, u = 0.5 * (big + root), 0.5 * (big - root)
     ok = (np.abs(c) > 1e-12 * n2 * n3) & (u >= -1e-12) & (s <= 1.0 + 1e-12) & (root > NEAR)
@@ -156,40 +156,60 @@ def refine(
     return i, s, j, u, ok
 
 
+def _expand(count: Index) -> tuple[Index, Index]:
+    """``(owner, rank)`` for ``count[i]`` items per owner ``i``: ``rank`` 0, 1, ... within."""
+    owner = np.repeat(np.arange(len(count)), count)
+    return owner, np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
+
+
 def _incident(v: Array, x: Array, eps: float) -> tuple[Index, Index, Array]:
-    """``(node, edge, lambda)`` for every polyline edge within ``eps`` of a node ``x``."""
-    order = np.argsort(x[:, 0])
-    xs = x[order, 0]
-    nodes, edges, lams = [], [], []
-    for b in range(0, len(v) - 1, _BLOCK):
-        a, c = v[b : b + _BLOCK + 1][:-1], v[b : b + _BLOCK + 1][1:]
-        lo = np.searchsorted(xs, np.minimum(a[:, 0], c[:, 0]) - eps, "left")
-        hi = np.searchsorted(xs, np.maximum(a[:, 0], c[:, 0]) + eps, "right")
-        count = hi - lo
-        edge = np.repeat(np.arange(len(a)), count)
-        offset = np.arange(len(edge)) - np.repeat(np.cumsum(count) - count, count)
-        node = order[np.repeat(lo, count) + offset]
-        d = c[edge] - a[edge]
-        w = x[node] - a[edge]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            lam = np.clip(np.einsum("qd,qd->q", w, d) / np.einsum("qd,qd->q", d, d), 0.0, 1.0)
-        gap = w - lam[:, None] * d
-        near = np.hypot(gap[:, 0], gap[:, 1]) <= eps
-        nodes.append(node[near])
-        edges.append(edge[near] + b)
-        lams.append(lam[near])
-    return np.concatenate(nodes), np.concatenate(edges), np.concatenate(lams)
+    """``(node, edge, lambda)`` for every polyline edge within ``eps`` of a node ``x``.
+
+    A grid of cells about one edge long: nodes by cell, edges by the cells of
+    their box (long edges, over ``_CELLS`` cells, against the nodes of their
+    ``x`` range instead).
+    """
+    a, c = v[:-1], v[1:]
+    lo, hi = np.minimum(a, c) - eps, np.maximum(a, c) + eps
+    size = float(np.median(np.max(hi - lo, axis=1)))
+    origin = np.minimum(lo.min(axis=0), x.min(axis=0))
+    span = np.floor((np.maximum(hi.max(axis=0), x.max(axis=0)) - origin) / size).astype(np.intp)
+    c0, c1 = ((q - origin) // size for q in (lo, hi))
+    c0, c1 = c0.astype(np.intp), c1.astype(np.intp)
+    cells = (c1[:, 0] - c0[:, 0] + 1) * (c1[:, 1] - c0[:, 1] + 1)
+    key = ((x - origin) // size).astype(np.intp) @ np.array([span[1] + 1, 1])
+    order = np.argsort(key)
+    keys = key[order]
+    small = np.flatnonzero(cells <= _CELLS)
+    edge, rank = _expand(cells[small])
+    ny = c1[small, 1] - c0[small, 1] + 1
+    e = small[edge]
+    want = (c0[e, 0] + rank // ny[edge]) * (span[1] + 1) + c0[e, 1] + rank % ny[edge]
+    first, last = np.searchsorted(keys, want, "left"), np.searchsorted(keys, want, "right")
+    hit, r = _expand(last - first)
+    edges, nodes = [e[hit]], [order[first[hit] + r]]
+    xs, xorder = np.sort(x[:, 0]), np.argsort(x[:, 0])
+    big = np.flatnonzero(cells > _CELLS)
+    first = np.searchsorted(xs, lo[big, 0], "left")
+    hit, r = _expand(np.searchsorted(xs, hi[big, 0], "right") - first)
+    edges.append(big[hit])
+    nodes.append(xorder[first[hit] + r])
+    edge, node = np.concatenate(edges), np.concatenate(nodes)
+    d, w = c[edge] - a[edge], x[node] - a[edge]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lam = np.clip(np.einsum("qd,qd->q", w, d) / np.einsum("qd,qd->q", d, d), 0.0, 1.0)
+    gap = w - lam[:, None] * d
+    near = np.hypot(gap[:, 0], gap[:, 1]) <= eps
+    return node[near], edge[near], lam[near]
 
 
 def _pairs(node: Index, edge: Index) -> tuple[Index, Index]:
     """All pairs ``(r, q)`` ``r < q`` of incidences at the same node."""
     order = np.lexsort((edge, node))
     node = node[order]
-    end = np.searchsorted(node, node, "right")
-    count = end - np.arange(len(node)) - 1
-    first = np.repeat(np.arange(len(node)), count)
-    second = first + 1 + np.arange(len(first)) - np.repeat(np.cumsum(count) - count, count)
-    return order[first], order[second]
+    count = np.searchsorted(node, node, "right") - np.arange(len(node)) - 1
+    first, rank = _expand(count)
+    return order[first], order[first + 1 + rank]
 
 
 def _trivial(
@@ -204,6 +224,7 @@ def _trivial(
     joint = np.where(hi - lo == 1, hi, np.where(closed & (lo == 0) & (hi == k - 1), 0, -1))
     near = positions(segments, i, s) - segments[joint, 0]
     close = (joint >= 0) & (np.hypot(near[:, 0], near[:, 1]) <= JOINT * extent)
+    close &= gap <= 1e-3  # both branches just beside the joint
     same: NDArray[np.bool_] = (gap <= NEAR) | close
     return same
 
@@ -214,7 +235,12 @@ def _flat_crossings(
     """Crossings of the polyline ``v`` refined on the Beziers; and whether pieces overlap."""
     import shapely
 
-    parts = shapely.get_parts(shapely.node(shapely.LineString(v)))
+    line = shapely.LineString(v)
+    try:
+        noded = shapely.node(line)
+    except shapely.errors.GEOSException:  # overlaps can defeat floating noding: snap
+        noded = shapely.union_all(line, grid_size=0.1 * NEAR * extent)
+    parts = shapely.get_parts(noded)
     ends = np.concatenate([shapely.get_coordinates(shapely.get_point(parts, e)) for e in (0, -1)])
     x = np.unique(ends, axis=0)
     node, edge, lam = _incident(v, x, NEAR * extent)
@@ -280,30 +306,33 @@ def _merged(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: flo
     return Crossings(x[keep], i[keep], s[keep], j[keep], u[keep], False)
 
 
-def self_intersections(segments: Array, closed: bool, tolerance: float, extent: float) -> Crossings:
+def self_intersections(
+    segments: Array, closed: bool, tolerance: float, extent: float, shape: Shape | None = None
+) -> Crossings:
     """Self-intersections of the curve, found on a flattening and refined (module notes).
 
-    ``tolerance`` is the flattening's, ``extent`` the curve's size ``E``.
+    ``tolerance`` is the flattening's, ``extent`` the curve's size ``E``;
+    ``shape`` the segments' :class:`~spline.inflection.Shape` if already known.
 
     >>> from spline import build
-    >>> eight = build([[0, 0], [1, 1], [2, 0], [1, -1], [0, 0], [-1, 1], [-2, 0], [-1, -1]],
-    ...               closed=True)
+    >>> eight = build([[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]], closed=True)
     >>> found = self_intersections(eight.segments, True, 1e-3, 4.0)
-    >>> found.point.round(12).tolist(), found.overlap
-    ([[0.0, 0.0]], False)
+    >>> found.point.round(12).tolist(), found.first.tolist(), found.s.round(12).tolist()
+    ([[0.0, 0.0]], [2], [0.5])
     """
     import shapely
 
+    sh = as_shape(segments if shape is None else shape)  # translation-invariant parts only
     origin = segments[0, 0]
     segments = segments - origin  # relative coordinates: translation changes nothing
     k = len(segments)
-    li, ls, lu = loops(segments)
+    li, ls, lu = loops(sh)
     parts = [(li, ls, li, lu)]
     line = flatten(segments, tolerance)
     fresh = np.ones(len(line.points), dtype=bool)
     fresh[1:] = np.any(line.points[1:] != line.points[:-1], axis=1)
     v, seg, s = line.points[fresh], line.segment[fresh], line.s[fresh]
-    overlap = bool(reversals(segments).any()) or _turns_back(v, closed)
+    overlap = bool(reversals(sh).any()) or _turns_back(v, closed)
     if not shapely.LineString(v).is_simple:
         i, si, j, uj, over = _flat_crossings(segments, closed, v, seg, s, extent)
         parts.append((i, si, j, uj))

@@ -3,8 +3,9 @@
 Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``s`` the segment
 parameter, ``h`` the hodograph: ``B'(s)`` is the quadratic Bezier over
 ``3 (c1 - p0), 3 (c2 - c1), 3 (p1 - c2)``, stored as rows
-``x0, y0, x1, y1, x2, y2`` ``(6, k)``.  Only differences of control points
-enter, so a translation of the curve changes nothing.
+``x0, x1, x2, y0, y1, y2`` ``(6, k)``, each segment's scaled by a power of two
+to a maximum in [1/2, 1) (exact; no overflow or underflow in the squares).
+Only differences of control points enter: a translation changes nothing.
 
 Method.  With ``q = B'_x + i B'_y`` a complex quadratic, the speed is
 ``|B'(s)| = |q(s)| = |a| |s - r1| |s - r2|``: its only singularities are the
@@ -33,14 +34,14 @@ _X, _WX = np.polynomial.legendre.leggauss(16)
 NODES, WEIGHTS = (_X + 1.0) / 2.0, _WX / 2.0  # Gauss-Legendre on [0, 1]
 RHO_MIN = 3.0
 D_NEGLECT = 1e-7
-HUGE = 1e100  # coordinates beyond this could overflow the squared speeds
+HUGE = 1e300  # coordinates beyond this could overflow the differences
 _REACH = (RHO_MIN + 1.0 / RHO_MIN) / 4.0  # largest |z - 1/2| inside the ellipse
 _LEVELS = 4.0 ** np.arange(12)  # D_NEGLECT * 4^12 > 1
 _ROUNDS = 60
-_BLOCK = 1 << 13
-# (32, 6): hodograph rows to x (first 16) and y (last 16) at the nodes
+_BLOCK = 1 << 10  # columns per block: temporaries stay in L2
+_GRID = 1 << 40
+# (16, 3): a quadratic's Bernstein coefficients to its values at the nodes
 _B2 = np.stack([(1.0 - NODES) ** 2, 2.0 * NODES * (1.0 - NODES), NODES**2], axis=1)
-_SPEED_BASIS = np.ascontiguousarray(np.kron(np.eye(2), _B2.T)[[0, 3, 1, 4, 2, 5]].T)
 
 
 class ArcTable(NamedTuple):
@@ -48,10 +49,12 @@ class ArcTable(NamedTuple):
 
     Piece ``j`` is ``[lo[j], hi[j]]`` of segment ``owner[j]``, of length
     ``piece[j]``; segment ``i`` owns pieces ``first[i]:first[i+1]`` and has
-    length ``segment[i]``; ``cum`` ``(k+1,)`` runs over segments.
+    length ``segment[i]``; ``cum`` ``(k+1,)`` runs over segments.  ``h`` is
+    the hodograph of segment ``i`` times ``2^-scale[i]``.
     """
 
     h: Array
+    scale: Index
     owner: Index
     lo: Array
     hi: Array
@@ -62,7 +65,7 @@ class ArcTable(NamedTuple):
 
 
 def checked_segments(segments: ArrayLike) -> Array:
-    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e100``.
+    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e300``.
 
     >>> checked_segments([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
     (1, 4, 2)
@@ -82,7 +85,7 @@ def checked_segments(segments: ArrayLike) -> Array:
 
 def _roots(h: Array) -> NDArray[np.complex128]:
     """Roots ``(2, k)`` of ``q = a s^2 + b s + c``, cancellation-free; inf/NaN if absent."""
-    z0, z1, z2 = h[0] + 1j * h[1], h[2] + 1j * h[3], h[4] + 1j * h[5]
+    z0, z1, z2 = h[0] + 1j * h[3], h[1] + 1j * h[4], h[2] + 1j * h[5]
     a, b, c = z0 - 2.0 * z1 + z2, 2.0 * (z1 - z0), z0
     with np.errstate(all="ignore"):
         sq = np.sqrt(b * b - 4.0 * a * c)
@@ -106,9 +109,10 @@ def _suspects(h: Array) -> Index:
     ``|q(z)| >= |q(1/2)| - |q'(1/2)| R - |a| R^2`` with ``R`` the ellipse's
     reach from ``1/2``: a positive bound rules out a root, in real arithmetic.
     """
-    mid = np.hypot(h[0] + 2.0 * h[2] + h[4], h[1] + 2.0 * h[3] + h[5]) / 4.0
-    slope = np.hypot(h[4] - h[0], h[5] - h[1])
-    bend = np.hypot(h[0] - 2.0 * h[2] + h[4], h[1] - 2.0 * h[3] + h[5])
+    x, y = h[:3], h[3:]
+    mid = np.hypot(x[0] + 2.0 * x[1] + x[2], y[0] + 2.0 * y[1] + y[2]) / 4.0
+    slope = np.hypot(x[2] - x[0], y[2] - y[0])
+    bend = np.hypot(x[0] - 2.0 * x[1] + x[2], y[0] - 2.0 * y[1] + y[2])
     return np.flatnonzero(mid <= 1.01 * (slope * _REACH + bend * _REACH**2))
 
 
@@ -127,13 +131,12 @@ def _cuts(h: Array) -> tuple[Index, Array]:
     og = np.repeat(owner[graded], len(_LEVELS))
     cuts = np.concatenate([c, cg + steps, cg - steps])
     who = np.concatenate([owner, og, og])
-    inside = (cuts > 0.0) & (cuts < 1.0)
-    who, cuts = who[inside], cuts[inside]
-    order = np.lexsort((cuts, who))
-    who, cuts = who[order], cuts[order]
-    new = np.ones(len(cuts), dtype=bool)
-    new[1:] = (cuts[1:] != cuts[:-1]) | (who[1:] != who[:-1])
-    return who[new], cuts[new]
+    # one int64 sort key: owner, then s rounded to 2^-40 (a mesh needs no more)
+    grid = np.round(np.clip(cuts, 0.0, 1.0) * _GRID).astype(np.int64)
+    inside = (grid > 0) & (grid < _GRID)
+    key = np.sort((who[inside] << 40) + grid[inside])
+    key = key[np.r_[True, key[1:] != key[:-1]][: len(key)]]
+    return key >> 40, (key & (_GRID - 1)) / _GRID
 
 
 def blossoms(h: Array, owner: Index, a: Array, b: Array) -> Array:
@@ -142,37 +145,53 @@ def blossoms(h: Array, owner: Index, a: Array, b: Array) -> Array:
     They are the blossoms ``B'(a, a), B'(a, b), B'(b, b)`` of the quadratic
     ``B'``: on ``[a, b]``, ``B'(a + (b - a) u)`` is the Bezier over them in ``u``.
 
-    >>> h = np.array([[3.0], [0.0], [0.0], [3.0], [-3.0], [0.0]])
+    >>> h = np.array([[3.0], [0.0], [-3.0], [0.0], [3.0], [0.0]])
     >>> blossoms(h, np.array([0]), np.array([0.0]), np.array([0.5])).ravel().tolist()
-    [3.0, 0.0, 1.5, 1.5, 0.0, 1.5]
+    [3.0, 1.5, 0.0, 0.0, 1.5, 1.5]
     """
     g = h[:, owner]
     ua, ub = 1.0 - a, 1.0 - b
     w = [(ua * ua, 2.0 * ua * a, a * a), (ua * ub, ua * b + a * ub, a * b)]
     w.append((ub * ub, 2.0 * ub * b, b * b))
-    e = np.empty_like(g)
+    e = np.empty((6, len(a)))
     for j, (w0, w1, w2) in enumerate(w):
-        e[2 * j] = w0 * g[0] + w1 * g[2] + w2 * g[4]
-        e[2 * j + 1] = w0 * g[1] + w1 * g[3] + w2 * g[5]
+        e[j] = w0 * g[0] + w1 * g[1] + w2 * g[2]
+        e[j + 3] = w0 * g[3] + w1 * g[4] + w2 * g[5]
     return e
 
 
 def speed_integrals(e: Array) -> Array:
     """``int_0^1 |sum_j b_j(u) e_j| du`` ``(q,)`` for hodograph rows ``e`` ``(6, q)``.
 
-    16-node Gauss-Legendre; the node velocities are ``(32, 6) @ (6, cols)``
-    per block of columns (einsum: single-threaded, faster than BLAS at this shape).
+    16-node Gauss-Legendre; node velocities ``(16, 3) @ (3, q)`` per coordinate.
 
-    >>> speed_integrals(np.array([[3.0], [4.0]] * 3)).round(12).tolist()
+    >>> speed_integrals(np.array([[3.0]] * 3 + [[4.0]] * 3)).round(12).tolist()
     [5.0]
     """
-    out = np.empty(e.shape[1])
-    for i in range(0, e.shape[1], _BLOCK):
-        v = np.einsum("nk,kq->nq", _SPEED_BASIS, e[:, i : i + _BLOCK])
-        v *= v
-        sq = v[:16] + v[16:]
-        out[i : i + _BLOCK] = np.einsum("n,nq->q", WEIGHTS, np.sqrt(sq, out=sq))
+    x, y = _B2 @ e[:3], _B2 @ e[3:]
+    x *= x
+    y *= y
+    x += y
+    out: Array = WEIGHTS @ np.sqrt(x, out=x)
     return out
+
+
+def integrals(h: Array, owner: Index, a: Array, b: Array) -> tuple[Array, Array]:
+    """``int_a^b |B'(s)| ds`` and the end speed ``|B'(b)|``, both ``(q,)`` (trusted input).
+
+    Blocks of columns keep the temporaries in cache.
+
+    >>> h = np.array([[3.0], [3.0], [3.0], [0.0], [0.0], [0.0]])  # x = 3 s
+    >>> [x.tolist() for x in integrals(h, np.array([0]), np.array([0.5]), np.array([1.0]))]
+    [[1.5], [3.0]]
+    """
+    out, end = np.empty(len(a)), np.empty(len(a))
+    for i in range(0, len(a), _BLOCK):
+        j = slice(i, i + _BLOCK)
+        e = blossoms(h, owner[j], a[j], b[j])
+        out[j] = (b[j] - a[j]) * speed_integrals(e)
+        end[j] = np.hypot(e[2], e[5])
+    return out, end
 
 
 def arc_table(segments: ArrayLike) -> ArcTable:
@@ -187,7 +206,9 @@ def arc_table(segments: ArrayLike) -> ArcTable:
 def tabulate(p: Array) -> ArcTable:
     """Kernel of :func:`arc_table` for validated segments ``(k, 4, 2)``."""
     k = len(p)
-    h = np.ascontiguousarray(3.0 * np.diff(p, axis=1).reshape(k, 6).T)
+    h = 3.0 * np.diff(p, axis=1).transpose(2, 1, 0).reshape(6, k)
+    scale = np.frexp(np.abs(h).max(axis=0))[1].astype(np.intp)
+    h = np.ascontiguousarray(np.ldexp(h, -scale))
     who, cuts = _cuts(h)
     count = np.bincount(who, minlength=k)
     first = np.zeros(k + 1, dtype=np.intp)
@@ -197,13 +218,10 @@ def tabulate(p: Array) -> ArcTable:
     cut_first = np.cumsum(count) - count
     at = first[who] + np.arange(len(cuts)) - cut_first[who]
     hi[at], lo[at + 1] = cuts, cuts
-    e = h[:, owner]
-    split = np.flatnonzero((lo > 0.0) | (hi < 1.0))
-    e[:, split] = blossoms(h, owner[split], lo[split], hi[split])
-    piece = (hi - lo) * speed_integrals(e)
+    piece = np.ldexp(integrals(h, owner, lo, hi)[0], scale[owner])
     seg = np.add.reduceat(piece, first[:-1])
     cum = np.concatenate([[0.0], np.cumsum(seg)])
-    return ArcTable(h, owner, lo, hi, first, piece, seg, cum)
+    return ArcTable(h, scale, owner, lo, hi, first, piece, seg, cum)
 
 
 def segment_lengths(segments: ArrayLike) -> Array:
@@ -278,20 +296,21 @@ def locate(table: ArcTable, target: Array) -> tuple[Index, Array]:
 
 def _newton(table: ArcTable, p: Index, r: Array) -> Array:
     """``s`` in piece ``p`` with ``int_lo^s |B'| = r``: Newton inside a bisection bracket."""
-    owner, a, piece = table.owner[p], table.lo[p], table.piece[p]
+    owner, a = table.owner[p], table.lo[p]
+    unit = -table.scale[owner]  # work in the scaled hodograph's units
+    piece, r = np.ldexp(table.piece[p], unit), np.ldexp(r, unit)
     lo, hi = a.copy(), table.hi[p].copy()
-    with np.errstate(all="ignore"):
-        s = lo + (hi - lo) * np.where(piece > 0, r / piece, 0.0)
-    tol = 1e-15 * table.segment[owner]
+    s = lo + (hi - lo) * _guess(table.h, owner, lo, hi, r, piece)
+    tol = 1e-15 * np.ldexp(table.segment[owner], unit)
     live = np.flatnonzero(piece > 0)
     for _ in range(_ROUNDS):
         sl, al = s[live], a[live]
-        e = blossoms(table.h, owner[live], al, sl)
-        f = (sl - al) * speed_integrals(e) - r[live]
+        part, v = integrals(table.h, owner[live], al, sl)
+        f = part - r[live]
         lo[live] = np.where(f <= 0, sl, lo[live])
         hi[live] = np.where(f >= 0, sl, hi[live])
         with np.errstate(all="ignore"):
-            step = sl - f / np.hypot(e[4], e[5])
+            step = sl - f / v
         inside = (step > lo[live]) & (step < hi[live])
         going = (np.abs(f) > tol[live]) & (hi[live] - lo[live] > 1e-16)
         s[live] = np.where(going, np.where(inside, step, 0.5 * (lo[live] + hi[live])), sl)
@@ -299,3 +318,24 @@ def _newton(table: ArcTable, p: Index, r: Array) -> Array:
         if len(live) == 0:
             break
     return s
+
+
+def _guess(h: Array, owner: Index, a: Array, b: Array, r: Array, piece: Array) -> Array:
+    """Fraction of ``[a, b]`` where the length ``r`` of ``piece`` is reached, speed linear.
+
+    With end speeds ``va``, ``vb`` and ``f = r / piece``: the root of
+    ``(vb - va) x^2 / 2 + va x = f (va + vb) / 2``, cancellation-free.
+    """
+    va, vb = _speed(h, owner, a), _speed(h, owner, b)
+    with np.errstate(all="ignore"):
+        f = np.where(piece > 0, r / piece, 0.0)
+        x = f * (va + vb) / (va + np.sqrt((1.0 - f) * va * va + f * vb * vb))
+    return np.where(np.isfinite(x), np.clip(x, 0.0, 1.0), f)
+
+
+def _speed(h: Array, owner: Index, s: Array) -> Array:
+    """``|B'(s)|`` ``(q,)`` of segment ``owner`` at ``s``."""
+    g, u = h[:, owner], 1.0 - s
+    w0, w1, w2 = u * u, 2.0 * u * s, s * s
+    speed: Array = np.hypot(w0 * g[0] + w1 * g[1] + w2 * g[2], w0 * g[3] + w1 * g[4] + w2 * g[5])
+    return speed

@@ -12,11 +12,13 @@ Area: Green's theorem, ``A = 1/2 sum_i int x dy - y dx``, which for a cubic is
 area is signed (positive counter-clockwise).
 
 Containment (closed curves): is every vertex and edge of the control polygon
-in the closed region bounded by the curve, within ``CONTAIN * E``?  Vertices
-are on the curve.  A self-crossing curve bounds no single region: False.
-Otherwise every segment must keep to the outer side of its own edge (exact:
-the cubic ``n . (B(s) - P_i)`` in Bernstein form, its maximum from its
-derivative's roots).  Then:
+in the closed region bounded by the curve, within ``CONTAIN`` times the
+diagonal of the control points' box?  Vertices are on the curve.  A
+self-crossing curve bounds no single region: False.  Otherwise every segment
+must keep to the outer side of its own edge (exact: the cubic
+``n . (B(s) - P_i)`` in Bernstein form, its maximum from its derivative's
+roots; conservative for a segment that dips inside its edge beyond the
+edge's ends).  Then:
 
 * a convex polygon is contained (exactly): its interior lies on the inner side
   of every edge, so no segment enters it, and each segment winds around an
@@ -24,8 +26,8 @@ derivative's roots).  Then:
 * otherwise each polygon edge must leave its vertices into the curve's side
   (exact; at a smooth point of the curve that side is a half-plane, so a
   reflex vertex fails unless the curve has a corner there), and the region of
-  the flattening (within ``tolerance``) must cover the polygon: far-away
-  intrusions shallower than ``tolerance`` are not seen.
+  the flattening (within ``tolerance``), grown by ``tolerance``, must cover
+  the polygon: intrusions shallower than about ``tolerance`` are not seen.
 """
 
 from __future__ import annotations
@@ -35,12 +37,12 @@ from numpy.typing import NDArray
 
 from .convexity import angles, end_directions
 from .crossings import region_covers
-from .inflection import quadratic_roots
+from .inflection import Shape, as_shape, quadratic_roots, shape_of
 from .points import Array
 from .sample import flatten
 
 CONTAIN = 1e-9
-_W = np.array([[0, 1, 6.0], [0, 2, 3.0], [0, 3, 1.0], [1, 2, 3.0], [1, 3, 3.0], [2, 3, 6.0]])
+_W = ((0, 1, 6.0), (0, 2, 3.0), (0, 3, 1.0), (1, 2, 3.0), (1, 3, 3.0), (2, 3, 6.0))
 
 
 def _cross(a: Array, b: Array) -> Array:
@@ -48,7 +50,7 @@ def _cross(a: Array, b: Array) -> Array:
     return out
 
 
-def signed_area(segments: Array) -> float:
+def signed_area(segments: Array | Shape) -> float:
     """Signed area enclosed by a closed curve (positive when counter-clockwise).
 
     >>> square = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [3, 1], [3, 2], [3, 3]],
@@ -56,13 +58,28 @@ def signed_area(segments: Array) -> float:
     >>> signed_area(square + 1e8)
     9.0
     """
-    q = segments - segments[0, 0]
-    a, b, w = _W[:, 0].astype(int), _W[:, 1].astype(int), _W[:, 2]
-    c = _cross(q[:, a], q[:, b])
-    return float(np.sum(c @ w) / 20.0)
+    sh = as_shape(segments)
+    x, y = sh.x - sh.x[0, 0], sh.y - sh.y[0, 0]
+    total = sum(w * (x[a] * y[b] - y[a] * x[b]) for a, b, w in _W)
+    return float(np.sum(total) / 20.0)
 
 
-def bbox(segments: Array) -> Array:
+def _extremes(x: Array) -> tuple[Array, Array]:
+    """Per-segment minimum and maximum ``(k,)`` of one coordinate's cubic rows ``(4, k)``."""
+    d0, d1, d2 = x[1] - x[0], x[2] - x[1], x[3] - x[2]
+    roots = quadratic_roots(d0, 2.0 * (d1 - d0), d0 - 2.0 * d1 + d2)
+    low, high = np.minimum(x[0], x[3]), np.maximum(x[0], x[3])
+    seg, col = np.nonzero((roots > 0) & (roots < 1))  # only these need evaluating
+    s = roots[seg, col]
+    u = 1.0 - s
+    r1, r2, r3 = x[1, seg] - x[0, seg], x[2, seg] - x[0, seg], x[3, seg] - x[0, seg]
+    v = x[0, seg] + (3.0 * u * s * (u * r1 + s * r2) + s**3 * r3)
+    np.minimum.at(low, seg, v)
+    np.maximum.at(high, seg, v)
+    return low, high
+
+
+def bbox(segments: Array | Shape) -> Array:
     """Exact bounding box ``[xmin, ymin, xmax, ymax]`` ``(4,)``.
 
     Per coordinate the extremes are at the ends or at the roots in (0, 1) of
@@ -71,21 +88,12 @@ def bbox(segments: Array) -> Array:
     >>> bbox(np.array([[[0, 0], [0, 1], [1, 1], [1, 0]]], dtype=float)).tolist()
     [0.0, 0.0, 1.0, 0.75]
     """
-    p0 = segments[:, 0]
-    d = segments[:, 1:] - segments[:, :-1]  # (k, 3, 2)
-    roots = quadratic_roots(d[:, 0], 2.0 * (d[:, 1] - d[:, 0]), d[:, 0] - 2.0 * d[:, 1] + d[:, 2])
-    s = np.where((roots > 0) & (roots < 1), roots, 0.0)  # (k, 2 roots, 2 coords)
-    u = 1.0 - s
-    rel = segments - p0[:, None]
-    inner = 3.0 * u * u * s * rel[:, None, 1] + 3.0 * u * s * s * rel[:, None, 2]
-    inner = p0[:, None] + (inner + s**3 * rel[:, None, 3])
-    ends = segments[:, [0, 3]]
-    low = np.minimum(ends.min(axis=1), inner.min(axis=1))
-    high = np.maximum(ends.max(axis=1), inner.max(axis=1))
-    return np.concatenate([low.min(axis=0), high.max(axis=0)])
+    sh = as_shape(segments)
+    (xl, xh), (yl, yh) = _extremes(sh.x), _extremes(sh.y)
+    return np.array([xl.min(), yl.min(), xh.max(), yh.max()])
 
 
-def extent(segments: Array) -> float:
+def extent(segments: Array | Shape) -> float:
     """The bounding box diagonal ``E``.
 
     >>> extent(np.array([[[0, 0], [1, 0], [2, 0], [3, 4]]], dtype=float))
@@ -95,22 +103,25 @@ def extent(segments: Array) -> float:
     return float(np.hypot(b[2] - b[0], b[3] - b[1]))
 
 
-def _inward(segments: Array, sign: float) -> Array:
+def _inward(sh: Shape, sign: float) -> Array:
     """Largest step ``(k,)`` of each segment to the inner side of its own edge.
 
     ``w(s) = sign cross(d, B(s) - P_i) / |d|`` has Bernstein coefficients
     ``0, w1, w2, 0``; its maximum on [0, 1] is at a root of
     ``w' / 3 = w1 + (2 w2 - 4 w1) s + 3 (w1 - w2) s^2`` (or 0 at the ends).
     """
-    d = segments[:, 3] - segments[:, 0]
-    h = np.hypot(d[:, 0], d[:, 1])
-    w = sign * _cross(d[:, None], segments[:, 1:3] - segments[:, :1]) / h[:, None]
-    w1, w2 = w[:, 0], w[:, 1]
-    s = quadratic_roots(w1, 2.0 * w2 - 4.0 * w1, 3.0 * (w1 - w2))
-    s = np.where((s > 0) & (s < 1), s, 0.0)
-    u = 1.0 - s
-    value = 3.0 * u * s * (u * w1[:, None] + s * w2[:, None])
-    top: Array = np.maximum(value.max(axis=1), 0.0)
+    x, y = sh.x, sh.y
+    dx, dy = x[3] - x[0], y[3] - y[0]
+    scale = sign / np.hypot(dx, dy)
+    w1 = (dx * (y[1] - y[0]) - dy * (x[1] - x[0])) * scale
+    w2 = (dx * (y[2] - y[0]) - dy * (x[2] - x[0])) * scale
+    roots = quadratic_roots(w1, 2.0 * w2 - 4.0 * w1, 3.0 * (w1 - w2))
+    top: Array = np.zeros_like(w1)
+    for r in (0, 1):
+        s = roots[:, r]
+        s = np.where((s > 0) & (s < 1), s, 0.0)
+        u = 1.0 - s
+        top = np.maximum(top, 3.0 * u * s * (u * w1 + s * w2))
     return top
 
 
@@ -120,14 +131,14 @@ def _turns(polygon: Array) -> Array:
     return angles(np.roll(d, 1, axis=0), d)
 
 
-def _sectors(segments: Array, polygon: Array, sign: float) -> NDArray[np.bool_]:
+def _sectors(sh: Shape, polygon: Array, sign: float) -> NDArray[np.bool_]:
     """Whether both polygon edges at each vertex leave into the curve's side ``(n,)``.
 
     Directions are measured the way the curve turns (``sign``) from the tangent
     leaving the vertex: the next edge, then the previous one, must come no
     later than the tangent arriving, reversed.
     """
-    m = end_directions(segments)
+    m = end_directions(sh)
     leave, back = m[:, 0], -np.roll(m[:, 1], 1, axis=0)
     nxt, prev = np.roll(polygon, -1, axis=0) - polygon, np.roll(polygon, 1, axis=0) - polygon
     tol = 1e-9
@@ -142,12 +153,15 @@ def _sectors(segments: Array, polygon: Array, sign: float) -> NDArray[np.bool_]:
     return ok
 
 
-def contains_polygon(segments: Array, points: Array, *, simple: bool, tolerance: float) -> bool:
+def contains_polygon(
+    segments: Array, points: Array, *, simple: bool, tolerance: float, shape: Shape | None = None
+) -> bool:
     """Whether the closed curve's region holds its control polygon ``points`` (module notes).
 
     ``segments[i]`` runs from ``points[i]`` to ``points[i + 1]`` (cyclically);
     ``simple`` says whether the curve is simple, ``tolerance`` is the
-    flattening's for the non-convex case.
+    flattening's for the non-convex case; ``shape`` the segments' :class:`Shape`
+    if already known.
 
     >>> from spline import build
     >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
@@ -163,17 +177,18 @@ def contains_polygon(segments: Array, points: Array, *, simple: bool, tolerance:
     """
     if not simple:
         return False
-    size = extent(segments)
+    sh = shape_of(segments) if shape is None else shape
+    size = float(np.hypot(np.ptp(sh.x), np.ptp(sh.y)))  # the control points' box: cheap
     q = points - points[0]
     area = float(np.sum(_cross(q, np.roll(q, -1, axis=0)))) / 2.0
-    curve_sign = 1.0 if signed_area(segments) >= 0 else -1.0
+    curve_sign = 1.0 if signed_area(sh) >= 0 else -1.0
     sign = curve_sign if area == 0 else float(np.sign(area))
-    if (_inward(segments, sign) > CONTAIN * size).any():
+    if (_inward(sh, sign) > CONTAIN * size).any():
         return False
     turns = _turns(points)
     flat = np.abs(turns) <= 1e-12
     if (np.sign(turns[~flat]) == sign).all() and abs(abs(turns.sum()) - 2 * np.pi) <= 1e-6:
         return True
-    if not _sectors(segments, points, curve_sign).all():
+    if not _sectors(sh, points, curve_sign).all():
         return False
     return region_covers(flatten(segments, tolerance).points, points, tolerance)

@@ -15,6 +15,7 @@ None only.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from numbers import Real
 from typing import TypedDict
 
 import numpy as np
@@ -24,7 +25,7 @@ from .convexity import convex
 from .crossings import self_intersections
 from .curve import Curve
 from .errors import SplineError
-from .inflection import Located, cusps, inflections
+from .inflection import Located, shape_of, special_points
 from .length import length
 from .region import bbox, contains_polygon, signed_area
 
@@ -52,7 +53,16 @@ class SegmentInfo(TypedDict):
 
 @dataclass(frozen=True)
 class Report:
-    """The geometry report (see :func:`report`)."""
+    """The geometry report (see :func:`report`).
+
+    ``points`` and ``segments`` are counts; ``dropped`` the input indices of
+    dropped repeated points; ``simple`` is False at a crossing, a touch or an
+    overlap (a stretch traced twice, which lists no point); ``inflections``
+    and ``cusps`` give ``segment``, ``s`` and ``point``; ``contains_polygon``,
+    ``area`` and ``orientation`` are None for an open curve; ``bbox`` is
+    ``(xmin, ymin, xmax, ymax)``; ``tolerance`` the flattening's used for the
+    crossings; ``segment_info`` one record per segment (:func:`segment_info`).
+    """
 
     closed: bool
     points: int
@@ -85,14 +95,20 @@ def _points(found: Located) -> list[PointInfo]:
 
 
 def _maybe(values: np.ndarray) -> list[float | None]:
-    return [None if v != v else v for v in values.tolist()]
+    """The values as floats, None where NaN."""
+    out: list[float | None] = values.tolist()
+    if np.isnan(values).any():
+        out = [None if v != v else v for v in out]
+    return out
 
 
 def segment_info(curve: Curve) -> list[SegmentInfo]:
     """Per segment: natural case, degenerate kind, ``x``, ``y``, bias ``b`` and tension.
 
     ``b = (a0 - a1) / (a0 + a1)`` (0 when both vanish) and the equivalent manual
-    tension ``(t0 a0 + t1 a1) / (2 |C|)``, ``t0``, ``t1`` the tensions at the ends.
+    tension ``(t0 a0 + t1 a1) / (2 |C|)``, ``t0``, ``t1`` the tensions at the ends,
+    from the natural magnitudes whatever the bias mode; ``x``, ``y`` are None
+    where the heuristic's tangent vanishes.
 
     >>> from spline import build
     >>> info = segment_info(build([[0, 0], [1, 1], [2, 0]]))[0]
@@ -122,7 +138,7 @@ def segment_info(curve: Curve) -> list[SegmentInfo]:
 def _tolerance(tolerance: object, size: float) -> float:
     if tolerance is None:
         return DEFAULT_TOLERANCE * size
-    ok = isinstance(tolerance, int | float) and not isinstance(tolerance, bool)
+    ok = isinstance(tolerance, Real) and not isinstance(tolerance, bool)
     if not ok or not np.isfinite(float(tolerance)) or float(tolerance) <= 0:  # type: ignore[arg-type]
         raise SplineError(f"`tolerance` must be a finite number > 0, got {tolerance!r}")
     return float(tolerance)  # type: ignore[arg-type]
@@ -142,24 +158,29 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     if not isinstance(curve, Curve):
         raise SplineError(f"`curve` must be a spline.Curve, got {type(curve).__name__}")
     seg, closed = curve.segments, curve.closed
-    box = bbox(seg)
+    sh = shape_of(seg)
+    box = bbox(sh)
     size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
     tol = _tolerance(tolerance, size)
-    found = self_intersections(seg, closed, tol, size)
+    found = self_intersections(seg, closed, tol, size, shape=sh)
     simple = len(found.point) == 0 and not found.overlap
-    area = signed_area(seg) if closed else None
+    area = signed_area(sh) if closed else None
     orientation = None if area is None else "counterclockwise" if area >= 0 else "clockwise"
-    contains = contains_polygon(seg, curve.points, simple=simple, tolerance=tol) if closed else None
+    contains = None
+    if closed:
+        contains = contains_polygon(seg, curve.points, simple=simple, tolerance=tol, shape=sh)
+    special = special_points(sh)
+    bends, stops = special
     return Report(
         closed=closed,
         points=len(curve.points),
         segments=len(seg),
         dropped=curve.dropped,
-        convex=convex(seg, closed),
+        convex=convex(sh, closed, special),
         simple=simple,
         self_intersections=[(x, y) for x, y in found.point.tolist()],
-        inflections=_points(inflections(seg)),
-        cusps=_points(cusps(seg)),
+        inflections=_points(bends),
+        cusps=_points(stops),
         contains_polygon=contains,
         length=length(seg),
         area=None if area is None else abs(area),

@@ -84,7 +84,8 @@ def in_repo(monkeypatch: pytest.MonkeyPatch) -> Path:
 def parse_path(d: str) -> tuple[np.ndarray, bool, list[str]]:
     """Path data as cubic segments ``(k, 4, 2)`` (y as written), closed flag, command letters.
 
-    Only one subpath (one ``M``) is accepted: ``path`` never splits.
+    Only one subpath (one ``M``) is accepted: ``path`` never splits.  Every number must be
+    fixed point without trailing zeros or ``-0``; a closed path must end at its start.
     """
     tokens = _TOKEN.findall(d)
     assert tokens and tokens[0] == "M", d[:40]
@@ -95,6 +96,7 @@ def parse_path(d: str) -> tuple[np.ndarray, bool, list[str]]:
     def pair(j: int) -> tuple[float, float]:
         x, y = tokens[j], tokens[j + 1]
         assert FIXED.fullmatch(x) and FIXED.fullmatch(y), (x, y)
+        assert "-0" not in (x, y), "negative zero"
         return float(x), float(y)
 
     here = pair(1)
@@ -118,6 +120,8 @@ def parse_path(d: str) -> tuple[np.ndarray, bool, list[str]]:
         segments.append([here, c1, c2, end])  # type: ignore[list-item]
         letters.append(letter)
         here = end
+    if closed:
+        assert segments[-1][3] == segments[0][0], "a closed path ends where it starts"
     return np.array(segments, dtype=np.float64), closed, letters
 
 

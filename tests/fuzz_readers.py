@@ -62,9 +62,9 @@ def _one_input(data: bytes) -> None:
 
 
 def main() -> None:
-    import atheris  # only here: pytest's doctest collection imports this module
-
-    import numpy  # noqa: F401 - loaded first: only cli/ is instrumented
+    # imported here, not at the top: pytest's doctest collection imports this module
+    import atheris
+    import numpy  # noqa: F401 - loaded before instrumenting: only cli/ is instrumented
 
     with atheris.instrument_imports(include=["cli"]):
         import cli.inputs

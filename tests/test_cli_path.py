@@ -239,7 +239,7 @@ def test_precision_is_the_number_of_decimals_and_rounds_correctly(cli, precision
     segments, _, _ = parse_path(d)
     for token in d.replace("M", " ").replace("Q", " ").replace("Z", " ").replace(",", " ").split():
         assert len(token.partition(".")[2]) <= precision
-    (points, closed), = sample_curves("hexagon.csv")
+    ((points, closed),) = sample_curves("hexagon.csv")
     want = drawn(reference(points, closed))
     # Q rows are elevated to cubics by the parser: the error grows by at most 4/3
     assert np.abs(segments - want).max() <= 0.5 * 10.0**-precision * 4 / 3 + 1e-12
@@ -265,7 +265,7 @@ def extent_of(segments: np.ndarray) -> float:
         max_size=8,
         unique=True,
     ),
-    st.integers(-12, 15),
+    st.integers(-10, 15),  # extents from 1e-13: smaller ones are refused (17 decimals)
     st.booleans(),
 )
 def test_default_precision_loses_at_most_1e4_of_the_extent(rows, exponent, closed):
@@ -280,13 +280,13 @@ def test_default_precision_loses_at_most_1e4_of_the_extent(rows, exponent, close
     assert np.abs(got - exact).max() <= 1e-4 * extent_of(exact) * 4 / 3
 
 
-@pytest.mark.xfail(
-    strict=True, reason="default precision is clamped to 17 decimals: tiny extents print as 0"
-)
 def test_default_precision_holds_for_tiny_extents(cli):
     run = cli("path", stdin="0,0\n1e-20,1e-20\n2e-20,0\n")
-    if run.code == 2:  # refusing with one clear line would also honour the contract
-        assert len(run.err) == 1 and run.out == b""
+    if run.code == 2:  # refusing with one clear line also honours the contract
+        assert run.out == b"" and run.err == [
+            "cardinal: <stdin>: the drawing's extent 2e-20 is too small for fixed-point output "
+            "with at most 17 decimals; scale the input"
+        ]
         return
     got, _, _ = parse_path(run.text.strip())
     exact = spline.build([[0, 0], [1e-20, 1e-20], [2e-20, 0]]).segments * np.array([1.0, -1.0])
@@ -313,14 +313,14 @@ def test_no_negative_zero(cli):
 def test_closed_and_open_override_what_the_input_says(cli):
     opened = cli("path", "--open", "--precision", "12", str(SAMPLES / "hexagon.csv"))
     segments, closed, _ = parse_path(opened.text.strip())
-    (points, _), = sample_curves("hexagon.csv")
+    ((points, _),) = sample_curves("hexagon.csv")
     # the closing duplicate is kept: 7 points, 6 segments, ending where it starts
     assert not closed and len(segments) == 6
     want = drawn(reference([*points, points[0]], False))
     np.testing.assert_allclose(segments, want, atol=1e-11)
     shut = cli("path", "--closed", "--precision", "12", str(SAMPLES / "wave.txt"))
     segments, closed, _ = parse_path(shut.text.strip())
-    (points, _), = sample_curves("wave.txt")
+    ((points, _),) = sample_curves("wave.txt")
     assert closed and len(segments) == len(points)
     np.testing.assert_allclose(segments, drawn(reference(points, True)), atol=1e-11)
 
@@ -328,7 +328,7 @@ def test_closed_and_open_override_what_the_input_says(cli):
 def test_ends_paper_drops_the_end_segments(cli):
     run = cli("path", "--ends", "paper", "--precision", "12", str(SAMPLES / "wave.txt"))
     segments, _, _ = parse_path(run.text.strip())
-    (points, _), = sample_curves("wave.txt")
+    ((points, _),) = sample_curves("wave.txt")
     want = drawn(reference(points, False, ends="paper"))
     assert len(segments) == len(points) - 3
     np.testing.assert_allclose(segments, want, atol=1e-11)
@@ -353,7 +353,9 @@ def test_tension_column_per_point(cli):
     # tension 0 everywhere: zero tangents, straight segments with controls on the ends
     run = cli("path", stdin="x,y,tension\n0,0,0\n1,1,0\n2,0,0\n")
     assert run.text == "M0,0C0,0 1,-1 1,-1C1,-1 2,0 2,0\n"
-    text = "x,y,tension\n" + "".join(f"{x:g},{y:g},{t}\n" for (x, y), t in zip(POINTS, "1302"))
+    text = "x,y,tension\n" + "".join(
+        f"{x:g},{y:g},{t}\n" for (x, y), t in zip(POINTS, "1302", strict=True)
+    )
     got, _, _ = parse_path(cli("path", "--precision", "12", stdin=text).text.strip())
     want = drawn(reference(POINTS, False, tension=[1, 3, 0, 2]))
     np.testing.assert_allclose(got, want, atol=1e-11)
@@ -391,3 +393,36 @@ def test_path_golden(cli, golden, name, in_repo):
     run = cli("path", "-q", f"samples/{name}")
     assert run.code == 0
     golden(f"{name}.path.txt", run.text)
+
+
+def test_columns_by_name_and_number(cli):
+    text = "id,lat,lon\n7,0,5\n8,2,6\n9,1,8\n"
+    expected = "M5,0Q5.25,-1.75 6,-2Q6.75,-2.25 8,-1\n"  # the points (5, 0), (6, 2), (8, 1)
+    assert cli("path", "--x", "lon", "--y", "lat", stdin=text).text == expected
+    assert cli("path", "--x", "3", "--y", "2", stdin=text).text == expected
+    want = drawn(reference([(5, 0), (6, 2), (8, 1)], False))
+    got, _, _ = parse_path(
+        cli("path", "--x", "lon", "--y", "lat", "--precision", "12", stdin=text).text
+    )
+    np.testing.assert_allclose(got, want, atol=1e-12)
+
+
+def test_multi_geometries_give_one_line_per_part(cli):
+    square = [[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]]
+    hole = [[1, 1], [2, 1], [2, 2], [1, 1]]
+    doc = {
+        "type": "GeometryCollection",
+        "geometries": [
+            {
+                "type": "MultiLineString",
+                "coordinates": [[list(p) for p in POINTS], [[5, 5], [6, 7]]],
+            },
+            {"type": "MultiPolygon", "coordinates": [[square, hole], [square]]},
+        ],
+    }
+    run = cli("path", "--precision", "9", stdin=json.dumps(doc))
+    got = lines(run.text)
+    assert [parse_path(d)[1] for d in got] == [False, False, True, True, True]
+    np.testing.assert_allclose(nodes(got[0]), drawn(np.array(POINTS)))
+    np.testing.assert_allclose(nodes(got[3]), drawn(np.array(hole[:-1], dtype=float)))
+    assert got[2] == got[4]

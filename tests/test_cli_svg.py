@@ -357,3 +357,47 @@ def test_several_inputs_need_out_dir_and_out_dir_excludes_output(cli, tmp_path):
     missing = cli("svg", a, "--out-dir", str(tmp_path / "nowhere"))
     assert missing.code == 2
     assert missing.err == [f"cardinal: {tmp_path / 'nowhere'}: not a folder (create it first)"]
+
+
+def test_feature_names_become_titles_and_ids(cli):
+    line = {"type": "LineString", "coordinates": [[0, 0], [1, 1]]}
+    doc = {
+        "type": "FeatureCollection",
+        "features": [
+            {"type": "Feature", "properties": {"name": "River Thames"}, "geometry": line},
+            {"type": "Feature", "properties": {}, "geometry": line},
+            {"type": "Feature", "properties": {"name": "lake"}, "geometry": {
+                "type": "Polygon",
+                "coordinates": [[[0, 0], [4, 0], [4, 4], [0, 0]], [[1, 1], [2, 1], [2, 2], [1, 1]]],
+            }},
+        ],
+    }  # fmt: skip
+    root = parse(cli("svg", stdin=json.dumps(doc)).out)
+    elements = paths(root)
+    titles = [e.find(SVG + "title").text for e in elements]  # type: ignore[union-attr]
+    assert titles == ["River Thames", "stdin", "lake", "lake-hole-1"]
+    ids = [e.attrib["id"] for e in elements]
+    assert ids == ["curve-river-thames", "curve-stdin", "curve-lake", "curve-lake-hole-1"]
+
+
+def test_out_dir_refuses_to_overwrite_an_input_inside_it(cli, tmp_path):
+    source = tmp_path / "a.svg"
+    source.write_text("[[0,0],[1,1],[2,0]]")  # JSON points in a file named .svg
+    run = cli("svg", str(source), "--out-dir", str(tmp_path))
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [f"cardinal: {source}: refusing to overwrite an input file"]
+    assert source.read_text() == "[[0,0],[1,1],[2,0]]" and files_in(tmp_path) == ["a.svg"]
+
+
+@pytest.mark.parametrize("precision", [0, 1, 5])
+def test_precision_rounds_the_viewbox_outward(cli, precision):
+    root = parse(cli("svg", "--precision", str(precision), str(SAMPLES / "hexagon.csv")).out)
+    for token in root.attrib["viewBox"].split():
+        assert len(token.partition(".")[2]) <= precision
+    x0, y0, x1, y1 = dense_drawn_box("hexagon.csv")
+    sw = float(root.find(SVG + "g").attrib["stroke-width"])  # type: ignore[union-attr]
+    vx, vy, vw, vh = view_box(root)
+    assert vx <= x0 - sw and vy <= y0 - sw and vx + vw >= x1 + sw and vy + vh >= y1 + sw
+    for d in (e.attrib["d"] for e in paths(root)):
+        for token in re.split(r"[ ,MCQZ]+", d):
+            assert len(token.partition(".")[2]) <= precision

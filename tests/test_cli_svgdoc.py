@@ -116,13 +116,25 @@ def test_view_box_holds_every_box_and_its_stroke(boxes, width, precision):
         DrawnCurve(f"c{i}", [b"M0,0"], (x, y, x + w, y + h)) for i, (x, y, w, h) in enumerate(boxes)
     ]
     root = parse(svg_document(curves, SvgOptions(stroke_width=width, precision=precision)))
-    x, y, w, h = numbers(root.get("viewBox"))
+    # a drawing below a unit extent is magnified: the group's scale(k) maps it back
+    zoom = Fraction(root[0].get("transform", "scale(1)")[6:-1])
+    x, y, w, h = (v / zoom for v in numbers(root.get("viewBox")))
     sw = Fraction(root[0].get("stroke-width"))
     if width is not None:
         assert sw == Fraction(repr(width))
     for c in curves:
         x0, y0, x1, y1 = (Fraction(v) for v in c.bbox)
         assert x <= x0 - sw and y <= y0 - sw and x + w >= x1 + sw and y + h >= y1 + sw
+
+
+def test_tiny_drawing_is_magnified_for_librsvg():
+    # librsvg draws nothing in a viewBox below about 5e-3: the view is scaled by 10^k
+    box = (0.0, 0.0, 2e-6, 1e-6)
+    root = parse(svg_document([DrawnCurve("t", [b"M0,0L0.000002,0.000001"], box)], SvgOptions()))
+    assert root[0].get("transform") == "scale(1000000)"
+    x, y, w, h = numbers(root.get("viewBox"))
+    assert w >= 2 and h >= 1  # the view, magnified, is at least the box times 10^6
+    assert root.find(f"{SVG}g/{SVG}path").get("d") == "M0,0L0.000002,0.000001"  # data unscaled
 
 
 def test_single_point_gets_a_unit_box():

@@ -22,6 +22,12 @@ def bezier(seg, s):
     return u**3 * p0 + 3 * u * u * s * c1 + 3 * u * s * s * c2 + s**3 * p1
 
 
+def tangent(seg, s):
+    p0, c1, c2, p1 = seg
+    d = 3 * ((c1 - p0) * (1 - s) ** 2 + 2 * (c2 - c1) * (1 - s) * s + (p1 - c2) * s**2)
+    return d / np.hypot(*d)
+
+
 def found(curve, tol=None):
     size = extent(curve.segments)
     return self_intersections(curve.segments, curve.closed, tol or 1e-6 * size, size)
@@ -218,6 +224,10 @@ def test_same_crossings_as_a_fine_flattening(points, t, closed):
         assume(gaps[np.triu_indices(len(reference), 1)].min() > 1e-3 * size)
     hit = found(c)
     assume(not hit.overlap)
+    # leave out crossings at grazing angles too: their place is ill-conditioned
+    for i, s, j, u in zip(hit.first, hit.s, hit.second, hit.u, strict=True):
+        a, b = tangent(c.segments[i], s), tangent(c.segments[j], u)
+        assume(abs(a[0] * b[1] - a[1] * b[0]) > 1e-3)
     assert len(hit.point) == len(reference)
     if len(reference):
         order = np.lexsort(hit.point.T[::-1])

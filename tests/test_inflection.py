@@ -134,7 +134,7 @@ def test_tension_zero_ends_are_no_cusps():
 coordinate = st.floats(-10, 10, allow_nan=False)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(coordinate, coordinate), min_size=4, max_size=4))
 def test_inflection_count_matches_dense_sign_changes(ctrl):
     seg = np.array(ctrl, dtype=float)

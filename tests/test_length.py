@@ -27,6 +27,7 @@ def breakpoints(seg, a=0.0, b=1.0):
     a1, a2, a3 = 3 * (c1 - p0), 3 * (p0 - 2 * c1 + c2), p1 - p0 + 3 * (c1 - c2)
     poly = np.polynomial.Polynomial
     f = sum(poly([a1[d], 2 * a2[d], 3 * a3[d]]) ** 2 for d in range(2))
+    f = f.trim(1e-14 * np.abs(f.coef).max())
     pts = {a, b}
     if f.deriv().degree() > 0:
         for r in f.deriv().roots():
@@ -166,6 +167,15 @@ def test_rotation_changes_nothing(segs, angle):
     np.testing.assert_allclose(L.segment_lengths(seg @ rot.T), base, rtol=1e-9, atol=1e-12)
 
 
+@settings(max_examples=60, deadline=None)
+@given(segment, st.sampled_from([-900, -600, -300, 300, 600]))
+def test_tiny_and_huge_curves_scale_exactly(seg, e):
+    # scaling by a power of two is exact: no overflow or underflow in the squared speeds
+    seg = np.where(np.abs(seg) < 1e-6, 0.0, seg)  # keep the scaled values normal
+    base = L.segment_lengths([seg])
+    np.testing.assert_allclose(L.segment_lengths([np.ldexp(seg, e)]), np.ldexp(base, e), rtol=1e-14)
+
+
 def test_cumulative_and_length_agree():
     c = spline.build([[0, 0], [1, 2], [3, 1], [4, 4], [2, 5]], closed=True)
     seg = c.segments
@@ -199,13 +209,18 @@ def test_parameter_at_length_inverts_the_reference(segs, frac):
 
 
 def test_parameter_at_length_on_the_cusp():
-    # half the cusp length is at s = 1/2 by symmetry; L(s) for s < 1/2 by hand:
-    # L = (2^1.5 - (u^2 + 1)^1.5) / 2 with u = 1 - 2s
-    targets = np.array([0.0, 0.25, 0.5, 0.9, 1.0]) * (2 * np.sqrt(2) - 1)
+    # by hand, u = |1 - 2s|: L(s) = (2^1.5 - (u^2 + 1)^1.5) / 2 before the cusp at s = 1/2,
+    # L/2 + ((u^2 + 1)^1.5 - 1) / 2 after it
+    total = 2 * np.sqrt(2) - 1
+    targets = np.array([0.0, 0.25, 0.5, 0.9, 1.0]) * total
     index, s = L.parameter_at_length([CUSP], targets)
-    u = 1 - 2 * s[:2]
-    np.testing.assert_allclose((2**1.5 - (u * u + 1) ** 1.5) / 2, targets[:2], atol=1e-14)
-    assert s[0] == 0.0 and s[2] == pytest.approx(0.5, abs=1e-12) and s[4] == 1.0
+    u = np.abs(1 - 2 * s)
+    arc = np.where(
+        s <= 0.5, (2**1.5 - (u * u + 1) ** 1.5) / 2, total / 2 + ((u * u + 1) ** 1.5 - 1) / 2
+    )
+    np.testing.assert_allclose(arc, targets, atol=1e-14)
+    # at the cusp the length is quadratic in s: s is known to about sqrt(1e-16)
+    assert s[0] == 0.0 and s[2] == pytest.approx(0.5, abs=1e-7) and s[4] == 1.0
     assert index.tolist() == [0] * 5
 
 
@@ -251,7 +266,7 @@ def casteljau(seg, s):
         ([[0, 0], [1, 1]], "shape"),
         (np.zeros((0, 4, 2)), "k >= 1"),
         ([[[0, 0], [1, np.nan], [2, 0], [3, 0]]], "finite"),
-        ([[[0, 0], [1, 1e200], [2, 0], [3, 0]]], "1e+100"),
+        ([[[0, 0], [1, 1e301], [2, 0], [3, 0]]], "1e+300"),
         ("abc", "numbers"),
     ],
 )

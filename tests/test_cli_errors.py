@@ -1,0 +1,532 @@
+"""Failures of every command: bad inputs, usage errors, refused outputs, warnings, processes.
+
+Each bad input must give exit 2, exactly one stderr line ``cardinal: <file>...``
+with the reader's message (the strings of ``tests/test_cli_readers.py``), no
+stdout, no output file, an existing output file untouched and no partial file
+left behind.  The process tests run the installed console script.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import SAMPLES, files_in, invoke
+
+COMMANDS = ["path", "svg", "sample", "check"]
+CARDINAL = Path(sys.executable).parent / "cardinal"
+
+# (file name, content, extra options, the message after "cardinal: ")
+BAD_INPUTS = [
+    ("pts.csv", b"", [], "pts.csv: empty input"),
+    ("pts.csv", b" \n\r\n\t\n", [], "pts.csv: empty input"),
+    (
+        "pts.csv",
+        b"# only a comment\n\n",
+        [],
+        "pts.csv: no data rows (only comments and blank lines)",
+    ),
+    ("pts.csv", b"x,y\n", [], "pts.csv:1: header only, no data rows"),
+    (
+        "pts.csv",
+        b"x,y\n1,1\n",
+        [],
+        "pts.csv:2: curve 'pts' has 1 distinct point; an open curve needs at least 2",
+    ),
+    (
+        "pts.csv",
+        b"0,0\n1,1\n0,0\n",
+        [],
+        "pts.csv:1: curve 'pts' has 2 distinct points; a closed curve needs at least 3",
+    ),
+    (
+        "pts.csv",
+        b"0,0\n1,1\n",
+        ["--closed"],
+        "pts.csv:1: curve 'pts' has 2 distinct points; a closed curve needs at least 3",
+    ),
+    ("pts.csv", b"x,y\n0,0\n1,abc\n", [], "pts.csv:3:2: not a number in column 'y': 'abc'"),
+    ("pts.csv", b"0 0\n1 1 \n2 x\n", [], "pts.csv:3:2: not a number in column 2: 'x'"),
+    ("pts.csv", b"x,y\n0,0\n1,nan\n", [], "pts.csv:3:2: not a finite number in column 'y': 'nan'"),
+    ("pts.csv", b"x,y\n0,0\ninf,1\n", [], "pts.csv:3:1: not a finite number in column 'x': 'inf'"),
+    (
+        "pts.csv",
+        b"x,y\n0,0\n1,-Infinity\n",
+        [],
+        "pts.csv:3:2: not a finite number in column 'y': '-Infinity'",
+    ),
+    (
+        "pts.csv",
+        b"x,y\n0,0\n1,1e400\n",
+        [],
+        "pts.csv:3:2: number out of range in column 'y': 1e400",
+    ),
+    ("pts.csv", b"x,y\n0,0\n1,\n", [], "pts.csv:3:2: empty cell in column 'y'"),
+    ("pts.csv", b"x,y\n0,0\n1,1,1\n", [], "pts.csv:3: 3 fields, expected 2 as on line 1"),
+    ("pts.csv", b"0 0\n1 1\n2\n", [], "pts.csv:3: 1 field, expected 2 as on line 1"),
+    ("pts.csv", b"x,y\n0,0\n1\t1\n", [], "pts.csv:3: mixed delimiters: tab here, ',' on line 1"),
+    ("pts.csv", b"0 0\n1,1\n", [], "pts.csv:2: mixed delimiters: ',' here, spaces on line 1"),
+    ("pts.csv", b"x,y\n0,0\n1,\xff\n", [], "pts.csv:3: not UTF-8 (byte 0xff at offset 10)"),
+    ("pts.csv", b"x,y\n0,0\n\xc3(\n", [], "pts.csv:3: not UTF-8 (byte 0xc3 at offset 8)"),
+    ("pts.csv", b"x,y\n0,0\n\x00\x01\x02\x03", [], "pts.csv:3: binary data (NUL byte at offset 8)"),
+    (
+        "pts.csv",
+        "x,y\n0,0\n".encode("utf-16"),
+        [],
+        "pts.csv:1: UTF-16 text (byte order mark); save it as UTF-8",
+    ),
+    (
+        "pts.csv",
+        b"x,y\n0,0\n1,1\n",
+        ["--tangents", "given"],
+        "pts.csv:1: given tangents need 'tx' and 'ty' columns",
+    ),
+    (
+        "pts.csv",
+        b"x,y,tx,ty\n0,0,1,0\n1,1,,\n",
+        ["--tangents", "given"],
+        "pts.csv:3:3: empty cell in column 'tx'",
+    ),
+    (
+        "pts.csv",
+        b"x,y,tx,ty\n0,0,1,0\n1,1,1,up\n",
+        ["--tangents", "given"],
+        "pts.csv:3:4: not a number in column 'ty': 'up'",
+    ),
+    (
+        "pts.csv",
+        b"x,y,tension\n0,0,1\n1,1,-0.5\n",
+        [],
+        "pts.csv:3:3: tension must be >= 0, got -0.5",
+    ),
+    ("pts.csv", b"x,y,bias\n0,0,0.5\n1,1,1\n", [], "pts.csv:3:3: bias must be in (-1, 1), got 1"),
+    (
+        "pts.csv",
+        b"x,y,bias\n0,0,-1.0\n1,1,0\n",
+        [],
+        "pts.csv:2:3: bias must be in (-1, 1), got -1.0",
+    ),
+    (
+        "pts.csv",
+        b"x,y\n0,0\n1,1\n",
+        ["--x", "lon"],
+        "pts.csv:1: --x 'lon': no such column (columns 'x', 'y')",
+    ),
+    # a library error names the curve and its place
+    (
+        "pts.csv",
+        b"x,y\n0,0\n1,1\n2,0\n",
+        ["--ends", "paper"],
+        "pts.csv:2: curve 'pts': `ends='paper'` needs at least 4 distinct points, got 3",
+    ),
+    (
+        "a.json",
+        b'{"name": "arc", "points": [[0,0],[1,1],[2,0]]}',
+        ["--ends", "paper"],
+        "a.json: $: curve 'arc': `ends='paper'` needs at least 4 distinct points, got 3",
+    ),
+    ("a.json", b"[[0,0],[1,1]", [], "a.json:1:13: invalid JSON: Expecting ',' delimiter"),
+    ("a.json", b"[[0,0],[1,1]] [[2,2]]", [], "a.json:1:15: invalid JSON: Extra data"),
+    ("a.json", b"[" * 100_000, [], "a.json:1:65: nested deeper than 64 levels"),
+    ("a.json", b"[[0,0],[1,NaN]]", [], "a.json: $[1][1]: not a finite number: NaN"),
+    ("a.json", b"[[0,0],[Infinity,1]]", [], "a.json: $[1][0]: not a finite number: Infinity"),
+    ("a.json", b"[[0,0],[1,1e400]]", [], "a.json: $[1][1]: number out of range"),
+    ("a.json", b'[[0,0],[1,"2"]]', [], "a.json: $[1][1]: expected a number, got a string '2'"),
+    ("a.json", b"[[0,0],[1,true]]", [], "a.json: $[1][1]: expected a number, got true"),
+    ("a.json", b"[[0,0],[1,1,1]]", [], "a.json: $[1]: expected a point [x, y], got 3 values"),
+    (
+        "a.json",
+        b'{"points": {"x": 1}}',
+        [],
+        "a.json: $.points: expected an array of points, got an object",
+    ),
+    (
+        "a.json",
+        b'{"points": [[0,0],[1,1]], "closed": 1}',
+        [],
+        "a.json: $.closed: expected true or false, got the number 1",
+    ),
+    (
+        "a.json",
+        b'{"points": [[0,0],[1,1]], "tension": [1,-1]}',
+        [],
+        "a.json: $.tension[1]: tension must be >= 0, got -1",
+    ),
+    (
+        "a.json",
+        b"[]",
+        [],
+        "a.json: $: curve 'a' has 0 distinct points; an open curve needs at least 2",
+    ),
+    (
+        "a.json",
+        b'{"points": [[0,0],[1,1]]}',
+        ["--tangents", "given"],
+        'a.json: $: given tangents need "tangents"',
+    ),
+    (
+        "map.geojson",
+        b'{"type": "Point", "coordinates": [0, 0]}',
+        [],
+        "map.geojson: $: a Point has no curve (use LineString or Polygon)",
+    ),
+    (
+        "map.geojson",
+        b'{"type": "LineString"}',
+        [],
+        'map.geojson: $: expected "coordinates" to be an array, got null',
+    ),
+    (
+        "map.geojson",
+        b'{"type": "LineString", "coordinates": []}',
+        [],
+        "map.geojson: $.coordinates: a LineString with no coordinates",
+    ),
+    (
+        "map.geojson",
+        b'{"type": "Feature", "geometry": null}',
+        [],
+        "map.geojson: $.geometry: no geometry (null), so no coordinates",
+    ),
+    (
+        "map.geojson",
+        b'{"type": "FeatureCollection", "features": []}',
+        [],
+        "map.geojson: $: no curves (an empty collection)",
+    ),
+    (
+        "map.geojson",
+        b'{"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [0, 0]]]}',
+        [],
+        "map.geojson: $.coordinates[0]: curve 'map' has 2 distinct points; "
+        "a closed curve needs at least 3",
+    ),
+    (
+        "map.geojson",
+        b'{"type": "LineString", "coordinates": [[0, 0], [1, 1]]}',
+        ["--tangents", "given"],
+        'map.geojson: $: GeoJSON has no given tangents (use CSV tx, ty or JSON "tangents")',
+    ),
+]
+
+
+def bad_id(case: tuple) -> str:
+    name, data, options, _ = case
+    return f"{name}:{data[:12]!r}:{' '.join(options)}"
+
+
+def output_options(command: str, folder: Path) -> list[str]:
+    return ["--out-dir", str(folder / "out")] if command == "svg" else ["-o", "out.txt"]
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("case", BAD_INPUTS, ids=[bad_id(c) for c in BAD_INPUTS])
+def test_bad_input_is_one_line_exit_2_and_nothing_written(
+    cli, tmp_path, monkeypatch, command, case
+):
+    name, data, options, message = case
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / name).write_bytes(data)
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "pts.svg").write_text("old")
+    (tmp_path / "out.txt").write_text("old")
+    before = files_in(tmp_path)
+    run = cli(command, name, *options, *output_options(command, tmp_path))
+    assert (run.code, run.out, run.err) == (2, b"", [f"cardinal: {message}"])
+    assert files_in(tmp_path) == before and files_in(tmp_path / "out") == ["pts.svg"]
+    assert (tmp_path / "out.txt").read_text() == "old"
+    assert (tmp_path / "out" / "pts.svg").read_text() == "old"
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        (b"", "<stdin>: empty input"),
+        (b"x,y\n0,0\n1,abc\n", "<stdin>:3:2: not a number in column 'y': 'abc'"),
+        (b"[[0,0],[1,NaN]]", "<stdin>: $[1][1]: not a finite number: NaN"),
+        (
+            b"x,y\n1,1\n",
+            "<stdin>:2: curve 'stdin' has 1 distinct point; an open curve needs at least 2",
+        ),
+    ],
+)
+def test_bad_stdin_is_named_stdin(cli, command, data, message):
+    run = cli(command, stdin=data)
+    assert (run.code, run.out, run.err) == (2, b"", [f"cardinal: {message}"])
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_unreadable_inputs(cli, tmp_path, command):
+    missing, folder = tmp_path / "missing.csv", tmp_path / "folder.csv"
+    folder.mkdir()
+    for source, why in [(missing, "No such file or directory"), (folder, "Is a directory")]:
+        run = cli(command, str(source))
+        assert (run.code, run.out, run.err) == (2, b"", [f"cardinal: {source}: cannot read: {why}"])
+
+
+@pytest.mark.parametrize("command", ["path", "sample", "check"])
+def test_every_bad_input_of_a_batch_is_reported_and_nothing_written(cli, tmp_path, command):
+    (tmp_path / "empty.csv").write_bytes(b"")
+    (tmp_path / "nan.json").write_bytes(b"[[0,0],[1,NaN]]")
+    good = str(SAMPLES / "hexagon.csv")
+    target = tmp_path / "all.txt"
+    run = cli(command, good, str(tmp_path / "empty.csv"), good, str(tmp_path / "nan.json"),
+              "-o", str(target))  # fmt: skip
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [
+        f"cardinal: {tmp_path / 'empty.csv'}: empty input",
+        f"cardinal: {tmp_path / 'nan.json'}: $[1][1]: not a finite number: NaN",
+    ]
+    assert files_in(tmp_path) == ["empty.csv", "nan.json"]
+
+
+# ----------------------------------------------------------------------------- outputs
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_output_naming_an_input_is_refused(cli, tmp_path, monkeypatch, command):
+    monkeypatch.chdir(tmp_path)
+    original = (SAMPLES / "hexagon.csv").read_bytes()
+    (tmp_path / "h.csv").write_bytes(original)
+    (tmp_path / "alias.csv").symlink_to(tmp_path / "h.csv")
+    for given in ["h.csv", "./h.csv", str(tmp_path / "h.csv"), "alias.csv"]:
+        run = cli(command, "h.csv", str(SAMPLES / "wave.txt"), "-o", given) if command != "svg" \
+            else cli(command, "h.csv", "-o", given)  # fmt: skip
+        assert (run.code, run.out) == (2, b"")
+        assert run.err == [f"cardinal: {given}: refusing to overwrite an input file"]
+        assert (tmp_path / "h.csv").read_bytes() == original
+    assert files_in(tmp_path) == ["alias.csv", "h.csv"]
+
+
+@pytest.mark.parametrize("command", ["path", "sample", "check"])
+def test_output_into_a_missing_folder(cli, tmp_path, command):
+    target = tmp_path / "no" / "out.txt"
+    run = cli(command, str(SAMPLES / "hexagon.csv"), "-o", str(target))
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [f"cardinal: {target}: cannot write: No such file or directory"]
+    assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("command", ["path", "sample", "check"])
+def test_output_file_is_replaced_whole(cli, tmp_path, command):
+    target = tmp_path / "out.txt"
+    target.write_text("old and longer than the new content " * 1000)
+    run = cli(command, str(SAMPLES / "hexagon.csv"), "-o", str(target))
+    assert (run.code, run.out, run.err) == (0, b"", [])
+    assert target.read_bytes() == cli(command, str(SAMPLES / "hexagon.csv")).out
+    assert files_in(tmp_path) == ["out.txt"]
+
+
+def test_output_to_a_fifo_writes_into_it(cli, tmp_path):
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    reader = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)  # a reader, so opening to write succeeds
+    try:
+        run = cli("path", str(SAMPLES / "hexagon.csv"), "-o", str(fifo))
+        assert run.code == 0
+        assert stat.S_ISFIFO(os.stat(fifo).st_mode), "the FIFO was replaced by a regular file"
+        assert os.read(reader, 1 << 16) == cli("path", str(SAMPLES / "hexagon.csv")).out
+    finally:
+        os.close(reader)
+
+
+def test_output_through_a_symlink_updates_its_target(cli, tmp_path):
+    (tmp_path / "real.txt").write_text("old")
+    (tmp_path / "link.txt").symlink_to("real.txt")
+    run = cli("path", str(SAMPLES / "hexagon.csv"), "-o", str(tmp_path / "link.txt"))
+    assert run.code == 0
+    assert (tmp_path / "link.txt").is_symlink()
+    assert (tmp_path / "real.txt").read_bytes() == cli("path", str(SAMPLES / "hexagon.csv")).out
+
+
+# ----------------------------------------------------------------------------- usage
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize(
+    ("options", "option"),
+    [
+        (["--tension", "-1"], "--tension"),
+        (["--bias-value", "1"], "--bias-value"),
+        (["--bias-value", "-1"], "--bias-value"),
+        (["--tangents", "smooth"], "--tangents"),
+        (["--bias", "auto"], "--bias"),
+        (["--ends", "open"], "--ends"),
+        (["--input-format", "yaml"], "--input-format"),
+        (["--tension", "two"], "--tension"),
+    ],
+)
+def test_option_values_out_of_range_are_click_usage_errors(cli, tmp_path, command, options, option):
+    target = tmp_path / "out.txt"
+    extra = ["--out-dir", str(tmp_path)] if command == "svg" else ["-o", str(target)]
+    run = cli(command, str(SAMPLES / "hexagon.csv"), *options, *extra)
+    assert (run.code, run.out) == (2, b"")
+    assert run.err[0].startswith(f"Usage: cardinal {command} ")
+    assert run.err[-1].startswith(f"Error: Invalid value for '{option}'")
+    assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("command", ["path", "svg", "sample"])
+def test_precision_range(cli, command):
+    for bad in ["-1", "18", "x"]:
+        run = cli(command, str(SAMPLES / "hexagon.csv"), "--precision", bad)
+        assert run.code == 2 and run.err[-1].startswith("Error: Invalid value for '--precision'")
+
+
+def test_unknown_option_and_command(cli):
+    run = cli("path", "--colour", "red")
+    assert run.code == 2 and run.err[-1].startswith("Error: No such option")
+    assert cli("plot").code == 2
+
+
+# ----------------------------------------------------------------------------- warnings
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_dropped_points_warn_on_stderr_and_quiet_silences(cli, tmp_path, command):
+    source = str(SAMPLES / "repeated.csv")
+    extra = ["--out-dir", str(tmp_path)] if command == "svg" else []
+    loud = cli(command, source, *extra)
+    assert loud.code == 0
+    assert loud.err == [
+        f"cardinal: warning: {source}: curve 'repeated': dropped 2 repeated point(s)"
+    ]
+    assert b"warning" not in loud.out
+    quiet = cli(command, source, "-q", *extra)
+    assert (quiet.code, quiet.err, quiet.out) == (0, [], loud.out)
+
+
+def test_a_warning_names_each_curve(cli):
+    doc = [
+        {"name": "a", "points": [[0, 0], [0, 0], [1, 1]]},
+        {"name": "b", "points": [[0, 0], [1, 1]]},
+        {"name": "c", "points": [[0, 0], [1, 1], [1, 1], [1, 1], [2, 0]]},
+    ]
+    run = cli("path", stdin=json.dumps(doc))
+    assert run.err == [
+        "cardinal: warning: <stdin>: curve 'a': dropped 1 repeated point(s)",
+        "cardinal: warning: <stdin>: curve 'c': dropped 2 repeated point(s)",
+    ]
+
+
+# ----------------------------------------------------------------------------- help and version
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_has_a_runnable_example(cli, command):
+    run = cli(command, "--help")
+    assert run.code == 0
+    text = run.text
+    assert "Example:" in text
+    example = text.split("Example:", 1)[1].strip().splitlines()[0].strip()
+    assert f"cardinal {command}" in example
+    for option in ["--tangents", "--bias", "--tension", "--closed / --open", "--ends", "-q"]:
+        assert option in text
+
+
+def test_version(cli):
+    run = cli("--version")
+    assert (run.code, run.text) == (0, "cardinal, version 0.1.0\n")
+
+
+# ----------------------------------------------------------------------------- processes
+
+
+needs_script = pytest.mark.skipif(
+    not CARDINAL.exists(), reason="the cardinal script is not installed"
+)
+
+
+def process(args: list[str], cwd: Path, stdin: bytes = b"") -> subprocess.CompletedProcess:
+    env = {**os.environ, "PATH": f"{CARDINAL.parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    return subprocess.run(args, cwd=cwd, input=stdin, capture_output=True, env=env, timeout=60)
+
+
+@needs_script
+def test_examples_of_the_help_run_in_a_shell(tmp_path):
+    from cli.main import EXAMPLES
+
+    (tmp_path / "samples").symlink_to(SAMPLES)
+    for command, example in EXAMPLES.items():
+        done = process(["sh", "-c", example], tmp_path)
+        stderr = done.stderr.decode()
+        assert "Traceback" not in stderr and "Error" not in stderr, (command, stderr)
+        # check's example requires a property the pentagram lacks: exit 1 by design
+        assert done.returncode == (1 if "--require simple" in example else 0), (command, stderr)
+    assert (tmp_path / "hexagon.svg").read_bytes().startswith(b"<?xml")
+
+
+@needs_script
+def test_a_real_process_bad_input_one_line_and_no_traceback(tmp_path):
+    (tmp_path / "bad.csv").write_bytes(b"x,y\n0,0\n1,oops\n")
+    done = process([str(CARDINAL), "svg", "bad.csv", "-o", "bad.svg"], tmp_path)
+    assert done.returncode == 2 and done.stdout == b""
+    assert done.stderr == b"cardinal: bad.csv:3:2: not a number in column 'y': 'oops'\n"
+    assert files_in(tmp_path) == ["bad.csv"]
+    ok = process([str(CARDINAL), "path"], tmp_path, stdin=b"0,0\n1,1\n")
+    assert (ok.returncode, ok.stdout, ok.stderr) == (
+        0,
+        b"M0,0C0.3333,-0.3333 0.6667,-0.6667 1,-1\n",
+        b"",
+    )
+
+
+@needs_script
+def test_a_closed_pipe_is_not_a_traceback(tmp_path):
+    done = process(["sh", "-c", f"{CARDINAL} sample - --per-segment 20000 | head -c 10"], tmp_path,
+                   stdin=(SAMPLES / "spiral.tsv").read_bytes())  # fmt: skip
+    whole = invoke(["sample", "-", "--per-segment", "20000"], (SAMPLES / "spiral.tsv").read_bytes())
+    assert len(whole.out) > 1 << 20 and done.stdout == whole.out[:10]  # the pipe did close early
+    assert b"Traceback" not in done.stderr and len(done.stderr.splitlines()) <= 1
+
+
+@pytest.mark.parametrize(
+    ("command", "allowed"),
+    [("path", set()), ("sample", set()), ("svg", {"svgwrite"}), ("check", {"shapely"})],
+)
+def test_a_command_imports_only_what_it_uses(tmp_path, command, allowed):
+    code = (
+        "import sys\n"
+        "from cli.main import cardinal\n"
+        f"args = [{command!r}, {str(SAMPLES / 'hexagon.csv')!r}, '-o', 'out']\n"
+        "try:\n    cardinal(args, prog_name='cardinal')\n"
+        "except SystemExit as exc:\n    assert exc.code == 0, exc.code\n"
+        "print(' '.join(m for m in ('svgwrite', 'shapely', 'scipy') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          timeout=60)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert set(done.stdout.decode().split()) == allowed
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_partial_file(cli, tmp_path, monkeypatch):
+    from cli import output
+
+    target = tmp_path / "out.txt"
+    target.write_text("old")
+
+    def refuse(src: object, dst: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(output.os, "replace", refuse)
+    run = cli("path", str(SAMPLES / "hexagon.csv"), "-o", str(target))
+    monkeypatch.undo()
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [f"cardinal: {target}: cannot write: No space left on device"]
+    assert files_in(tmp_path) == ["out.txt"] and target.read_text() == "old"
+
+
+@needs_script
+def test_shell_completion(tmp_path):
+    env = {"_CARDINAL_COMPLETE": "bash_source"}
+    source = subprocess.run([str(CARDINAL)], env={**os.environ, **env}, capture_output=True)
+    assert source.returncode == 0 and b"_cardinal_completion()" in source.stdout
+    env = {"_CARDINAL_COMPLETE": "bash_complete", "COMP_WORDS": "cardinal sa", "COMP_CWORD": "1"}
+    done = subprocess.run([str(CARDINAL)], env={**os.environ, **env}, capture_output=True)
+    assert done.stdout.decode().split() == ["plain,sample"]

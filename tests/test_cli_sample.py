@@ -1,0 +1,347 @@
+"""``cardinal sample``: the three samplings, the four formats, the extra columns.
+
+Expected points, arc lengths and curvatures come from the independent
+reference segments (``paper_reference``) evaluated here with Bernstein sums,
+Gauss-Legendre quadrature and the curvature formula ``(x'y'' - y'x'') /
+|r'|^3``; formats are read back with Python's ``csv`` and ``json``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+
+import numpy as np
+import paper_reference as R
+import pytest
+from conftest import SAMPLE_NAMES, SAMPLES, bezier_points, invoke, sample_curves
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+
+def reference(name: str) -> list[tuple[np.ndarray, bool]]:
+    out = []
+    for points, closed in sample_curves(name):
+        segments, _ = R.natural_segments(R.fractions(points), closed)
+        out.append((np.array(R.as_floats(segments)), closed))
+    return out
+
+
+def rows(text: str) -> list[dict[str, str]]:
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def xy(table: list[dict[str, str]]) -> np.ndarray:
+    return np.array([[float(r["x"]), float(r["y"])] for r in table])
+
+
+def derivatives(segments: np.ndarray, index: np.ndarray, s: np.ndarray) -> tuple:
+    p = segments[index]
+    u = 1.0 - s[:, None]
+    s2 = s[:, None]
+    d1 = 3 * (u * u * (p[:, 1] - p[:, 0]) + 2 * u * s2 * (p[:, 2] - p[:, 1]))
+    d1 += 3 * s2 * s2 * (p[:, 3] - p[:, 2])
+    d2 = 6 * (u * (p[:, 2] - 2 * p[:, 1] + p[:, 0]) + s2 * (p[:, 3] - 2 * p[:, 2] + p[:, 1]))
+    return d1, d2
+
+
+def arc_to(segments: np.ndarray, index: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Arc length from the start to (index, s): whole segments, then a partial one (Gauss)."""
+    x, w = np.polynomial.legendre.leggauss(48)
+    lengths = []
+    for i, t in zip(index.tolist(), s.tolist(), strict=True):
+        total = 0.0
+        for j, top in [(j, 1.0) for j in range(i)] + [(i, t)]:
+            nodes = (x + 1) * top / 2
+            d1, _ = derivatives(segments, np.full(len(nodes), j), nodes)
+            total += float(np.hypot(*d1.T) @ w) * top / 2
+        lengths.append(total)
+    return np.array(lengths)
+
+
+# ----------------------------------------------------------------------------- per segment
+
+
+@pytest.mark.parametrize("name", SAMPLE_NAMES)
+def test_default_is_16_per_segment_on_the_curve(cli, name):
+    run = cli("sample", "-q", "--precision", "12", str(SAMPLES / name))
+    assert (run.code, run.err) == (0, [])
+    table = rows(run.text)
+    curves = reference(name)
+    several = len(curves) > 1
+    assert list(table[0]) == (["curve", "x", "y"] if several else ["x", "y"])
+    names = [r["curve"] for r in table] if several else [""] * len(table)
+    blocks = [names.index(n) for n in dict.fromkeys(names)] + [len(table)]
+    assert len(blocks) - 1 == len(curves)
+    s = np.arange(16) / 16
+    for (segments, closed), a, b in zip(curves, blocks[:-1], blocks[1:], strict=True):
+        got = xy(table[a:b])
+        want = np.concatenate([bezier_points(segments, s).reshape(-1, 2), segments[-1:, 3]])
+        assert len(got) == 16 * len(segments) + 1
+        np.testing.assert_allclose(got, want, atol=1e-11 * max(1.0, np.abs(want).max()))
+        if closed:
+            assert table[b - 1]["x"] == table[a]["x"] and table[b - 1]["y"] == table[a]["y"]
+
+
+def test_per_segment_and_columns(cli):
+    run = cli("sample", "--per-segment", "4", "--columns", "segment,s,curvature",
+              "--precision", "12", str(SAMPLES / "zigzag.csv"))  # fmt: skip
+    table = rows(run.text)
+    assert list(table[0]) == ["x", "y", "segment", "s", "curvature"]
+    ((segments, _),) = reference("zigzag.csv")
+    k = len(segments)
+    segment = np.array([int(r["segment"]) for r in table])
+    s = np.array([float(r["s"]) for r in table])
+    np.testing.assert_array_equal(segment, [*np.repeat(np.arange(k), 4), k - 1])
+    np.testing.assert_array_equal(s, [*np.tile([0, 0.25, 0.5, 0.75], k), 1.0])
+    d1, d2 = derivatives(segments, segment, s)
+    curvature = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(*d1.T) ** 3
+    got = np.array([float(r["curvature"]) for r in table])
+    np.testing.assert_allclose(got, curvature, rtol=1e-9, atol=1e-9)
+    # y up: the first parabola, Q(0.5, 2) from (0, 0), turns clockwise: r' x r'' = -4 < 0
+    assert got[0] == pytest.approx(-4 / np.hypot(1, 4) ** 3, rel=1e-9)
+
+
+def test_sample_never_negates_y(cli):
+    up = rows(cli("sample", "--per-segment", "2", str(SAMPLES / "hexagon.csv")).text)
+    down = rows(cli("sample", "--per-segment", "2", "--y-down", str(SAMPLES / "hexagon.csv")).text)
+    assert up == down
+    assert [float(up[2]["x"]), float(up[2]["y"])] == [4.0, 0.0]
+    assert [float(up[4]["x"]), float(up[4]["y"])] == [6.0, 1.5]
+
+
+@pytest.mark.parametrize("precision", ["0", "2", "5"])
+def test_precision(cli, precision):
+    run = cli("sample", "--precision", precision, str(SAMPLES / "wave.txt"))
+    ((segments, _),) = reference("wave.txt")
+    got = xy(rows(run.text))
+    for token in re.split(r"[,\n]", run.text.split("\n", 1)[1]):
+        assert len(token.partition(".")[2]) <= int(precision)
+    s = np.arange(16) / 16
+    want = np.concatenate([bezier_points(segments, s).reshape(-1, 2), segments[-1:, 3]])
+    assert np.abs(got - want).max() <= 0.5 * 10.0 ** -int(precision) + 1e-12
+
+
+# ----------------------------------------------------------------------------- spacing, tolerance
+
+
+@pytest.mark.parametrize("spacing", ["0.75", "2"])
+def test_spacing_gives_equal_arc_lengths(cli, spacing):
+    run = cli("sample", "--spacing", spacing, "--columns", "segment,s", "--precision", "12",
+              str(SAMPLES / "spiral.tsv"))  # fmt: skip
+    table = rows(run.text)
+    ((segments, _),) = reference("spiral.tsv")
+    index = np.array([int(r["segment"]) for r in table])
+    s = np.array([float(r["s"]) for r in table])
+    arcs = arc_to(segments, index, s)
+    total = arc_to(segments, np.array([len(segments) - 1]), np.array([1.0]))[0]
+    d = float(spacing)
+    n = int(total // d)
+    np.testing.assert_allclose(arcs[:-1], d * np.arange(len(arcs) - 1), atol=1e-7 * total)
+    assert len(arcs) - 1 in (n, n + 1)  # the end is added unless it falls on a multiple
+    assert arcs[-1] == pytest.approx(total, rel=1e-12)
+    # and the points are those of the curve at (segment, s)
+    want = np.array([bezier_points(segments[i : i + 1], np.array([t]))[0, 0]
+                     for i, t in zip(index, s, strict=True)])  # fmt: skip
+    np.testing.assert_allclose(xy(table), want, atol=1e-11)
+
+
+@pytest.mark.parametrize("tolerance", ["0.1", "0.003"])
+def test_tolerance_keeps_every_chord_within_e_of_the_curve(cli, tolerance):
+    run = cli("sample", "--tolerance", tolerance, "--columns", "segment,s", "--precision", "12",
+              str(SAMPLES / "hexagon.csv"))  # fmt: skip
+    table = rows(run.text)
+    ((segments, _),) = reference("hexagon.csv")
+    index = np.array([int(r["segment"]) for r in table])
+    s = np.array([float(r["s"]) for r in table])
+    p = xy(table)
+    e = float(tolerance)
+    worst = 0.0
+    for j in range(len(table) - 1):
+        i0, s0, i1, s1 = index[j], s[j], index[j + 1], s[j + 1]
+        if i1 != i0:  # the chord ends at the next segment's start
+            assert (i1, s1) == (i0 + 1, 0.0)
+            s1 = 1.0
+        assert s1 > s0
+        between = bezier_points(segments[i0 : i0 + 1], np.linspace(s0, s1, 65))[0]
+        a, b = p[j], p[j + 1]
+        u = b - a
+        t = np.clip((between - a) @ u / (u @ u), 0, 1)
+        worst = max(worst, float(np.hypot(*(between - a - t[:, None] * u).T).max()))
+    assert worst <= e * (1 + 1e-6)
+    assert worst >= e / 8  # not absurdly dense either
+    assert xy(table)[-1].tolist() == xy(table)[0].tolist()  # closed: ends at the first point
+
+
+# ----------------------------------------------------------------------------- formats
+
+
+def test_wkt(cli):
+    run = cli("sample", "--per-segment", "1", "--format", "wkt", str(SAMPLES / "several.csv"))
+    triangle, arc = run.text.splitlines()
+    assert triangle == "POLYGON ((0 0, 3 0, 1.5 2.5, 0 0))"
+    assert arc == "LINESTRING (5 0, 6 1.5, 8 2, 10 1.5, 11 0)"
+
+
+def test_json(cli):
+    run = cli("sample", "--per-segment", "1", "--format", "json", "--columns", "segment,s",
+              str(SAMPLES / "several.csv"))  # fmt: skip
+    doc = json.loads(run.text)
+    assert doc == [
+        {
+            "name": "triangle",
+            "closed": True,
+            "points": [[0, 0], [3, 0], [1.5, 2.5], [0, 0]],
+            "segment": [0, 1, 2, 2],
+            "s": [0, 0, 0, 1],
+        },
+        {
+            "name": "arc",
+            "closed": False,
+            "points": [[5, 0], [6, 1.5], [8, 2], [10, 1.5], [11, 0]],
+            "segment": [0, 1, 2, 3, 3],
+            "s": [0, 0, 0, 0, 1],
+        },
+    ]
+
+
+def test_geojson(cli):
+    run = cli("sample", "--per-segment", "1", "--format", "geojson", str(SAMPLES / "several.csv"))
+    doc = json.loads(run.text)
+    assert doc["type"] == "FeatureCollection"
+    triangle, arc = doc["features"]
+    assert triangle["properties"] == {"name": "triangle"}
+    assert triangle["geometry"] == {
+        "type": "Polygon",
+        "coordinates": [[[0, 0], [3, 0], [1.5, 2.5], [0, 0]]],
+    }
+    assert arc["geometry"] == {
+        "type": "LineString",
+        "coordinates": [[5, 0], [6, 1.5], [8, 2], [10, 1.5], [11, 0]],
+    }
+
+
+def test_csv_names_are_quoted(cli):
+    doc = [{"name": 'a, "b"', "points": [[0, 0], [1, 1]]}, {"points": [[2, 2], [3, 3]]}]
+    run = cli("sample", "--per-segment", "1", stdin=json.dumps(doc))
+    assert rows(run.text) == [
+        {"curve": 'a, "b"', "x": "0", "y": "0"},
+        {"curve": 'a, "b"', "x": "1", "y": "1"},
+        {"curve": "stdin", "x": "2", "y": "2"},
+        {"curve": "stdin", "x": "3", "y": "3"},
+    ]
+
+
+def test_several_inputs_one_output(cli):
+    hexagon, wave = str(SAMPLES / "hexagon.csv"), str(SAMPLES / "wave.txt")
+    run = cli("sample", "--per-segment", "2", hexagon, wave)
+    table = rows(run.text)
+    assert [r["curve"] for r in table] == ["hexagon"] * 13 + ["wave"] * 13
+    alone = rows(cli("sample", "--per-segment", "2", hexagon).text)
+    assert [{"x": r["x"], "y": r["y"]} for r in table[:13]] == alone
+
+
+# ----------------------------------------------------------------------------- usage
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (
+            ["--per-segment", "4", "--spacing", "1"],
+            "cardinal: choose one of --per-segment, --spacing and --tolerance",
+        ),
+        (
+            ["--spacing", "1", "--tolerance", "0.1"],
+            "cardinal: choose one of --per-segment, --spacing and --tolerance",
+        ),
+        (
+            ["--columns", "segment,speed"],
+            "cardinal: --columns: unknown column 'speed' (use segment, s, curvature)",
+        ),
+        (
+            ["--columns", "s", "--format", "wkt"],
+            "cardinal: --columns cannot be used with --format wkt",
+        ),
+    ],
+)
+def test_usage_problems(cli, tmp_path, options, message):
+    target = tmp_path / "out.csv"
+    run = cli("sample", str(SAMPLES / "hexagon.csv"), *options, "-o", str(target))
+    assert (run.code, run.out, run.err) == (2, b"", [message])
+    assert not target.exists()
+
+
+@pytest.mark.parametrize(
+    ("options", "option"),
+    [
+        (["--per-segment", "0"], "--per-segment"),
+        (["--per-segment", "2.5"], "--per-segment"),
+        (["--spacing", "0"], "--spacing"),
+        (["--tolerance", "-1"], "--tolerance"),
+        (["--format", "svg"], "--format"),
+    ],
+)
+def test_out_of_range_values_are_click_usage_errors(cli, options, option):
+    run = cli("sample", str(SAMPLES / "hexagon.csv"), *options)
+    assert run.code == 2 and run.out == b""
+    assert run.err[-1].startswith(f"Error: Invalid value for '{option}'")
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        ["--tension", "3"],
+        ["--bias", "none", "--tangents", "centripetal"],
+        ["--bias", "manual", "--bias-value", "0.4", "--tangents", "chordal"],
+        ["--closed", "--tangents", "bisector"],
+        ["--ends", "paper"],
+    ],
+)
+def test_curve_options_reach_sample_as_they_reach_path(cli, options):
+    from conftest import parse_path
+
+    source = str(SAMPLES / "spiral.tsv")
+    d = cli("path", source, "--y-down", "--precision", "12", *options).text.strip()
+    segments, _, _ = parse_path(d)
+    got = xy(rows(cli("sample", source, "--per-segment", "3", "--precision", "12", *options).text))
+    s = np.arange(3) / 3
+    want = np.concatenate([bezier_points(segments, s).reshape(-1, 2), segments[-1:, 3]])
+    np.testing.assert_allclose(got, want, atol=1e-10)
+
+
+@pytest.mark.parametrize("options", [["--spacing", "1e-9"], ["--tolerance", "1e-300"]])
+def test_too_many_points_is_one_line_naming_the_file_and_curve(cli, tmp_path, options):
+    source = str(SAMPLES / "hexagon.csv")
+    target = tmp_path / "out.csv"
+    run = cli("sample", source, *options, "-o", str(target))
+    assert (run.code, run.out) == (2, b"")
+    assert len(run.err) == 1 and "more than the limit" in run.err[0]
+    assert not target.exists()
+    assert run.err[0].startswith(f"cardinal: {source}:3: curve 'hexagon': ")
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.integers(-500, 500), st.integers(-500, 500)),
+        min_size=3,
+        max_size=9,
+        unique=True,
+    ),
+    st.booleans(),
+    st.integers(1, 5),
+)
+def test_every_point_is_interpolated_and_a_closed_polyline_returns(coords, closed, n):
+    p = np.array(coords, dtype=np.float64) / 8  # exact binary fractions
+    text = "".join(f"{x!r},{y!r}\n" for x, y in p.tolist())
+    flag = "--closed" if closed else "--open"
+    run = invoke(["sample", flag, "--per-segment", str(n), "--precision", "17"], text)
+    assert run.code == 0, run.err
+    got = xy(rows(run.text))
+    k = len(p) if closed else len(p) - 1
+    assert len(got) == k * n + 1
+    want = np.vstack([p, p[:1]]) if closed else p
+    np.testing.assert_allclose(got[::n], want, atol=1e-12 * 64)

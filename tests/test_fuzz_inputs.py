@@ -1,0 +1,279 @@
+"""Fuzzing the command line: generated and mutated CSV, JSON and GeoJSON (issue 5).
+
+The only outcomes allowed for ``cardinal path`` and ``cardinal check`` (no
+``--require``) are exit 0 with output, or exit 2 with exactly one stderr line
+starting ``cardinal: <stdin>`` (or the file's name); never another exit code,
+a traceback, an ``internal error`` or a numpy warning.  The inputs that once
+broke a reader or a command live in ``tests/regressions/`` and are replayed
+here through the readers (every ``--input-format``) and the four commands.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+from fuzz_readers import read_every_way
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from cli.main import cardinal
+
+TESTS = Path(__file__).resolve().parent
+SAMPLES = TESTS.parent / "samples"
+REGRESSIONS = TESTS / "regressions"
+SEEDS = sorted(p.read_bytes() for p in SAMPLES.iterdir() if p.is_file())
+FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], max_examples=75)
+
+
+def outcome(args: Sequence[str], stdin: bytes | None = None) -> tuple[int, bytes, list[str]]:
+    """Run in-process; warnings count as stderr lines (a real process prints them)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = CliRunner().invoke(cardinal, list(args), input=stdin)
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise AssertionError(f"cardinal {' '.join(args)} raised") from result.exception
+    lines = result.stderr.splitlines() + [f"warning: {w.message}" for w in caught]
+    return result.exit_code, result.stdout_bytes, lines
+
+
+def assert_clean(args: Sequence[str], stdin: bytes | None, source: str = "<stdin>") -> int:
+    code, out, err = outcome(args, stdin)
+    assert not any("Traceback" in e or "internal error" in e for e in err), err
+    if code == 0:
+        assert out, "success writes something"
+        assert all(e.startswith(f"cardinal: warning: {source}: ") for e in err), err
+    else:
+        assert code == 2, (code, err)
+        assert len(err) == 1, err
+        assert err[0].startswith(f"cardinal: {source}"), err
+    return code
+
+
+def known_bug(data: bytes) -> bool:
+    """Inputs that hit a bug already in /tmp/cli_bugs.md; drop this when it is fixed."""
+    bare_cr = re.search(rb'\r(?!\n)[^\n]*"|"[^\n]*\r(?!\n)', data) is not None  # csv.Error
+    huge = re.search(rb"[eE]\+?0*[1-9][0-9]{2,}|[0-9]{100}", data) is not None  # |x| > 1e100
+    return bare_cr or huge
+
+
+# ------------------------------------------------------------------- mutations
+
+INSERTS = [
+    *(bytes([c]) for c in b"\x00\"'[]{},;\t\n\r#-e"),
+    b"9" * 30,
+    b"nan",
+    b"1e999",
+    b"1e300",
+    b'\r"',
+    b"\xff",
+    b"\xc3",
+    "\ufeff".encode(),
+    b'"type": "Polygon"',
+    b"null",
+    b"true",
+]
+ODD_NUMBERS = [
+    *(b"1e300", b"-1.7e308", b"1e-320", b"5e-324", b"-0", b"0", b"1e400", b"NaN", b"1e+99"),
+    b"1" + b"0" * 400,
+    b"0." + b"0" * 400 + b"1",
+    b"123456789012345678901",
+]
+
+
+@st.composite
+def mutated(draw: st.DrawFn) -> bytes:
+    """A sample file with one to five byte-level mutations."""
+    data = bytearray(draw(st.sampled_from(SEEDS)))
+    for _ in range(draw(st.integers(1, 5))):
+        kinds = ["flip", "delete", "insert", "random", "dup-line", "cut", "number"]
+        kind = draw(st.sampled_from(kinds))
+        at = draw(st.integers(0, len(data)))
+        numbers = list(re.finditer(rb"-?[0-9]+(?:\.[0-9]+)?", data))
+        if kind == "number" and numbers:
+            m = numbers[draw(st.integers(0, len(numbers) - 1))]
+            data[m.start() : m.end()] = draw(st.sampled_from(ODD_NUMBERS))
+        elif kind == "flip" and at < len(data):
+            data[at] ^= 1 << draw(st.integers(0, 7))
+        elif kind == "delete":
+            del data[at : at + draw(st.integers(1, 8))]
+        elif kind == "insert":
+            data[at:at] = draw(st.sampled_from(INSERTS))
+        elif kind == "random":
+            data[at:at] = draw(st.binary(min_size=1, max_size=6))
+        elif kind == "dup-line":
+            lines = bytes(data).split(b"\n")
+            k = draw(st.integers(0, len(lines) - 1))
+            lines[k:k] = [lines[k]] * draw(st.integers(1, 3))
+            data = bytearray(b"\n".join(lines))
+        elif kind == "cut":
+            del data[at:]
+    return bytes(data)
+
+
+@FAST
+@given(mutated(), st.sampled_from(["path", "check"]))
+def test_mutated_samples_succeed_or_fail_cleanly(data: bytes, command: str) -> None:
+    assume(not known_bug(data))
+    assert_clean([command, "-"], data)
+
+
+# ------------------------------------------------------------------ generation
+
+CELLS = st.one_of(
+    st.integers(-(10**6), 10**6).map(str),
+    st.floats(allow_nan=False, allow_infinity=False, min_value=-1e6, max_value=1e6).map(repr),
+    st.sampled_from(["", "nan", "inf", "-Infinity", "1e400", "1e-400", "0x10", "1,5", "--1",
+                     "1e", ".", "+.5", "5.", "١", "abc", '"3"', '"a,b"', "#", " 7 "]),
+)  # fmt: skip
+
+
+@st.composite
+def csv_text(draw: st.DrawFn) -> bytes:
+    """Tables: optional header and comment lines, a delimiter, sometimes ragged rows."""
+    sep = draw(st.sampled_from([",", "\t", ";", " ", ", "]))
+    ncols = draw(st.integers(1, 5))
+    header = draw(
+        st.one_of(
+            st.none(),
+            st.lists(
+                st.sampled_from(["x", "y", "tx", "ty", "tension", "bias", "curve", "z", "X"]),
+                min_size=ncols,
+                max_size=ncols,
+            ),
+        )
+    )
+    rows = []
+    if header:
+        rows.append(sep.join(header))
+    for _ in range(draw(st.integers(0, 12))):
+        width = ncols if draw(st.integers(0, 9)) else draw(st.integers(1, 6))
+        rows.append(sep.join(draw(st.lists(CELLS, min_size=width, max_size=width))))
+        if not draw(st.integers(0, 7)):
+            rows.append(draw(st.sampled_from(["", "# comment", "  ", "x,y"])))
+    end = draw(st.sampled_from(["\n", "\r\n", ""]))
+    bom = draw(st.sampled_from(["", "\ufeff"]))
+    return (bom + end.join(rows) + end).encode("utf-8")
+
+
+NUMBER = st.one_of(
+    st.integers(-1000, 1000),
+    st.floats(allow_nan=False, allow_infinity=False, min_value=-1e6, max_value=1e6),
+)
+JSON_LEAF = st.one_of(NUMBER, st.booleans(), st.none(), st.text(max_size=5))
+POINT = st.one_of(
+    st.lists(NUMBER, min_size=2, max_size=3), st.lists(JSON_LEAF, max_size=4), JSON_LEAF
+)
+POINTS = st.one_of(st.lists(POINT, max_size=8), JSON_LEAF)
+CURVE = st.fixed_dictionaries(
+    {"points": POINTS},
+    optional={
+        "closed": st.one_of(st.booleans(), JSON_LEAF),
+        "name": st.one_of(st.text(max_size=12), JSON_LEAF),
+        "tension": st.one_of(st.lists(NUMBER, max_size=8), JSON_LEAF),
+        "bias": st.lists(st.floats(-1.5, 1.5), max_size=8),
+    },
+)
+GEOMETRY_TYPES = ["LineString", "MultiLineString", "Polygon", "MultiPolygon", "Point",
+                  "MultiPoint", "GeometryCollection", "Circle", 7]  # fmt: skip
+GEOMETRY = st.fixed_dictionaries(
+    {"type": st.sampled_from(GEOMETRY_TYPES)},
+    optional={
+        "coordinates": st.one_of(POINTS, st.lists(POINTS, max_size=3), st.lists(
+            st.lists(POINTS, max_size=2), max_size=2)),
+        "geometries": st.lists(st.fixed_dictionaries({"type": st.just("LineString"),
+                                                      "coordinates": POINTS}), max_size=2),
+    },
+)  # fmt: skip
+FEATURE = st.fixed_dictionaries(
+    {"type": st.just("Feature"), "geometry": st.one_of(GEOMETRY, st.none())},
+    optional={"properties": st.one_of(st.none(), st.fixed_dictionaries(
+        {}, optional={"name": st.one_of(st.text(max_size=8), NUMBER, st.booleans())}))},
+)  # fmt: skip
+DOCUMENT = st.one_of(
+    POINTS,
+    CURVE,
+    st.lists(CURVE, max_size=3),
+    GEOMETRY,
+    FEATURE,
+    st.fixed_dictionaries({"type": st.just("FeatureCollection"),
+                           "features": st.lists(st.one_of(FEATURE, JSON_LEAF), max_size=3)}),
+)  # fmt: skip
+
+
+@FAST
+@given(csv_text(), st.sampled_from(["path", "check"]), st.sampled_from([[], ["--closed"]]))
+def test_generated_tables_succeed_or_fail_cleanly(
+    data: bytes, command: str, extra: list[str]
+) -> None:
+    assume(not known_bug(data))
+    assert_clean([command, *extra, "-"], data)
+
+
+@FAST
+@given(
+    DOCUMENT,
+    st.sampled_from(["path", "check"]),
+    st.sampled_from(["auto", "json", "geojson"]),
+    st.booleans(),
+)
+def test_generated_json_and_geojson_succeed_or_fail_cleanly(
+    doc: object, command: str, fmt: str, ascii_only: bool
+) -> None:
+    data = json.dumps(doc, ensure_ascii=ascii_only).encode("utf-8", "surrogatepass")
+    assume(not known_bug(data))
+    assert_clean([command, "--input-format", fmt, "-"], data)
+
+
+@settings(deadline=None, max_examples=40)
+@given(st.sampled_from(SEEDS), st.integers(0, 3), st.data())
+def test_truncated_files_fail_cleanly_from_a_file_too(
+    tmp_path_factory: pytest.TempPathFactory, seed: bytes, cut: int, data: st.DataObject
+) -> None:
+    """Any prefix of a sample, read from a file: the message names the file."""
+    at = data.draw(st.integers(0, len(seed)))
+    folder = tmp_path_factory.mktemp("cut")
+    (folder / "cut.in").write_bytes(seed[:at])
+    assert_clean(["check", str(folder / "cut.in")], None, source=str(folder / "cut.in"))
+
+
+# ----------------------------------------------------------------- regressions
+
+# a regression file whose bug is open: its entry in /tmp/cli_bugs.md
+OPEN = {
+    "csv-bare-cr-in-quoted-line.csv": "csv.Error on a bare CR in a line with a quote",
+    "fuzz-a3bd5955-bare-cr.txt": "csv.Error on a bare CR in a line with a quote",
+    "huge-coordinates.csv": "coordinates above 1e100: warnings and a message without the file",
+    "name-lone-surrogate.json": "a lone surrogate in a name cannot be written as UTF-8",
+    "name-nul.json": "a NUL in a name reaches sample's CSV formatter",
+    "subnormal-coordinates.csv": "numpy overflow warnings printed on stderr",
+}
+FILES = sorted(p.name for p in REGRESSIONS.iterdir() if p.is_file())
+
+
+def regression(name: str) -> object:
+    reason = OPEN.get(name)
+    marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+    return pytest.param(name, marks=marks, id=name)
+
+
+def test_the_regression_folder_holds_the_open_ones() -> None:
+    assert set(OPEN) <= set(FILES)
+
+
+@pytest.mark.parametrize("name", [regression(n) for n in FILES])
+def test_regressions_replay_cleanly(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str
+) -> None:
+    data = (REGRESSIONS / name).read_bytes()
+    read_every_way(data)  # the readers: InputError or curves, nothing else
+    monkeypatch.chdir(tmp_path)
+    Path(name).write_bytes(data)
+    for args in (["path"], ["check"], ["sample"], ["svg"], ["check", "--format", "json"]):
+        assert_clean([*args, name], None, source=name)
+        assert_clean([*args, "-"], data)
