@@ -9,6 +9,7 @@ shapely) are imported inside the commands that need them.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -137,6 +138,9 @@ def main() -> None:
     """Console script entry point."""
     # no linear algebra here: one OpenBLAS thread saves its start-up per core
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    # the last line of defence of the one-line stderr contract: numpy's
+    # floating-point warnings never reach the user
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
     cardinal(prog_name="cardinal")
 
 

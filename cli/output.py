@@ -87,8 +87,16 @@ def refuse_overwriting_inputs(output: str, inputs: Iterable[str]) -> None:
     """``-o`` naming one of the inputs would destroy it: refuse."""
     if output == "-" or not os.path.exists(output):
         return
+    target = os.stat(output)
     for name in inputs:
-        if name != "-" and os.path.exists(name) and os.path.samefile(name, output):
+        if name == "-":
+            try:
+                same = os.path.samestat(os.fstat(0), target)  # stdin redirected from it
+            except OSError:
+                same = False
+        else:
+            same = os.path.exists(name) and os.path.samefile(name, output)
+        if same:
             raise OutputError(f"{output}: refusing to overwrite an input file")
 
 

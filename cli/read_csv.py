@@ -84,7 +84,7 @@ def read(source: str, data: bytes, text: str, options: ReadOptions) -> list[Raw]
     if short is not None:
         # every copy parses as the first: two copies fail exactly as many do
         finish(source, read(source, short, short.decode("utf-8"), options), options)
-    rows = _content(text)
+    rows = _content(source, text)
     layout, first = _layout(source, rows, options)
     table = None if "curve" in layout.cols else _fast(data, layout)
     if table is not None:
@@ -106,8 +106,12 @@ def _repeated(data: bytes) -> bytes | None:
     return None
 
 
-def _content(text: str) -> Iterator[Row]:
-    """Non-blank lines with comments cut, and their 1-based numbers."""
+def _content(source: str, text: str) -> Iterator[Row]:
+    """Non-blank lines with comments cut, and their 1-based numbers.
+
+    Lines end at LF (CRLF's CR is stripped); a CR left inside a line is an
+    old Mac line end, refused rather than read as one long line.
+    """
     start, lineno = 0, 0
     while start <= len(text):
         end = text.find("\n", start)
@@ -118,6 +122,10 @@ def _content(text: str) -> Iterator[Row]:
         if "#" in line:
             line = next((line[: m.start()] for m in _COMMENT.finditer(line) if m[0] == "#"), line)
         line = line.strip()
+        if "\r" in line:
+            column = line.index("\r") + 1
+            message = "carriage return inside a line (old Mac line ends?); use LF or CRLF"
+            raise InputError(source, f"{lineno}:{column}", message)
         if line:
             yield lineno, line
 

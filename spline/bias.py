@@ -60,7 +60,7 @@ def directions(d: Array, m: Array) -> tuple[Array, Array]:
     h = _norm(d)
     # a tangent this short is zero up to rounding (centripetal hairpins give ~1e-16)
     zero = n <= EPS * h
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         e = np.where(zero[:, None], d / h[:, None], m / n[:, None])
     return e, n
 
@@ -68,7 +68,7 @@ def directions(d: Array, m: Array) -> tuple[Array, Array]:
 def _solve(a: Array, b: Array, d: Array) -> tuple[Array, Array, Array]:
     """``x a + y b = d`` by Cramer's rule; ``det`` returned for the caller's test."""
     det = _cross(a, b)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         return _cross(d, b) / det, _cross(a, d) / det, det
 
 
@@ -110,7 +110,7 @@ def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
     a0 = np.where(case_i, x, np.where(reflected, xr, 0.5 * h))
     a1 = np.where(case_i, y, np.where(reflected, yr, 0.5 * h))
     # x and y as multiples of the heuristic's tangents (a = x |m|)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         xs = np.where(n0 > 0, a0 / n0, np.nan)
         ys = np.where(n1 > 0, a1 / n1, np.nan)
     return Magnitudes(e0, e1, a0, a1, case, kind, xs, ys)

@@ -24,6 +24,10 @@ from .errors import SplineError
 
 Array = NDArray[np.float64]
 
+#: Coordinates (and given tangents) must be within +-MAX_COORDINATE: the report
+#: squares cross products of coordinates, which overflows near 1e77.
+MAX_COORDINATE = 1e75
+
 
 @dataclass(frozen=True)
 class Prepared:
@@ -56,6 +60,16 @@ def _check_finite(arr: Array, name: str) -> None:
         raise SplineError(f"`{name}` must be finite, got {float(arr[at])!r}{place}")
 
 
+def _check_range(arr: Array, name: str) -> None:
+    big = np.abs(arr) > MAX_COORDINATE
+    if big.any():
+        at = int(np.argwhere(big)[0][0])
+        value = float(arr[tuple(np.argwhere(big)[0])])
+        raise SplineError(
+            f"`{name}` must be within +-{MAX_COORDINATE:g}, got {value!r} at point {at}"
+        )
+
+
 def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
     """Validate ``points`` ``(n, 2)``; drop the closing and repeated points."""
     p = _float_array(points, "points")
@@ -65,6 +79,7 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
         else:
             raise SplineError(f"`points` must have shape (n, 2), got shape {p.shape}")
     _check_finite(p, "points")
+    _check_range(p, "points")
     n_input = len(p)
     if n_input < 2:
         raise SplineError(f"`points` needs at least 2 points, got {n_input}")
@@ -107,4 +122,5 @@ def per_point_vectors(value: ArrayLike, name: str, prep: Prepared) -> Array:
     if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) not in (prep.n_input, len(prep.index)):
         raise SplineError(f"`{name}` must have shape ({prep.n_input}, 2), got shape {arr.shape}")
     _check_finite(arr, name)
+    _check_range(arr, name)
     return arr[prep.index] if len(arr) == prep.n_input else arr

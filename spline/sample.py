@@ -61,19 +61,20 @@ def positions(segments: Array, index: Index, s: Array) -> Array:
 def checked_curve(segments: ArrayLike) -> Array:
     """The door for polylines: valid segments where segment ``i`` ends at ``i + 1``'s start.
 
-    Ends may differ by rounding (``1e-12`` of the largest coordinate); the
+    Ends may differ by rounding (``1e-12`` of the largest end coordinate); the
     polyline then uses the next segment's start.
 
     >>> checked_curve([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]]).shape
     (2, 4, 2)
     """
     p = checked_segments(segments)
-    gap = np.abs(p[1:, 0] - p[:-1, 3]).max(axis=1, initial=0.0)
-    if len(gap) and gap.max() > 1e-12 * max(float(p.max()), -float(p.min()), 1e-300):
-        i = int(np.argmax(gap))
+    end = p[:-1, 3]
+    jump = np.abs(p[1:, 0] - end)
+    if len(jump) and jump.max() > 1e-12 * max(float(np.abs(end).max()), 1e-300):
+        i = int(np.argmax(jump.max(axis=1)))
         raise SplineError(
             f"`segments` must join up (segment i ends where i + 1 starts), "
-            f"got a gap of {float(gap[i])!r} after segment {i}"
+            f"got a gap of {float(np.hypot(*jump[i]))!r} after segment {i}"
         )
     return p
 

@@ -179,6 +179,9 @@ def test_retraced_stretches_are_overlaps():
     straight = found(spline.build([[0, 0], [1, 0], [2, 0]], tension=7.0))  # turns back twice
     assert straight.overlap
     assert not found(spline.build([[0, 0], [1, 0], [2, 0]])).overlap
+    # a lone segment turning back twice: floating noding fails on this retrace
+    twice = found(spline.build([[0.0, -2.0], [-3.0, 0.0]], tangents="bisector", tension=8.0))
+    assert twice.overlap and len(twice.point) == 0
 
 
 def test_refine_converges_from_a_rough_start():

@@ -331,7 +331,6 @@ def test_build_is_finite_interpolates_and_natural_bias_keeps_directions(
         assert (leaving >= 0).all() and (arriving >= 0).all()
 
 
-@pytest.mark.xfail(strict=True, reason="cli_bugs.md: build returns NaN for coordinates near 1e308")
 @pytest.mark.parametrize("closed", [True, False])
 def test_build_refuses_or_stays_finite_at_the_top_of_the_float_range(closed: bool) -> None:
     big = np.finfo(np.float64).max / 2

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 from fuzz_readers import read_every_way
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from cli.main import cardinal
@@ -53,13 +53,6 @@ def assert_clean(args: Sequence[str], stdin: bytes | None, source: str = "<stdin
         assert len(err) == 1, err
         assert err[0].startswith(f"cardinal: {source}"), err
     return code
-
-
-def known_bug(data: bytes) -> bool:
-    """Inputs that hit a bug already in /tmp/cli_bugs.md; drop this when it is fixed."""
-    bare_cr = re.search(rb'\r(?!\n)[^\n]*"|"[^\n]*\r(?!\n)', data) is not None  # csv.Error
-    huge = re.search(rb"[eE]\+?0*[1-9][0-9]{2,}|[0-9]{100}", data) is not None  # |x| > 1e100
-    return bare_cr or huge
 
 
 # ------------------------------------------------------------------- mutations
@@ -119,7 +112,6 @@ def mutated(draw: st.DrawFn) -> bytes:
 @FAST
 @given(mutated(), st.sampled_from(["path", "check"]))
 def test_mutated_samples_succeed_or_fail_cleanly(data: bytes, command: str) -> None:
-    assume(not known_bug(data))
     assert_clean([command, "-"], data)
 
 
@@ -211,7 +203,6 @@ DOCUMENT = st.one_of(
 def test_generated_tables_succeed_or_fail_cleanly(
     data: bytes, command: str, extra: list[str]
 ) -> None:
-    assume(not known_bug(data))
     assert_clean([command, *extra, "-"], data)
 
 
@@ -226,7 +217,6 @@ def test_generated_json_and_geojson_succeed_or_fail_cleanly(
     doc: object, command: str, fmt: str, ascii_only: bool
 ) -> None:
     data = json.dumps(doc, ensure_ascii=ascii_only).encode("utf-8", "surrogatepass")
-    assume(not known_bug(data))
     assert_clean([command, "--input-format", fmt, "-"], data)
 
 
@@ -245,14 +235,7 @@ def test_truncated_files_fail_cleanly_from_a_file_too(
 # ----------------------------------------------------------------- regressions
 
 # a regression file whose bug is open: its entry in /tmp/cli_bugs.md
-OPEN = {
-    "csv-bare-cr-in-quoted-line.csv": "csv.Error on a bare CR in a line with a quote",
-    "fuzz-a3bd5955-bare-cr.txt": "csv.Error on a bare CR in a line with a quote",
-    "huge-coordinates.csv": "coordinates above 1e100: warnings and a message without the file",
-    "name-lone-surrogate.json": "a lone surrogate in a name cannot be written as UTF-8",
-    "name-nul.json": "a NUL in a name reaches sample's CSV formatter",
-    "subnormal-coordinates.csv": "numpy overflow warnings printed on stderr",
-}
+OPEN: dict[str, str] = {}
 FILES = sorted(p.name for p in REGRESSIONS.iterdir() if p.is_file())
 
 

@@ -75,11 +75,13 @@ class Row:
 def _value(x: float, unit: str) -> str:
     if unit == "MB":
         return f"{x:.0f} MB"
-    return f"{x:.3g} s" if x >= 1e-3 else f"{x * 1e3:.3g} ms"
+    return f"{x:.3g} s" if x >= 1 else f"{x * 1e3:.3g} ms"
 
 
 def _mb(x: float | None) -> str:
-    return "" if x is None or not math.isfinite(x) else f"{x:.0f}"
+    if x is None or not math.isfinite(x):
+        return ""
+    return f"{x:.0f}" if x >= 10 else f"{x:.2g}"
 
 
 def text_table(rows: list[Row]) -> str:
@@ -114,7 +116,8 @@ def write_results(rows: list[Row], machine: dict[str, str], mode: str, folder: P
     data: dict[str, Any] = {"mode": mode, "machine": machine, "rows": []}
     for row in rows:
         item = asdict(row)
-        item.update(ratio=row.ratio, result=row.result or None)
+        finite = math.isfinite(row.ratio)
+        item.update(ratio=row.ratio if finite else None, result=row.result or None)
         data["rows"].append(item)
     (folder / "results.json").write_text(json.dumps(data, indent=1) + "\n")
     (folder / "results.md").write_text(markdown_table(rows, machine, mode))

@@ -1,9 +1,13 @@
 """Timing whole processes: wall time and the peak resident memory of that one child.
 
-``os.wait4`` returns the ``rusage`` of the waited child alone, so each run's
-``ru_maxrss`` is that process's own peak (not a running maximum over all
-children, as ``RUSAGE_CHILDREN`` would be).  Runs of ours and the peer's
-alternate, so a noisy neighbour on a shared machine slows both alike.
+Each command is started by a tiny launcher (``python -I -S``, about 9 MB) that
+spawns it, times it from spawn to exit and reads its ``rusage`` with
+``os.wait4``: the ``ru_maxrss`` of that one child, not a running maximum over
+all children as ``RUSAGE_CHILDREN`` would be.  The launcher is needed because
+Linux carries the spawning process's resident size into the child's
+``ru_maxrss`` (the memory it had at ``exec``); spawned from this numpy-sized
+process every small command would read about 80 MB.  Runs of ours and the
+peer's alternate, so a noisy neighbour on a shared machine slows both alike.
 """
 
 from __future__ import annotations
@@ -13,7 +17,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,21 +46,32 @@ def cardinal(*args: str | Path) -> list[str]:
     return [str(CARDINAL), *map(str, args)]
 
 
+LAUNCHER = """
+import os, sys, time
+start = time.perf_counter()
+pid = os.posix_spawnp(sys.argv[2], sys.argv[2:], os.environ)
+_, status, usage = os.wait4(pid, 0)
+seconds = time.perf_counter() - start
+with open(sys.argv[1], "w") as out:
+    out.write(f"{seconds!r} {usage.ru_maxrss}")
+sys.exit(os.waitstatus_to_exitcode(status))
+"""
+
+
 def run_once(argv: Sequence[str | Path], env: dict[str, str] | None = None) -> tuple[float, float]:
     """Wall seconds and peak MB of one process; raises with its stderr when it fails."""
-    with tempfile.TemporaryFile() as err:
-        start = time.perf_counter()
-        proc = subprocess.Popen(
-            [str(a) for a in argv], stdout=subprocess.DEVNULL, stderr=err, env=env
+    with tempfile.TemporaryDirectory() as folder, tempfile.TemporaryFile() as err:
+        result = Path(folder) / "rusage"
+        launch = [sys.executable, "-I", "-S", "-c", LAUNCHER, result, *argv]
+        done = subprocess.run(
+            [str(a) for a in launch], stdout=subprocess.DEVNULL, stderr=err, env=env
         )
-        _, status, usage = os.wait4(proc.pid, 0)
-        seconds = time.perf_counter() - start
-        proc.returncode = os.waitstatus_to_exitcode(status)
-        if proc.returncode != 0:
+        if done.returncode != 0:
             err.seek(0)
             text = err.read().decode(errors="replace")[-2000:]
-            raise RuntimeError(f"{' '.join(map(str, argv))} exited {proc.returncode}: {text}")
-    return seconds, usage.ru_maxrss / 1024.0  # KiB on Linux
+            raise RuntimeError(f"{' '.join(map(str, argv))} exited {done.returncode}: {text}")
+        seconds, kib = result.read_text().split()
+    return float(seconds), int(kib) / 1024.0
 
 
 def alternate(

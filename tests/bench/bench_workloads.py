@@ -56,8 +56,16 @@ def svg_vs_d3(n: int, repeats: int, largest: int) -> list[Row]:
 
 
 def _segments(svg: Path) -> int:
-    data = svg.read_bytes()
-    return data.count(b"C") + data.count(b"Q")
+    return _count(svg, b"C") + _count(svg, b"Q")
+
+
+def _count(path: Path, byte: bytes) -> int:
+    """Occurrences of one byte, read in chunks (outputs reach hundreds of MB)."""
+    total = 0
+    with open(path, "rb") as data:
+        while chunk := data.read(1 << 24):
+            total += chunk.count(byte)
+    return total
 
 
 def startup(repeats: int) -> list[Row]:
@@ -174,7 +182,7 @@ def sample_csv(n: int, repeats: int) -> list[Row]:
     src, dst = curve_file(n, True), OUT / "sample.csv"
     argv = cardinal("sample", "--closed", "-q", src, "--per-segment", 16, "-o", dst)
     (ours,) = alternate([process(argv)], repeats)
-    lines = dst.read_bytes().count(b"\n")
+    lines = _count(dst, b"\n")
     dst.unlink()
     numbers = 2 * (16 * n + 1)
     budget = Runs([numbers / NUMBER_RATE], [])

@@ -2,7 +2,7 @@
 
 Run ``python tests/bench/run.py`` (``make bench``; about 5 to 10 minutes on 2
 cores) or ``--quick`` (about a minute: sizes up to 1e5, fewer repeats, a
-200-file batch; the targets are then judged at 1e5).  Nothing here is
+100-file batch; the targets are then judged at 1e5).  Nothing here is
 collected by pytest: absolute times on a shared machine mean little, so the
 targets are ratios against peers run in the same session, and no test
 asserts a time.
@@ -99,7 +99,7 @@ def main() -> None:
     quick = parser.parse_args().quick
     started = time.perf_counter()
     sizes: list[int] = [10**3, 10**4, 10**5] if quick else [10**3, 10**4, 10**5, 10**6]
-    count, separate = (200, 20) if quick else (1000, 100)
+    count, separate = (100, 10) if quick else (1000, 100)
     largest = sizes[-1]
     ensure_peers()
     say("writing inputs (once) under build/bench/")
