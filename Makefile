@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup rsvg test lint demo bench fuzz figures clean
+.PHONY: help setup rsvg test lint demo fuzz clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -45,6 +45,13 @@ build/%.svg: samples/% $(STAMP)
 build/%.check.txt: samples/% $(STAMP)
 	@mkdir -p build
 	$(CARDINAL) check $< -o $@
+
+FUZZ_TIME ?= 120
+fuzz: $(STAMP) ## fuzz the readers with atheris for FUZZ_TIME seconds (not part of make test)
+	$(PY) -m pip install -q atheris==3.0.0
+	@mkdir -p build/fuzz-corpus build/fuzz-crashes
+	$(PY) tests/fuzz_readers.py -max_total_time=$(FUZZ_TIME) -timeout=20 -rss_limit_mb=3072 \
+	  -artifact_prefix=build/fuzz-crashes/ build/fuzz-corpus samples tests/regressions
 
 clean: ## remove build outputs (keeps .venv)
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache .hypothesis

@@ -17,16 +17,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from .points import Array
 
-# rows: a0, a1, a2, a3 as combinations of p0, c1, c2, p1
-_POWER = np.array(
-    [[1.0, 0.0, 0.0, 0.0], [-3.0, 3.0, 0.0, 0.0], [3.0, -6.0, 3.0, 0.0], [-1.0, 3.0, -3.0, 1.0]]
-)
-
 
 def power(seg: Array) -> Array:
     """Power-basis coefficients ``(k, 4, 2)``: ``B(s) = sum_j a_j s^j``."""
-    a: Array = np.einsum("ij,kjd->kid", _POWER, seg)
-    return a
+    p0, c1, c2, p1 = seg[:, 0], seg[:, 1], seg[:, 2], seg[:, 3]
+    # plain arithmetic: einsum over (k, 4, 2) is several times slower
+    return np.stack([p0, 3.0 * (c1 - p0), 3.0 * (p0 - 2.0 * c1 + c2), p1 - p0 + 3.0 * (c1 - c2)], 1)
 
 
 def _basis(s: Array, order: int) -> Array:
@@ -43,14 +39,14 @@ def _basis(s: Array, order: int) -> Array:
 
 
 def _eval(seg: Array, s: ArrayLike, order: int, index: ArrayLike | None) -> Array:
-    a = power(seg)
     basis = _basis(np.asarray(s, dtype=np.float64), order)
     out: Array
     if index is None:
-        out = np.einsum("mj,kjd->kmd", basis, a)
+        out = np.einsum("mj,kjd->kmd", basis, power(seg))
     else:
         idx: NDArray[np.intp] = np.asarray(index, dtype=np.intp)
-        out = np.einsum("qj,qjd->qd", basis, a[idx])
+        a = power(seg[idx])  # only the segments asked for
+        out = (basis[:, :, None] * a).sum(axis=1)
     return out
 
 

@@ -111,8 +111,8 @@ def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
     a1 = np.where(case_i, y, np.where(reflected, yr, 0.5 * h))
     # x and y as multiples of the heuristic's tangents (a = x |m|)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        xs = np.where(n0 > 0, a0 / n0, np.nan)
-        ys = np.where(n1 > 0, a1 / n1, np.nan)
+        xs = np.where(n0 > EPS * h, a0 / n0, np.nan)
+        ys = np.where(n1 > EPS * h, a1 / n1, np.nan)
     return Magnitudes(e0, e1, a0, a1, case, kind, xs, ys)
 
 

@@ -21,7 +21,9 @@ convex).  So the curve is convex when:
   within ``TOTAL``.  Equal signs alone would pass a pentagram (``4 pi``).
 
 A zero speed at a segment's end (tension 0) is no cusp: the direction there
-is that of the first control point apart from the end one.
+is that of the first control point apart from the end one.  A chord joint
+turning by ``pi`` (the chord along an end tangent) takes the curve's sign, so
+a straight open curve is convex (a segment is a convex set).
 """
 
 from __future__ import annotations
@@ -39,8 +41,8 @@ APART = 1e-12
 Directions = tuple[Array, Array, Array, Array]  # leaving x, y; arriving x, y
 
 
-def _directions(sh: Shape) -> Directions:
-    """Unit directions leaving and arriving, as component rows ``(k,)``: lx, ly, rx, ry."""
+def _arms(sh: Shape) -> list[Array]:
+    """Vectors leaving and arriving (unnormalised) and their lengths: ``[ux, uy, n] * 2``."""
     x, y = sh.x, sh.y
     size = np.zeros_like(x[0])
     for j in (1, 2, 3):
@@ -53,10 +55,35 @@ def _directions(sh: Shape) -> Directions:
             vx, vy = x[j] - x[end], y[j] - y[end]
             far = np.maximum(np.abs(vx), np.abs(vy)) > APART * size
             ux, uy = np.where(far, vx, ux), np.where(far, vy, uy)
-        n = np.hypot(ux, uy) * (1.0 if end == 0 else -1.0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out += [ux / n, uy / n]
-    return out[0], out[1], out[2], out[3]
+        out += [ux, uy, np.hypot(ux, uy)]
+    return out
+
+
+def direction_rows(sh: Shape) -> Directions:
+    """Unit directions leaving and arriving (:func:`end_directions`) as rows ``(k,)``."""
+    lx, ly, ln, rx, ry, rn = _arms(sh)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return lx / ln, ly / ln, rx / -rn, ry / -rn
+
+
+def joint_slack(sh: Shape, closed: bool, meet: bool = False) -> tuple[Array, Array]:
+    """Per joint, the turning that rounding alone can make: ``(inner, chord)`` as :func:`_joints`.
+
+    Coordinates of size ``X`` carry an absolute rounding of ``eps X``; on a
+    control arm of length ``a`` that turns a direction by about ``2 eps X / a``.
+    Without it an offset of 1e8 makes tangent-continuous joints turn both ways.
+    ``meet``: an open curve whose ends meet has one chord joint, end to start.
+    """
+    _, _, left, _, _, right = _arms(sh)
+    grain = 8.0 * np.finfo(np.float64).eps * max(np.abs(sh.x).max(), np.abs(sh.y).max())
+    with np.errstate(divide="ignore"):
+        if closed:
+            return ANGLE + grain / np.minimum(right, np.roll(left, -1)), np.zeros(0)
+        inner = ANGLE + grain / np.minimum(right[:-1], left[1:])
+        h = np.hypot(sh.x[0, 0] - sh.x[3, -1], sh.y[0, 0] - sh.y[3, -1])
+        arms = [min(right[-1], left[0])] if meet else [min(right[-1], h), min(h, left[0])]
+        chord = ANGLE + grain / np.array(arms)
+    return inner, chord
 
 
 def end_directions(segments: Array | Shape) -> Array:
@@ -70,11 +97,12 @@ def end_directions(segments: Array | Shape) -> Array:
     >>> end_directions(seg).round(6).tolist()
     [[[0.707107, 0.707107], [0.707107, 0.707107]]]
     """
-    lx, ly, rx, ry = _directions(as_shape(segments))
+    lx, ly, rx, ry = direction_rows(as_shape(segments))
     return np.stack([np.stack([lx, ly], axis=-1), np.stack([rx, ry], axis=-1)], axis=1)
 
 
-def _angles(ux: Array, uy: Array, vx: Array, vy: Array) -> Array:
+def angles_xy(ux: Array, uy: Array, vx: Array, vy: Array) -> Array:
+    """:func:`angles` from component arrays."""
     out: Array = np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
     return out
 
@@ -85,7 +113,7 @@ def angles(u: Array, v: Array) -> Array:
     >>> angles(np.array([[1.0, 0.0]]), np.array([[0.0, 2.0]])).tolist() == [np.pi / 2]
     True
     """
-    return _angles(u[:, 0], u[:, 1], v[:, 0], v[:, 1])
+    return angles_xy(u[:, 0], u[:, 1], v[:, 0], v[:, 1])
 
 
 def curvature_signs(segments: Array | Shape) -> NDArray[np.int8]:
@@ -116,11 +144,11 @@ def segment_turning(segments: Array | Shape) -> Array:
     1.0
     """
     sh = as_shape(segments)
-    return _turning(sh, _directions(sh))
+    return _turning(sh, direction_rows(sh))
 
 
 def _turning(sh: Shape, dirs: Directions) -> Array:
-    phi = _angles(*dirs)
+    phi = angles_xy(*dirs)
     sigma = curvature_signs(sh)
     wrong = (sigma != 0) & (np.sign(phi) != sigma)
     out: Array = np.where(wrong, phi + 2.0 * np.pi * sigma, phi)
@@ -139,21 +167,21 @@ def joint_turning(segments: Array | Shape, closed: bool) -> tuple[Array, Array]:
     ([0.5], [0.75, 0.75])
     """
     sh = as_shape(segments)
-    return _joints(sh, _directions(sh), closed)
+    return _joints(sh, direction_rows(sh), closed)
 
 
 def _joints(sh: Shape, dirs: Directions, closed: bool) -> tuple[Array, Array]:
     lx, ly, rx, ry = dirs
     if closed:
-        return _angles(rx, ry, np.roll(lx, -1), np.roll(ly, -1)), np.zeros(0)
-    inner = _angles(rx[:-1], ry[:-1], lx[1:], ly[1:])
+        return angles_xy(rx, ry, np.roll(lx, -1), np.roll(ly, -1)), np.zeros(0)
+    inner = angles_xy(rx[:-1], ry[:-1], lx[1:], ly[1:])
     dx, dy = sh.x[0, 0] - sh.x[3, -1], sh.y[0, 0] - sh.y[3, -1]
     size = max(np.ptp(sh.x), np.ptp(sh.y))
     if max(abs(dx), abs(dy)) <= APART * size:
-        return inner, _angles(rx[-1:], ry[-1:], lx[:1], ly[:1])
+        return inner, angles_xy(rx[-1:], ry[-1:], lx[:1], ly[:1])
     h = np.hypot(dx, dy)
     ux, uy = np.array([dx / h]), np.array([dy / h])
-    chord = [_angles(rx[-1:], ry[-1:], ux, uy), _angles(ux, uy, lx[:1], ly[:1])]
+    chord = [angles_xy(rx[-1:], ry[-1:], ux, uy), angles_xy(ux, uy, lx[:1], ly[:1])]
     return inner, np.concatenate(chord)
 
 
@@ -176,17 +204,18 @@ def convex(
     bends, stops = special_points(sh) if special is None else special
     if len(bends.segment) or len(stops.segment):
         return False
-    dirs = _directions(sh)
+    dirs = direction_rows(sh)
     theta = _turning(sh, dirs)
     inner, chord = _joints(sh, dirs, closed)
     if (np.abs(inner) > np.pi - ANGLE).any():
         return False
+    slack_inner, slack_chord = joint_slack(sh, closed, meet=len(chord) == 1)
     flat = np.abs(chord) > np.pi - ANGLE
     signs = np.concatenate(
         [
             curvature_signs(sh),
-            np.sign(inner[np.abs(inner) > ANGLE]),
-            np.sign(chord[~flat & (np.abs(chord) > ANGLE)]),
+            np.sign(inner[np.abs(inner) > slack_inner]),
+            np.sign(chord[~flat & (np.abs(chord) > slack_chord)]),
         ]
     )
     if (signs > 0).any() and (signs < 0).any():

@@ -16,10 +16,11 @@ Method:
    of the ring);
 3. only when it is not simple, ``shapely.node`` gives the crossing points of
    the polyline (if floating noding fails, as it can on overlaps, a union
-   snap-rounded to a grid of ``1e-10 E`` does); the polyline edges through each (within ``1e-9 E``) pair
-   up, and every pair of non-adjacent edges starts Newton's method on
-   ``B_i(s) - B_j(u) = 0`` (vectorised; a branch leaving its segment moves to
-   the next one), accepted at a residual below ``RESIDUAL * E``.
+   snap-rounded to a grid of ``1e-10 E`` does); the polyline edges through
+   each (within ``1e-9 E``) pair up, and every pair of non-adjacent edges
+   starts Newton's method on ``B_i(s) - B_j(u) = 0`` (vectorised; a branch
+   leaving its segment moves to the next one), accepted at a residual below
+   ``RESIDUAL * E``.
 
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
@@ -32,12 +33,14 @@ closer than ``MERGE * E`` merge (a triple point is one point).
 Limits: a loop through a joint is found when the flattening crosses itself
 too: measured on a cusp loop cut in two, loops wider than ``2.2 tol`` were
 found, those of ``1.1`` to ``1.6 tol`` missed or found by where the cut fell.
-Loops inside a segment are found at any size.  A tangential touch is found when the flattening
-touches or crosses there (Newton then converges linearly, to the same
-residual); a near miss closer than ``tol`` whose flattening crosses is
-rejected by Newton.  An overlap (a stretch traced twice: a straight segment
-turning back, or collinear pieces) gives ``overlap=True`` and no points.  An
-open curve whose end returns to its start (within ``1e-9 E``) touches
+Loops inside a segment are found at any size.  A tangential touch is found
+when the flattening touches or crosses there (Newton then converges
+linearly); a near miss closer than ``tol`` whose flattening crosses is
+rejected by Newton.  A crossing at a grazing angle ``a`` is placed only to
+about ``RESIDUAL * E / a`` along the branches.  An overlap (a stretch traced
+twice: a straight segment turning back, collinear pieces, branches meeting
+with the same tangent and curvature) gives ``overlap=True`` and no points.
+An open curve whose end returns to its start (within ``1e-9 E``) touches
 itself there.
 """
 

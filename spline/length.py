@@ -1,7 +1,7 @@
 """Arc length of Bezier segments and its inverse, cusps included.
 
 Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``s`` the segment
-parameter, ``h`` the hodograph: ``B'(s)`` is the quadratic Bezier over
+parameter, ``v`` the hodograph (velocity): ``B'(s)`` is the quadratic Bezier over
 ``3 (c1 - p0), 3 (c2 - c1), 3 (p1 - c2)``, stored as rows
 ``x0, x1, x2, y0, y1, y2`` ``(6, k)``, each segment's scaled by a power of two
 to a maximum in [1/2, 1) (exact; no overflow or underflow in the squares).
@@ -12,10 +12,10 @@ Method.  With ``q = B'_x + i B'_y`` a complex quadratic, the speed is
 roots ``r`` of ``q`` (a cusp when ``r`` is real) and their conjugates.
 Gauss-Legendre with 16 nodes on a piece converges like ``rho^-32``, ``rho``
 the Bernstein ellipse of the piece through the nearest root.  A root with
-``rho < 3`` on [0, 1] gets breakpoints ``c`` and ``c +- d 4^j``, with
-``c = clip(Re r, 0, 1)`` and ``d = |r - c|``, so every piece keeps
-``rho >= 3`` (error about 1e-15); for ``d < 1e-7`` the split at ``c`` alone
-leaves an error ``O(d^2 log d)``, below 1e-13.
+``rho < 3`` on [0, 1] gets breakpoints ``c`` and ``c +- e 4^j``, with
+``c = clip(Re r, 0, 1)`` and ``e = |r - c|``, so every piece keeps
+``rho >= 3`` (error about 1e-15); for ``e < 1e-7`` the split at ``c`` alone
+leaves an error ``O(e^2 log e)``, below 1e-13.
 """
 
 from __future__ import annotations
@@ -49,11 +49,11 @@ class ArcTable(NamedTuple):
 
     Piece ``j`` is ``[lo[j], hi[j]]`` of segment ``owner[j]``, of length
     ``piece[j]``; segment ``i`` owns pieces ``first[i]:first[i+1]`` and has
-    length ``segment[i]``; ``cum`` ``(k+1,)`` runs over segments.  ``h`` is
+    length ``segment[i]``; ``cum`` ``(k+1,)`` runs over segments.  ``v`` is
     the hodograph of segment ``i`` times ``2^-scale[i]``.
     """
 
-    h: Array
+    v: Array
     scale: Index
     owner: Index
     lo: Array
@@ -83,9 +83,9 @@ def checked_segments(segments: ArrayLike) -> Array:
     return np.ascontiguousarray(p)
 
 
-def _roots(h: Array) -> NDArray[np.complex128]:
+def _roots(v: Array) -> NDArray[np.complex128]:
     """Roots ``(2, k)`` of ``q = a s^2 + b s + c``, cancellation-free; inf/NaN if absent."""
-    z0, z1, z2 = h[0] + 1j * h[3], h[1] + 1j * h[4], h[2] + 1j * h[5]
+    z0, z1, z2 = v[0] + 1j * v[3], v[1] + 1j * v[4], v[2] + 1j * v[5]
     a, b, c = z0 - 2.0 * z1 + z2, 2.0 * (z1 - z0), z0
     with np.errstate(all="ignore"):
         sq = np.sqrt(b * b - 4.0 * a * c)
@@ -103,30 +103,30 @@ def _rho(r: NDArray[np.complex128]) -> Array:
     return rho
 
 
-def _suspects(h: Array) -> Index:
+def _suspects(v: Array) -> Index:
     """Segments whose ``q`` may vanish inside the ``rho = 3`` ellipse.
 
     ``|q(z)| >= |q(1/2)| - |q'(1/2)| R - |a| R^2`` with ``R`` the ellipse's
     reach from ``1/2``: a positive bound rules out a root, in real arithmetic.
     """
-    x, y = h[:3], h[3:]
+    x, y = v[:3], v[3:]
     mid = np.hypot(x[0] + 2.0 * x[1] + x[2], y[0] + 2.0 * y[1] + y[2]) / 4.0
     slope = np.hypot(x[2] - x[0], y[2] - y[0])
     bend = np.hypot(x[0] - 2.0 * x[1] + x[2], y[0] - 2.0 * y[1] + y[2])
     return np.flatnonzero(mid <= 1.01 * (slope * _REACH + bend * _REACH**2))
 
 
-def _cuts(h: Array) -> tuple[Index, Array]:
+def _cuts(v: Array) -> tuple[Index, Array]:
     """Interior breakpoints ``(owner, s)``, sorted by owner then ``s``, no repeats."""
-    suspect = _suspects(h)
-    r = _roots(h[:, suspect]).ravel()
+    suspect = _suspects(v)
+    r = _roots(v[:, suspect]).ravel()
     owner = np.tile(suspect, 2)
     near = _rho(r) < RHO_MIN
     owner, r = owner[near], r[near]
     c = np.clip(r.real, 0.0, 1.0)
-    d = np.abs(r - c)
-    graded = d >= D_NEGLECT
-    steps = (d[graded, None] * _LEVELS).ravel()
+    gap = np.abs(r - c)
+    graded = gap >= D_NEGLECT
+    steps = (gap[graded, None] * _LEVELS).ravel()
     cg = np.repeat(c[graded], len(_LEVELS))
     og = np.repeat(owner[graded], len(_LEVELS))
     cuts = np.concatenate([c, cg + steps, cg - steps])
@@ -139,17 +139,17 @@ def _cuts(h: Array) -> tuple[Index, Array]:
     return key >> 40, (key & (_GRID - 1)) / _GRID
 
 
-def blossoms(h: Array, owner: Index, a: Array, b: Array) -> Array:
+def blossoms(v: Array, owner: Index, a: Array, b: Array) -> Array:
     """Hodograph rows ``(6, q)`` of segment ``owner`` restricted to ``[a, b]``.
 
     They are the blossoms ``B'(a, a), B'(a, b), B'(b, b)`` of the quadratic
     ``B'``: on ``[a, b]``, ``B'(a + (b - a) u)`` is the Bezier over them in ``u``.
 
-    >>> h = np.array([[3.0], [0.0], [-3.0], [0.0], [3.0], [0.0]])
-    >>> blossoms(h, np.array([0]), np.array([0.0]), np.array([0.5])).ravel().tolist()
+    >>> v = np.array([[3.0], [0.0], [-3.0], [0.0], [3.0], [0.0]])
+    >>> blossoms(v, np.array([0]), np.array([0.0]), np.array([0.5])).ravel().tolist()
     [3.0, 1.5, 0.0, 0.0, 1.5, 1.5]
     """
-    g = h[:, owner]
+    g = v[:, owner]
     ua, ub = 1.0 - a, 1.0 - b
     w = [(ua * ua, 2.0 * ua * a, a * a), (ua * ub, ua * b + a * ub, a * b)]
     w.append((ub * ub, 2.0 * ub * b, b * b))
@@ -176,19 +176,19 @@ def speed_integrals(e: Array) -> Array:
     return out
 
 
-def integrals(h: Array, owner: Index, a: Array, b: Array) -> tuple[Array, Array]:
+def integrals(v: Array, owner: Index, a: Array, b: Array) -> tuple[Array, Array]:
     """``int_a^b |B'(s)| ds`` and the end speed ``|B'(b)|``, both ``(q,)`` (trusted input).
 
     Blocks of columns keep the temporaries in cache.
 
-    >>> h = np.array([[3.0], [3.0], [3.0], [0.0], [0.0], [0.0]])  # x = 3 s
-    >>> [x.tolist() for x in integrals(h, np.array([0]), np.array([0.5]), np.array([1.0]))]
+    >>> v = np.array([[3.0], [3.0], [3.0], [0.0], [0.0], [0.0]])  # x = 3 s
+    >>> [x.tolist() for x in integrals(v, np.array([0]), np.array([0.5]), np.array([1.0]))]
     [[1.5], [3.0]]
     """
     out, end = np.empty(len(a)), np.empty(len(a))
     for i in range(0, len(a), _BLOCK):
         j = slice(i, i + _BLOCK)
-        e = blossoms(h, owner[j], a[j], b[j])
+        e = blossoms(v, owner[j], a[j], b[j])
         out[j] = (b[j] - a[j]) * speed_integrals(e)
         end[j] = np.hypot(e[2], e[5])
     return out, end
@@ -206,10 +206,10 @@ def arc_table(segments: ArrayLike) -> ArcTable:
 def tabulate(p: Array) -> ArcTable:
     """Kernel of :func:`arc_table` for validated segments ``(k, 4, 2)``."""
     k = len(p)
-    h = 3.0 * np.diff(p, axis=1).transpose(2, 1, 0).reshape(6, k)
-    scale = np.frexp(np.abs(h).max(axis=0))[1].astype(np.intp)
-    h = np.ascontiguousarray(np.ldexp(h, -scale))
-    who, cuts = _cuts(h)
+    v = 3.0 * np.diff(p, axis=1).transpose(2, 1, 0).reshape(6, k)
+    scale = np.frexp(np.abs(v).max(axis=0))[1].astype(np.intp)
+    v = np.ascontiguousarray(np.ldexp(v, -scale))
+    who, cuts = _cuts(v)
     count = np.bincount(who, minlength=k)
     first = np.zeros(k + 1, dtype=np.intp)
     np.cumsum(count + 1, out=first[1:])
@@ -218,10 +218,10 @@ def tabulate(p: Array) -> ArcTable:
     cut_first = np.cumsum(count) - count
     at = first[who] + np.arange(len(cuts)) - cut_first[who]
     hi[at], lo[at + 1] = cuts, cuts
-    piece = np.ldexp(integrals(h, owner, lo, hi)[0], scale[owner])
+    piece = np.ldexp(integrals(v, owner, lo, hi)[0], scale[owner])
     seg = np.add.reduceat(piece, first[:-1])
     cum = np.concatenate([[0.0], np.cumsum(seg)])
-    return ArcTable(h, scale, owner, lo, hi, first, piece, seg, cum)
+    return ArcTable(v, scale, owner, lo, hi, first, piece, seg, cum)
 
 
 def segment_lengths(segments: ArrayLike) -> Array:
@@ -300,17 +300,17 @@ def _newton(table: ArcTable, p: Index, r: Array) -> Array:
     unit = -table.scale[owner]  # work in the scaled hodograph's units
     piece, r = np.ldexp(table.piece[p], unit), np.ldexp(r, unit)
     lo, hi = a.copy(), table.hi[p].copy()
-    s = lo + (hi - lo) * _guess(table.h, owner, lo, hi, r, piece)
+    s = lo + (hi - lo) * _guess(table.v, owner, lo, hi, r, piece)
     tol = 1e-15 * np.ldexp(table.segment[owner], unit)
     live = np.flatnonzero(piece > 0)
     for _ in range(_ROUNDS):
         sl, al = s[live], a[live]
-        part, v = integrals(table.h, owner[live], al, sl)
+        part, speed = integrals(table.v, owner[live], al, sl)
         f = part - r[live]
         lo[live] = np.where(f <= 0, sl, lo[live])
         hi[live] = np.where(f >= 0, sl, hi[live])
         with np.errstate(all="ignore"):
-            step = sl - f / v
+            step = sl - f / speed
         inside = (step > lo[live]) & (step < hi[live])
         going = (np.abs(f) > tol[live]) & (hi[live] - lo[live] > 1e-16)
         s[live] = np.where(going, np.where(inside, step, 0.5 * (lo[live] + hi[live])), sl)
@@ -320,22 +320,14 @@ def _newton(table: ArcTable, p: Index, r: Array) -> Array:
     return s
 
 
-def _guess(h: Array, owner: Index, a: Array, b: Array, r: Array, piece: Array) -> Array:
+def _guess(v: Array, owner: Index, a: Array, b: Array, r: Array, piece: Array) -> Array:
     """Fraction of ``[a, b]`` where the length ``r`` of ``piece`` is reached, speed linear.
 
     With end speeds ``va``, ``vb`` and ``f = r / piece``: the root of
     ``(vb - va) x^2 / 2 + va x = f (va + vb) / 2``, cancellation-free.
     """
-    va, vb = _speed(h, owner, a), _speed(h, owner, b)
+    va, vb = (np.hypot(*blossoms(v, owner, x, x)[[2, 5]]) for x in (a, b))
     with np.errstate(all="ignore"):
         f = np.where(piece > 0, r / piece, 0.0)
         x = f * (va + vb) / (va + np.sqrt((1.0 - f) * va * va + f * vb * vb))
     return np.where(np.isfinite(x), np.clip(x, 0.0, 1.0), f)
-
-
-def _speed(h: Array, owner: Index, s: Array) -> Array:
-    """``|B'(s)|`` ``(q,)`` of segment ``owner`` at ``s``."""
-    g, u = h[:, owner], 1.0 - s
-    w0, w1, w2 = u * u, 2.0 * u * s, s * s
-    speed: Array = np.hypot(w0 * g[0] + w1 * g[1] + w2 * g[2], w0 * g[3] + w1 * g[4] + w2 * g[5])
-    return speed

@@ -9,7 +9,8 @@ Area: Green's theorem, ``A = 1/2 sum_i int x dy - y dx``, which for a cubic is
 ``(6 c01 + 3 c02 + c03 + 3 c12 + 3 c13 + 6 c23) / 20`` in the cross products
 ``c_ab = cross(P_a, P_b)`` of its control points.  They are taken relative to
 ``segments[0, 0]``: a translation then changes nothing but rounding.  The
-area is signed (positive counter-clockwise).
+area is signed (positive counter-clockwise; for a self-crossing curve the
+integral of the winding number).
 
 Containment (closed curves): is every vertex and edge of the control polygon
 in the closed region bounded by the curve, within ``CONTAIN`` times the
@@ -35,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .convexity import angles, end_directions
+from .convexity import angles, angles_xy, direction_rows
 from .crossings import region_covers
 from .inflection import Shape, as_shape, quadratic_roots, shape_of
 from .points import Array
@@ -138,18 +139,18 @@ def _sectors(sh: Shape, polygon: Array, sign: float) -> NDArray[np.bool_]:
     leaving the vertex: the next edge, then the previous one, must come no
     later than the tangent arriving, reversed.
     """
-    m = end_directions(sh)
-    leave, back = m[:, 0], -np.roll(m[:, 1], 1, axis=0)
+    lx, ly, rx, ry = direction_rows(sh)
+    bx, by = -np.roll(rx, 1), -np.roll(ry, 1)
     nxt, prev = np.roll(polygon, -1, axis=0) - polygon, np.roll(polygon, 1, axis=0) - polygon
     tol = 1e-9
 
-    def around(v: Array) -> Array:
-        a = np.mod(sign * angles(leave, v), 2.0 * np.pi)
+    def around(vx: Array, vy: Array) -> Array:
+        a = np.mod(sign * angles_xy(lx, ly, vx, vy), 2.0 * np.pi)
         out: Array = np.where(a > 2.0 * np.pi - tol, a - 2.0 * np.pi, a)
         return out
 
-    a_next, a_prev, a_back = around(nxt), around(prev), around(back)
-    ok: NDArray[np.bool_] = (a_next <= a_prev + tol) & (a_prev <= a_back + tol)
+    a_next, a_prev = around(nxt[:, 0], nxt[:, 1]), around(prev[:, 0], prev[:, 1])
+    ok: NDArray[np.bool_] = (a_next <= a_prev + tol) & (a_prev <= around(bx, by) + tol)
     return ok
 
 

@@ -7,7 +7,9 @@ curve's extent (bounding box diagonal).
 Everything is computed on the exact Bezier segments; only the search for
 self-intersections flattens the curve, by default within ``1e-6 E``
 (``DEFAULT_TOLERANCE``), before refining them on the segments.  The area is
-the absolute value of the signed area; ``orientation`` gives its sign.  The
+the absolute value of the signed area (for a self-crossing curve the integral
+of the winding number: a figure eight's two lobes cancel); ``orientation``
+gives its sign.  The
 report holds Python floats, ints, bools, strings, tuples, lists, dicts and
 None only.
 """
@@ -95,10 +97,10 @@ def _points(found: Located) -> list[PointInfo]:
 
 
 def _maybe(values: np.ndarray) -> list[float | None]:
-    """The values as floats, None where NaN."""
+    """The values as floats, None where not finite (JSON has no NaN or inf)."""
     out: list[float | None] = values.tolist()
-    if np.isnan(values).any():
-        out = [None if v != v else v for v in out]
+    if not np.isfinite(values).all():
+        out = [v if v is not None and np.isfinite(v) else None for v in out]
     return out
 
 

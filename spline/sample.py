@@ -22,7 +22,7 @@ from .length import checked_segments, locate, tabulate
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
 
-MAX_POINTS = 10**8  # refuse larger polylines rather than exhaust memory
+MAX_POINTS = 2 * 10**7  # about 3.5 GB at the peak of `cardinal sample`: refuse more
 
 
 class Polyline(NamedTuple):
@@ -141,25 +141,29 @@ def by_spacing(segments: ArrayLike, spacing: float) -> Polyline:
     >>> by_spacing(seg, 1.25).points[:, 0].round(12).tolist()
     [0.0, 1.25, 2.5, 3.0]
     """
-    d = _positive(spacing, "spacing")
+    step = _positive(spacing, "spacing")
     p = checked_curve(segments)
     table = tabulate(p)
     total = float(table.cum[-1])
-    count = max(int(np.ceil((total - 1e-9 * d) / d)), 1)
-    _count(count + 1, "spacing")
-    index, s = locate(table, np.minimum(d * np.arange(count), total))
+    ratio = (total - 1e-9 * step) / step
+    if not ratio < MAX_POINTS:
+        raise SplineError(
+            f"`spacing` {step!r} asks for {ratio:.3g} points, more than the limit {MAX_POINTS}"
+        )
+    count = max(int(np.ceil(ratio)), 1)
+    index, s = locate(table, np.minimum(step * np.arange(count), total))
     index[0], s[0] = 0, 0.0
     return _ended(p, index, s)
 
 
-def pieces(segments: Array, tol: float) -> Array:
+def piece_counts(segments: Array, tol: float) -> Array:
     """Uniform pieces per segment ``(k,)`` for a chord distance ``<= tol`` (trusted).
 
     On a piece of parameter length ``1/m`` the curve leaves its chord by at
     most ``max|B''| / (8 m^2)``; ``B''`` is linear, so its maximum is at an
     end: ``6 |p0 - 2 c1 + c2|`` or ``6 |c1 - 2 c2 + p1|``.
 
-    >>> pieces(np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float), 0.01).tolist()
+    >>> piece_counts(np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float), 0.01).tolist()
     [9.0]
     """
     a = segments[:, 0] - 2.0 * segments[:, 1] + segments[:, 2]
@@ -174,7 +178,7 @@ def flatten(segments: ArrayLike, tolerance: float) -> Polyline:
     """Adaptive polyline within ``tolerance`` of the exact curve (guaranteed).
 
     Segment ``i`` gets ``m_i = ceil(sqrt(max|B_i''| / (8 tol)))`` uniform
-    pieces (:func:`pieces`), so the count grows like ``tol^(-1/2)``.  The
+    pieces (:func:`piece_counts`), so the count grows like ``tol^(-1/2)``.  The
     bound holds both ways (curve to polyline and back), up to rounding of
     the coordinates.
 
@@ -184,7 +188,7 @@ def flatten(segments: ArrayLike, tolerance: float) -> Polyline:
     """
     tol = _positive(tolerance, "tolerance")
     p = checked_curve(segments)
-    m = pieces(p, tol)
+    m = piece_counts(p, tol)
     total = float(np.sum(m))
     if not total + 1 <= MAX_POINTS:
         raise SplineError(

@@ -178,7 +178,6 @@ def test_scaled_coordinates_scale_the_report_and_the_path(name: str, scale: floa
 # -------------------------------------------------------------------- offset
 
 OFFSET = np.array([1e8, -3e7])
-OPEN_CONVEXITY = "cli_bugs.md: convexity changes with a 1e8 offset (joint angles of ~1e-8)"
 
 
 def shifted(name: str) -> tuple[np.ndarray, np.ndarray, str]:
@@ -214,15 +213,7 @@ def test_an_offset_of_1e8_moves_neither_the_shape_nor_the_numbers(name: str) -> 
     np.testing.assert_allclose(seg_far, path(p, flag, "--precision", "7"), atol=1e-7 + 8 * EPS * o)
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=OPEN_CONVEXITY))
-        if n in ("hexagon", "ring")
-        else n
-        for n in sorted(SHAPES)
-    ],
-)
+@pytest.mark.parametrize("name", sorted(SHAPES))
 def test_an_offset_of_1e8_keeps_every_property_of_the_report(name: str) -> None:
     q, p, flag = shifted(name)
     assert counts(report(q, flag)) == counts(report(p, flag))

@@ -235,7 +235,8 @@ def test_truncated_files_fail_cleanly_from_a_file_too(
 # ----------------------------------------------------------------- regressions
 
 # a regression file whose bug is open: its entry in /tmp/cli_bugs.md
-OPEN: dict[str, str] = {}
+OPEN: dict[str, str] = {
+}
 FILES = sorted(p.name for p in REGRESSIONS.iterdir() if p.is_file())
 
 

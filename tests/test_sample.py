@@ -251,6 +251,8 @@ def test_absurd_requests_are_refused():
         S.per_segment(LINE, 10**9)
     with pytest.raises(spline.SplineError, match="limit"):
         S.by_spacing(LINE, 1e-8)
+    with pytest.raises(spline.SplineError, match="limit"):
+        S.by_spacing(LINE, 5e-324)
 
 
 def test_segments_must_join_up():
