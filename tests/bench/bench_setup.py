@@ -23,7 +23,8 @@ import numpy as np
 
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parents[1]
-BUILD = ROOT / "build" / "bench"
+DEFAULT_FOLDER = ROOT / "build" / "bench"
+_FOLDER = [DEFAULT_FOLDER]  # where inputs, outputs and results go (run.py --folder)
 SEED = 6
 INPUTS_VERSION = 1  # bump when the generator changes, so stale inputs are rebuilt
 SMALL_POINTS = 50
@@ -68,23 +69,39 @@ def write_csv(path: Path, p: np.ndarray) -> None:
         np.savetxt(out, p, fmt="%.9f", delimiter=",")
 
 
+def folder() -> Path:
+    """The benchmark's folder: ``build/bench`` unless ``use_folder`` chose another."""
+    return _FOLDER[0]
+
+
+def use_folder(path: Path) -> None:
+    _FOLDER[0] = path.resolve()
+
+
+def out_folder() -> Path:
+    """Where the commands write (made again when missing: the checkout is shared)."""
+    path = folder() / "out"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 def curve_file(n: int, closed: bool) -> Path:
-    return BUILD / f"{'closed' if closed else 'open'}-{n}.csv"
+    return folder() / f"{'closed' if closed else 'open'}-{n}.csv"
 
 
 def small_files(count: int) -> list[Path]:
-    return [BUILD / "small" / f"small-{i:04d}.csv" for i in range(count)]
+    return [folder() / "small" / f"small-{i:04d}.csv" for i in range(count)]
 
 
 def ensure_inputs(sizes: list[int], small: int) -> None:
     """Write the inputs once per generator version (fixed seeds, so always the same)."""
-    stamp = BUILD / "inputs.json"
+    stamp = folder() / "inputs.json"
     want = {"version": INPUTS_VERSION, "seed": SEED, "numpy": np.__version__}
     if stamp.exists() and json.loads(stamp.read_text()) != want:
-        shutil.rmtree(BUILD / "small", ignore_errors=True)
-        for old in BUILD.glob("*.csv"):
+        shutil.rmtree(folder() / "small", ignore_errors=True)
+        for old in folder().glob("*.csv"):
             old.unlink()
-    (BUILD / "small").mkdir(parents=True, exist_ok=True)
+    (folder() / "small").mkdir(parents=True, exist_ok=True)
     for n in sizes:
         for closed in (True, False):
             if not curve_file(n, closed).exists():

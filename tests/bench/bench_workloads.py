@@ -15,7 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from bench_setup import BENCH, BUILD, curve_file, small_files
+from bench_setup import BENCH, curve_file, out_folder, small_files
 from bench_table import Row
 from bench_timing import (
     HEAVY,
@@ -28,7 +28,6 @@ from bench_timing import (
     run_once,
 )
 
-OUT = BUILD / "out"
 NUMBER_RATE = 15e6  # numbers per second that `cardinal sample` must write
 
 
@@ -39,7 +38,7 @@ def label(n: int) -> str:
 def svg_vs_d3(n: int, repeats: int, largest: int) -> list[Row]:
     """Whole-process ``cardinal svg`` against the d3-shape script, same file."""
     src = curve_file(n, True)
-    ours_svg, d3_svg = OUT / f"ours-{n}.svg", OUT / f"d3-{n}.svg"
+    ours_svg, d3_svg = out_folder() / f"ours-{n}.svg", out_folder() / f"d3-{n}.svg"
     jobs = [
         process(cardinal("svg", "--closed", "-q", src, "-o", ours_svg)),
         process(["node", BENCH / "d3_svg.mjs", src, d3_svg]),
@@ -74,8 +73,8 @@ def startup(repeats: int) -> list[Row]:
     one = env_with(OPENBLAS_NUM_THREADS="1")
     base, with_svg = "import numpy, click", "import numpy, click, svgwrite"
     jobs = [
-        process(cardinal("path", "--closed", src, "-o", OUT / "startup.txt")),
-        process(cardinal("svg", "--closed", src, "-o", OUT / "startup.svg")),
+        process(cardinal("path", "--closed", src, "-o", out_folder() / "startup.txt")),
+        process(cardinal("svg", "--closed", src, "-o", out_folder() / "startup.svg")),
         process([sys.executable, "-c", base]),
         process([sys.executable, "-c", with_svg]),
         process([sys.executable, "-c", base], one),
@@ -92,7 +91,7 @@ def startup(repeats: int) -> list[Row]:
 
 
 def _imports(command: str, src: Path) -> str:
-    found = heavy_imports([command, "--closed", src, "-o", OUT / f"imports.{command}"])
+    found = heavy_imports([command, "--closed", src, "-o", out_folder() / f"imports.{command}"])
     return f"heavy modules imported: {', '.join(found) or 'none'} (of {', '.join(HEAVY)})"
 
 
@@ -123,9 +122,9 @@ def _row(
 def batch(count: int, separate: int, repeats: int) -> list[Row]:
     """One ``svg --out-dir`` over ``count`` files against separate invocations."""
     files = small_files(count)
-    folder = OUT / "batch"
+    folder = out_folder() / "batch"
     folder.mkdir(parents=True, exist_ok=True)
-    single = OUT / "single.svg"
+    single = out_folder() / "single.svg"
     (ours,) = alternate(
         [process(cardinal("svg", "--closed", "--out-dir", folder, *files))], repeats
     )
@@ -179,7 +178,7 @@ def _at(n: int, largest: int, target: float | None) -> float | None:
 
 def sample_csv(n: int, repeats: int) -> list[Row]:
     """``cardinal sample`` to CSV against 15 million numbers per second."""
-    src, dst = curve_file(n, True), OUT / "sample.csv"
+    src, dst = curve_file(n, True), out_folder() / "sample.csv"
     argv = cardinal("sample", "--closed", "-q", src, "--per-segment", 16, "-o", dst)
     (ours,) = alternate([process(argv)], repeats)
     lines = _count(dst, b"\n")
@@ -197,8 +196,8 @@ def check_vs_svg(n: int, repeats: int) -> list[Row]:
     """``cardinal check`` against ``cardinal svg`` on the same file."""
     src = curve_file(n, True)
     jobs = [
-        process(cardinal("check", "--closed", "-q", src, "-o", OUT / "check.txt")),
-        process(cardinal("svg", "--closed", "-q", src, "-o", OUT / "check.svg")),
+        process(cardinal("check", "--closed", "-q", src, "-o", out_folder() / "check.txt")),
+        process(cardinal("svg", "--closed", "-q", src, "-o", out_folder() / "check.svg")),
     ]
     ours, peer = alternate(jobs, repeats)
     return [_row("check vs svg", label(n), ours, "cardinal svg", peer, 2.0)]

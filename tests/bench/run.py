@@ -2,7 +2,9 @@
 
 Run ``python tests/bench/run.py`` (``make bench``; about 5 to 10 minutes on 2
 cores) or ``--quick`` (about a minute: sizes up to 1e5, fewer repeats, a
-100-file batch; the targets are then judged at 1e5).  Nothing here is
+100-file batch; the targets are then judged at 1e5).  ``--folder DIR`` keeps
+inputs, outputs and results in DIR instead of ``build/bench`` (in a shared
+checkout, someone's ``make clean`` would otherwise delete them mid-run).  Nothing here is
 collected by pytest: absolute times on a shared machine mean little, so the
 targets are ratios against peers run in the same session, and no test
 asserts a time.
@@ -66,11 +68,11 @@ import math
 import shutil
 import sys
 import time
+from pathlib import Path
 
-from bench_setup import BUILD, ensure_inputs, ensure_peers, machine
+from bench_setup import DEFAULT_FOLDER, ensure_inputs, ensure_peers, folder, machine, use_folder
 from bench_table import Row, text_table, write_results
 from bench_workloads import (
-    OUT,
     batch,
     check_vs_svg,
     label,
@@ -96,7 +98,16 @@ def repeats(n: int, quick: bool, library_call: bool = False) -> int:
 def main() -> None:
     parser = argparse.ArgumentParser(description="cardinal's benchmark (see the docstring)")
     parser.add_argument("--quick", action="store_true", help="a ~1 minute subset, up to 1e5")
-    quick = parser.parse_args().quick
+    parser.add_argument(
+        "--folder",
+        type=Path,
+        default=DEFAULT_FOLDER,
+        help="inputs, outputs and results (default build/bench; elsewhere, `make clean` "
+        "by someone else in the checkout cannot delete them mid-run)",
+    )
+    args = parser.parse_args()
+    quick = args.quick
+    use_folder(args.folder)
     started = time.perf_counter()
     sizes: list[int] = [10**3, 10**4, 10**5] if quick else [10**3, 10**4, 10**5, 10**6]
     count, separate = (100, 10) if quick else (1000, 100)
@@ -104,8 +115,7 @@ def main() -> None:
     ensure_peers()
     say("writing inputs (once) under build/bench/")
     ensure_inputs(sizes, count)
-    shutil.rmtree(OUT, ignore_errors=True)
-    OUT.mkdir(parents=True)
+    shutil.rmtree(folder() / "out", ignore_errors=True)
     rows: list[Row] = []
     for n in sizes:
         say(f"svg vs d3-shape, n = {label(n)}")
@@ -125,11 +135,11 @@ def main() -> None:
     rows += check_vs_svg(largest, repeats(largest, quick))
     about = machine()
     mode = "quick" if quick else "full"
-    write_results(rows, about, mode, BUILD)
+    write_results(rows, about, mode, folder())
     print(text_table(rows))
     print(f"\nmachine: {json.dumps(about)}")
     took = time.perf_counter() - started
-    print(f"{mode} run in {took:.0f} s; results in build/bench/results.json and results.md")
+    print(f"{mode} run in {took:.0f} s; results in {folder()}/results.json and results.md")
 
 
 if __name__ == "__main__":
