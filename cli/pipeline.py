@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 from .inputs import InputCurve, InputError, ReadOptions, check_size, read_input
@@ -40,6 +41,13 @@ class Built:
     @property
     def name(self) -> str:
         return self.source.name
+
+    @cached_property
+    def bbox(self) -> Any:
+        """The library's exact bounding box, computed once per curve."""
+        from spline.region import bbox
+
+        return bbox(self.curve.segments)
 
 
 def shown(source: str) -> str:

@@ -16,9 +16,7 @@ DEFAULT_SIZE = "800"  # pixels, the larger side, when neither --width nor --heig
 
 def extent(built: list[Built]) -> float:
     """The larger side of the union of the curves' exact bounding boxes."""
-    from spline.region import bbox
-
-    boxes = [bbox(item.curve.segments) for item in built]
+    boxes = [item.bbox for item in built]
     x0 = min(float(b[0]) for b in boxes)
     y0 = min(float(b[1]) for b in boxes)
     x1 = max(float(b[2]) for b in boxes)
@@ -57,8 +55,6 @@ def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings
     """One SVG document with a path per curve (split when too long for one attribute)."""
     from dataclasses import replace
 
-    from spline.region import bbox
-
     from .svgdoc import DrawnCurve, svg_document
 
     y_down = opts["y_down"]
@@ -66,7 +62,7 @@ def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings
     for item in built:
         c = item.curve
         chunks = split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
-        drawn.append(DrawnCurve(item.name, chunks, drawn_bbox(bbox(c.segments), y_down)))
+        drawn.append(DrawnCurve(item.name, chunks, drawn_bbox(item.bbox, y_down)))
     if settings.width is None and settings.height is None:
         # a document's user units would make a unit-sized drawing a few pixels wide
         wide = max(d.bbox[2] for d in drawn) - min(d.bbox[0] for d in drawn)

@@ -89,9 +89,27 @@ def bbox(segments: Array | Shape) -> Array:
     >>> bbox(np.array([[[0, 0], [0, 1], [1, 1], [1, 0]]], dtype=float)).tolist()
     [0.0, 0.0, 1.0, 0.75]
     """
-    sh = as_shape(segments)
-    (xl, xh), (yl, yh) = _extremes(sh.x), _extremes(sh.y)
-    return np.array([xl.min(), yl.min(), xh.max(), yh.max()])
+    if isinstance(segments, Shape):
+        x, y = segments.x, segments.y
+    else:
+        x, y = segments[:, :, 0].T, segments[:, :, 1].T
+    (xl, xh), (yl, yh) = _range(x), _range(y)
+    return np.array([xl, yl, xh, yh])
+
+
+def _range(x: Array) -> tuple[float, float]:
+    """Minimum and maximum of one coordinate over the curve, rows ``(4, k)``.
+
+    Only segments whose control points pass the end points' range can reach
+    past it, so only those are solved (few: this is what keeps 1e6 fast).
+    """
+    low = min(float(x[0].min()), float(x[3].min()))
+    high = max(float(x[0].max()), float(x[3].max()))
+    reach = (np.minimum(x[1], x[2]) < low) | (np.maximum(x[1], x[2]) > high)
+    if reach.any():
+        seg_low, seg_high = _extremes(x[:, reach])
+        low, high = min(low, float(seg_low.min())), max(high, float(seg_high.max()))
+    return low, high
 
 
 def extent(segments: Array | Shape) -> float:
