@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup rsvg test lint demo fuzz clean
+.PHONY: help setup rsvg test lint demo bench fuzz clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -45,6 +45,9 @@ build/%.svg: samples/% $(STAMP)
 build/%.check.txt: samples/% $(STAMP)
 	@mkdir -p build
 	$(CARDINAL) check $< -o $@
+
+bench: $(STAMP) ## benchmark against d3-shape, numpy, scipy, splines (build/bench/results.md); BENCH=--quick: 1 min
+	$(PY) tests/bench/run.py $(BENCH)
 
 FUZZ_TIME ?= 120
 fuzz: $(STAMP) ## fuzz the readers with atheris for FUZZ_TIME seconds (not part of make test)

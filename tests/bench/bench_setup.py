@@ -146,6 +146,7 @@ def machine() -> dict[str, str]:
         "splines": getattr(splines, "__version__", "unknown"),
         "node": _version(["node", "--version"]),
         "d3-shape": d3["version"],
+        "load average": " ".join(f"{x:.2f}" for x in os.getloadavg()),
         "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS", "(unset)"),
         "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "(unset)"),
     }

@@ -104,11 +104,14 @@ def markdown_table(rows: list[Row], machine: dict[str, str], mode: str) -> str:
     head = "| " + " | ".join(COLUMNS) + " |"
     rule = "| " + " | ".join("---" for _ in COLUMNS) + " |"
     body = ["| " + " | ".join(c.replace("|", "\\|") for c in row.cells()) + " |" for row in rows]
-    about = ", ".join(f"{key} {value}" for key, value in machine.items())
+    about = [f"- {key}: {value}" for key, value in machine.items()]
     notes = [f"- {line.strip()}" for line in _notes(rows)]
-    return (
-        "\n".join([f"Measured ({mode} run) on: {about}.", "", head, rule, *body, "", *notes]) + "\n"
+    intro = (
+        f"Benchmark (`tests/bench/run.py`, {mode} run): medians; ratio = ours / the peer's, "
+        "so every target is an upper bound on it; MB = peak resident memory (whole processes) or "
+        "tracemalloc peak (library calls)."
     )
+    return "\n".join([intro, "", head, rule, *body, "", *notes, "", "Machine:", "", *about]) + "\n"
 
 
 def write_results(rows: list[Row], machine: dict[str, str], mode: str, folder: Path) -> None:

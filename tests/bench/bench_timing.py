@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 CARDINAL = Path(sys.executable).with_name("cardinal")
-HEAVY = ("shapely", "svgwrite", "scipy", "svgdoc", "crossings", "report")
+# modules `path` should not need (svgwrite and cli.svgdoc are for `svg` only)
+HEAVY = ("shapely", "svgwrite", "scipy", "cli.svgdoc", "spline.crossings", "spline.report")
 
 
 @dataclass
@@ -105,7 +106,7 @@ def heavy_imports(args: Sequence[str | Path]) -> list[str]:
     for line in done.stderr.splitlines():
         if "|" in line:
             name = line.rsplit("|", 1)[1].strip()
-            found.update(h for h in HEAVY if name == h or name.endswith("." + h))
+            found.update(h for h in HEAVY if name == h or name.startswith(h + "."))
     return sorted(found)
 
 

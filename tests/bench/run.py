@@ -1,13 +1,13 @@
 """The performance benchmark of issue 6: ``cardinal`` against its peers, as ratios.
 
-Run ``python tests/bench/run.py`` (``make bench``; about 5 to 10 minutes on 2
-cores) or ``--quick`` (about a minute: sizes up to 1e5, fewer repeats, a
-100-file batch; the targets are then judged at 1e5).  ``--folder DIR`` keeps
-inputs, outputs and results in DIR instead of ``build/bench`` (in a shared
-checkout, someone's ``make clean`` would otherwise delete them mid-run).  Nothing here is
-collected by pytest: absolute times on a shared machine mean little, so the
-targets are ratios against peers run in the same session, and no test
-asserts a time.
+Run ``python tests/bench/run.py`` (``make bench``; about 4 minutes on 2 idle
+cores, 7 on busy ones) or ``--quick`` (under a minute: sizes up to 1e5, fewer
+repeats, a 100-file batch; the targets are then judged at 1e5).  ``--folder
+DIR`` keeps inputs, outputs and results in DIR instead of ``build/bench`` (in a
+shared checkout, someone's ``make clean`` would otherwise delete them mid-run).
+Nothing here is collected by pytest: absolute times on a shared machine mean
+little, so the targets are ratios against peers run in the same session, and
+no test asserts a time.
 
 Setup (``bench_setup``): installs d3-shape into ``tests/bench/node_modules``
 with ``npm ci`` (``package.json`` + ``package-lock.json`` here) and scipy and
@@ -17,8 +17,8 @@ splines with pip when they are not importable; writes the inputs once under
 default precision is 3 decimals, the same as d3's default ``digits``), and
 1000 small closed curves of 50 points.
 
-Method: whole processes are timed from spawn to exit with ``os.wait4``, whose
-``rusage`` gives that child's own peak RSS; runs of ours and of the peer
+Method: whole processes are timed from spawn to exit by a tiny launcher with
+``os.wait4``, whose ``rusage`` gives that child's own peak RSS; runs of ours and of the peer
 alternate after one warm-up round, and the table shows medians (3 repeats at
 1e6, up to 11 for small inputs).  Library calls run in a fresh process per
 input (``bench_library``): medians of interleaved repeats, peak memory of one
@@ -65,6 +65,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import shutil
 import sys
 import time
@@ -113,7 +114,8 @@ def main() -> None:
     count, separate = (100, 10) if quick else (1000, 100)
     largest = sizes[-1]
     ensure_peers()
-    say("writing inputs (once) under build/bench/")
+    load_before = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    say(f"inputs (written once) in {folder()}")
     ensure_inputs(sizes, count)
     shutil.rmtree(folder() / "out", ignore_errors=True)
     rows: list[Row] = []
@@ -134,6 +136,7 @@ def main() -> None:
     rows += sample_csv(largest, repeats(largest, quick))
     rows += check_vs_svg(largest, repeats(largest, quick))
     about = machine()
+    about["load average"] = f"{load_before} at the start, {about['load average']} at the end"
     mode = "quick" if quick else "full"
     write_results(rows, about, mode, folder())
     print(text_table(rows))
