@@ -25,7 +25,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -60,13 +59,30 @@ def _lookup(
     return out
 
 
-_FULL = _lookup(False, False)
-# indexed by g + 10000 z: z = 0 the four digits in full, z = 1 with the zeros blanked that
-# no other digit needs (integers: no nonzero digit before them; fractions: none after)
-_INT_LEAD = np.concatenate([_FULL, _lookup(True, False)])
-_INT_UNITS = np.concatenate([_FULL, _lookup(True, False, keep_last=True)])
-_FRAC = np.concatenate([_FULL, _lookup(False, True)])
-_FRAC_DOT = np.concatenate([_lookup(False, False, dot=True), _lookup(False, True, dot=True)])
+class _Tables(NamedTuple):
+    int_lead: Quads
+    int_units: Quads
+    frac: Quads
+    frac_dot: Quads
+
+
+@lru_cache(maxsize=1)
+def _tables() -> _Tables:
+    """The digit tables, built on first use (a few ms that start-up need not pay).
+
+    Indexed by ``g + 10000 z``: ``z = 0`` the four digits in full, ``z = 1`` with
+    the zeros blanked that no other digit needs (integers: no nonzero digit
+    before them; fractions: none after).
+    """
+    full = _lookup(False, False)
+    return _Tables(
+        np.concatenate([full, _lookup(True, False)]),
+        np.concatenate([full, _lookup(True, False, keep_last=True)]),
+        np.concatenate([full, _lookup(False, True)]),
+        np.concatenate([_lookup(False, False, dot=True), _lookup(False, True, dot=True)]),
+    )
+
+
 _MINUS = np.frombuffer(b"-\0\0\0", dtype=np.uint32)[0]
 
 
@@ -93,6 +109,8 @@ def default_precision(extent: float) -> int:
     """
     if not np.isfinite(extent) or extent < 0:
         raise ValueError(f"`extent` must be a finite number >= 0, got {extent!r}")
+    from fractions import Fraction  # only here: it costs start-up (decimal)
+
     exact = Fraction(float(extent))
     for p in range(MAX_PRECISION + 1):
         if exact * 10**p >= 5000:
@@ -253,7 +271,7 @@ def _int_quads(n: Floats, count: int) -> list[Quads]:
         if j:
             g = g - 10000.0 * np.floor(g / 10000.0)
         gi = g.astype(np.int32)
-        table = _INT_UNITS if j == count - 1 else _INT_LEAD
+        table = _tables().int_units if j == count - 1 else _tables().int_lead
         out.append(np.take(table, gi + blank))
         if j < count - 1:
             blank *= gi == 0
@@ -274,7 +292,7 @@ def _tail_quads(r: Floats, lay: _Layout) -> list[Quads]:
         if lo > 1:
             g = g - 10.0 ** (hi - lo + 1) * np.floor(g / 10.0 ** (hi - lo + 1))
         gi = (g * 10.0**pad if pad else g).astype(np.int32)
-        quad = np.take(_FRAC_DOT if j == 0 else _FRAC, gi + blank)
+        quad = np.take(_tables().frac_dot if j == 0 else _tables().frac, gi + blank)
         out.append(quad | lay.seps[:, j] if lay.seps[:, j].any() else quad)
         if j:
             blank *= gi == 0
