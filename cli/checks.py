@@ -19,8 +19,17 @@ def reports_of(good: list[tuple[str, list[Built]]]) -> list[dict[str, Any]]:
     for source, built in good:
         for item in built:
             fields = report(item.curve).as_dict()
+            if item.relaxed is not None:
+                fields["relaxed"] = _relaxed(item)
             out.append({"name": item.name, "source": shown(source), **fields})
     return out
+
+
+def _relaxed(item: Built) -> list[dict[str, Any]]:
+    """``--keep-simple``'s lowered points: input index and the tension they got."""
+    assert item.relaxed is not None
+    tension = item.relaxed.tension
+    return [{"point": i, "tension": float(tension[i])} for i in item.relaxed.relaxed.tolist()]
 
 
 def report_bytes(reports: list[dict[str, Any]], fmt: str) -> bytes:
@@ -61,6 +70,8 @@ def _text(r: dict[str, Any]) -> str:
         "  bbox                " + " ".join(f"{v:.9g}" for v in r["bbox"]),
         f"  cases               {case_text}",
     ]
+    if "relaxed" in r:
+        lines.append(f"  relaxed             {len(r['relaxed'])} points")
     if r.get("dropped"):
         lines.append(f"  dropped repeats     {len(r['dropped'])}")
     return "\n".join(lines) + "\n"

@@ -20,6 +20,11 @@ from .progress import Progress
 
 def curve_options(opts: dict[str, Any]) -> CurveOptions:
     """The library's keywords from the command line's options."""
+    import click
+
+    # the commands get -q as an argument, not in opts: click's context still has it
+    ctx = click.get_current_context(silent=True)
+    quiet = bool(opts.get("quiet", ctx is not None and ctx.params.get("quiet")))
     read = ReadOptions(
         input_format=opts["input_format"],
         x=opts["x_column"],
@@ -34,6 +39,8 @@ def curve_options(opts: dict[str, Any]) -> CurveOptions:
         bias_value=opts["bias_value"],
         ends=opts["ends"],
         read=read,
+        keep_simple=opts.get("keep_simple", False),
+        warn=not quiet,
     )
 
 

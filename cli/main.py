@@ -54,6 +54,19 @@ def _command(name: str, short: str) -> Callable[[Callable[..., Any]], click.Comm
 @click.option("--stroke-width", default=None, help="Stroke width (default: 1/500 of the view).")
 @click.option("--width", default=None, help="Width attribute, e.g. 800 or 120mm.")
 @click.option("--height", default=None, help="Height attribute.")
+@click.option(
+    "--show",
+    default="",
+    metavar="LIST",
+    help="Overlays, comma-separated: any of points,polygon,tangents,handles,apex,"
+    "inflections,intersections,comb.",
+)
+@click.option(
+    "--compare",
+    default=None,
+    metavar="SETTING",
+    help="Draw the points again with bias none, natural or manual, or tension=T1,T2,...",
+)
 @click.pass_context
 def svg(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
     from .commands import run_svg

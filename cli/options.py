@@ -65,6 +65,11 @@ curve_options = _stack(
         help="End rule of open curves.",
     ),
     click.option(
+        "--keep-simple",
+        is_flag=True,
+        help="Lower the tension where the curve crosses itself (a simple input stays simple).",
+    ),
+    click.option(
         "--input-format",
         type=click.Choice(["auto", "csv", "json", "geojson"]),
         default="auto",

@@ -17,6 +17,7 @@ from .inputs import InputCurve, InputError, ReadOptions, check_size, read_input
 
 if TYPE_CHECKING:
     import spline
+    import spline.relax
 
 
 @dataclass(frozen=True)
@@ -29,6 +30,8 @@ class CurveOptions:
     bias_value: float = 0.0
     ends: str = "parabola"
     read: ReadOptions = field(default_factory=ReadOptions)
+    keep_simple: bool = False
+    warn: bool = True
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,8 @@ class Built:
 
     source: InputCurve
     curve: spline.Curve
+    relaxed: spline.relax.Relaxed | None = None
+    """What ``--keep-simple`` did (None without it)."""
 
     @property
     def name(self) -> str:
@@ -45,7 +50,7 @@ class Built:
     @cached_property
     def bbox(self) -> Any:
         """The library's exact bounding box, computed once per curve."""
-        from spline.region import bbox
+        from spline.bounds import bbox
 
         return bbox(self.curve.segments)
 
@@ -87,10 +92,21 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
     if options.tangents == "given":
         kwargs["given_tangents"] = item.tangents
     try:
-        curve = spline.build(item.points, **kwargs)
+        if not options.keep_simple:
+            return Built(item, spline.build(item.points, **kwargs))
+        from spline.relax import keep_simple
+
+        relaxed = keep_simple(item.points, **kwargs)
     except spline.SplineError as exc:
         raise InputError(item.source, item.place, f"curve {item.name!r}: {exc}") from None
-    return Built(item, curve)
+    if options.warn and not relaxed.polygon_simple:
+        from .errors import say
+
+        say(
+            f"warning: {item.source}: curve {item.name!r}: the input polygon is not "
+            "simple; --keep-simple does nothing"
+        )
+    return Built(item, relaxed.curve, relaxed)
 
 
 def curves_of(source: str, options: CurveOptions) -> list[Built]:

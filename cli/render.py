@@ -32,6 +32,7 @@ def path_bytes(item: Built, precision: int, y_down: bool) -> bytes:
 
 def svg_options(opts: dict[str, Any]) -> Any:
     """Validated drawing options (colours, widths) before any input is read."""
+    from .overlays import parse_compare, parse_show
     from .svgdoc import SvgOptions, parse_colour, parse_length, parse_stroke_width
 
     def checked(flag: str, parse: Any, value: Any) -> Any:
@@ -42,6 +43,8 @@ def svg_options(opts: dict[str, Any]) -> Any:
 
             raise UsageProblem(f"{flag}: {exc}") from None
 
+    checked("--show", parse_show, opts.get("show", ""))
+    checked("--compare", parse_compare, opts.get("compare"))
     return SvgOptions(
         stroke=checked("--stroke", parse_colour, opts["stroke"]),
         fill=checked("--fill", parse_colour, opts["fill"]),
@@ -69,4 +72,49 @@ def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings
         tall = max(d.bbox[3] for d in drawn) - min(d.bbox[1] for d in drawn)
         size = {"width": DEFAULT_SIZE} if wide >= tall else {"height": DEFAULT_SIZE}
         settings = replace(settings, **size)
-    return svg_document(drawn, replace(settings, precision=precision))
+    layers = _layers(built, drawn, precision, opts, settings)
+    return svg_document(drawn, replace(settings, precision=precision), layers)
+
+
+def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str, Any],
+            settings: Any) -> list[Any]:  # fmt: skip
+    """Comparisons, overlays, then the legend (cli/overlays.py)."""
+    from .overlays import compare_layers, legend_layer, overlay_layers, parse_compare, parse_show
+
+    names, compare = parse_show(opts.get("show") or ""), parse_compare(opts.get("compare"))
+    if not names and not compare:
+        return []
+    size = extent(built) or 1.0  # a single point: a unit box, as svgdoc
+    y_down = opts["y_down"]
+    layers = []
+    if compare:
+        again = [(s, [d for b in _rebuilt(built, s, opts) for d in _chunks(b, precision, y_down)])
+                 for s in compare]  # fmt: skip
+        layers += compare_layers(again, size, precision)
+    layers += overlay_layers([b.curve for b in built], names, size, precision, y_down)
+    if compare:
+        box = tuple(f(d.bbox[i] for d in drawn) for i, f in enumerate((min, min, max, max)))
+        main = opts["bias"] + ("" if opts.get("tension") is None else f", t = {opts['tension']:g}")
+        layers.append(legend_layer((main, settings.stroke or "black"), compare, box, size,
+                                   precision))  # fmt: skip
+    return layers
+
+
+def _chunks(item: Built, precision: int, y_down: bool) -> list[bytes]:
+    c = item.curve
+    return split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
+
+
+def _rebuilt(built: list[Built], setting: Any, opts: dict[str, Any]) -> list[Built]:
+    """The same input curves built again with a comparison's bias or tension."""
+    from dataclasses import replace
+
+    from .commands import curve_options
+    from .pipeline import build_curve
+
+    base = curve_options(opts)
+    if setting.bias is not None:
+        return [build_curve(b.source, replace(base, bias=setting.bias)) for b in built]
+    # a tension comparison overrides the input's tension column too
+    options = replace(base, tension=setting.tension)
+    return [build_curve(replace(b.source, tension=None), options) for b in built]

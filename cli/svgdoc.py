@@ -18,6 +18,13 @@ the larger side of the curves' box, no fill, round joins and caps; the margin
 is the larger of the stroke width and 1/100 of that side, and the viewBox is
 rounded outward, so the stroke always fits.  A fill on a curve split into
 several paths is refused: each subpath would be filled on its own.
+
+Extra groups (:class:`Layer`: overlays, comparisons, a legend) come after the
+curves, each a ``<g class="...">`` with its own presentation attributes, path
+data (spliced like the curves') and text (escaped by ElementTree).  Their
+boxes widen the viewBox but not the extent that sets the default stroke
+width, the margin and the precision, so adding a layer never restyles the
+curves.
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 from xml.etree import ElementTree
 
 import svgwrite
@@ -39,10 +47,25 @@ UNITS = ("px", "mm", "cm", "in", "pt", "pc", "%")
 _HEX = re.compile(r"#(?:[0-9a-f]{3}|[0-9a-f]{6}|[0-9a-f]{8})")
 _RGB = re.compile(r"rgb\(\s*(\d{1,3})\s*,\s*(\d{1,3})\s*,\s*(\d{1,3})\s*\)")
 _NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?"
+_NUMBER_TEXT = re.compile(r"-?(?:\d+\.?\d*|\.\d+)")
 _LENGTH = re.compile(rf"({_NUMBER})\s*(px|mm|cm|in|pt|pc|%)?")
 _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 _MARK = b'<path d="'
 _PLACEHOLDER = "M0,0"
+_CLASS = re.compile(r"[a-z][a-z0-9-]*(?: [a-z][a-z0-9-]*)*")
+LAYER_ATTRIBUTES = frozenset(
+    {
+        "fill",
+        "stroke",
+        "stroke-width",
+        "stroke-dasharray",
+        "stroke-linecap",
+        "stroke-linejoin",
+        "font-size",
+        "font-family",
+        "opacity",
+    }
+)
 
 
 @dataclass(frozen=True)
@@ -52,6 +75,28 @@ class DrawnCurve:
     name: str
     chunks: Sequence[bytes]  # from cli.pathdata.split_path: one, or several subpaths
     bbox: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax, y down
+
+
+@dataclass(frozen=True)
+class Layer:
+    """An extra ``<g>`` after the curves: class, attributes, paths, texts, sub-groups.
+
+    ``texts`` are ``(x, y, text)`` with ``x``, ``y`` already formatted numbers;
+    with ``text_scale`` each text is drawn at the origin of ``translate(x,y)
+    scale(text_scale)``: librsvg hints glyphs at the font size in user units,
+    which garbles fonts below a unit, so a legend sets a large font size and
+    scales it down.  ``bbox`` (drawn coordinates) is kept in the viewBox;
+    ``title`` names the group.
+    """
+
+    css_class: str
+    attributes: Sequence[tuple[str, str]] = ()  # names from LAYER_ATTRIBUTES
+    paths: Sequence[bytes] = ()
+    texts: Sequence[tuple[str, str, str]] = ()
+    children: Sequence[Layer] = ()
+    bbox: tuple[float, float, float, float] | None = None
+    title: str | None = None
+    text_scale: str | None = None
 
 
 @dataclass(frozen=True)
@@ -136,11 +181,14 @@ def curve_ids(names: Sequence[str]) -> list[str]:
     return [_unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower()), used) for name in names]
 
 
-def svg_document(curves: Sequence[DrawnCurve], options: SvgOptions) -> bytes:
+def svg_document(
+    curves: Sequence[DrawnCurve], options: SvgOptions, layers: Sequence[Layer] = ()
+) -> bytes:
     """The SVG document (UTF-8 bytes) drawing ``curves``: the same input, the same bytes.
 
     One ``<path>`` per curve with a ``<title>`` holding its name; a curve split
-    in chunks becomes a ``<g>`` (id and title) of ``<path>`` elements.
+    in chunks becomes a ``<g>`` (id and title) of ``<path>`` elements.  The
+    ``layers`` follow, in order (module notes).
 
     >>> doc = svg_document([DrawnCurve("c", [b"M0,0L10,5"], (0.0, 0.0, 10.0, 5.0))], SvgOptions())
     >>> b'viewBox="-0.1 -0.1 10.2 5.2"' in doc, b'stroke-width="0.02"' in doc
@@ -151,7 +199,9 @@ def svg_document(curves: Sequence[DrawnCurve], options: SvgOptions) -> bytes:
         raise ValueError("`curves` must hold at least one curve, got none")
     for c in curves:
         _check_curve(c, opts.fill or "none")
-    frame = _Frame.fit([c.bbox for c in curves], opts)
+    for layer in layers:
+        _check_layer(layer)
+    frame = _Frame.fit([c.bbox for c in curves], opts, _layer_boxes(layers))
     drawing = svgwrite.Drawing(size=frame.size, viewBox=frame.view_box, debug=False)
     group = drawing.g(
         fill=opts.fill,
@@ -167,7 +217,66 @@ def svg_document(curves: Sequence[DrawnCurve], options: SvgOptions) -> bytes:
     for curve, cid in zip(curves, ids, strict=True):
         group.add(_element(drawing, curve, cid, used))
     drawing.add(group)
-    return _spliced(_serialised(drawing), [d for c in curves for d in c.chunks])
+    for layer in layers:
+        element = _layer_element(drawing, layer)
+        if frame.transform is not None:
+            element["transform"] = frame.transform
+        drawing.add(element)
+    chunks = [d for c in curves for d in c.chunks] + [d for x in layers for d in _layer_paths(x)]
+    return _spliced(_serialised(drawing), chunks)
+
+
+def _layer_element(drawing: svgwrite.Drawing, layer: Layer) -> Any:
+    """The ``<g>`` of a layer: its paths (placeholders), texts, then its sub-groups."""
+    element = drawing.g(class_=layer.css_class)
+    for name, value in layer.attributes:
+        element[name] = value
+    if layer.title is not None:
+        element.set_desc(title=_NOT_XML.sub("\ufffd", layer.title))
+    for _ in layer.paths:
+        element.add(drawing.path(d=_PLACEHOLDER))
+    for x, y, text in layer.texts:
+        label = drawing.text(_NOT_XML.sub("\ufffd", text))  # escaped by ElementTree
+        if layer.text_scale is None:
+            label["x"], label["y"] = x, y
+        else:
+            label["transform"] = f"translate({x},{y}) scale({layer.text_scale})"
+        element.add(label)
+    for child in layer.children:
+        element.add(_layer_element(drawing, child))
+    return element
+
+
+def _layer_paths(layer: Layer) -> list[bytes]:
+    """A layer's path data in document order (its own, then its children's)."""
+    return [*layer.paths, *(d for child in layer.children for d in _layer_paths(child))]
+
+
+def _layer_boxes(layers: Sequence[Layer]) -> list[tuple[float, float, float, float]]:
+    boxes = [x.bbox for x in layers if x.bbox is not None]
+    return boxes + [b for x in layers for b in _layer_boxes(x.children)]
+
+
+def _check_layer(layer: Layer) -> None:
+    if not isinstance(layer, Layer) or not _CLASS.fullmatch(str(layer.css_class)):
+        raise ValueError(f"each layer must be a Layer with a lowercase class, got {layer!r}")
+    for name, value in layer.attributes:
+        if name not in LAYER_ATTRIBUTES or not isinstance(value, str):
+            raise ValueError(f"layer {layer.css_class!r}: attribute {name!r} is not allowed")
+    for d in layer.paths:
+        if not isinstance(d, bytes) or not d.isascii() or b'"' in d or b"<" in d or b"&" in d:
+            raise ValueError(f'layer {layer.css_class!r}: path data must be ASCII without " < &')
+    numbers = [v for x, y, _ in layer.texts for v in (x, y)] + [layer.text_scale or "1"]
+    for v in numbers:
+        if not _NUMBER_TEXT.fullmatch(v):
+            raise ValueError(f"layer {layer.css_class!r}: text positions must be numbers")
+    b = layer.bbox
+    if b is not None and (
+        len(b) != 4 or not all(math.isfinite(v) for v in b) or b[0] > b[2] or b[1] > b[3]
+    ):
+        raise ValueError(f"layer {layer.css_class!r}: bbox must be finite (xmin, ymin, xmax, ymax)")
+    for child in layer.children:
+        _check_layer(child)
 
 
 def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: set[str]) -> object:
@@ -262,10 +371,17 @@ class _Frame:
     transform: str | None = None
 
     @staticmethod
-    def fit(boxes: list[tuple[float, float, float, float]], opts: SvgOptions) -> _Frame:
+    def fit(
+        boxes: list[tuple[float, float, float, float]],
+        opts: SvgOptions,
+        extra: Sequence[tuple[float, float, float, float]] = (),
+    ) -> _Frame:
         x0, y0 = (min(Fraction(b[i]) for b in boxes) for i in (0, 1))
         x1, y1 = (max(Fraction(b[i]) for b in boxes) for i in (2, 3))
         extent = max(x1 - x0, y1 - y0) or Fraction(1)  # a single point: a unit box
+        if extra:  # layers widen the view, not the extent that sets widths and margins
+            x0, y0 = (min(v, *(Fraction(b[i]) for b in extra)) for v, i in ((x0, 0), (y0, 1)))
+            x1, y1 = (max(v, *(Fraction(b[i]) for b in extra)) for v, i in ((x1, 2), (y1, 3)))
         if opts.stroke_width is None:
             sw = _significant(extent / 500, 3)
         else:
@@ -279,7 +395,7 @@ class _Frame:
         # librsvg draws nothing in a viewBox smaller than about 5e-3: below a unit
         # extent the view is magnified by a power of ten and the curves' group
         # scaled to match, so the path data keeps the input's coordinates
-        zoom = Fraction(10) ** max(0, -math.floor(math.log10(extent))) if extent < 1 else 1
+        zoom = Fraction(10) ** max(0, -_exponent(extent)) if extent < 1 else 1
         box = (Fraction(left, scale) * zoom, Fraction(top, scale) * zoom, w * zoom, h * zoom)
         view_box = " ".join(_exact_text(v) for v in box)
         transform = None if zoom == 1 else f"scale({_exact_text(Fraction(zoom))})"
@@ -306,9 +422,19 @@ def _size(
     return (width, other) if width is not None else (other, height)
 
 
+def _exponent(x: Fraction) -> int:
+    """``floor(log10(x))`` of ``x > 0``, exactly (a float log10 underflows below 1e-308)."""
+    e = math.floor(math.log10(x.numerator) - math.log10(x.denominator))
+    while Fraction(10) ** e > x:
+        e -= 1
+    while Fraction(10) ** (e + 1) <= x:
+        e += 1
+    return e
+
+
 def _significant(x: Fraction, digits: int) -> Fraction:
     """``x > 0`` rounded to ``digits`` significant digits (half to even)."""
-    e = math.floor(math.log10(x)) - digits + 1
+    e = _exponent(x) - digits + 1
     return Fraction(round(x / Fraction(10) ** e)) * Fraction(10) ** e
 
 

@@ -362,3 +362,25 @@ def region_covers(outline: Array, polygon: Array, slack: float) -> bool:
     ring = np.concatenate([polygon, polygon[:1]])
     grown = shapely.buffer(shapely.Polygon(outline), slack, quad_segs=2)
     return bool(grown.covers(shapely.LineString(ring)))
+
+
+def polygon_simple(points: Array, closed: bool) -> bool:
+    """Whether the polygon (``closed``) or polyline through ``points`` ``(n, 2)`` is simple.
+
+    Consecutive repeats are dropped first.  A closed polygon may touch itself
+    only at its closing vertex; an open polyline whose end returns to its start
+    is not simple (as in :func:`self_intersections`).
+
+    >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    >>> polygon_simple(square, True), polygon_simple(square[[0, 2, 1, 3]], True)
+    (True, False)
+    """
+    import shapely
+
+    ring = np.concatenate([points, points[:1]]) if closed else points
+    fresh = np.ones(len(ring), dtype=bool)
+    fresh[1:] = np.any(ring[1:] != ring[:-1], axis=1)
+    ring = ring[fresh]
+    if len(ring) < (4 if closed else 2) or (not closed and np.all(ring[0] == ring[-1])):
+        return False
+    return bool(shapely.LineString(ring).is_simple)
