@@ -22,6 +22,7 @@ from .length import checked_segments, locate, tabulate
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
 
+_ROWS = 1024  # segments per matrix product in per_segment
 MAX_POINTS = 2 * 10**7  # about 3.5 GB at the peak of `cardinal sample`: refuse more
 
 
@@ -110,7 +111,11 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     s = np.arange(n) / n
     basis = np.kron(bernstein(s).T, np.eye(2))
     points = np.empty((k * n + 1, 2))
-    np.matmul(p.reshape(k, 8), basis, out=points[:-1].reshape(k, 2 * n))
+    rows, out = p.reshape(k, 8), points[:-1].reshape(k, 2 * n)
+    # blocks stay under OpenBLAS's threading threshold: threaded, this small
+    # product runs about three times slower on two cores
+    for lo in range(0, k, _ROWS):
+        np.matmul(rows[lo : lo + _ROWS], basis, out=out[lo : lo + _ROWS])
     points[-1] = p[-1, 3]
     segment = np.empty(k * n + 1, dtype=np.intp)
     segment[:-1].reshape(k, n)[:] = np.arange(k)[:, None]
