@@ -93,7 +93,9 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str
         layers += compare_layers(again, size, precision)
     layers += overlay_layers([b.curve for b in built], names, size, precision, y_down)
     if compare:
-        box = tuple(f(d.bbox[i] for d in drawn) for i, f in enumerate((min, min, max, max)))
+        # under everything drawn so far: the curves and the overlays that leave their box
+        boxes = [d.bbox for d in drawn] + [x.bbox for x in layers if x.bbox is not None]
+        box = tuple(f(b[i] for b in boxes) for i, f in enumerate((min, min, max, max)))
         main = opts["bias"] + ("" if opts.get("tension") is None else f", t = {opts['tension']:g}")
         layers.append(legend_layer((main, settings.stroke or "black"), compare, box, size,
                                    precision))  # fmt: skip

@@ -33,7 +33,11 @@ TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
 SAMPLES = REPO / "samples"
 GOLDEN = TESTS / "golden"
-SAMPLE_NAMES = sorted(p.name for p in SAMPLES.iterdir() if p.is_file())
+# the inputs `make demo` renders (the data extensions), not the scripts or notes beside them
+DATA_SUFFIXES = {".csv", ".tsv", ".txt", ".json", ".geojson"}
+SAMPLE_NAMES = sorted(
+    p.name for p in SAMPLES.iterdir() if p.is_file() and p.suffix in DATA_SUFFIXES
+)
 
 # the formatter's contract: fixed point, no exponent, no trailing zeros
 FIXED = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]*[1-9])?")
