@@ -18,13 +18,8 @@ from .pipeline import Built, CurveOptions, each_input, shown
 from .progress import Progress
 
 
-def curve_options(opts: dict[str, Any]) -> CurveOptions:
+def curve_options(opts: dict[str, Any], quiet: bool = False) -> CurveOptions:
     """The library's keywords from the command line's options."""
-    import click
-
-    # the commands get -q as an argument, not in opts: click's context still has it
-    ctx = click.get_current_context(silent=True)
-    quiet = bool(opts.get("quiet", ctx is not None and ctx.params.get("quiet")))
     read = ReadOptions(
         input_format=opts["input_format"],
         x=opts["x_column"],
@@ -63,7 +58,7 @@ def _gather(
     errors: list[str] = []
     good = []
     progress = Progress(len(sources), quiet)
-    for source, built in each_input(sources, curve_options(opts), errors):
+    for source, built in each_input(sources, curve_options(opts, quiet), errors):
         _warn_dropped(source, built, quiet)
         good.append((source, built))
         progress.step()

@@ -114,7 +114,7 @@ def _rebuilt(built: list[Built], setting: Any, opts: dict[str, Any]) -> list[Bui
     from .commands import curve_options
     from .pipeline import build_curve
 
-    base = curve_options(opts)
+    base = curve_options(opts, quiet=True)  # the main curves already warned
     if setting.bias is not None:
         return [build_curve(b.source, replace(base, bias=setting.bias)) for b in built]
     # a tension comparison overrides the input's tension column too

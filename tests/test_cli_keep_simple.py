@@ -1,0 +1,127 @@
+"""``--keep-simple`` on the command line: check's ``relaxed`` report, the warning, every command.
+
+Expected values: the thin C whose tips cross at tension 2 and are relieved in
+two rounds to ``2 * 0.7^2 = 0.98`` at input points 0, 3, 4, 7 (by hand: the
+tips are the points next to the C's opening); path data parsed back with the
+test-only SVG parser of ``conftest``.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import SAMPLES, invoke, parse_path
+
+THIN_C = [[1, 0.1], [-0.53, 0.85], [-0.53, -0.85], [1, -0.1],
+          [0.7, -0.07], [-0.37, -0.59], [-0.37, 0.59], [0.7, 0.07]]  # fmt: skip
+BOWTIE = [[0, 0], [2, 2], [2, 0], [0, 2]]
+WARNING = (
+    "cardinal: warning: {}: curve {!r}: the input polygon is not simple; --keep-simple does nothing"
+)
+REAL = ["greece.json", "iceland.geojson", "italy.geojson", "glyph-B.csv", "glyph-S.csv"]
+
+
+def csv_file(tmp_path, name, points, closed=True):
+    rows = [*points, points[0]] if closed else points
+    path = tmp_path / f"{name}.csv"
+    path.write_text("x,y\n" + "".join(f"{x},{y}\n" for x, y in rows))
+    return str(path)
+
+
+def test_check_relaxed_json(tmp_path):
+    src = csv_file(tmp_path, "c", THIN_C)
+    run = invoke(["check", src, "--format", "json", "--keep-simple", "--require", "simple"])
+    assert run.code == 0, run.err
+    (curve,) = json.loads(run.text)["curves"]
+    assert curve["simple"] is True
+    assert [r["point"] for r in curve["relaxed"]] == [0, 3, 4, 7]
+    assert [r["tension"] for r in curve["relaxed"]] == pytest.approx([0.98] * 4, rel=1e-14)
+
+
+def test_check_without_the_flag_fails_and_has_no_relaxed_key(tmp_path):
+    src = csv_file(tmp_path, "c", THIN_C)
+    run = invoke(["check", src, "--format", "json", "--require", "simple"])
+    assert run.code == 1
+    assert run.err == [f"cardinal: {src}: curve 'c' is not simple"]
+    assert "relaxed" not in json.loads(run.text)["curves"][0]
+
+
+def test_check_text_line(tmp_path):
+    src = csv_file(tmp_path, "c", THIN_C)
+    run = invoke(["check", src, "--keep-simple"])
+    assert run.code == 0
+    assert "  relaxed             4 points" in run.text.splitlines()
+    assert "relaxed" not in invoke(["check", src]).text
+
+
+def test_relaxed_points_are_input_indices(tmp_path):
+    rows = [THIN_C[0], THIN_C[1], THIN_C[2], THIN_C[2], *THIN_C[3:]]  # input 3 repeats 2
+    src = csv_file(tmp_path, "c", rows)
+    run = invoke(["check", src, "--format", "json", "--keep-simple"])
+    assert run.code == 0
+    (curve,) = json.loads(run.text)["curves"]
+    assert [r["point"] for r in curve["relaxed"]] == [0, 4, 5, 8]
+    assert curve["dropped"] == [3]  # the reader drops the closing copy itself
+
+
+def test_not_simple_input_warns_and_changes_nothing(tmp_path):
+    src = csv_file(tmp_path, "bowtie", BOWTIE)
+    plain = invoke(["path", src])
+    run = invoke(["path", src, "--keep-simple"])
+    assert run.code == 0
+    assert run.err == [WARNING.format(src, "bowtie")]
+    assert run.out == plain.out
+    quiet = invoke(["path", src, "--keep-simple", "-q"])
+    assert quiet.code == 0 and quiet.err == [] and quiet.out == plain.out
+    check = invoke(["check", src, "--keep-simple", "--format", "json"])
+    assert check.code == 0 and json.loads(check.text)["curves"][0]["relaxed"] == []
+
+
+def test_stdin_is_named_in_the_warning():
+    data = "".join(f"{x},{y}\n" for x, y in [*BOWTIE, BOWTIE[0]])
+    run = invoke(["path", "--keep-simple"], stdin=data)
+    assert run.code == 0
+    assert run.err == [WARNING.format("<stdin>", "stdin")]
+
+
+def test_path_is_the_relaxed_curve(tmp_path):
+    src = csv_file(tmp_path, "c", THIN_C)
+    got, closed, _ = parse_path(invoke(["path", src, "--keep-simple", "--precision", "9"]).text)
+    plain, _, _ = parse_path(invoke(["path", src, "--precision", "9"]).text)
+    assert closed and got.shape == (8, 4, 2)
+    # at the tips the tangents shrink to 0.98 / 2 of the unrelaxed ones (y is negated in SVG)
+    tip = 3  # segment 3 leaves input point 3, a tip
+    ratio = (got[tip, 1] - got[tip, 0]) / (plain[tip, 1] - plain[tip, 0])
+    np.testing.assert_allclose(ratio, 0.49, rtol=1e-6)
+    # segment 1 joins two unrelaxed points: unchanged
+    np.testing.assert_array_equal(got[1], plain[1])
+
+
+@pytest.mark.parametrize("command", [["svg"], ["sample", "--per-segment", "4"], ["path"]])
+def test_every_command_takes_the_flag(tmp_path, command):
+    src = csv_file(tmp_path, "c", THIN_C)
+    run = invoke([*command, src, "--keep-simple"])
+    assert run.code == 0 and run.err == [] and run.out
+    assert run.out != invoke([*command, src]).out
+
+
+@pytest.mark.parametrize("name", [n for n in REAL if (SAMPLES / n).is_file()])
+def test_real_outlines_pass_require_simple(name):
+    src = str(SAMPLES / name)
+    run = invoke(["check", src, "--keep-simple", "--require", "simple", "--format", "json"])
+    assert run.code == 0, run.err
+    for curve in json.loads(run.text)["curves"]:
+        assert curve["simple"] and len(curve["relaxed"]) <= 0.05 * curve["points"]
+
+
+def test_greece_needs_it():
+    if not (SAMPLES / "greece.json").is_file():
+        pytest.skip("no greece.json sample")
+    src = str(SAMPLES / "greece.json")
+    assert invoke(["check", src, "--require", "simple"]).code == 1
+    run = invoke(["check", src, "--keep-simple", "--format", "json"])
+    relaxed = {c["name"]: c["relaxed"] for c in json.loads(run.text)["curves"]}
+    assert 0 < len(relaxed["Greece-1"]) <= 5
+    assert all(0 < r["tension"] < 2 for r in relaxed["Greece-1"])
