@@ -522,8 +522,24 @@ def check_svg(document: bytes, names: list[str]) -> None:
             assert re.fullmatch(r"[a-zA-Z][a-zA-Z-]*", key) and not key.startswith("on"), key
             assert key not in ("href", "style") and "url(" not in value, (key, value)
     titles = [t.text or "" for t in root.iter(f"{SVG}title")]
-    # invalid XML characters replaced; the controls may be too (both are safe)
-    assert titles in ([xml_text(n) for n in names], [xml_text(controls_replaced(n)) for n in names])
+    # invalid XML characters replaced; the controls may be too (both are safe), and
+    # names that become equal are then made unique as any clash is (-2, -3, ...)
+    cleaned = unique_names([controls_replaced(n) for n in names])
+    assert titles in ([xml_text(n) for n in names], [xml_text(n) for n in cleaned])
+
+
+def unique_names(names: list[str]) -> list[str]:
+    """Names made unique in order: a repeat gets "-2", "-3", ... (the readers' rule)."""
+    used: set[str] = set()
+    out = []
+    for base in names:
+        name, k = base, 1
+        while name in used:
+            k += 1
+            name = f"{base}-{k}"
+        used.add(name)
+        out.append(name)
+    return out
 
 
 def hostile_documents() -> list[tuple[str, bytes, list[str]]]:
@@ -685,7 +701,8 @@ def test_same_input_same_bytes_in_one_process_and_in_two(
 
     monkeypatch.chdir(tmp_path)
     inputs = []
-    for sample in sorted(SAMPLES.iterdir()):
+    data = {".csv", ".tsv", ".txt", ".json", ".geojson"}  # the inputs, not scripts or figures
+    for sample in sorted(p for p in SAMPLES.iterdir() if p.is_file() and p.suffix in data):
         Path(sample.name).write_bytes(sample.read_bytes())
         inputs.append(sample.name)
     names = [n for n in HOSTILE if "\ud800" not in n and "\x00" not in n]
