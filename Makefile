@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help setup rsvg test lint demo bench fuzz clean
+.PHONY: help setup rsvg test lint demo figures bench fuzz clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -45,6 +45,14 @@ build/%.svg: samples/% $(STAMP)
 build/%.check.txt: samples/% $(STAMP)
 	@mkdir -p build
 	$(CARDINAL) check $< -o $@
+
+FIGURE_INPUTS := tests/figures.py $(SAMPLES) $(wildcard cli/*.py spline/*.py)
+figures: build/figures/.stamp ## regenerate the README's figures into build/figures/ (incremental)
+
+build/figures/.stamp: $(FIGURE_INPUTS) $(STAMP)
+	@mkdir -p build/figures
+	$(PY) tests/figures.py build/figures
+	touch $@
 
 bench: $(STAMP) ## benchmark against d3-shape, numpy, scipy, splines (build/bench/results.md); BENCH=--quick: 1 min
 	$(PY) tests/bench/run.py $(BENCH)
