@@ -34,6 +34,7 @@ OVERLAYS = (
     "inflections",
     "intersections",
     "comb",
+    "relaxed",
 )
 BIASES = ("none", "natural", "manual")
 LEGEND_FONT = 10  # the legend's font size before its scale (see cli.svgdoc.Layer)
@@ -47,6 +48,7 @@ STYLES = {  # stroke, fill of each overlay
     "inflections": ("#d62728", "none"),
     "intersections": ("#9467bd", "none"),
     "comb": ("#17becf", "none"),
+    "relaxed": ("#e377c2", "none"),
 }
 # the comparisons' colour and dash pattern (in units of E / 200), in order
 PALETTE = (
@@ -151,14 +153,22 @@ def _square(h: float, precision: int) -> bytes:
 
 
 def _paths(
-    curves: Sequence[Any], name: str, size: dict[str, float], p: int, yd: bool
+    curves: Sequence[Any],
+    name: str,
+    size: dict[str, float],
+    p: int,
+    yd: bool,
+    relaxed: Sequence[Any] = (),
 ) -> list[bytes]:
     """The path data of overlay ``name`` for every curve (empty paths dropped)."""
     from spline import overlay
 
     out: list[bytes] = []
-    for c in curves:
-        if name == "points":
+    for i, c in enumerate(curves):
+        if name == "relaxed":
+            where = overlay.relaxed_points(c, relaxed[i] if i < len(relaxed) else ())
+            out.append(_marks(where, _circle(size["marker"], p), p, yd))
+        elif name == "points":
             out.append(_marks(c.points, _circle(size["point"], p), p, yd))
         elif name == "polygon":
             out.append(_polyline(overlay.polygon(c), p, yd, False))
@@ -204,9 +214,17 @@ def _reflections(curves: Sequence[Any], size: dict[str, float], p: int, yd: bool
 
 
 def overlay_layers(
-    curves: Sequence[Any], names: Sequence[str], extent: float, precision: int, y_down: bool
+    curves: Sequence[Any],
+    names: Sequence[str],
+    extent: float,
+    precision: int,
+    y_down: bool,
+    relaxed: Sequence[Any] = (),
 ) -> list[Layer]:
-    """One ``overlay-NAME`` layer per overlay in ``names``, over every curve."""
+    """One ``overlay-NAME`` layer per overlay in ``names``, over every curve.
+
+    ``relaxed``: per curve, the input indices ``--keep-simple`` relaxed (for ``relaxed``).
+    """
     from spline import overlay
 
     size = {**overlay.sizes(extent), "extent": extent}
@@ -214,7 +232,7 @@ def overlay_layers(
     layers = []
     for name in names:
         stroke, fill = STYLES[name]
-        if name in ("inflections", "intersections"):
+        if name in ("inflections", "intersections", "relaxed"):
             fill = stroke
         attrs = [("stroke", stroke), ("fill", fill), ("stroke-width", width)]
         children = [_reflections(curves, size, precision, y_down)] if name == "apex" else []
@@ -223,7 +241,7 @@ def overlay_layers(
             Layer(
                 f"overlay-{name}",
                 attrs,
-                _paths(curves, name, size, precision, y_down),
+                _paths(curves, name, size, precision, y_down, relaxed),
                 children=children,
                 bbox=box,
             )  # fmt: skip

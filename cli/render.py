@@ -91,7 +91,9 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str
         again = [(s, [d for b in _rebuilt(built, s, opts) for d in _chunks(b, precision, y_down)])
                  for s in compare]  # fmt: skip
         layers += compare_layers(again, size, precision)
-    layers += overlay_layers([b.curve for b in built], names, size, precision, y_down)
+    relaxed = [() if b.relaxed is None else b.relaxed.relaxed for b in built]
+    curves = [b.curve for b in built]
+    layers += overlay_layers(curves, names, size, precision, y_down, relaxed)
     if compare:
         # under everything drawn so far: the curves and the overlays that leave their box
         boxes = [d.bbox for d in drawn] + [x.bbox for x in layers if x.bbox is not None]

@@ -23,6 +23,7 @@ from the centre of curvature; the scale makes the longest finite tooth
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -270,3 +271,14 @@ def comb(curve: Curve, extent: float, samples: int = COMB_SAMPLES) -> Comb:
         normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1) / speed[..., None]
     tooth = np.where(ok[..., None], -scale * k[..., None] * normal, 0.0)
     return Comb(base, base + tooth, scale)
+
+
+def relaxed_points(curve: Curve, relaxed: Sequence[int] | ArrayLike) -> Array:
+    """Positions ``(q, 2)`` of the points that ``--keep-simple`` relaxed (input indices).
+
+    >>> from spline import build
+    >>> relaxed_points(build([[0, 0], [1, 1], [2, 0]]), [1]).tolist()
+    [[1.0, 1.0]]
+    """
+    out: Array = curve.points[np.isin(curve.index, np.asarray(relaxed, dtype=np.intp))]
+    return out

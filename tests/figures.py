@@ -46,7 +46,12 @@ INPUTS = {
 }
 
 # figures drawn by ``cardinal svg`` alone (its overlays): name -> arguments (without -o)
-DIRECT = {"overlays": ["svg", str(REPO / "samples" / "glyph-B.csv"), "--show", "points,comb"]}
+GREECE = str(REPO / "samples" / "greece.json")
+DIRECT = {
+    "overlays": ["svg", str(REPO / "samples" / "glyph-B.csv"), "--show", "points,comb"],
+    "coast-before": ["svg", GREECE, "--show", "intersections"],
+    "coast-after": ["svg", GREECE, "--keep-simple", "--show", "relaxed,intersections"],
+}
 
 
 @dataclass(frozen=True)

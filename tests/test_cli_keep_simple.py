@@ -125,3 +125,22 @@ def test_greece_needs_it():
     relaxed = {c["name"]: c["relaxed"] for c in json.loads(run.text)["curves"]}
     assert 0 < len(relaxed["Greece-1"]) <= 5
     assert all(0 < r["tension"] < 2 for r in relaxed["Greece-1"])
+
+
+def test_svg_show_relaxed_marks_every_relaxed_point():
+    source = str(SAMPLES / "greece.json")
+    report = json.loads(invoke(["check", "--keep-simple", "--format", "json", source]).out)
+    relaxed = sum(len(c["relaxed"]) for c in report["curves"])
+    assert relaxed > 0  # Greece's mainland crosses itself at the default tension
+    from xml.etree import ElementTree
+
+    root = ElementTree.fromstring(invoke(["svg", "--keep-simple", "--show", "relaxed", source]).out)
+    svg = "{http://www.w3.org/2000/svg}"
+    group = [g for g in root.iter(f"{svg}g") if g.get("class") == "overlay-relaxed"]
+    assert len(group) == 1
+    marks = sum(p.get("d").count("M") for p in group[0].iter(f"{svg}path"))
+    assert marks == relaxed
+    # without --keep-simple nothing was relaxed: the layer is empty
+    plain = ElementTree.fromstring(invoke(["svg", "--show", "relaxed", source]).out)
+    group = [g for g in plain.iter(f"{svg}g") if g.get("class") == "overlay-relaxed"]
+    assert sum(p.get("d").count("M") for g in group for p in g.iter(f"{svg}path")) == 0
