@@ -22,12 +22,13 @@ Decisions shared by every format:
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import PurePath
 
 import numpy as np
 from numpy.typing import NDArray
+
+from .names import clean_name, unique
 
 Array = NDArray[np.float64]
 
@@ -168,24 +169,6 @@ def _stem(source: str) -> str:
     return PurePath(source).stem or "curve"
 
 
-# lone surrogates, NUL and the other C0/C1 controls (terminal escapes) in names
-_UNPRINTABLE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
-
-
-def clean_name(name: str) -> str:
-    """A name safe to print, encode and put in files: unprintables become U+FFFD."""
-    return _UNPRINTABLE.sub("\ufffd", name)
-
-
-def _unique(base: str, used: set[str]) -> str:
-    name, k = base, 1
-    while name in used:
-        k += 1
-        name = f"{base}-{k}"
-    used.add(name)
-    return name
-
-
 def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurve]:
     """Names, closing and point counts: the readers' curves made :class:`InputCurve`."""
     total = sum(len(r.points) for r in raws)
@@ -205,7 +188,7 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurv
             base = stem if unnamed == 1 else f"{stem}-{k}"
         else:
             base = clean_name(raw.name)
-        names.append(_unique(base, used))
+        names.append(unique(base, used))
         curves.append(_curve(source, raw, names[-1], options))
     return curves
 

@@ -40,6 +40,7 @@ from xml.etree import ElementTree
 import svgwrite
 from svgwrite.data.colors import colornames
 
+from .names import unique
 from .numbers import MAX_PRECISION, default_precision
 
 COLOURS = frozenset(colornames) | {"rebeccapurple"}  # CSS Color 4 named colours
@@ -178,7 +179,7 @@ def curve_ids(names: Sequence[str]) -> list[str]:
     ['curve-outline', 'curve-outline-2', 'curve-a-b', 'curve----script-']
     """
     used: set[str] = set()
-    return [_unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower()), used) for name in names]
+    return [unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower()), used) for name in names]
 
 
 def svg_document(
@@ -286,18 +287,9 @@ def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: set[s
     else:
         element = drawing.g(id=cid)
         for j in range(len(curve.chunks)):
-            element.add(drawing.path(d=_PLACEHOLDER, id=_unique(f"{cid}-part-{j + 1}", used)))
+            element.add(drawing.path(d=_PLACEHOLDER, id=unique(f"{cid}-part-{j + 1}", used)))
     element.set_desc(title=_NOT_XML.sub("\ufffd", curve.name))  # escaped by ElementTree
     return element
-
-
-def _unique(base: str, used: set[str]) -> str:
-    name, k = base, 1
-    while name in used:
-        k += 1
-        name = f"{base}-{k}"
-    used.add(name)
-    return name
 
 
 def _checked_options(options: SvgOptions) -> SvgOptions:
