@@ -274,9 +274,15 @@ def _dash(pattern: Sequence[int], unit: float, precision: int) -> str:
 
 
 def compare_layers(
-    drawn: Sequence[tuple[Setting, Sequence[bytes]]], extent: float, precision: int
+    drawn: Sequence[tuple[Setting, Sequence[bytes]]],
+    extent: float,
+    precision: int,
+    boxes: Sequence[Any] = (),
 ) -> list[Layer]:
-    """A ``compare compare-J`` layer per setting: its curves' path data in :data:`PALETTE` style."""
+    """A ``compare compare-J`` layer per setting: its curves' path data in :data:`PALETTE` style.
+
+    ``boxes``: per setting, the drawn box of its curves, so the viewBox holds them.
+    """
     from spline import overlay
 
     size = overlay.sizes(extent)
@@ -290,7 +296,10 @@ def compare_layers(
             ("stroke-width", width),
             ("stroke-dasharray", _dash(pattern, size["dash"], precision)),
         )
-        layers.append(Layer(f"compare compare-{j + 1}", attrs, paths, title=setting.label))
+        box = boxes[j] if j < len(boxes) else None
+        layers.append(
+            Layer(f"compare compare-{j + 1}", attrs, paths, title=setting.label, bbox=box)
+        )
     return layers
 
 

@@ -88,9 +88,10 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str
     y_down = opts["y_down"]
     layers = []
     if compare:
-        again = [(s, [d for b in _rebuilt(built, s, opts) for d in _chunks(b, precision, y_down)])
-                 for s in compare]  # fmt: skip
-        layers += compare_layers(again, size, precision)
+        rebuilt = [(s, _rebuilt(built, s, opts)) for s in compare]
+        again = [(s, [d for b in bs for d in _chunks(b, precision, y_down)]) for s, bs in rebuilt]
+        boxes = [_union([drawn_bbox(b.bbox, y_down) for b in bs]) for _, bs in rebuilt]
+        layers += compare_layers(again, size, precision, boxes)
     relaxed = [() if b.relaxed is None else b.relaxed.relaxed for b in built]
     curves = [b.curve for b in built]
     layers += overlay_layers(curves, names, size, precision, y_down, relaxed)
@@ -107,6 +108,16 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str
 def _chunks(item: Built, precision: int, y_down: bool) -> list[bytes]:
     c = item.curve
     return split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
+
+
+def _union(boxes: list[Any]) -> tuple[float, float, float, float]:
+    """The box holding every ``(xmin, ymin, xmax, ymax)`` of ``boxes``."""
+    return (
+        min(b[0] for b in boxes),
+        min(b[1] for b in boxes),
+        max(b[2] for b in boxes),
+        max(b[3] for b in boxes),
+    )
 
 
 def _rebuilt(built: list[Built], setting: Any, opts: dict[str, Any]) -> list[Built]:

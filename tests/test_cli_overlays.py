@@ -351,3 +351,15 @@ def test_a_closed_polygon_returns_to_its_first_point() -> None:
     root = svg("--show", "polygon", stdin="0,0\n4,0\n4,3\n0,0\n")
     (line,) = polylines(ds(group(root, "overlay-polygon"))[0])
     assert line.tolist() == [[0, 0], [4, 0], [4, 3], [0, 0]]
+
+
+def test_compared_curves_fit_in_the_view_box(tmp_path):
+    # t = 6 reaches far above the main (t = 2) curve: the cusp at the apex's mirror image
+    data = tmp_path / "c.csv"
+    data.write_text("x,y,tx,ty\n0,0,1,2\n4,0,1,-1\n")
+    run = invoke(["svg", str(data), "--tangents", "given", "--compare", "tension=6"])
+    root = ElementTree.fromstring(run.out)
+    x, y, w, h = (float(v) for v in root.get("viewBox").split())
+    # hand value: the t = 6 segment's control points are 2A - P0, 2A - P1 with the
+    # apex A = (4/3, 8/3); its cusp B(1/2) = (P0 + 3 c1 + 3 c2 + P1) / 8 = (1, 4) (y up)
+    assert y <= -4.0 and x <= 1.0 <= x + w
