@@ -54,14 +54,15 @@ def _norm(a: Array) -> Array:
     return np.hypot(a[:, 0], a[:, 1])
 
 
-def directions(d: Array, m: Array) -> tuple[Array, Array]:
-    """Unit direction of ``m``, the chord's where ``m`` is zero; and ``|m|``."""
+def directions(d: Array, m: Array, h: Array) -> tuple[Array, Array]:
+    """Unit direction of ``m``, the chord's (``d / h``) where ``m`` is zero; and ``|m|``."""
     n = _norm(m)
-    h = _norm(d)
     # a tangent this short is zero up to rounding (centripetal hairpins give ~1e-16)
     zero = n <= EPS * h
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        e = np.where(zero[:, None], d / h[:, None], m / n[:, None])
+        e = m / n[:, None]
+    if zero.any():
+        e[zero] = d[zero] / h[zero, None]
     return e, n
 
 
@@ -75,8 +76,8 @@ def _solve(a: Array, b: Array, d: Array) -> tuple[Array, Array, Array]:
 def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
     """Natural-bias magnitudes and records for every segment (vectorised)."""
     h = _norm(d)
-    e0, n0 = directions(d, m0)
-    e1, n1 = directions(d, m1)
+    e0, n0 = directions(d, m0, h)
+    e1, n1 = directions(d, m1, h)
     u = d / h[:, None]
     sin0 = _cross(e0, u)
     sin1 = _cross(e1, u)

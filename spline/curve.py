@@ -8,7 +8,9 @@ segments (:mod:`spline.hermite`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -113,6 +115,15 @@ def _segment_starts(n: int, closed: bool, ends: str) -> NDArray[np.intp]:
     return np.arange(n - 1)
 
 
+def _ends(n: int, closed: bool, ends: str) -> tuple[Callable[[Any], Any], Callable[[Any], Any]]:
+    """Per-point values at each segment's first and last point, as slices (no copies)."""
+    if closed:
+        return (lambda a: a), (lambda a: np.roll(a, -1, axis=0))
+    if ends == "paper":
+        return (lambda a: a[1 : n - 2]), (lambda a: a[2 : n - 1])
+    return (lambda a: a[:-1]), (lambda a: a[1:])
+
+
 def build(
     points: ArrayLike,
     *,
@@ -207,14 +218,14 @@ def _assemble(
     pairs = base_pairs(p, closed, heuristic, m)
     if not closed and ends == "paper":
         pairs = pairs[1:-1]
-    end = (start + 1) % len(p)
-    p0, p1 = p[start], p[end]
+    first, last = _ends(len(p), closed, ends)
+    p0, p1 = first(p), last(p)
     d = p1 - p0
     m0, m1 = pairs[:, 0], pairs[:, 1]
     nat = _bias.natural(d, m0, m1)
-    a0, a1 = _bias.magnitudes(mode, d, m0, m1, nat, b[start])
-    k0 = (t[start] * a0)[:, None]
-    k1 = (t[end] * a1)[:, None]
+    a0, a1 = _bias.magnitudes(mode, d, m0, m1, nat, first(b))
+    k0 = (first(t) * a0)[:, None]
+    k1 = (last(t) * a1)[:, None]
     segments = hermite_to_bezier(p0, p1, k0 * nat.e0, k1 * nat.e1)
     return Curve(
         points=p,

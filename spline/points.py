@@ -84,7 +84,8 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
     if n_input < 2:
         raise SplineError(f"`points` needs at least 2 points, got {n_input}")
     keep = np.ones(n_input, dtype=bool)
-    keep[1:] = np.any(p[1:] != p[:-1], axis=1)
+    # two comparisons beat a reduction over an axis of length 2
+    keep[1:] = (p[1:, 0] != p[:-1, 0]) | (p[1:, 1] != p[:-1, 1])
     if closed:
         # the closing duplicate: the run of copies of P_0 at the end, and only that run
         kept = np.flatnonzero(keep)
@@ -97,7 +98,9 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
         raise SplineError(
             f"`points` needs at least {need} distinct points for {kind}, got {len(index)}"
         )
-    return Prepared(p=np.ascontiguousarray(p[index]), index=index, n_input=n_input)
+    # a copy either way: the curve must not alias the caller's array
+    used = p.copy() if len(index) == n_input else p[index]
+    return Prepared(p=np.ascontiguousarray(used), index=index, n_input=n_input)
 
 
 def per_point(value: ArrayLike, name: str, prep: Prepared) -> Array:
