@@ -55,6 +55,8 @@ def _polyline(item: Built, how: tuple[str, float]) -> Any:
 def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[Any, list[int]]:
     from spline.bezier import curvature
 
+    if not extra:
+        return line.points, [precision, precision]  # no copy of the largest array
     cols = [line.points[:, 0], line.points[:, 1]]
     digits = [precision, precision]
     for name in extra:
