@@ -35,8 +35,10 @@ def _relaxed(item: Built) -> list[dict[str, Any]]:
 def report_bytes(reports: list[dict[str, Any]], fmt: str) -> bytes:
     """``{"version": 1, "curves": [...]}`` for JSON; aligned lines for text."""
     if fmt == "json":
-        doc = {"version": 1, "curves": reports}
-        return (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode()
+        # one curve per line: json's C encoder runs only without indent (indent=2
+        # took 30 s on a million segment records)
+        curves = ",\n".join(json.dumps(r, allow_nan=False) for r in reports)
+        return ('{"version": 1, "curves": [\n' + curves + "\n]}\n").encode()
     return "".join(_text(r) for r in reports).encode()
 
 
