@@ -13,15 +13,23 @@ REQUIRES = {"convex": "convex", "simple": "simple", "contains-polygon": "contain
 
 def reports_of(good: list[tuple[str, list[Built]]]) -> list[dict[str, Any]]:
     """One plain-data report per curve, named, in input order."""
+    import gc
+
     from spline.report import report
 
     out = []
-    for source, built in good:
-        for item in built:
-            fields = report(item.curve).as_dict()
-            if item.relaxed is not None:
-                fields["relaxed"] = _relaxed(item)
-            out.append({"name": item.name, "source": shown(source), **fields})
+    # millions of small records and no cycles among them: the cyclic collector
+    # would only rescan them again and again while they are built
+    gc.disable()
+    try:
+        for source, built in good:
+            for item in built:
+                fields = report(item.curve).as_dict()
+                if item.relaxed is not None:
+                    fields["relaxed"] = _relaxed(item)
+                out.append({"name": item.name, "source": shown(source), **fields})
+    finally:
+        gc.enable()
     return out
 
 
