@@ -219,3 +219,21 @@ def _is_number(text: str) -> bool:
     except ValueError:
         return False
     return True
+
+
+def run_with_warnings(
+    args: Sequence[str], stdin: bytes | None = None
+) -> tuple[int, bytes, list[str]]:
+    """``cardinal ARGS`` in-process: exit code, stdout, stderr lines (warnings included).
+
+    A warning would be printed to stderr by a real process: it counts as a line.
+    """
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = CliRunner().invoke(cardinal, list(args), input=stdin)
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise AssertionError(f"cardinal {' '.join(args)} raised") from result.exception
+    lines = result.stderr.splitlines() + [f"warning: {w.message}" for w in caught]
+    return result.exit_code, result.stdout_bytes, lines

@@ -12,34 +12,21 @@ from __future__ import annotations
 
 import json
 import re
-import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
+from conftest import run_with_warnings
 from fuzz_readers import read_every_way
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cli.main import cardinal
-
 TESTS = Path(__file__).resolve().parent
 SAMPLES = TESTS.parent / "samples"
 REGRESSIONS = TESTS / "regressions"
+outcome = run_with_warnings
 SEEDS = sorted(p.read_bytes() for p in SAMPLES.iterdir() if p.is_file())
 FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], max_examples=75)
-
-
-def outcome(args: Sequence[str], stdin: bytes | None = None) -> tuple[int, bytes, list[str]]:
-    """Run in-process; warnings count as stderr lines (a real process prints them)."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = CliRunner().invoke(cardinal, list(args), input=stdin)
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise AssertionError(f"cardinal {' '.join(args)} raised") from result.exception
-    lines = result.stderr.splitlines() + [f"warning: {w.message}" for w in caught]
-    return result.exit_code, result.stdout_bytes, lines
 
 
 def assert_clean(args: Sequence[str], stdin: bytes | None, source: str = "<stdin>") -> int:
@@ -235,8 +222,7 @@ def test_truncated_files_fail_cleanly_from_a_file_too(
 # ----------------------------------------------------------------- regressions
 
 # a regression file whose bug is open: its entry in /tmp/cli_bugs.md
-OPEN: dict[str, str] = {
-}
+OPEN: dict[str, str] = {}
 FILES = sorted(p.name for p in REGRESSIONS.iterdir() if p.is_file())
 
 

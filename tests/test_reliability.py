@@ -19,18 +19,15 @@ import signal
 import subprocess
 import sys
 import time
-import warnings
-from collections.abc import Sequence
 from pathlib import Path
 from xml.etree import ElementTree
 
 import pytest
-from click.testing import CliRunner
+from conftest import run_with_warnings
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import cli.inputs
-from cli.main import cardinal
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 COMMANDS = ("svg", "path", "sample", "check")
@@ -39,18 +36,7 @@ HEXAGON = (SAMPLES / "hexagon.csv").read_bytes()
 SVG = "{http://www.w3.org/2000/svg}"
 
 
-def run(args: Sequence[str], stdin: bytes | None = None) -> tuple[int, bytes, list[str]]:
-    """``cardinal ARGS`` in-process: exit code, stdout, stderr lines (warnings included).
-
-    A warning would be printed to stderr by a real process: it counts as a line.
-    """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = CliRunner().invoke(cardinal, list(args), input=stdin)
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise AssertionError(f"cardinal {' '.join(args)} raised") from result.exception
-    lines = result.stderr.splitlines() + [f"warning: {w.message}" for w in caught]
-    return result.exit_code, result.stdout_bytes, lines
+run = run_with_warnings
 
 
 def cardinal_command() -> list[str]:
