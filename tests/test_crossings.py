@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 import spline
@@ -211,6 +211,8 @@ def test_region_covers():
     st.floats(0.5, 3.0),
     st.booleans(),
 )
+# crossings on one line, whose x coordinates differ only by rounding
+@example([(-1.0, 0.0), (2.0, 0.0), (0.0, 0.0), (0.0, -2.0), (0.0, 1.0), (0.0, -1.0)], 1.0, True)
 def test_same_crossings_as_a_fine_flattening(points, t, closed):
     pts = np.array(points)
     # points apart, or the very same point visited twice
@@ -233,9 +235,10 @@ def test_same_crossings_as_a_fine_flattening(points, t, closed):
         assume(abs(a[0] * b[1] - a[1] * b[0]) > 1e-3)
     assert len(hit.point) == len(reference)
     if len(reference):
-        order = np.lexsort(hit.point.T[::-1])
-        ref = reference[np.lexsort(reference.T[::-1])]
-        np.testing.assert_allclose(hit.point[order], ref, atol=1e-6 * size)
+        # match by distance, not by sorting: coordinates equal up to rounding
+        # (points on one line) sort in either order
+        d = np.hypot(*(hit.point[:, None] - reference[None]).transpose(2, 0, 1))
+        assert d.min(axis=0).max() <= 1e-6 * size and d.min(axis=1).max() <= 1e-6 * size
     for i, s, j, u in zip(hit.first, hit.s, hit.second, hit.u, strict=True):
         p, q = bezier(c.segments[i], [s])[0], bezier(c.segments[j], [u])[0]
         assert np.hypot(*(p - q)) <= 1e-10 * size
