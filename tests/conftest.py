@@ -26,8 +26,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner, Result
+from hypothesis import settings as hypothesis_settings
 
 from cli.main import cardinal
+
+# CI runs a fixed set of examples (the same every run: a green run stays green);
+# local runs keep exploring new ones.  No deadlines: the machines are shared.
+hypothesis_settings.register_profile("ci", derandomize=True, deadline=None, database=None)
+if os.environ.get("CI"):
+    hypothesis_settings.load_profile("ci")
 
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
