@@ -139,9 +139,6 @@ def _decode(source: str, data: bytes) -> str:
 
 def read_input(source: str, data: bytes, options: ReadOptions) -> list[InputCurve]:
     """Read every curve of one input; ``source`` names it in messages."""
-    # the readers import this module's model: import them here, not at the top
-    from . import read_csv, read_geojson, read_json
-
     if options.input_format not in FORMATS:
         raise InputError(source, None, f"unknown input format {quote(options.input_format)}")
     text = _decode(source, data)
@@ -152,9 +149,15 @@ def read_input(source: str, data: bytes, options: ReadOptions) -> list[InputCurv
     fmt = options.input_format
     if fmt == "auto":
         fmt = "json" if data.lstrip()[:1] in (b"[", b"{") else "csv"
+    # the readers import this module's model, and each command needs one: import
+    # them here, only the one the input needs
     if fmt == "csv":
+        from . import read_csv
+
         raws = read_csv.read(source, data, text, options)
     else:
+        from . import read_geojson, read_json
+
         doc = read_json.parse(source, data, text, fast=fmt == "json")
         geo = fmt == "geojson" or (
             options.input_format == "auto" and read_geojson.is_geojson(doc.value)
