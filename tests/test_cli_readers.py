@@ -161,17 +161,21 @@ def test_repeated_points_count_as_one() -> None:
     assert len(one("0,0\n0,0\n1,1\n").points) == 3
 
 
+# distinct finite points, any magnitude: what every reader must read back exactly
+POINT_LISTS = st.lists(
+    st.tuples(
+        st.floats(allow_nan=False, allow_infinity=False, width=64),
+        st.floats(allow_nan=False, allow_infinity=False, width=64),
+    ),
+    min_size=2,
+    max_size=40,
+    unique=True,
+)
+
+
 @settings(max_examples=60, deadline=None)
 @given(
-    st.lists(
-        st.tuples(
-            st.floats(allow_nan=False, allow_infinity=False, width=64),
-            st.floats(allow_nan=False, allow_infinity=False, width=64),
-        ),
-        min_size=2,
-        max_size=40,
-        unique=True,
-    ),
+    POINT_LISTS,
     st.sampled_from([",", "\t", ";", " "]),
 )
 def test_csv_round_trip_fast_and_row_by_row(rows: list[tuple[float, float]], delim: str) -> None:
@@ -470,15 +474,7 @@ def test_names_are_unique_and_stdin_is_named_stdin() -> None:
 
 @settings(max_examples=60, deadline=None)
 @given(
-    st.lists(
-        st.tuples(
-            st.floats(allow_nan=False, allow_infinity=False, width=64),
-            st.floats(allow_nan=False, allow_infinity=False, width=64),
-        ),
-        min_size=2,
-        max_size=40,
-        unique=True,
-    ),
+    POINT_LISTS,
     st.sampled_from([None, 0, 2]),
 )
 def test_json_round_trip_fast_and_parsed(
