@@ -16,7 +16,15 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[test]'
 	touch $@
 
-setup: $(STAMP) ## create .venv and install the project with its test extra
+# bytecode for the project's own modules: the editable install does not compile
+# them, and without it (or with PYTHONDONTWRITEBYTECODE set) every run of
+# `cardinal` compiles them again, about 50 ms of its start-up
+PYC := $(VENV)/.compiled
+$(PYC): $(STAMP) $(wildcard spline/*.py cli/*.py)
+	$(PY) -m compileall -q spline cli
+	touch $@
+
+setup: $(STAMP) $(PYC) ## create .venv, install the project with its test extra, compile it
 
 rsvg: ## install rsvg-convert (Debian librsvg2-bin) when missing
 	@command -v rsvg-convert >/dev/null 2>&1 || { \
@@ -28,7 +36,7 @@ lint: $(STAMP) ## ruff and mypy
 	$(VENV)/bin/ruff check spline cli tests
 	$(VENV)/bin/mypy spline cli
 
-test: $(STAMP) rsvg lint ## run ruff, mypy and the test suite (what CI runs)
+test: $(STAMP) $(PYC) rsvg lint ## run ruff, mypy and the test suite (what CI runs)
 	$(PY) -m pytest
 
 SAMPLES := $(sort $(wildcard $(addprefix samples/*.,csv tsv txt json geojson)))
@@ -38,23 +46,23 @@ CARDINAL := $(VENV)/bin/cardinal
 demo: $(DEMO) ## render every sample into build/ (SVG and check report)
 	@echo "rendered $(words $(SAMPLES)) samples: build/*.svg and build/*.check.txt"
 
-build/%.svg: samples/% $(STAMP)
+build/%.svg: samples/% $(PYC)
 	@mkdir -p build
 	$(CARDINAL) svg $< -o $@
 
-build/%.check.txt: samples/% $(STAMP)
+build/%.check.txt: samples/% $(PYC)
 	@mkdir -p build
 	$(CARDINAL) check $< -o $@
 
 FIGURE_INPUTS := tests/figures.py $(SAMPLES) $(wildcard cli/*.py spline/*.py)
 figures: build/figures/.stamp ## regenerate the README's figures into build/figures/ (incremental)
 
-build/figures/.stamp: $(FIGURE_INPUTS) $(STAMP)
+build/figures/.stamp: $(FIGURE_INPUTS) $(PYC)
 	@mkdir -p build/figures
 	$(PY) tests/figures.py build/figures
 	touch $@
 
-bench: $(STAMP) ## benchmark against d3-shape, numpy, scipy, splines (build/bench/results.md); BENCH=--quick: 1 min
+bench: $(PYC) ## benchmark against d3-shape, numpy, scipy, splines (build/bench/results.md); BENCH=--quick: 1 min
 	$(PY) tests/bench/run.py $(BENCH)
 
 FUZZ_TIME ?= 120

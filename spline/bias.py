@@ -15,6 +15,11 @@ their unit directions, ``a0``/``a1`` the magnitudes before tension.
   with the apex over the middle of the chord.
 
 Sines below ``EPS`` (relative) count as zero: parallel, or along the chord.
+
+Speed: the kernel (:func:`solve`, :func:`records`) works on 1-D component
+arrays, so that :mod:`spline.curve` can run it on blocks that stay in cache;
+lengths are ``sqrt(x^2 + y^2)`` (a quarter of ``hypot``'s cost), with
+``hypot`` for any block where the squares could underflow.
 """
 
 from __future__ import annotations
@@ -46,75 +51,210 @@ class Magnitudes(NamedTuple):
     y: Array
 
 
-def _cross(a: Array, b: Array) -> Array:
-    return a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+_TINY = 1e-290  # below it a sum of squares may have lost precision to underflow
 
 
-def _norm(a: Array) -> Array:
-    return np.hypot(a[:, 0], a[:, 1])
+def length(x: Array, y: Array) -> Array:
+    """``|(x, y)|`` per element: ``sqrt(x^2 + y^2)``, ``hypot`` if any square underflows.
+
+    >>> length(np.array([3.0, 3e-200]), np.array([4.0, 4e-200])).tolist()
+    [5.0, 5e-200]
+    """
+    s = x * x + y * y
+    if len(s) and not s.min() >= _TINY:  # zero vectors too: rare, and hypot is exact for them
+        return np.hypot(x, y)
+    out: Array = np.sqrt(s, out=s)
+    return out
 
 
-def directions(d: Array, m: Array, h: Array) -> tuple[Array, Array]:
-    """Unit direction of ``m``, the chord's (``d / h``) where ``m`` is zero; and ``|m|``."""
-    n = _norm(m)
-    # a tangent this short is zero up to rounding (centripetal hairpins give ~1e-16)
-    zero = n <= EPS * h
+class Solved(NamedTuple):
+    """The natural solve of a block: directions, lengths and the case masks."""
+
+    h: Array
+    n0: Array
+    n1: Array
+    e0x: Array
+    e0y: Array
+    e1x: Array
+    e1y: Array
+    x: Array  # natural solution in units of e0, e1 (NaN / inf where singular)
+    y: Array
+    xr: Array  # the same with e0 mirrored: NaN where not S-shaped (x, y if none is)
+    yr: Array
+    case_i: NDArray[np.bool_]
+    reflected: NDArray[np.bool_]
+    zero: NDArray[np.bool_]
+    along0: NDArray[np.bool_]
+    along1: NDArray[np.bool_]
+    parallel: NDArray[np.bool_]
+    anti: NDArray[np.bool_]
+
+
+def _unit(
+    dx: Array, dy: Array, h: Array, tiny: Array, mx: Array, my: Array
+) -> tuple[Array, Array, Array, NDArray[np.bool_]]:
+    """Unit direction of ``m``, the chord's (``d / h``) where ``m`` is zero; ``|m|``, zero.
+
+    A tangent no longer than ``tiny = EPS h`` is zero up to rounding
+    (centripetal hairpins give ~1e-16).
+    """
+    n = length(mx, my)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        e = m / n[:, None]
+        ex, ey = mx / n, my / n
+    zero = n <= tiny
     if zero.any():
-        e[zero] = d[zero] / h[zero, None]
-    return e, n
+        ex[zero] = dx[zero] / h[zero]
+        ey[zero] = dy[zero] / h[zero]
+    return ex, ey, n, zero
 
 
-def _solve(a: Array, b: Array, d: Array) -> tuple[Array, Array, Array]:
-    """``x a + y b = d`` by Cramer's rule; ``det`` returned for the caller's test."""
-    det = _cross(a, b)
+def solve(dx: Array, dy: Array, m0x: Array, m0y: Array, m1x: Array, m1y: Array) -> Solved:
+    """The case analysis and both solves, on components ``(k,)`` (trusted input).
+
+    Cramer's rule on ``x e0 + y e1 = d``: ``x = cross(d, e1) / det``, ``y =
+    cross(e0, d) / det``, ``det = cross(e0, e1)``; the numerators are ``h``
+    times the sines of the tangents with the chord, so the same products
+    decide "along the chord".
+    """
+    h = length(dx, dy)
+    tiny = EPS * h
+    e0x, e0y, n0, zero = _unit(dx, dy, h, tiny, m0x, m0y)
+    e1x, e1y, n1, zero1 = _unit(dx, dy, h, tiny, m1x, m1y)
+    zero |= zero1
+    top = dx * e1y - dy * e1x  # cross(d, e1) = -h sin1: the numerator of x, mirrored or not
+    c0 = e0x * dy - e0y * dx  # cross(e0, d) = h sin0
+    along0 = np.abs(c0) <= tiny
+    along1 = np.abs(top) <= tiny
+    det = e0x * e1y - e0y * e1x
+    parallel = np.abs(det) <= EPS
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        return _cross(d, b) / det, _cross(a, d) / det, det
+        x = top / det
+        y = c0 / det
+    xp, yp = x > 0, y > 0
+    bad = zero | along0 | along1
+    good = ~bad
+    case_i = xp & yp & ~(bad | parallel)
+    # case ii (x > 0 > y), iii (x < 0 < y), and parallel tangents off the chord
+    s_shape = (xp & (y < 0)) | ((x < 0) & yp)
+    anti = parallel
+    if parallel.any():
+        anti = parallel & (e0x * e1x + e0y * e1y < 0)
+        s_shape |= parallel & ~anti
+    s_shape &= good
+    reflected, xr, yr = s_shape, x, y
+    if s_shape.any():
+        reflected, xr, yr = _mirrored(dx, dy, h, e0x, e0y, e1x, e1y, top, s_shape)
+    return Solved(
+        h, n0, n1, e0x, e0y, e1x, e1y, x, y, xr, yr,
+        case_i, reflected, zero, along0, along1, parallel, anti,
+    )  # fmt: skip
+
+
+def _mirrored(
+    dx: Array,
+    dy: Array,
+    h: Array,
+    e0x: Array,
+    e0y: Array,
+    e1x: Array,
+    e1y: Array,
+    top: Array,
+    s_shape: NDArray[np.bool_],
+) -> tuple[NDArray[np.bool_], Array, Array]:
+    """The solve with ``e0`` mirrored in the chord, ``2 (e0 . u) u - e0``.
+
+    Only the S-shaped segments need it: ``xr``, ``yr`` are left as NaN
+    elsewhere, and ``reflected`` marks the segments it solves with both > 0.
+    """
+    if 8 * np.count_nonzero(s_shape) > len(dx):  # many: whole-block passes beat gathers
+        return _mirrored_all(dx, dy, h, e0x, e0y, e1x, e1y, top, s_shape)
+    i = np.flatnonzero(s_shape)
+    ux, uy = dx[i] / h[i], dy[i] / h[i]
+    ax, ay = e0x[i], e0y[i]
+    twice = 2.0 * (ax * ux + ay * uy)
+    mx, my = twice * ux - ax, twice * uy - ay
+    det_r = mx * e1y[i] - my * e1x[i]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        xi = top[i] / det_r
+        yi = (mx * dy[i] - my * dx[i]) / det_r
+    xr = np.full(len(dx), np.nan)
+    yr = np.full(len(dx), np.nan)
+    xr[i], yr[i] = xi, yi
+    reflected = np.zeros(len(dx), dtype=bool)
+    reflected[i] = (np.abs(det_r) > EPS) & (xi > 0) & (yi > 0)
+    return reflected, xr, yr
+
+
+def _mirrored_all(
+    dx: Array,
+    dy: Array,
+    h: Array,
+    e0x: Array,
+    e0y: Array,
+    e1x: Array,
+    e1y: Array,
+    top: Array,
+    s_shape: NDArray[np.bool_],
+) -> tuple[NDArray[np.bool_], Array, Array]:
+    """:func:`_mirrored` by whole-block passes (the same values where S-shaped)."""
+    ux, uy = dx / h, dy / h
+    twice = 2.0 * (e0x * ux + e0y * uy)
+    mx, my = twice * ux - e0x, twice * uy - e0y
+    det_r = mx * e1y - my * e1x
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        xr = top / det_r
+        yr = (mx * dy - my * dx) / det_r
+    reflected = s_shape & (np.abs(det_r) > EPS) & (xr > 0) & (yr > 0)
+    return reflected, xr, yr
+
+
+def natural_magnitudes(r: Solved) -> tuple[Array, Array]:
+    """``a0``, ``a1`` of the natural bias: case i, reflected, else ``h / 2``."""
+    half = 0.5 * r.h
+    a0 = np.where(r.case_i, r.x, half)
+    a1 = np.where(r.case_i, r.y, half)
+    if r.reflected.any():
+        a0[r.reflected] = r.xr[r.reflected]
+        a1[r.reflected] = r.yr[r.reflected]
+    return a0, a1
+
+
+class Records(NamedTuple):
+    """Per segment: case and kind codes, natural ``x``, ``y`` (units of ``|m|``)."""
+
+    case: NDArray[np.int8]
+    kind: NDArray[np.int8]
+    xs: Array
+    ys: Array
+
+
+def records(r: Solved, a0: Array, a1: Array) -> Records:
+    """The records of a solved block, given its natural magnitudes."""
+    kind = np.full(len(r.h), BEHIND, dtype=np.int8)
+    kind[r.anti] = ANTI
+    kind[r.along0 | r.along1] = ALONG
+    kind[r.along0 & r.along1] = COLLINEAR
+    kind[r.zero] = ZERO
+    kind[r.case_i | r.reflected] = 0
+    case = r.case_i.astype(np.int8)
+    # parallel tangents are the limit of both; they are labelled case ii
+    case[r.reflected] = np.where((r.x < 0) & ~r.parallel, 3, 2)[r.reflected]
+    tiny = EPS * r.h
+    # x and y as multiples of the heuristic's tangents (a = x |m|)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        xs = np.where(r.n0 > tiny, a0 / r.n0, np.nan)
+        ys = np.where(r.n1 > tiny, a1 / r.n1, np.nan)
+    return Records(case, kind, xs, ys)
 
 
 def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
     """Natural-bias magnitudes and records for every segment (vectorised)."""
-    h = _norm(d)
-    e0, n0 = directions(d, m0, h)
-    e1, n1 = directions(d, m1, h)
-    u = d / h[:, None]
-    sin0 = _cross(e0, u)
-    sin1 = _cross(e1, u)
-    sin01 = _cross(e0, e1)
-    zero = (n0 <= EPS * h) | (n1 <= EPS * h)
-    along0, along1 = np.abs(sin0) <= EPS, np.abs(sin1) <= EPS
-    parallel = np.abs(sin01) <= EPS
-    anti = parallel & (np.einsum("ij,ij->i", e0, e1) < 0)
-
-    x, y, _ = _solve(e0, e1, d)
-    case_i = (x > 0) & (y > 0) & ~parallel
-    mirrored = 2.0 * np.einsum("ij,ij->i", e0, u)[:, None] * u - e0
-    xr, yr, det_r = _solve(mirrored, e1, d)
-    s_shape = ((x > 0) & (y < 0)) | ((x < 0) & (y > 0)) | (parallel & ~anti)
-    reflected = s_shape & (np.abs(det_r) > EPS) & (xr > 0) & (yr > 0) & ~case_i
-
-    kind = np.full(len(d), BEHIND, dtype=np.int8)
-    kind[anti] = ANTI
-    kind[along0 | along1] = ALONG
-    kind[along0 & along1] = COLLINEAR
-    kind[zero] = ZERO
-    good = ~zero & ~along0 & ~along1
-    case_i &= good
-    reflected &= good
-    kind[case_i | reflected] = 0
-
-    case = np.zeros(len(d), dtype=np.int8)
-    case[case_i] = 1
-    # parallel tangents are the limit of both; they are labelled case ii
-    case[reflected] = np.where((x < 0) & ~parallel, 3, 2)[reflected]
-    a0 = np.where(case_i, x, np.where(reflected, xr, 0.5 * h))
-    a1 = np.where(case_i, y, np.where(reflected, yr, 0.5 * h))
-    # x and y as multiples of the heuristic's tangents (a = x |m|)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        xs = np.where(n0 > EPS * h, a0 / n0, np.nan)
-        ys = np.where(n1 > EPS * h, a1 / n1, np.nan)
-    return Magnitudes(e0, e1, a0, a1, case, kind, xs, ys)
+    r = solve(d[:, 0], d[:, 1], m0[:, 0], m0[:, 1], m1[:, 0], m1[:, 1])
+    a0, a1 = natural_magnitudes(r)
+    rec = records(r, a0, a1)
+    e0 = np.stack([r.e0x, r.e0y], axis=1)
+    e1 = np.stack([r.e1x, r.e1y], axis=1)
+    return Magnitudes(e0, e1, a0, a1, rec.case, rec.kind, rec.xs, rec.ys)
 
 
 def magnitudes(
@@ -128,6 +268,6 @@ def magnitudes(
     if mode == "natural":
         return nat.a0, nat.a1
     if mode == "none":
-        return _norm(m0), _norm(m1)
-    h = _norm(d)
+        return length(m0[:, 0], m0[:, 1]), length(m1[:, 0], m1[:, 1])
+    h = length(d[:, 0], d[:, 1])
     return (1.0 + b) * h, (1.0 - b) * h

@@ -9,7 +9,8 @@ segments (:mod:`spline.hermite`).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -17,9 +18,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import bias as _bias
 from .errors import SplineError
-from .hermite import hermite_to_bezier
-from .points import Array, per_point, per_point_vectors, prepare_points
-from .tangents import HEURISTICS, base_pairs
+from .hermite import bezier_into
+from .points import Array, Prepared, per_point, per_point_vectors, prepare_points
+from .tangents import HEURISTICS, tangent_pairs
 
 ENDS = ("parabola", "paper")
 DEFAULT_TENSION = {"natural": 2.0, "none": 1.0, "manual": 1.0}
@@ -43,11 +44,23 @@ class Curve:
         Index in ``points`` of each segment's first point.
     tension : (n,) array
         Tension per point (it scales both tangents at that point).
+    mode, heuristic, ends : str
+        The ``build`` keywords used.
+    dropped : tuple of int
+        Input indices of the points dropped (repeats, a closed curve's closing
+        duplicate).
+    given : (n, 2) array or None
+        The given tangents at the points used (``tangents='given'``).
+
+    The natural-bias records below are computed on first use (the drawing
+    commands never need them, and they would double the build's time and
+    memory), from the points and the tangents, whatever the bias mode:
+
     directions : (k, 2, 2) array
         Unit directions of the tangents leaving and arriving.
     case, kind : (k,) int8 arrays
         Natural-bias case (0 degenerate, 1 i, 2 ii, 3 iii) and degenerate kind
-        (codes of :data:`spline.bias.KINDS`), whatever the bias mode.
+        (codes of :data:`spline.bias.KINDS`).
     natural : (k, 2) array
         Natural magnitudes ``a0``, ``a1`` before tension.
     xy : (k, 2) array
@@ -60,15 +73,40 @@ class Curve:
     segments: Array
     start: NDArray[np.intp]
     tension: Array
-    directions: Array
-    case: NDArray[np.int8]
-    kind: NDArray[np.int8]
-    natural: Array
-    xy: Array
     mode: str
     heuristic: str
     dropped: tuple[int, ...] = ()
-    """Input indices of the points dropped (repeats, a closed curve's closing duplicate)."""
+    ends: str = "parabola"
+    given: Array | None = field(default=None, repr=False)
+
+    @cached_property
+    def _records(self) -> _Records:
+        return _records(self)
+
+    @property
+    def directions(self) -> Array:
+        """Unit directions ``(k, 2, 2)`` of the tangents leaving and arriving."""
+        return self._records.directions
+
+    @property
+    def case(self) -> NDArray[np.int8]:
+        """Natural-bias case per segment: 0 degenerate, 1 i, 2 ii, 3 iii."""
+        return self._records.case
+
+    @property
+    def kind(self) -> NDArray[np.int8]:
+        """Degenerate kind per segment (codes of :data:`spline.bias.KINDS`)."""
+        return self._records.kind
+
+    @property
+    def natural(self) -> Array:
+        """Natural magnitudes ``(k, 2)``, ``a0`` and ``a1``, before tension."""
+        return self._records.natural
+
+    @property
+    def xy(self) -> Array:
+        """The natural ``x``, ``y`` ``(k, 2)`` (``a = x |m|``); NaN where ``m`` is zero."""
+        return self._records.xy
 
     @property
     def end(self) -> NDArray[np.intp]:
@@ -99,6 +137,9 @@ class Curve:
         return a
 
 
+_ONE = Prepared(np.zeros((1, 2)), np.zeros(1, dtype=np.intp), 1)  # checks a lone number
+
+
 def _choice(value: object, name: str, allowed: tuple[str, ...]) -> str:
     if not isinstance(value, str) or value not in allowed:
         raise SplineError(f"`{name}` must be one of {', '.join(allowed)}; got {value!r}")
@@ -115,13 +156,23 @@ def _segment_starts(n: int, closed: bool, ends: str) -> NDArray[np.intp]:
     return np.arange(n - 1)
 
 
-def _ends(n: int, closed: bool, ends: str) -> tuple[Callable[[Any], Any], Callable[[Any], Any]]:
-    """Per-point values at each segment's first and last point, as slices (no copies)."""
+Window = Callable[[Any, int, int], Any]
+
+
+def _ends(n: int, closed: bool, ends: str) -> tuple[Window, Window]:
+    """Per-point values at the first and last points of segments ``lo:hi``.
+
+    Slices, no copies; a closed curve's last block wraps around (the only
+    small copy).
+    """
     if closed:
-        return (lambda a: a), (lambda a: np.roll(a, -1, axis=0))
-    if ends == "paper":
-        return (lambda a: a[1 : n - 2]), (lambda a: a[2 : n - 1])
-    return (lambda a: a[:-1]), (lambda a: a[1:])
+
+        def ahead(a: Any, lo: int, hi: int) -> Any:
+            return a[lo + 1 : hi + 1] if hi < n else np.concatenate([a[lo + 1 :], a[: hi + 1 - n]])
+
+        return (lambda a, lo, hi: a[lo:hi]), ahead
+    s = 1 if ends == "paper" else 0
+    return (lambda a, lo, hi: a[s + lo : s + hi]), (lambda a, lo, hi: a[s + lo + 1 : s + hi + 1])
 
 
 def build(
@@ -183,7 +234,9 @@ def build(
         raise SplineError(
             f"`tension` must be >= 0, got {float(t[i])!r} at point {int(prep.index[i])}"
         )
-    b = per_point(bias_value, "bias_value", prep)
+    # only manual bias reads the values: a number is checked as a number
+    one = np.ndim(bias_value) == 0 and mode != "manual"
+    b = per_point(bias_value, "bias_value", prep if not one else _ONE)
     if (np.abs(b) >= 1).any():
         i = int(np.argmax(np.abs(b) >= 1))
         raise SplineError(
@@ -197,6 +250,8 @@ def build(
     elif given_tangents is not None:
         raise SplineError(f"`given_tangents` needs tangents='given', got tangents={heuristic!r}")
     curve = _assemble(p, prep.index, closed, heuristic, mode, ends, t, b, m)
+    if len(prep.index) == prep.n_input:
+        return curve
     kept = np.zeros(prep.n_input, dtype=bool)
     kept[prep.index] = True
     return replace(curve, dropped=tuple(int(i) for i in np.flatnonzero(~kept)))
@@ -215,18 +270,22 @@ def _assemble(
 ) -> Curve:
     """The kernel after the door: everything here is validated."""
     start = _segment_starts(len(p), closed, ends)
-    pairs = base_pairs(p, closed, heuristic, m)
-    if not closed and ends == "paper":
-        pairs = pairs[1:-1]
+    segments = np.empty((len(start), 4, 2))
     first, last = _ends(len(p), closed, ends)
-    p0, p1 = first(p), last(p)
-    d = p1 - p0
-    m0, m1 = pairs[:, 0], pairs[:, 1]
-    nat = _bias.natural(d, m0, m1)
-    a0, a1 = _bias.magnitudes(mode, d, m0, m1, nat, first(b))
-    k0 = (first(t) * a0)[:, None]
-    k1 = (last(t) * a1)[:, None]
-    segments = hermite_to_bezier(p0, p1, k0 * nat.e0, k1 * nat.e1)
+
+    def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
+        if mode == "natural":
+            a0, a1 = _bias.natural_magnitudes(r)
+        elif mode == "none":
+            a0, a1 = r.n0, r.n1
+        else:
+            b0 = first(b, lo, hi)
+            a0, a1 = (1.0 + b0) * r.h, (1.0 - b0) * r.h
+        k0, k1 = first(t, lo, hi) * a0, last(t, lo, hi) * a1
+        m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
+        bezier_into(segments[lo:hi], q0, q1, m0, m1)
+
+    _blocks(p, closed, heuristic, ends, m, fill)
     return Curve(
         points=p,
         index=index,
@@ -234,11 +293,73 @@ def _assemble(
         segments=segments,
         start=start,
         tension=t,
-        directions=np.stack([nat.e0, nat.e1], axis=1),
-        case=nat.case,
-        kind=nat.kind,
-        natural=np.stack([nat.a0, nat.a1], axis=1),
-        xy=np.stack([nat.x, nat.y], axis=1),
         mode=mode,
         heuristic=heuristic,
+        ends=ends,
+        given=m,
     )
+
+
+BLOCK = 16384  # segments per block: temporaries of 128 KB, which stay in cache
+
+
+def _blocks(
+    p: Array,
+    closed: bool,
+    heuristic: str,
+    ends: str,
+    m: Array | None,
+    fill: Callable[[int, int, Array, Array, _bias.Solved], None],
+) -> None:
+    """Solve the natural bias block by block and hand each block to ``fill``.
+
+    Whole-array passes over a million segments run from memory; blocks keep
+    their temporaries in cache, which makes the build several times faster.
+    """
+    leaving, arriving = tangent_pairs(p, closed, heuristic, m)
+    if not closed and ends == "paper":
+        leaving, arriving = leaving[1:-1], arriving[1:-1]
+    first, last = _ends(len(p), closed, ends)
+    k = len(leaving)
+    for lo in range(0, k, BLOCK):
+        hi = min(lo + BLOCK, k)
+        q0, q1, m0, m1 = first(p, lo, hi), last(p, lo, hi), leaving[lo:hi], arriving[lo:hi]
+        dx, dy = q1[:, 0] - q0[:, 0], q1[:, 1] - q0[:, 1]
+        # contiguous components: numpy's fast loops need unit strides
+        m0x, m0y = np.ascontiguousarray(m0[:, 0]), np.ascontiguousarray(m0[:, 1])
+        m1x, m1y = np.ascontiguousarray(m1[:, 0]), np.ascontiguousarray(m1[:, 1])
+        r = _bias.solve(dx, dy, m0x, m0y, m1x, m1y)
+        fill(lo, hi, q0, q1, r)
+
+
+@dataclass(frozen=True)
+class _Records:
+    directions: Array
+    case: NDArray[np.int8]
+    kind: NDArray[np.int8]
+    natural: Array
+    xy: Array
+
+
+def _records(c: Curve) -> _Records:
+    """The natural-bias records of a built curve (the same solve as the build's)."""
+    k = len(c.segments)
+    out = _Records(
+        np.empty((k, 2, 2)),
+        np.empty(k, dtype=np.int8),
+        np.empty(k, dtype=np.int8),
+        np.empty((k, 2)),
+        np.empty((k, 2)),
+    )
+
+    def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
+        a0, a1 = _bias.natural_magnitudes(r)
+        rec = _bias.records(r, a0, a1)
+        e = out.directions[lo:hi]
+        e[:, 0, 0], e[:, 0, 1], e[:, 1, 0], e[:, 1, 1] = r.e0x, r.e0y, r.e1x, r.e1y
+        out.natural[lo:hi, 0], out.natural[lo:hi, 1] = a0, a1
+        out.xy[lo:hi, 0], out.xy[lo:hi, 1] = rec.xs, rec.ys
+        out.case[lo:hi], out.kind[lo:hi] = rec.case, rec.kind
+
+    _blocks(c.points, c.closed, c.heuristic, c.ends, c.given, fill)
+    return out

@@ -23,8 +23,30 @@ def hermite_to_bezier(p0: Array, p1: Array, m0: Array, m1: Array) -> Array:
     [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]
     """
     seg = np.empty((len(p0), 4, 2))
-    seg[:, 0] = p0
-    seg[:, 1] = p0 + m0 / 3.0
-    seg[:, 2] = p1 - m1 / 3.0
-    seg[:, 3] = p1
+    bezier_into(seg, p0, p1, (m0[:, 0], m0[:, 1]), (m1[:, 0], m1[:, 1]))
     return seg
+
+
+def bezier_into(
+    seg: Array, p0: Array, p1: Array, m0: tuple[Array, Array], m1: tuple[Array, Array]
+) -> None:
+    """Write the Bezier points of ``H [p0, p1, m0, m1]`` into ``seg`` ``(k, 4, 2)``.
+
+    The tangents come as components ``(x, y)``, each ``(k,)``; ``seg`` must be
+    C-contiguous.  The eight coordinates are computed as contiguous rows and
+    written with one transposed copy: eight strided writes into fresh memory
+    cost twice as much.
+    """
+    k = len(p0)
+    buf = np.empty((8, k))
+    buf[0], buf[1], buf[6], buf[7] = p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1]
+    x0, y0, cx0, cy0, cx1, cy1, x1, y1 = buf
+    np.divide(m0[0], 3.0, out=cx0)
+    np.divide(m0[1], 3.0, out=cy0)
+    np.divide(m1[0], 3.0, out=cx1)
+    np.divide(m1[1], 3.0, out=cy1)
+    cx0 += x0
+    cy0 += y0
+    np.subtract(x1, cx1, out=cx1)
+    np.subtract(y1, cy1, out=cy1)
+    seg.reshape(k, 8)[:] = buf.T

@@ -78,20 +78,24 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
             p = p.reshape(0, 2)
         else:
             raise SplineError(f"`points` must have shape (n, 2), got shape {p.shape}")
-    _check_finite(p, "points")
-    _check_range(p, "points")
+    # two reductions, no temporaries; NaN fails both comparisons
+    if p.size and not (-MAX_COORDINATE <= p.min() and p.max() <= MAX_COORDINATE):
+        _check_finite(p, "points")
+        _check_range(p, "points")
     n_input = len(p)
     if n_input < 2:
         raise SplineError(f"`points` needs at least 2 points, got {n_input}")
-    keep = np.ones(n_input, dtype=bool)
+    keep = np.empty(n_input, dtype=bool)
+    keep[0] = True
     # two comparisons beat a reduction over an axis of length 2
-    keep[1:] = (p[1:, 0] != p[:-1, 0]) | (p[1:, 1] != p[:-1, 1])
-    if closed:
-        # the closing duplicate: the run of copies of P_0 at the end, and only that run
-        kept = np.flatnonzero(keep)
-        other = np.flatnonzero(~np.all(p[kept] == p[0], axis=1))
-        keep[kept[other[-1] + 1 :] if len(other) else kept[1:]] = False
+    x, y = p[:, 0], p[:, 1]
+    np.not_equal(x[1:], x[:-1], out=keep[1:])
+    keep[1:] |= y[1:] != y[:-1]
     index = np.flatnonzero(keep)
+    # the closing duplicate: kept neighbours differ, so the trailing run of
+    # copies of P_0 has at most one kept point, the last
+    if closed and len(index) > 1 and (p[index[-1]] == p[0]).all():
+        index = index[:-1]
     need = 3 if closed else 2
     if len(index) < need:
         kind = "a closed curve" if closed else "an open curve"

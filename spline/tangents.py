@@ -1,9 +1,9 @@
 """Tangent heuristics: per segment, the pair (leaving, arriving) of base tangents.
 
 Notation: ``p`` points ``(n, 2)``, ``d`` chord vectors, ``h`` chord lengths,
-``m`` tangents.  Every heuristic returns ``(k, 2, 2)``: ``pairs[i, 0]`` leaves
-the segment's first point, ``pairs[i, 1]`` arrives at its last point, both in
-the segment's own parameter ``s`` in [0, 1].
+``m`` tangents.  Every heuristic returns ``(leaving, arriving)``, each
+``(k, 2)``: ``leaving[i]`` leaves the segment's first point, ``arriving[i]``
+arrives at its last point, both in the segment's own parameter ``s`` in [0, 1].
 
 Closed curves use periodic neighbours (``k = n``).  Open curves get the
 parabola end rule: the end tangent is that of the parabola through the end
@@ -29,31 +29,46 @@ def _neighbours(p: Array, closed: bool) -> tuple[Array, Array, Array]:
     return p[:-2], p[1:-1], p[2:]
 
 
-def _pairs_from_points(m: Array, closed: bool) -> Array:
-    """Pairs from one tangent per point (uniform heuristics)."""
-    following = np.roll(m, -1, axis=0) if closed else m[1:]
-    leaving = m if closed else m[:-1]
-    return np.stack([leaving, following], axis=1)
+def _pairs_from_points(m: Array, closed: bool) -> tuple[Array, Array]:
+    """(leaving, arriving) from one tangent per point (uniform heuristics).
+
+    Both are views of one array (closed: the tangents with the first repeated
+    at the end).
+    """
+    if closed:
+        m = np.concatenate([m, m[:1]])
+        return m[:-1], m[1:]
+    return m[:-1], m[1:]
 
 
-def _with_parabola_ends(p: Array, interior: Array) -> Array:
-    """One tangent per point of an open curve: the interior ones plus the ends."""
+def _parabola_ends(p: Array, m: Array) -> Array:
+    """Fill the end tangents of an open curve's ``m`` (interior rows set)."""
     if len(p) == 2:
-        d = p[1] - p[0]
-        return np.stack([d, d])
-    first = 2.0 * (p[1] - p[0]) - interior[0]
-    last = 2.0 * (p[-1] - p[-2]) - interior[-1]
-    return np.concatenate([first[None], interior, last[None]])
+        m[:] = p[1] - p[0]
+        return m
+    m[0] = 2.0 * (p[1] - p[0]) - m[1]
+    m[-1] = 2.0 * (p[-1] - p[-2]) - m[-2]
+    return m
 
 
-def catmull_rom(p: Array, closed: bool) -> Array:
+def catmull_rom(p: Array, closed: bool) -> tuple[Array, Array]:
     """``m_i = (p_{i+1} - p_{i-1}) / 2`` (the paper's eq. 1)."""
-    prev, _, nxt = _neighbours(p, closed)
-    m = 0.5 * (nxt - prev)
-    return _pairs_from_points(m if closed else _with_parabola_ends(p, m), closed)
+    n = len(p)
+    if closed:  # one row more: the first tangent again, so that no roll copies
+        ext = np.empty((n + 1, 2))
+        np.subtract(p[2:], p[:-2], out=ext[1 : n - 1])
+        ext[0] = p[1] - p[-1]
+        ext[n - 1] = p[0] - p[-2]
+        ext[:n] *= 0.5
+        ext[n] = ext[0]
+        return ext[:n], ext[1:]
+    m = np.empty_like(p)
+    np.subtract(p[2:], p[:-2], out=m[1:-1])
+    m[1:-1] *= 0.5
+    return _pairs_from_points(_parabola_ends(p, m), closed)
 
 
-def bisector(p: Array, closed: bool) -> Array:
+def bisector(p: Array, closed: bool) -> tuple[Array, Array]:
     """Direction of the sum of the unit chords, length the mean chord length."""
     prev, cur, nxt = _neighbours(p, closed)
     d_in, d_out = cur - prev, nxt - cur
@@ -64,10 +79,14 @@ def bisector(p: Array, closed: bool) -> Array:
     with np.errstate(invalid="ignore", divide="ignore"):
         # the sum of two unit vectors is at least 1e-10 unless the chords reverse
         m = np.where(norm > 1e-10, u * (0.5 * (h_in + h_out) / norm), 0.0)
-    return _pairs_from_points(m if closed else _with_parabola_ends(p, m), closed)
+    if closed:
+        return _pairs_from_points(m, closed)
+    full = np.empty_like(p)
+    full[1:-1] = m
+    return _pairs_from_points(_parabola_ends(p, full), closed)
 
 
-def barry_goldman(p: Array, closed: bool, alpha: float) -> Array:
+def barry_goldman(p: Array, closed: bool, alpha: float) -> tuple[Array, Array]:
     """Non-uniform Catmull-Rom with knot intervals ``h^alpha``.
 
     The tangent at ``p_i`` in the global parameter is
@@ -82,27 +101,31 @@ def barry_goldman(p: Array, closed: bool, alpha: float) -> Array:
         d_in, u_in, d_out, u_out = d[:-1], u[:-1], d[1:], u[1:]
     g = d_in / u_in[:, None] - (d_in + d_out) / (u_in + u_out)[:, None] + d_out / u_out[:, None]
     if closed:
-        leaving = g * u[:, None]
-        arriving = np.roll(g, -1, axis=0) * u[:, None]
-        return np.stack([leaving, arriving], axis=1)
+        return g * u[:, None], np.roll(g, -1, axis=0) * u[:, None]
     if len(p) == 2:
-        return np.stack([d, d], axis=1)
+        return d, d.copy()
     leaving = np.empty_like(d)
     arriving = np.empty_like(d)
     leaving[1:] = g * u[1:, None]
     arriving[:-1] = g * u[:-1, None]
     leaving[0] = 2.0 * d[0] - arriving[0]
     arriving[-1] = 2.0 * d[-1] - leaving[-1]
-    return np.stack([leaving, arriving], axis=1)
+    return leaving, arriving
 
 
-def given(m: Array, closed: bool) -> Array:
+def given(m: Array, closed: bool) -> tuple[Array, Array]:
     """The caller's tangents, ends included; no end rule."""
     return _pairs_from_points(m, closed)
 
 
-def base_pairs(p: Array, closed: bool, heuristic: str, m: Array | None = None) -> Array:
-    """Dispatch on the heuristic's name; ``m`` is used by ``given`` only."""
+def tangent_pairs(
+    p: Array, closed: bool, heuristic: str, m: Array | None = None
+) -> tuple[Array, Array]:
+    """Per segment, the base tangents leaving and arriving, each ``(k, 2)``.
+
+    Dispatch on the heuristic's name; ``m`` is used by ``given`` only.  The
+    two arrays may be views of one per-point array.
+    """
     if heuristic == "catmull-rom":
         return catmull_rom(p, closed)
     if heuristic == "bisector":
@@ -111,3 +134,8 @@ def base_pairs(p: Array, closed: bool, heuristic: str, m: Array | None = None) -
         assert m is not None
         return given(m, closed)
     return barry_goldman(p, closed, ALPHA[heuristic])
+
+
+def base_pairs(p: Array, closed: bool, heuristic: str, m: Array | None = None) -> Array:
+    """The pairs stacked, ``(k, 2, 2)``: ``[:, 0]`` leaving, ``[:, 1]`` arriving."""
+    return np.stack(tangent_pairs(p, closed, heuristic, m), axis=1)
