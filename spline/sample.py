@@ -10,8 +10,9 @@ Bernstein form, a convex combination of the control points.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import cached_property
 from numbers import Integral, Real
-from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -26,12 +27,41 @@ _ROWS = 1024  # segments per matrix product in per_segment
 MAX_POINTS = 2 * 10**7  # about 3.5 GB at the peak of `cardinal sample`: refuse more
 
 
-class Polyline(NamedTuple):
-    """Sampled points ``(N, 2)`` with their ``segment`` ``(N,)`` and ``s`` ``(N,)``."""
+class Polyline:
+    """Sampled points ``(N, 2)`` with their ``segment`` ``(N,)`` and ``s`` ``(N,)``.
 
-    points: Array
-    segment: Index
-    s: Array
+    ``segment`` and ``s`` may be computed on first use (uniform sampling:
+    they are as large as the points, and writing them would double its time).
+    """
+
+    def __init__(
+        self,
+        points: Array,
+        segment: Index | None = None,
+        s: Array | None = None,
+        *,
+        located: Callable[[], tuple[Index, Array]] | None = None,
+    ) -> None:
+        self.points = points
+        if located is None:
+            assert segment is not None and s is not None
+            self.__dict__["_located"] = (segment, s)
+        else:
+            self._locate = located
+
+    @cached_property
+    def _located(self) -> tuple[Index, Array]:
+        return self._locate()
+
+    @property
+    def segment(self) -> Index:
+        """Index of the segment of every point."""
+        return self._located[0]
+
+    @property
+    def s(self) -> Array:
+        """Parameter ``s`` in [0, 1] of every point in its segment."""
+        return self._located[1]
 
 
 def bernstein(s: Array) -> Array:
@@ -69,8 +99,10 @@ def checked_curve(segments: ArrayLike) -> Array:
     (2, 4, 2)
     """
     p = checked_segments(segments)
-    end = p[:-1, 3]
-    jump = np.abs(p[1:, 0] - end)
+    start, end = p[1:, 0], p[:-1, 3]
+    if np.array_equal(start, end):  # built curves join exactly: one pass, no temporaries
+        return p
+    jump = np.abs(start - end)
     if len(jump) and jump.max() > 1e-12 * max(float(np.abs(end).max()), 1e-300):
         i = int(np.argmax(jump.max(axis=1)))
         raise SplineError(
@@ -117,13 +149,18 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     for lo in range(0, k, _ROWS):
         np.matmul(rows[lo : lo + _ROWS], basis, out=out[lo : lo + _ROWS])
     points[-1] = p[-1, 3]
+    return Polyline(points, located=lambda: _uniform_located(k, n))
+
+
+def _uniform_located(k: int, n: int) -> tuple[Index, Array]:
+    """``(segment, s)`` of :func:`per_segment`'s ``k n + 1`` points."""
     segment = np.empty(k * n + 1, dtype=np.intp)
     segment[:-1].reshape(k, n)[:] = np.arange(k)[:, None]
     segment[-1] = k - 1
     ss = np.empty(k * n + 1)
-    ss[:-1].reshape(k, n)[:] = s
+    ss[:-1].reshape(k, n)[:] = np.arange(n) / n
     ss[-1] = 1.0
-    return Polyline(points, segment, ss)
+    return segment, ss
 
 
 def _ended(p: Array, index: Index, s: Array) -> Polyline:
