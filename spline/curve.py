@@ -27,6 +27,16 @@ DEFAULT_TENSION = {"natural": 2.0, "none": 1.0, "manual": 1.0}
 
 
 @dataclass(frozen=True, eq=False)
+class Drawing:
+    """The build's by-products for drawing: quadratic segments and their apexes."""
+
+    quadratic: NDArray[np.bool_]
+    """``(k,)``: natural case i at tension 2 at both ends (exactly a parabola)."""
+    apex: Array
+    """``(k, 2)``: the apex of each case i segment's tangent triangle, NaN elsewhere."""
+
+
+@dataclass(frozen=True, eq=False)
 class Curve:
     """A built curve.  ``segments`` ``(k, 4, 2)`` is all that drawing needs.
 
@@ -51,6 +61,9 @@ class Curve:
         duplicate).
     given : (n, 2) array or None
         The given tangents at the points used (``tangents='given'``).
+    drawing : Drawing
+        What path data needs besides the segments, made by the build: the
+        ``quadratic`` mask and the ``apex`` of the case i segments.
 
     The natural-bias records below are computed on first use (the drawing
     commands never need them, and they would double the build's time and
@@ -75,6 +88,7 @@ class Curve:
     tension: Array
     mode: str
     heuristic: str
+    drawing: Drawing
     dropped: tuple[int, ...] = ()
     ends: str = "parabola"
     given: Array | None = field(default=None, repr=False)
@@ -116,14 +130,7 @@ class Curve:
     @property
     def quadratic(self) -> NDArray[np.bool_]:
         """Segments that are exactly quadratic: natural case i at tension 2 at both ends."""
-        t = self.tension
-        mask: NDArray[np.bool_] = (
-            (self.mode == "natural")
-            & (self.case == 1)
-            & (t[self.start] == 2.0)
-            & (t[self.end] == 2.0)
-        )
-        return mask
+        return self.drawing.quadratic
 
     @property
     def apex(self) -> Array:
@@ -131,10 +138,7 @@ class Curve:
 
         It is the control point of the quadratic segments (:attr:`quadratic`).
         """
-        p0 = self.points[self.start]
-        a: Array = p0 + self.natural[:, :1] * self.directions[:, 0]
-        a[self.case != 1] = np.nan
-        return a
+        return self.drawing.apex
 
 
 _ONE = Prepared(np.zeros((1, 2)), np.zeros(1, dtype=np.intp), 1)  # checks a lone number
@@ -271,9 +275,19 @@ def _assemble(
     """The kernel after the door: everything here is validated."""
     start = _segment_starts(len(p), closed, ends)
     segments = np.empty((len(start), 4, 2))
+    drawing = Drawing(np.empty(len(start), dtype=bool), np.empty((len(start), 2)))
     first, last = _ends(len(p), closed, ends)
 
     def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
+        t0, t1 = first(t, lo, hi), last(t, lo, hi)
+        apex = drawing.apex[lo:hi]
+        # the natural a0 of case i is x: the apex p0 + x e0, as the records give it
+        with np.errstate(invalid="ignore", over="ignore"):  # x is inf where singular
+            apex[:, 0] = q0[:, 0] + r.x * r.e0x
+            apex[:, 1] = q0[:, 1] + r.x * r.e0y
+        apex[~r.case_i] = np.nan
+        quadratic = drawing.quadratic[lo:hi]
+        quadratic[:] = r.case_i & (t0 == 2.0) & (t1 == 2.0) & (mode == "natural")
         if mode == "natural":
             a0, a1 = _bias.natural_magnitudes(r)
         elif mode == "none":
@@ -281,7 +295,7 @@ def _assemble(
         else:
             b0 = first(b, lo, hi)
             a0, a1 = (1.0 + b0) * r.h, (1.0 - b0) * r.h
-        k0, k1 = first(t, lo, hi) * a0, last(t, lo, hi) * a1
+        k0, k1 = t0 * a0, t1 * a1
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
         bezier_into(segments[lo:hi], q0, q1, m0, m1)
 
@@ -295,6 +309,7 @@ def _assemble(
         tension=t,
         mode=mode,
         heuristic=heuristic,
+        drawing=drawing,
         ends=ends,
         given=m,
     )
