@@ -9,11 +9,11 @@ one.  This protects against the process dying, not against power loss.
 
 from __future__ import annotations
 
+import errno
 import os
 import re
 import stat
 import sys
-import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -44,7 +44,7 @@ def write_atomic(path: str, chunks: Iterable[bytes]) -> None:
         return
     folder = target.parent if str(target.parent) else Path(".")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=PARTIAL, dir=folder)
+        fd, tmp = _partial(folder, target.name)
     except OSError as exc:
         raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
     try:
@@ -61,6 +61,20 @@ def write_atomic(path: str, chunks: Iterable[bytes]) -> None:
         if isinstance(exc, OSError):
             raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
         raise
+
+
+def _partial(folder: Path, name: str) -> tuple[int, str]:
+    """A new file ``.<name>.<random>.cardinal-partial`` in ``folder``, mode 0600.
+
+    What ``tempfile.mkstemp`` does, without its import (a few ms of start-up).
+    """
+    for _ in range(100):
+        path = os.path.join(folder, f".{name}.{os.urandom(6).hex()}{PARTIAL}")
+        try:
+            return os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o600), path
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary name", str(folder))
 
 
 def _write_special(path: str, target: Path, chunks: Iterable[bytes]) -> None:
