@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import bias as _bias
 from .errors import SplineError
 from .hermite import bezier_into
+from .parallel import each_block
 from .points import Array, Prepared, per_point, per_point_vectors, prepare_points
 from .tangents import HEURISTICS, tangent_pairs
 
@@ -336,15 +337,17 @@ def _blocks(
         leaving, arriving = leaving[1:-1], arriving[1:-1]
     first, last = _ends(len(p), closed, ends)
     k = len(leaving)
-    for lo in range(0, k, BLOCK):
+
+    def one(lo: int) -> None:
         hi = min(lo + BLOCK, k)
         q0, q1, m0, m1 = first(p, lo, hi), last(p, lo, hi), leaving[lo:hi], arriving[lo:hi]
         dx, dy = q1[:, 0] - q0[:, 0], q1[:, 1] - q0[:, 1]
         # contiguous components: numpy's fast loops need unit strides
         m0x, m0y = np.ascontiguousarray(m0[:, 0]), np.ascontiguousarray(m0[:, 1])
         m1x, m1y = np.ascontiguousarray(m1[:, 0]), np.ascontiguousarray(m1[:, 1])
-        r = _bias.solve(dx, dy, m0x, m0y, m1x, m1y)
-        fill(lo, hi, q0, q1, r)
+        fill(lo, hi, q0, q1, _bias.solve(dx, dy, m0x, m0y, m1x, m1y))
+
+    each_block(one, range(0, k, BLOCK))
 
 
 @dataclass(frozen=True)

@@ -19,11 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import SplineError
 from .length import checked_segments, locate, tabulate
+from .parallel import each_block
 
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
 
 _ROWS = 1024  # segments per matrix product in per_segment
+_TASK = 16 * _ROWS  # segments per task of the thread pool
 MAX_POINTS = 2 * 10**7  # about 3.5 GB at the peak of `cardinal sample`: refuse more
 
 
@@ -144,10 +146,14 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     basis = np.kron(bernstein(s).T, np.eye(2))
     points = np.empty((k * n + 1, 2))
     rows, out = p.reshape(k, 8), points[:-1].reshape(k, 2 * n)
-    # blocks stay under OpenBLAS's threading threshold: threaded, this small
-    # product runs about three times slower on two cores
-    for lo in range(0, k, _ROWS):
-        np.matmul(rows[lo : lo + _ROWS], basis, out=out[lo : lo + _ROWS])
+
+    def task(lo: int) -> None:
+        # blocks stay under OpenBLAS's threading threshold: threaded, this
+        # small product runs about three times slower on two cores
+        for a in range(lo, min(lo + _TASK, k), _ROWS):
+            np.matmul(rows[a : a + _ROWS], basis, out=out[a : a + _ROWS])
+
+    each_block(task, range(0, k, _TASK))
     points[-1] = p[-1, 3]
     return Polyline(points, located=lambda: _uniform_located(k, n))
 

@@ -1,0 +1,51 @@
+"""Blocks in threads (spline/parallel.py): the same bits as one thread, any block order."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import spline
+from spline import curve, parallel, sample
+from spline.sample import per_segment
+
+
+def _curve_arrays(c: spline.Curve) -> list[np.ndarray]:
+    return [c.segments, c.apex, c.quadratic, c.directions, c.case, c.kind, c.natural, c.xy]
+
+
+@pytest.mark.parametrize("closed", [False, True])
+@pytest.mark.parametrize("tangents", ["catmull-rom", "centripetal", "bisector"])
+def test_threads_give_the_serial_bits(monkeypatch, closed, tangents):
+    rng = np.random.default_rng(3)
+    # 40 small blocks: enough for the pool, with a short last block
+    monkeypatch.setattr(curve, "BLOCK", 97)
+    monkeypatch.setattr(sample, "_ROWS", 31)
+    monkeypatch.setattr(sample, "_TASK", 93)
+    p = np.cumsum(rng.normal(size=(97 * 40 + 13, 2)), axis=0)
+    monkeypatch.setattr(parallel, "THREADS", 1)
+    serial = spline.build(p, closed=closed, tangents=tangents)
+    line_serial = per_segment(serial.segments, 5).points
+    monkeypatch.setattr(parallel, "THREADS", 3)
+    threaded = spline.build(p, closed=closed, tangents=tangents)
+    for a, b in zip(_curve_arrays(serial), _curve_arrays(threaded), strict=True):
+        assert np.array_equal(a, b, equal_nan=True)
+    assert np.array_equal(per_segment(threaded.segments, 5).points, line_serial)
+
+
+def test_each_block_runs_every_start_once(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 4)
+    seen: list[int] = []
+    parallel.each_block(seen.append, range(0, 1000, 7))
+    assert sorted(seen) == list(range(0, 1000, 7))
+
+
+def test_a_failing_block_raises_in_the_caller(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 2)
+
+    def task(lo: int) -> None:
+        if lo == 30:
+            raise ValueError("block 30")
+
+    with pytest.raises(ValueError, match="block 30"):
+        parallel.each_block(task, range(0, 100, 10))
