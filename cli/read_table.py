@@ -1,0 +1,198 @@
+"""The lines, fields and layout of a text table: what :mod:`.read_csv` reads rows through.
+
+Decisions:
+
+* Delimiter: the most frequent of ``,``, tab, ``;`` on the first non-comment
+  line (ties in that order); none of them: runs of whitespace.  A row with the
+  wrong number of fields that lacks the delimiter but has another is reported
+  as mixed delimiters.
+* A first row with a non-empty, non-numeric cell is a header (names are
+  case-insensitive).  x, y default to the columns named so, else to the first
+  columns numeric in the first data row, other than tx, ty, tension, bias,
+  curve.  ``--x``/``--y`` take a name or a 1-based number.
+* ``#`` at the start of a line or after whitespace (outside quotes) comments
+  out the rest of the line; blank lines are skipped; double-quoted fields
+  (``""`` for a quote) never span lines.
+* Numbers are ASCII ``[+-]`` digits, fraction, exponent (:data:`NUMBER`);
+  :data:`NONFINITE` are the spellings of NaN and inf, numeric but refused.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass, replace
+from typing import NoReturn
+
+from .inputs import MAX_COLUMNS, InputError, ReadOptions, quote
+
+NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+NONFINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
+_COMMENT = re.compile(r'"[^"]*"|(?<!\S)#')
+_WS_FIELD = re.compile(r'"((?:[^"]|"")*)"|([^\s"]+)')
+DELIMS = (",", "\t", ";")
+DELIM_NAMES = {",": "','", "\t": "tab", ";": "';'", None: "spaces"}
+SPECIAL = ("tx", "ty", "tension", "bias", "curve")
+
+Row = tuple[int, str]
+
+
+@dataclass(frozen=True)
+class Layout:
+    """The shape of the table: ``top`` is the header's (or first row's) line."""
+
+    delim: str | None
+    ncols: int
+    top: int
+    first: int
+    labels: list[str]
+    cols: dict[str, int]
+
+
+def content(source: str, text: str) -> Iterator[Row]:
+    """Non-blank lines with comments cut, and their 1-based numbers.
+
+    Lines end at LF (CRLF's CR is stripped); a CR left inside a line is an
+    old Mac line end, refused rather than read as one long line.
+    """
+    start, lineno = 0, 0
+    while start <= len(text):
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        lineno += 1
+        line = text[start:end]
+        start = end + 1
+        if "#" in line:
+            line = next((line[: m.start()] for m in _COMMENT.finditer(line) if m[0] == "#"), line)
+        line = line.strip()
+        if "\r" in line:
+            column = line.index("\r") + 1
+            message = "carriage return inside a line (old Mac line ends?); use LF or CRLF"
+            raise InputError(source, f"{lineno}:{column}", message)
+        if line:
+            yield lineno, line
+
+
+def split(line: str, delim: str | None) -> list[str]:
+    """The fields of a line, stripped; quotes removed."""
+    if '"' in line:
+        if delim is None:
+            return [
+                m[2] if m[1] is None else m[1].replace('""', '"') for m in _WS_FIELD.finditer(line)
+            ]
+        return [f.strip() for f in next(csv.reader([line], delimiter=delim, skipinitialspace=True))]
+    if delim is None:
+        return line.split()
+    return [f.strip() for f in line.split(delim)]
+
+
+def _numeric(cell: str) -> bool:
+    return bool(NUMBER.fullmatch(cell) or NONFINITE.fullmatch(cell))
+
+
+def find_layout(source: str, rows: Iterator[Row], options: ReadOptions) -> tuple[Layout, Row]:
+    """The layout from the first rows of ``rows``, and the first data row."""
+    top = next(rows, None)
+    if top is None:
+        raise InputError(source, None, "no data rows (only comments and blank lines)")
+    counts = [top[1].count(d) for d in DELIMS]
+    delim = DELIMS[counts.index(max(counts))] if max(counts) else None
+    width = max(counts) + 1 if delim else len(top[1].split())
+    if width > MAX_COLUMNS:
+        raise InputError(
+            source, str(top[0]), f"{width} fields, more than the limit of {MAX_COLUMNS}"
+        )
+    fields = split(top[1], delim)
+    names, first = None, top
+    if any(f and not _numeric(f) for f in fields):
+        names = [f.lower() for f in fields]
+        row = next(rows, None)
+        if row is None:
+            raise InputError(source, str(top[0]), "header only, no data rows")
+        first = row
+    labels = [quote(f) for f in fields] if names else [str(k + 1) for k in range(len(fields))]
+    layout = Layout(delim, len(fields), top[0], first[0], labels, {})
+    cells = split(first[1], delim)
+    if len(cells) != len(fields):
+        ragged(source, layout, first, len(cells))
+    cols = _columns(source, (str(top[0]), str(first[0])), names, cells, options)
+    return replace(layout, cols=cols), first
+
+
+def _columns(
+    source: str,
+    lines: tuple[str, str],
+    names: list[str] | None,
+    cells: list[str],
+    options: ReadOptions,
+) -> dict[str, int]:
+    """Role -> 0-based column: x, y, and whichever of tx, ty, tension, bias, curve apply.
+
+    ``lines`` are the header's (or first row's) and the first data row's.
+    """
+    where = lines[0]
+    cols = {role: names.index(role) for role in SPECIAL if names and role in names}
+    if not options.need_tangents:
+        cols = {r: c for r, c in cols.items() if r not in ("tx", "ty")}
+    elif "tx" not in cols or "ty" not in cols:
+        raise InputError(source, where, "given tangents need 'tx' and 'ty' columns")
+    for role, value in (("x", options.x), ("y", options.y)):
+        if value is not None:
+            cols[role] = _pick(source, where, value, names, len(cells), role)
+        elif names and role in names:
+            cols[role] = names.index(role)
+    free = [
+        k
+        for k, cell in enumerate(cells)
+        if _numeric(cell) and k not in cols.values() and not (names and names[k] in SPECIAL)
+    ]
+    for role in ("x", "y"):
+        if role not in cols:
+            if not free:
+                raise InputError(source, lines[1], f"no numeric column for {role}")
+            cols[role] = free.pop(0)
+    return cols
+
+
+def _pick(
+    source: str, where: str, value: str, names: list[str] | None, ncols: int, role: str
+) -> int:
+    if names and value.lower() in names:
+        return names.index(value.lower())
+    if re.fullmatch(r"[0-9]+", value):
+        if 1 <= int(value) <= ncols:
+            return int(value) - 1
+        raise InputError(source, where, f"--{role} {value}: no such column (rows have {ncols})")
+    known = f"columns {', '.join(map(quote, names[:10]))}" if names else "no header"
+    raise InputError(source, where, f"--{role} {quote(value)}: no such column ({known})")
+
+
+def ragged(source: str, layout: Layout, row: Row, k: int) -> NoReturn:
+    """Raise the error of a row of ``k`` fields where ``layout.ncols`` were expected."""
+    lineno, line = row
+    if layout.delim is None or layout.delim not in line:
+        # a tab is whitespace to a whitespace-separated table
+        others = [
+            d for d in DELIMS if d != layout.delim and d in line and (layout.delim or d != "\t")
+        ]
+        spaces = layout.delim is not None and len(line.split()) == layout.ncols
+        if others or spaces:
+            raise InputError(
+                source,
+                str(lineno),
+                f"mixed delimiters: {DELIM_NAMES[others[0]] if others else 'spaces'} here, "
+                f"{DELIM_NAMES[layout.delim]} on line {layout.top}",
+            )
+    plural = "" if k == 1 else "s"
+    raise InputError(
+        source, str(lineno), f"{k} field{plural}, expected {layout.ncols} as on line {layout.top}"
+    )
+
+
+def offset(data: bytes, line: int) -> int:
+    """The byte offset where 1-based ``line`` starts."""
+    pos = 0
+    for _ in range(line - 1):
+        pos = data.index(b"\n", pos) + 1
+    return pos
