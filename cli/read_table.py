@@ -19,7 +19,6 @@ Decisions:
 
 from __future__ import annotations
 
-import csv
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
@@ -81,6 +80,8 @@ def split(line: str, delim: str | None) -> list[str]:
             return [
                 m[2] if m[1] is None else m[1].replace('""', '"') for m in _WS_FIELD.finditer(line)
             ]
+        import csv  # only for quoted fields: most tables have none
+
         return [f.strip() for f in next(csv.reader([line], delimiter=delim, skipinitialspace=True))]
     if delim is None:
         return line.split()
