@@ -1,33 +1,48 @@
-"""``check``: the library's report per curve, as text or JSON, and ``--require``."""
+"""``check``: the library's report per curve, as text or JSON, and ``--require``.
+
+The text needs counts only: it reads the report's arrays (case counts, the
+first inflections) and never builds the per-segment records; JSON writes them
+(:mod:`cli.check_json`).
+"""
 
 from __future__ import annotations
 
-import json
-from collections import Counter
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from .pipeline import Built, shown
+
+if TYPE_CHECKING:
+    from spline.report import Report
 
 REQUIRES = {"convex": "convex", "simple": "simple", "contains-polygon": "contains_polygon"}
 
 
-def reports_of(good: list[tuple[str, list[Built]]]) -> list[dict[str, Any]]:
-    """One plain-data report per curve, named, in input order."""
+@dataclass(frozen=True)
+class Checked:
+    """One curve's report, with its name, its shown source and ``--keep-simple``'s points."""
+
+    name: str
+    source: str
+    report: Report
+    relaxed: list[dict[str, Any]] | None
+
+
+def reports_of(good: list[tuple[str, list[Built]]]) -> list[Checked]:
+    """One report per curve, named, in input order."""
     import gc
 
     from spline.report import report
 
     out = []
-    # millions of small records and no cycles among them: the cyclic collector
-    # would only rescan them again and again while they are built
+    # records built from the reports (JSON) are many small objects with no
+    # cycles among them: the cyclic collector would only rescan them
     gc.disable()
     try:
         for source, built in good:
             for item in built:
-                fields = report(item.curve).as_dict()
-                if item.relaxed is not None:
-                    fields["relaxed"] = _relaxed(item)
-                out.append({"name": item.name, "source": shown(source), **fields})
+                relaxed = None if item.relaxed is None else _relaxed(item)
+                out.append(Checked(item.name, shown(source), report(item.curve), relaxed))
     finally:
         gc.enable()
     return out
@@ -40,13 +55,26 @@ def _relaxed(item: Built) -> list[dict[str, Any]]:
     return [{"point": i, "tension": float(tension[i])} for i in item.relaxed.relaxed.tolist()]
 
 
-def report_bytes(reports: list[dict[str, Any]], fmt: str) -> bytes:
+def report_bytes(reports: list[Checked], fmt: str) -> bytes:
     """``{"version": 1, "curves": [...]}`` for JSON; aligned lines for text."""
     if fmt == "json":
-        # one curve per line: json's C encoder runs only without indent (indent=2
-        # took 30 s on a million segment records)
-        curves = ",\n".join(json.dumps(r, allow_nan=False) for r in reports)
-        return ('{"version": 1, "curves": [\n' + curves + "\n]}\n").encode()
+        import gc
+
+        from .check_json import report_parts
+
+        # one compact line per curve; written in pieces, encoded piece by
+        # piece: the document exists once, as the bytes returned
+        parts = ['{"version": 1, "curves": [\n']
+        gc.disable()
+        try:
+            for n, r in enumerate(reports):
+                extra = {} if r.relaxed is None else {"relaxed": r.relaxed}
+                parts += report_parts({"name": r.name, "source": r.source}, r.report, extra)
+                parts.append(",\n" if n + 1 < len(reports) else "\n")
+        finally:
+            gc.enable()
+        parts.append("]}\n")
+        return b"".join(part.encode() for part in parts)
     return "".join(_text(r) for r in reports).encode()
 
 
@@ -54,48 +82,53 @@ def _yes(value: object) -> str:
     return "n/a (open)" if value is None else ("yes" if value else "no")
 
 
-def _points(items: list[Any]) -> str:
-    if not items:
+def _points(items: list[Any], count: int) -> str:
+    """``count`` points, the first eight of them shown (``items`` holds at least those)."""
+    if not count:
         return "none"
     shown_items = [f"({p[0]:.6g}, {p[1]:.6g})" for p in items[:8]]
-    more = f" and {len(items) - 8} more" if len(items) > 8 else ""
-    return f"{len(items)}: " + " ".join(shown_items) + more
+    more = f" and {count - 8} more" if count > 8 else ""
+    return f"{count}: " + " ".join(shown_items) + more
 
 
-def _text(r: dict[str, Any]) -> str:
-    cases = Counter(info["case"] for info in r["segment_info"])
+def _text(c: Checked) -> str:
+    from spline.records import case_counts
+
+    r = c.report
+    cases = case_counts(r.curve)
     case_text = ", ".join(f"{name} {cases[name]}" for name in ("i", "ii", "iii", "degenerate"))
-    area = "n/a (open)" if r["area"] is None else f"{r['area']:.9g}"
+    area = "n/a (open)" if r.area is None else f"{r.area:.9g}"
+    bends, stops = r.located
     lines = [
-        f"{r['name']} ({r['source']}): {'closed' if r['closed'] else 'open'}, "
-        f"{r['points']} points, {r['segments']} segments",
-        f"  convex              {_yes(r['convex'])}",
-        f"  simple              {_yes(r['simple'])}",
-        f"  contains polygon    {_yes(r['contains_polygon'])}",
-        f"  self-intersections  {_points(r['self_intersections'])}",
-        f"  inflections         {_points([i['point'] for i in r['inflections']])}",
-        f"  cusps               {_points([c['point'] for c in r['cusps']])}",
-        f"  length              {r['length']:.9g}",
+        f"{c.name} ({c.source}): {'closed' if r.closed else 'open'}, "
+        f"{r.points} points, {r.segments} segments",
+        f"  convex              {_yes(r.convex)}",
+        f"  simple              {_yes(r.simple)}",
+        f"  contains polygon    {_yes(r.contains_polygon)}",
+        f"  self-intersections  {_points(r.self_intersections, len(r.self_intersections))}",
+        f"  inflections         {_points(bends.point[:8].tolist(), len(bends.s))}",
+        f"  cusps               {_points(stops.point[:8].tolist(), len(stops.s))}",
+        f"  length              {r.length:.9g}",
         f"  area                {area}",
-        "  bbox                " + " ".join(f"{v:.9g}" for v in r["bbox"]),
+        "  bbox                " + " ".join(f"{v:.9g}" for v in r.bbox),
         f"  cases               {case_text}",
     ]
-    if "relaxed" in r:
-        lines.append(f"  relaxed             {len(r['relaxed'])} points")
-    if r.get("dropped"):
-        lines.append(f"  dropped repeats     {len(r['dropped'])}")
+    if c.relaxed is not None:
+        lines.append(f"  relaxed             {len(c.relaxed)} points")
+    if r.dropped:
+        lines.append(f"  dropped repeats     {len(r.dropped)}")
     return "\n".join(lines) + "\n"
 
 
-def failed_requirements(reports: list[dict[str, Any]], require: tuple[str, ...]) -> list[str]:
+def failed_requirements(reports: list[Checked], require: tuple[str, ...]) -> list[str]:
     """One message per curve and missing property."""
     failures = []
-    for r in reports:
+    for c in reports:
         for name in require:
-            value = r[REQUIRES[name]]
+            value = getattr(c.report, REQUIRES[name])
             if not value:
                 what = "is open (no polygon to contain)" if value is None else f"is not {name}"
                 if name == "contains-polygon" and value is False:
                     what = "does not contain its polygon"
-                failures.append(f"{r['source']}: curve {r['name']!r} {what}")
+                failures.append(f"{c.source}: curve {c.name!r} {what}")
     return failures

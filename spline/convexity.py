@@ -31,8 +31,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .inflection import Located, Shape, as_shape, special_points
+from .inflection import Located, special_points
 from .points import Array
+from .shape import Shape, as_shape
 
 ANGLE = 1e-9
 TOTAL = 1e-6

@@ -23,8 +23,8 @@ Decisions about near-zero coefficients:
   (the speed's scale).  A cubic with a cusp has no inflection (the double
   root uses up the quadratic), so a cusp's segment reports none.
 
-:class:`Shape` holds this analysis once, coordinate-major (rows ``(4, k)``,
-contiguous), for the other geometry modules; their functions take the
+:class:`~spline.shape.Shape` (:mod:`spline.shape`) holds this analysis once,
+coordinate-major, for the other geometry modules; their functions take the
 segments or their ``Shape``.
 """
 
@@ -36,8 +36,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .points import Array
+from .shape import STRAIGHT as STRAIGHT
+from .shape import Shape as Shape
+from .shape import as_shape
+from .shape import power_basis as power_basis
+from .shape import shape_of as shape_of
+from .shape import speed_vectors as speed_vectors
 
-STRAIGHT = 1e-12
 S_EPS = 1e-9
 CUSP = 1e-9
 
@@ -51,67 +56,6 @@ class Located(NamedTuple):
     segment: Index
     s: Array
     point: Array
-
-
-class Shape(NamedTuple):
-    """Control points ``x``, ``y`` and power coefficients ``ax``, ``ay`` (rows ``(4, k)``),
-    the numerator ``coef`` ``(3, k)`` (``C, B, A``) and the ``flat`` mask ``(k,)``."""
-
-    x: Array
-    y: Array
-    ax: Array
-    ay: Array
-    coef: Array
-    flat: Mask
-
-
-def _power(x: Array) -> Array:
-    p0, c1, c2, p1 = x
-    return np.stack([p0, 3.0 * (c1 - p0), 3.0 * (p0 - 2.0 * c1 + c2), p1 - p0 + 3.0 * (c1 - c2)])
-
-
-def shape_of(segments: Array) -> Shape:
-    """The analysis of ``segments`` ``(k, 4, 2)``: power basis, numerator, straightness.
-
-    ``a1 = 3 (c1 - p0)``, ``a2 = 3 (p0 - 2 c1 + c2)``, ``a3 = p1 - p0 + 3 (c1 - c2)``.
-
-    >>> sh = shape_of(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], dtype=float))
-    >>> sh.ax[:, 0].tolist(), sh.ay[:, 0].tolist(), sh.flat.tolist()
-    ([0.0, 3.0, 0.0, 0.0], [0.0, 0.0, 0.0, 3.0], [False])
-    """
-    x, y = np.ascontiguousarray(segments[..., 0].T), np.ascontiguousarray(segments[..., 1].T)
-    ax, ay = _power(x), _power(y)
-    c12, c13, c23 = (ax[i] * ay[j] - ay[i] * ax[j] for i, j in ((1, 2), (1, 3), (2, 3)))
-    coef = np.stack([2.0 * c12, 6.0 * c13, 6.0 * c23])
-    scale = np.hypot(ax[1], ay[1]) + np.hypot(ax[2], ay[2]) + np.hypot(ax[3], ay[3])
-    top = np.maximum(np.maximum(np.abs(coef[0]), np.abs(coef[1])), np.abs(coef[2]))
-    return Shape(x, y, ax, ay, coef, top <= STRAIGHT * scale * scale)
-
-
-def as_shape(curve: Array | Shape) -> Shape:
-    """``curve`` itself if it is a :class:`Shape`, else the shape of the segments."""
-    return curve if isinstance(curve, Shape) else shape_of(curve)
-
-
-def power_basis(segments: Array) -> Array:
-    """Power-basis coefficients ``(k, 4, 2)`` ``a0..a3`` of ``B(s) = sum_j a_j s^j``.
-
-    >>> power_basis(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], dtype=float))[0].tolist()
-    [[0.0, 0.0], [3.0, 0.0], [0.0, 0.0], [0.0, 3.0]]
-    """
-    sh = shape_of(segments)
-    return np.stack([sh.ax.T, sh.ay.T], axis=-1)
-
-
-def speed_vectors(a: Array, s: Array) -> Array:
-    """``B'(s) = a1 + 2 a2 s + 3 a3 s^2`` ``(q, 2)`` from power coefficients ``a`` ``(q, 4, 2)``.
-
-    >>> speed_vectors(power_basis(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], float)), np.ones(1))
-    array([[3., 9.]])
-    """
-    s2 = s[:, None]
-    out: Array = a[:, 1] + s2 * (2.0 * a[:, 2] + 3.0 * s2 * a[:, 3])
-    return out
 
 
 def numerator(segments: Array | Shape) -> Array:
@@ -229,12 +173,23 @@ def special_points(segments: Array | Shape) -> tuple[Located, Located]:
     sh = as_shape(segments)
     found = cusps(sh)
     c, b, a = sh.coef
+    # a root in [0, 1] needs the Bernstein coefficients c, c + b/2, c + b + a
+    # to change sign: only those segments are solved (the margin, 1e-6 of the
+    # coefficients, is far above what rounding moves a root by)
+    room = np.abs(c) + np.abs(b) + np.abs(a)
+    room *= 1e-6
+    b1, b2 = c + 0.5 * b, c + b + a
+    low, high = np.minimum(np.minimum(c, b1), b2), np.maximum(np.maximum(c, b1), b2)
+    at = np.flatnonzero((low <= room) & (high >= -room) & ~sh.flat)
+    no_cusp = np.ones(len(c), dtype=bool)
+    no_cusp[found.segment] = False
+    c, b, a = sh.coef[:, at]
     roots = quadratic_roots(c, b, a)
-    keep = (b * b - 4.0 * a * c > 0) & ~sh.flat
-    keep[found.segment] = False
+    keep = (b * b - 4.0 * a * c > 0) & no_cusp[at]
     inside = (roots > S_EPS) & (roots < 1.0 - S_EPS) & keep[:, None]
     seg, col = np.nonzero(inside)
     s = roots[seg, col]
+    seg = at[seg]
     order = np.lexsort((s, seg))
     return located(sh, seg[order].astype(np.intp), s[order]), found
 

@@ -1,47 +1,33 @@
 """Arc length of Bezier segments and its inverse, cusps included.
 
 Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``s`` the segment
-parameter, ``v`` the hodograph (velocity): ``B'(s)`` is the quadratic Bezier over
-``3 (c1 - p0), 3 (c2 - c1), 3 (p1 - c2)``, stored as rows
-``x0, x1, x2, y0, y1, y2`` ``(6, k)``, each segment's scaled by a power of two
-to a maximum in [1/2, 1) (exact; no overflow or underflow in the squares).
-Only differences of control points enter: a translation changes nothing.
+parameter, ``v`` the hodograph rows of :mod:`spline.quadrature`.  Only
+differences of control points enter: a translation changes nothing.
 
-Method.  With ``q = B'_x + i B'_y`` a complex quadratic, the speed is
-``|B'(s)| = |q(s)| = |a| |s - r1| |s - r2|``: its only singularities are the
-roots ``r`` of ``q`` (a cusp when ``r`` is real) and their conjugates.
-Gauss-Legendre with 16 nodes on a piece converges like ``rho^-32``, ``rho``
-the Bernstein ellipse of the piece through the nearest root.  A root with
-``rho < 3`` on [0, 1] gets breakpoints ``c`` and ``c +- e 4^j``, with
-``c = clip(Re r, 0, 1)`` and ``e = |r - c|``, so every piece keeps
-``rho >= 3`` (error about 1e-15); for ``e < 1e-7`` the split at ``c`` alone
-leaves an error ``O(e^2 log e)``, below 1e-13.
+The quadrature (16-point Gauss-Legendre on pieces cut at the speed's
+near-roots, about 1e-15 per piece) is :mod:`spline.quadrature`'s; this module
+tabulates the pieces of a curve (:class:`ArcTable`) and inverts the running
+length by Newton steps inside a bisection bracket.
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SplineError
+from .quadrature import blossoms, cuts, hodograph, integrals, whole_integrals
+
+if TYPE_CHECKING:
+    from .shape import Shape
 
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
 
-_X, _WX = np.polynomial.legendre.leggauss(16)
-NODES, WEIGHTS = (_X + 1.0) / 2.0, _WX / 2.0  # Gauss-Legendre on [0, 1]
-RHO_MIN = 3.0
-D_NEGLECT = 1e-7
 HUGE = 1e300  # coordinates beyond this could overflow the differences
-_REACH = (RHO_MIN + 1.0 / RHO_MIN) / 4.0  # largest |z - 1/2| inside the ellipse
-_LEVELS = 4.0 ** np.arange(12)  # D_NEGLECT * 4^12 > 1
 _ROUNDS = 60
-_BLOCK = 1 << 10  # columns per block: temporaries stay in L2
-_GRID = 1 << 40
-# (16, 3): a quadratic's Bernstein coefficients to its values at the nodes
-_B2 = np.stack([(1.0 - NODES) ** 2, 2.0 * NODES * (1.0 - NODES), NODES**2], axis=1)
 
 
 class ArcTable(NamedTuple):
@@ -83,117 +69,6 @@ def checked_segments(segments: ArrayLike) -> Array:
     return np.ascontiguousarray(p)
 
 
-def _roots(v: Array) -> NDArray[np.complex128]:
-    """Roots ``(2, k)`` of ``q = a s^2 + b s + c``, cancellation-free; inf/NaN if absent."""
-    z0, z1, z2 = v[0] + 1j * v[3], v[1] + 1j * v[4], v[2] + 1j * v[5]
-    a, b, c = z0 - 2.0 * z1 + z2, 2.0 * (z1 - z0), z0
-    with np.errstate(all="ignore"):
-        sq = np.sqrt(b * b - 4.0 * a * c)
-        sq = np.where((b.conj() * sq).real < 0, -sq, sq)
-        u = -0.5 * (b + sq)
-        return np.stack([u / a, c / u])
-
-
-def _rho(r: NDArray[np.complex128]) -> Array:
-    """Bernstein ellipse parameter of [0, 1] through ``r`` (NaN for infinite ``r``)."""
-    with np.errstate(all="ignore"):
-        z = 2.0 * r - 1.0
-        w = np.sqrt(z * z - 1.0)
-        rho: Array = np.maximum(np.abs(z + w), np.abs(z - w))
-    return rho
-
-
-def _suspects(v: Array) -> Index:
-    """Segments whose ``q`` may vanish inside the ``rho = 3`` ellipse.
-
-    ``|q(z)| >= |q(1/2)| - |q'(1/2)| R - |a| R^2`` with ``R`` the ellipse's
-    reach from ``1/2``: a positive bound rules out a root, in real arithmetic.
-    """
-    x, y = v[:3], v[3:]
-    mid = np.hypot(x[0] + 2.0 * x[1] + x[2], y[0] + 2.0 * y[1] + y[2]) / 4.0
-    slope = np.hypot(x[2] - x[0], y[2] - y[0])
-    bend = np.hypot(x[0] - 2.0 * x[1] + x[2], y[0] - 2.0 * y[1] + y[2])
-    return np.flatnonzero(mid <= 1.01 * (slope * _REACH + bend * _REACH**2))
-
-
-def _cuts(v: Array) -> tuple[Index, Array]:
-    """Interior breakpoints ``(owner, s)``, sorted by owner then ``s``, no repeats."""
-    suspect = _suspects(v)
-    r = _roots(v[:, suspect]).ravel()
-    owner = np.tile(suspect, 2)
-    near = _rho(r) < RHO_MIN
-    owner, r = owner[near], r[near]
-    c = np.clip(r.real, 0.0, 1.0)
-    gap = np.abs(r - c)
-    graded = gap >= D_NEGLECT
-    steps = (gap[graded, None] * _LEVELS).ravel()
-    cg = np.repeat(c[graded], len(_LEVELS))
-    og = np.repeat(owner[graded], len(_LEVELS))
-    cuts = np.concatenate([c, cg + steps, cg - steps])
-    who = np.concatenate([owner, og, og])
-    # one int64 sort key: owner, then s rounded to 2^-40 (a mesh needs no more)
-    grid = np.round(np.clip(cuts, 0.0, 1.0) * _GRID).astype(np.int64)
-    inside = (grid > 0) & (grid < _GRID)
-    key = np.sort((who[inside] << 40) + grid[inside])
-    key = key[np.r_[True, key[1:] != key[:-1]][: len(key)]]
-    return key >> 40, (key & (_GRID - 1)) / _GRID
-
-
-def blossoms(v: Array, owner: Index, a: Array, b: Array) -> Array:
-    """Hodograph rows ``(6, q)`` of segment ``owner`` restricted to ``[a, b]``.
-
-    They are the blossoms ``B'(a, a), B'(a, b), B'(b, b)`` of the quadratic
-    ``B'``: on ``[a, b]``, ``B'(a + (b - a) u)`` is the Bezier over them in ``u``.
-
-    >>> v = np.array([[3.0], [0.0], [-3.0], [0.0], [3.0], [0.0]])
-    >>> blossoms(v, np.array([0]), np.array([0.0]), np.array([0.5])).ravel().tolist()
-    [3.0, 1.5, 0.0, 0.0, 1.5, 1.5]
-    """
-    g = v[:, owner]
-    ua, ub = 1.0 - a, 1.0 - b
-    w = [(ua * ua, 2.0 * ua * a, a * a), (ua * ub, ua * b + a * ub, a * b)]
-    w.append((ub * ub, 2.0 * ub * b, b * b))
-    e = np.empty((6, len(a)))
-    for j, (w0, w1, w2) in enumerate(w):
-        e[j] = w0 * g[0] + w1 * g[1] + w2 * g[2]
-        e[j + 3] = w0 * g[3] + w1 * g[4] + w2 * g[5]
-    return e
-
-
-def speed_integrals(e: Array) -> Array:
-    """``int_0^1 |sum_j b_j(u) e_j| du`` ``(q,)`` for hodograph rows ``e`` ``(6, q)``.
-
-    16-node Gauss-Legendre; node velocities ``(16, 3) @ (3, q)`` per coordinate.
-
-    >>> speed_integrals(np.array([[3.0]] * 3 + [[4.0]] * 3)).round(12).tolist()
-    [5.0]
-    """
-    x, y = _B2 @ e[:3], _B2 @ e[3:]
-    x *= x
-    y *= y
-    x += y
-    out: Array = WEIGHTS @ np.sqrt(x, out=x)
-    return out
-
-
-def integrals(v: Array, owner: Index, a: Array, b: Array) -> tuple[Array, Array]:
-    """``int_a^b |B'(s)| ds`` and the end speed ``|B'(b)|``, both ``(q,)`` (trusted input).
-
-    Blocks of columns keep the temporaries in cache.
-
-    >>> v = np.array([[3.0], [3.0], [3.0], [0.0], [0.0], [0.0]])  # x = 3 s
-    >>> [x.tolist() for x in integrals(v, np.array([0]), np.array([0.5]), np.array([1.0]))]
-    [[1.5], [3.0]]
-    """
-    out, end = np.empty(len(a)), np.empty(len(a))
-    for i in range(0, len(a), _BLOCK):
-        j = slice(i, i + _BLOCK)
-        e = blossoms(v, owner[j], a[j], b[j])
-        out[j] = (b[j] - a[j]) * speed_integrals(e)
-        end[j] = np.hypot(e[2], e[5])
-    return out, end
-
-
 def arc_table(segments: ArrayLike) -> ArcTable:
     """Validate ``segments`` and cut them into Gauss pieces with their lengths.
 
@@ -205,21 +80,72 @@ def arc_table(segments: ArrayLike) -> ArcTable:
 
 def tabulate(p: Array) -> ArcTable:
     """Kernel of :func:`arc_table` for validated segments ``(k, 4, 2)``."""
-    k = len(p)
-    v = 3.0 * np.diff(p, axis=1).transpose(2, 1, 0).reshape(6, k)
-    scale = np.frexp(np.abs(v).max(axis=0))[1].astype(np.intp)
-    v = np.ascontiguousarray(np.ldexp(v, -scale))
-    who, cuts = _cuts(v)
+    return _table(*hodograph(p[:, :, 0].T, p[:, :, 1].T))
+
+
+def shape_length(sh: Shape) -> float:
+    """:func:`length` of segments already analysed (:class:`~spline.shape.Shape`).
+
+    >>> from spline.shape import shape_of
+    >>> round(shape_length(shape_of(np.array([[[0, 0], [1, 1], [0, 1], [1, 0]]], float))), 12)
+    1.828427124746
+    """
+    return float(np.cumsum(_lengths(*hodograph(sh.x, sh.y)).segment)[-1])
+
+
+class _Lengths(NamedTuple):
+    """Segment lengths ``(k,)``, cuts per segment ``(k,)``, and the pieces of the
+    segments with cuts: ``owner``, ``lo``, ``hi``, ``piece`` in segment order."""
+
+    segment: Array
+    cuts: Index
+    owner: Index
+    lo: Array
+    hi: Array
+    piece: Array
+
+
+def _lengths(v: Array, scale: Index) -> _Lengths:
+    """Lengths from hodograph rows ``v`` ``(6, k)`` scaled by ``2^-scale``.
+
+    Segments with no cut are integrated whole, straight from ``v``; the others
+    piece by piece through their blossoms, summed in order.
+    """
+    k = v.shape[1]
+    who, at_s = cuts(v)
     count = np.bincount(who, minlength=k)
+    split = np.flatnonzero(count)
+    n_cuts = count[split]
+    owner = np.repeat(split, n_cuts + 1)
+    first = np.cumsum(n_cuts + 1) - (n_cuts + 1)
+    lo, hi = np.zeros(len(owner)), np.ones(len(owner))
+    # cuts come sorted by owner: cut r of a segment ends its piece r
+    at = np.repeat(first - (np.cumsum(n_cuts) - n_cuts), n_cuts) + np.arange(len(at_s))
+    hi[at], lo[at + 1] = at_s, at_s
+    piece = integrals(v, owner, lo, hi)[0]
+    whole = count == 0
+    seg = np.empty(k)
+    seg[whole] = whole_integrals(v[:, whole])
+    if scale.any():
+        piece = np.ldexp(piece, scale[owner])
+        seg[whole] = np.ldexp(seg[whole], scale[whole])
+    if len(split):
+        seg[split] = np.add.reduceat(piece, first)
+    return _Lengths(seg, count, owner, lo, hi, piece)
+
+
+def _table(v: Array, scale: Index) -> ArcTable:
+    """The pieces of hodograph rows ``v`` ``(6, k)`` scaled by ``2^-scale``, and their lengths."""
+    seg, count, _, split_lo, split_hi, split_piece = _lengths(v, scale)
+    k = len(seg)
     first = np.zeros(k + 1, dtype=np.intp)
     np.cumsum(count + 1, out=first[1:])
     owner = np.repeat(np.arange(k), count + 1)
-    lo, hi = np.zeros(first[-1]), np.ones(first[-1])
-    cut_first = np.cumsum(count) - count
-    at = first[who] + np.arange(len(cuts)) - cut_first[who]
-    hi[at], lo[at + 1] = cuts, cuts
-    piece = np.ldexp(integrals(v, owner, lo, hi)[0], scale[owner])
-    seg = np.add.reduceat(piece, first[:-1])
+    lo, hi, piece = np.zeros(first[-1]), np.ones(first[-1]), np.empty(first[-1])
+    whole = count == 0
+    piece[first[:-1][whole]] = seg[whole]
+    at = np.flatnonzero(count[owner])
+    lo[at], hi[at], piece[at] = split_lo, split_hi, split_piece
     cum = np.concatenate([[0.0], np.cumsum(seg)])
     return ArcTable(v, scale, owner, lo, hi, first, piece, seg, cum)
 

@@ -39,9 +39,10 @@ from numpy.typing import NDArray
 from .bounds import bbox as bbox  # re-exported: the report and callers use region.bbox
 from .convexity import angles, angles_xy, direction_rows
 from .crossings import region_covers
-from .inflection import Shape, as_shape, quadratic_roots, shape_of
+from .inflection import quadratic_roots
 from .points import Array
 from .sample import flatten
+from .shape import Shape, as_shape, shape_of
 
 CONTAIN = 1e-9
 _W = ((0, 1, 6.0), (0, 2, 3.0), (0, 3, 1.0), (1, 2, 3.0), (1, 3, 3.0), (2, 3, 6.0))
@@ -62,7 +63,12 @@ def signed_area(segments: Array | Shape) -> float:
     """
     sh = as_shape(segments)
     x, y = sh.x - sh.x[0, 0], sh.y - sh.y[0, 0]
-    total = sum(w * (x[a] * y[b] - y[a] * x[b]) for a, b, w in _W)
+    total, term = np.zeros(x.shape[1]), np.empty(x.shape[1])
+    for a, b, w in _W:  # in place: the same sums as written out, fewer temporaries
+        np.multiply(x[a], y[b], out=term)
+        term -= y[a] * x[b]
+        term *= w
+        total += term
     return float(np.sum(total) / 20.0)
 
 
@@ -76,18 +82,22 @@ def extent(segments: Array | Shape) -> float:
     return float(np.hypot(b[2] - b[0], b[3] - b[1]))
 
 
-def _inward(sh: Shape, sign: float) -> Array:
-    """Largest step ``(k,)`` of each segment to the inner side of its own edge.
+def _inward(sh: Shape, sign: float, limit: float) -> bool:
+    """Whether a segment steps further than ``limit`` to the inner side of its own edge.
 
     ``w(s) = sign cross(d, B(s) - P_i) / |d|`` has Bernstein coefficients
     ``0, w1, w2, 0``; its maximum on [0, 1] is at a root of
     ``w' / 3 = w1 + (2 w2 - 4 w1) s + 3 (w1 - w2) s^2`` (or 0 at the ends).
+    It is at most ``3/4 max(w1, w2, 0)`` (``3 u s <= 3/4``), so only segments
+    with ``max(w1, w2) > limit`` are solved.
     """
     x, y = sh.x, sh.y
     dx, dy = x[3] - x[0], y[3] - y[0]
     scale = sign / np.hypot(dx, dy)
     w1 = (dx * (y[1] - y[0]) - dy * (x[1] - x[0])) * scale
     w2 = (dx * (y[2] - y[0]) - dy * (x[2] - x[0])) * scale
+    at = np.flatnonzero(np.maximum(w1, w2) > limit)  # NaN (a zero edge) is never solved
+    w1, w2 = w1[at], w2[at]
     roots = quadratic_roots(w1, 2.0 * w2 - 4.0 * w1, 3.0 * (w1 - w2))
     top: Array = np.zeros_like(w1)
     for r in (0, 1):
@@ -95,7 +105,7 @@ def _inward(sh: Shape, sign: float) -> Array:
         s = np.where((s > 0) & (s < 1), s, 0.0)
         u = 1.0 - s
         top = np.maximum(top, 3.0 * u * s * (u * w1 + s * w2))
-    return top
+    return bool((top > limit).any())
 
 
 def _turns(polygon: Array) -> Array:
@@ -127,14 +137,20 @@ def _sectors(sh: Shape, polygon: Array, sign: float) -> NDArray[np.bool_]:
 
 
 def contains_polygon(
-    segments: Array, points: Array, *, simple: bool, tolerance: float, shape: Shape | None = None
+    segments: Array,
+    points: Array,
+    *,
+    simple: bool,
+    tolerance: float,
+    shape: Shape | None = None,
+    area: float | None = None,
 ) -> bool:
     """Whether the closed curve's region holds its control polygon ``points`` (module notes).
 
     ``segments[i]`` runs from ``points[i]`` to ``points[i + 1]`` (cyclically);
     ``simple`` says whether the curve is simple, ``tolerance`` is the
     flattening's for the non-convex case; ``shape`` the segments' :class:`Shape`
-    if already known.
+    and ``area`` their :func:`signed_area` if already known.
 
     >>> from spline import build
     >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
@@ -154,9 +170,9 @@ def contains_polygon(
     size = float(np.hypot(np.ptp(sh.x), np.ptp(sh.y)))  # the control points' box: cheap
     q = points - points[0]
     area = float(np.sum(_cross(q, np.roll(q, -1, axis=0)))) / 2.0
-    curve_sign = 1.0 if signed_area(sh) >= 0 else -1.0
+    curve_sign = 1.0 if (signed_area(sh) if area is None else area) >= 0 else -1.0
     sign = curve_sign if area == 0 else float(np.sign(area))
-    if (_inward(sh, sign) > CONTAIN * size).any():
+    if _inward(sh, sign, CONTAIN * size):
         return False
     turns = _turns(points)
     flat = np.abs(turns) <= 1e-12

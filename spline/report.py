@@ -9,29 +9,47 @@ self-intersections flattens the curve, by default within ``1e-6 E``
 (``DEFAULT_TOLERANCE``), before refining them on the segments.  The area is
 the absolute value of the signed area (for a self-crossing curve the integral
 of the winding number: a figure eight's two lobes cancel); ``orientation``
-gives its sign.  The
-report holds Python floats, ints, bools, strings, tuples, lists, dicts and
-None only.
+gives its sign.  The report's values (:meth:`Report.as_dict`) are Python
+floats, ints, bools, strings, tuples, lists, dicts and None only.
+
+Decision: the per-point and per-segment records (``inflections``, ``cusps``,
+``segment_info``) are built from arrays on first use, not by :func:`report`:
+on a million segments the records cost more than the geometry, and a caller
+that only counts them (``check``'s text) never needs them.  The arrays stay
+available as ``Report.located`` and ``Report.table`` (:mod:`spline.records`,
+itself built on first use from ``Report.curve``).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field
+from functools import cached_property
 from numbers import Real
 from typing import TypedDict
 
 import numpy as np
 
-from .bias import CASES, KINDS
 from .convexity import convex
 from .crossings import self_intersections
 from .curve import Curve
 from .errors import SplineError
-from .inflection import Located, shape_of, special_points
-from .length import length
+from .inflection import Located, special_points
+from .length import shape_length
+from .records import SegmentInfo, SegmentTable, case_counts, records, segment_info, segment_table
 from .region import bbox, contains_polygon, signed_area
+from .shape import shape_of
+
+__all__ = [
+    "DEFAULT_TOLERANCE", "KEYS", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
+    "case_counts", "records", "report", "segment_info", "segment_table",
+]  # fmt: skip
 
 DEFAULT_TOLERANCE = 1e-6
+KEYS = (
+    "closed", "points", "segments", "dropped", "convex", "simple", "self_intersections",
+    "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
+    "tolerance", "segment_info",
+)  # fmt: skip
 
 
 class PointInfo(TypedDict):
@@ -40,17 +58,6 @@ class PointInfo(TypedDict):
     segment: int
     s: float
     point: tuple[float, float]
-
-
-class SegmentInfo(TypedDict):
-    """The natural-bias record of one segment."""
-
-    case: str
-    degenerate: str | None
-    x: float | None
-    y: float | None
-    b: float
-    tension: float
 
 
 @dataclass(frozen=True)
@@ -64,6 +71,8 @@ class Report:
     ``area`` and ``orientation`` are None for an open curve; ``bbox`` is
     ``(xmin, ymin, xmax, ymax)``; ``tolerance`` the flattening's used for the
     crossings; ``segment_info`` one record per segment (:func:`segment_info`).
+    ``located`` (inflections, cusps) and ``table`` hold the records' arrays;
+    ``curve`` is the curve reported on.
     """
 
     closed: bool
@@ -73,19 +82,38 @@ class Report:
     convex: bool
     simple: bool
     self_intersections: list[tuple[float, float]]
-    inflections: list[PointInfo]
-    cusps: list[PointInfo]
     contains_polygon: bool | None
     length: float
     area: float | None
     orientation: str | None
     bbox: tuple[float, float, float, float]
     tolerance: float
-    segment_info: list[SegmentInfo]
+    located: tuple[Located, Located] = field(repr=False, compare=False)
+    curve: Curve = field(repr=False, compare=False)
+
+    @cached_property
+    def table(self) -> SegmentTable:
+        """:func:`segment_table` of the curve (built on first use)."""
+        return segment_table(self.curve)
+
+    @cached_property
+    def inflections(self) -> list[PointInfo]:
+        """Inflections: ``segment``, ``s`` and ``point`` (built on first use)."""
+        return _points(self.located[0])
+
+    @cached_property
+    def cusps(self) -> list[PointInfo]:
+        """Cusps: ``segment``, ``s`` and ``point`` (built on first use)."""
+        return _points(self.located[1])
+
+    @cached_property
+    def segment_info(self) -> list[SegmentInfo]:
+        """One record per segment (:func:`segment_info`), built on first use."""
+        return records(self.table)
 
     def as_dict(self) -> dict[str, object]:
         """The fields as a plain ``dict`` (shallow: the values are already plain)."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        return {name: getattr(self, name) for name in KEYS}
 
 
 def _points(found: Located) -> list[PointInfo]:
@@ -93,47 +121,6 @@ def _points(found: Located) -> list[PointInfo]:
     return [
         {"segment": i, "s": s, "point": (p[0], p[1])}
         for i, s, p in zip(found.segment.tolist(), found.s.tolist(), xy, strict=True)
-    ]
-
-
-def _maybe(values: np.ndarray) -> list[float | None]:
-    """The values as floats, None where not finite (JSON has no NaN or inf)."""
-    out: list[float | None] = values.tolist()
-    if not np.isfinite(values).all():
-        out = [v if v is not None and np.isfinite(v) else None for v in out]
-    return out
-
-
-def segment_info(curve: Curve) -> list[SegmentInfo]:
-    """Per segment: natural case, degenerate kind, ``x``, ``y``, bias ``b`` and tension.
-
-    ``b = (a0 - a1) / (a0 + a1)`` (0 when both vanish) and the equivalent manual
-    tension ``(t0 a0 + t1 a1) / (2 |C|)``, ``t0``, ``t1`` the tensions at the ends,
-    from the natural magnitudes whatever the bias mode; ``x``, ``y`` are None
-    where the heuristic's tangent vanishes.
-
-    >>> from spline import build
-    >>> info = segment_info(build([[0, 0], [1, 1], [2, 0]]))[0]
-    >>> info["case"], info["degenerate"], info["x"], info["y"]
-    ('i', None, 0.5, 0.5)
-    >>> round(info["b"], 12), round(info["tension"], 12)  # a0 = sqrt(5) / 2, a1 = 1 / 2
-    (0.38196601125, 1.144122805635)
-    """
-    a0, a1 = curve.natural[:, 0], curve.natural[:, 1]
-    t0, t1 = curve.tension[curve.start], curve.tension[curve.end]
-    chord = curve.points[curve.end] - curve.points[curve.start]
-    h = np.hypot(chord[:, 0], chord[:, 1])
-    total = a0 + a1
-    with np.errstate(invalid="ignore", divide="ignore"):
-        b = np.where(total > 0, (a0 - a1) / total, 0.0)
-    tension = (t0 * a0 + t1 * a1) / (2.0 * h)
-    cases = [CASES[c] for c in curve.case.tolist()]
-    kinds = [KINDS[c] for c in curve.kind.tolist()]
-    rows = zip(cases, kinds, _maybe(curve.xy[:, 0]), _maybe(curve.xy[:, 1]), b.tolist(),
-               tension.tolist(), strict=True)  # fmt: skip
-    return [
-        {"case": c, "degenerate": k, "x": x, "y": y, "b": bb, "tension": t}
-        for c, k, x, y, bb, t in rows
     ]
 
 
@@ -170,9 +157,10 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     orientation = None if area is None else "counterclockwise" if area >= 0 else "clockwise"
     contains = None
     if closed:
-        contains = contains_polygon(seg, curve.points, simple=simple, tolerance=tol, shape=sh)
+        contains = contains_polygon(
+            seg, curve.points, simple=simple, tolerance=tol, shape=sh, area=area
+        )
     special = special_points(sh)
-    bends, stops = special
     return Report(
         closed=closed,
         points=len(curve.points),
@@ -181,13 +169,12 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
         convex=convex(sh, closed, special),
         simple=simple,
         self_intersections=[(x, y) for x, y in found.point.tolist()],
-        inflections=_points(bends),
-        cusps=_points(stops),
         contains_polygon=contains,
-        length=length(seg),
+        length=shape_length(sh),
         area=None if area is None else abs(area),
         orientation=orientation,
         bbox=(float(box[0]), float(box[1]), float(box[2]), float(box[3])),
         tolerance=tol,
-        segment_info=segment_info(curve),
+        located=special,
+        curve=curve,
     )

@@ -171,3 +171,33 @@ def test_circle_points_have_no_inflection_up_to_tension_3(t):
     theta = np.linspace(0, 2 * np.pi, 9)[:-1]
     c = spline.build(np.c_[np.cos(theta), np.sin(theta)], closed=True, tension=t)
     assert len(inflections(c.segments).segment) == 0
+
+
+def test_many_random_segments_match_numpy_roots_of_the_cross_product():
+    # vectorised over 20,000 segments, some near-tangent; reference: numpy's
+    # roots of cross(B', B''), a quadratic fitted through 3 exact values, one by
+    # one; segments with a root near 0 or 1 or a near-double root are left out
+    rng = np.random.default_rng(11)
+    seg = rng.normal(size=(20_000, 4, 2)) * 10.0 ** rng.integers(-6, 6, size=(20_000, 1, 1))
+    seg[::4, 2] = seg[::4, 1] + 1e-7 * rng.normal(size=(5_000, 2))
+    found = inflections(seg)
+    got: dict[int, list[float]] = {}
+    for i, s in zip(found.segment.tolist(), found.s.tolist(), strict=True):
+        got.setdefault(i, []).append(s)
+    s3 = np.array([0.0, 0.5, 1.0])
+    compared = 0
+    for i, one in enumerate(seg):
+        d1, d2 = bernstein_derivatives(one, s3)
+        cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        roots = np.polynomial.polynomial.polyroots(np.polynomial.polynomial.polyfit(s3, cross, 2))
+        real = np.sort(roots[np.abs(roots.imag) == 0].real)
+        if (
+            np.any(np.abs(roots.imag) < 1e-6) and len(real) < len(roots)
+            or np.any(np.abs(real) < 1e-6) or np.any(np.abs(real - 1) < 1e-6)
+            or (len(real) == 2 and real[1] - real[0] < 1e-6)
+        ):  # fmt: skip
+            continue
+        want = real[(real > 0) & (real < 1)]
+        assert np.allclose(got.get(i, []), want, rtol=0, atol=1e-7), (i, got.get(i), want)
+        compared += 1
+    assert compared > 15_000 and len(found.s) > 5_000

@@ -280,3 +280,23 @@ def test_bad_segments(bad, words):
 def test_bad_lengths(bad):
     with pytest.raises(spline.SplineError, match="`lengths`"):
         L.parameter_at_length([[[0, 0], [1, 0], [2, 0], [3, 0]]], bad)
+
+
+@settings(max_examples=40, deadline=None)
+@given(segment, st.sampled_from([-700, -250, 250, 700]))
+def test_far_outside_the_unscaled_range_the_lengths_still_scale_exactly(seg, e):
+    # a segment far outside 2^+-200 sends the whole curve through the scaled path:
+    # the other segment's length is the one of the unscaled path (to the last bits:
+    # the matrix product's rounding depends on the block's width)
+    seg = np.where(np.abs(seg) < 1e-6, 0.0, seg)
+    got = L.segment_lengths([seg, np.ldexp(seg, e)])
+    np.testing.assert_allclose(got[0], L.segment_lengths([seg])[0], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(got[1], np.ldexp(got[0], e), rtol=1e-15, atol=0)
+
+
+def test_shape_length_is_length():
+    from spline.inflection import shape_of
+
+    c = spline.build(np.random.default_rng(2).normal(size=(500, 2)), closed=True)
+    assert L.shape_length(shape_of(c.segments)) == L.length(c.segments)
+    assert L.length(c.segments) == L.cumulative(c.segments)[-1]

@@ -199,3 +199,23 @@ def test_paper_theorem_convex_polygons_give_convex_curves(angles, radii, t):
     r = report(c)
     assert r.convex and r.simple and r.contains_polygon
     assert r.inflections == [] and r.cusps == [] and r.self_intersections == []
+
+
+def test_records_are_built_on_first_use_from_the_arrays():
+    c = spline.build(ring(12) * [1, 3], closed=True, tension=4.5)  # inflections
+    r = report(c)
+    assert list(r.as_dict()) == list(KEYS_IN_ORDER)
+    assert r.segment_info == segment_info(c)
+    assert len(r.inflections) == len(r.located[0].s) > 0
+    first = r.inflections[0]
+    assert first["segment"] == int(r.located[0].segment[0])
+    assert first["point"] == tuple(r.located[0].point[0].tolist())
+    assert r.cusps == []
+    assert r.inflections is r.inflections  # built once
+
+
+KEYS_IN_ORDER = (
+    "closed", "points", "segments", "dropped", "convex", "simple", "self_intersections",
+    "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
+    "tolerance", "segment_info",
+)  # fmt: skip

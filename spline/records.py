@@ -1,0 +1,107 @@
+"""The per-segment natural-bias records of a curve, as arrays and as dicts.
+
+Notation: ``a0, a1`` the natural magnitudes (before tension) of a segment,
+``t0, t1`` the tensions at its ends, ``C`` its chord.
+
+:class:`SegmentTable` holds them as arrays ``(k,)``; :func:`records` turns
+the table into one plain dict per segment (:class:`SegmentInfo`), which is
+what the report's ``segment_info`` and ``check``'s JSON show.  On a million
+segments the dicts cost more than the geometry, so they are built only when
+asked for.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple, TypedDict
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .bias import CASES, KINDS
+from .curve import Curve
+from .points import Array
+
+
+class SegmentInfo(TypedDict):
+    """The natural-bias record of one segment."""
+
+    case: str
+    degenerate: str | None
+    x: float | None
+    y: float | None
+    b: float
+    tension: float
+
+
+class SegmentTable(NamedTuple):
+    """:func:`segment_info` as arrays ``(k,)``: ``case`` and ``kind`` index
+    ``spline.bias.CASES`` and ``KINDS``; ``x``, ``y`` NaN where undefined."""
+
+    case: NDArray[np.int8]
+    kind: NDArray[np.int8]
+    x: Array
+    y: Array
+    b: Array
+    tension: Array
+
+
+def _maybe(values: Array) -> list[float | None]:
+    """The values as floats, None where not finite (JSON has no NaN or inf)."""
+    out: list[float | None] = values.tolist()
+    if not np.isfinite(values).all():
+        out = [v if v is not None and np.isfinite(v) else None for v in out]
+    return out
+
+
+def segment_table(curve: Curve) -> SegmentTable:
+    """:func:`segment_info` as arrays (:class:`SegmentTable`)."""
+    a0, a1 = curve.natural[:, 0], curve.natural[:, 1]
+    t0, t1 = curve.tension[curve.start], curve.tension[curve.end]
+    chord = curve.points[curve.end] - curve.points[curve.start]
+    h = np.hypot(chord[:, 0], chord[:, 1])
+    total = a0 + a1
+    with np.errstate(invalid="ignore", divide="ignore"):
+        b = np.where(total > 0, (a0 - a1) / total, 0.0)
+    tension = (t0 * a0 + t1 * a1) / (2.0 * h)
+    return SegmentTable(curve.case, curve.kind, curve.xy[:, 0], curve.xy[:, 1], b, tension)
+
+
+def records(table: SegmentTable) -> list[SegmentInfo]:
+    """The table's rows as :class:`SegmentInfo` dicts."""
+    cases = [CASES[c] for c in table.case.tolist()]
+    kinds = [KINDS[c] for c in table.kind.tolist()]
+    rows = zip(cases, kinds, _maybe(table.x), _maybe(table.y), table.b.tolist(),
+               table.tension.tolist(), strict=True)  # fmt: skip
+    return [
+        {"case": c, "degenerate": k, "x": x, "y": y, "b": bb, "tension": t}
+        for c, k, x, y, bb, t in rows
+    ]
+
+
+def case_counts(curve: Curve) -> dict[str, int]:
+    """Segments per natural case, ``{"degenerate": n0, "i": n1, "ii": n2, "iii": n3}``.
+
+    >>> from spline import build
+    >>> case_counts(build([[0, 0], [1, 1], [2, 0]]))
+    {'degenerate': 0, 'i': 2, 'ii': 0, 'iii': 0}
+    """
+    counts = np.bincount(curve.case, minlength=len(CASES)).tolist()
+    return dict(zip(CASES, counts, strict=False))
+
+
+def segment_info(curve: Curve) -> list[SegmentInfo]:
+    """Per segment: natural case, degenerate kind, ``x``, ``y``, bias ``b`` and tension.
+
+    ``b = (a0 - a1) / (a0 + a1)`` (0 when both vanish) and the equivalent manual
+    tension ``(t0 a0 + t1 a1) / (2 |C|)``, ``t0``, ``t1`` the tensions at the ends,
+    from the natural magnitudes whatever the bias mode; ``x``, ``y`` are None
+    where the heuristic's tangent vanishes.
+
+    >>> from spline import build
+    >>> info = segment_info(build([[0, 0], [1, 1], [2, 0]]))[0]
+    >>> info["case"], info["degenerate"], info["x"], info["y"]
+    ('i', None, 0.5, 0.5)
+    >>> round(info["b"], 12), round(info["tension"], 12)  # a0 = sqrt(5) / 2, a1 = 1 / 2
+    (0.38196601125, 1.144122805635)
+    """
+    return records(segment_table(curve))

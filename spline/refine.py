@@ -1,0 +1,122 @@
+"""Newton refinement of crossing candidates on the exact Beziers, and their judgement.
+
+Notation: ``p`` control points ``(k, 4, 2)`` (``segments``), ``(i, s)`` and
+``(j, u)`` the two branches of a candidate crossing (segment and parameter),
+``g = i + s`` a point's global parameter, ``E`` the curve's extent.
+
+:func:`refine` runs Newton's method on ``B_i(s) - B_j(u) = 0`` for every pair
+at once (a branch leaving its segment moves to the next one) and accepts a
+pair at a residual below ``RESIDUAL * E``.  :func:`trivial` and
+:func:`osculating` then sort out what a converged pair means: the same point
+named twice (a joint), or a stretch traced twice (an overlap); the module
+notes of :mod:`spline.crossings` give the rules.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .points import Array
+from .sample import positions
+from .shape import power_basis, speed_vectors
+
+RESIDUAL = 1e-12
+NEAR = 1e-9
+JOINT = 1e-6
+ITERATIONS = 60
+
+Index = NDArray[np.intp]
+
+
+def cross(a: Array, b: Array) -> Array:
+    """``a_x b_y - a_y b_x`` over the last axis."""
+    out: Array = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
+def _at(a: Array, s: Array) -> Array:
+    """``B(s)`` ``(q, 2)`` from power coefficients ``(q, 4, 2)`` (Horner)."""
+    s2 = s[:, None]
+    out: Array = a[:, 0] + s2 * (a[:, 1] + s2 * (a[:, 2] + s2 * a[:, 3]))
+    return out
+
+
+def _step(segments: Array, closed: bool, i: Index, s: Array) -> tuple[Index, Array]:
+    """Move parameters that left [0, 1] to the neighbouring segment (clamp at open ends)."""
+    k = len(segments)
+    up, down = s > 1.0, s < 0.0
+    i = i + up - down
+    s = s - up + down
+    if closed:
+        return i % k, s
+    s = np.where(i > k - 1, 1.0, np.where(i < 0, 0.0, s))
+    return np.clip(i, 0, k - 1), s
+
+
+def refine(
+    segments: Array, closed: bool, i: Index, s: Array, j: Index, u: Array, extent: float
+) -> tuple[Index, Array, Index, Array, NDArray[np.bool_]]:
+    """Newton's method on ``B_i(s) - B_j(u) = 0`` for every pair; ``ok`` where it converged.
+
+    >>> seg = np.array([[[-1, -1], [0, 0], [0, 0], [1, 1]], [[-1, 1], [0, 0], [0, 0], [1, -1]]],
+    ...                dtype=float)
+    >>> i, s, j, u, ok = refine(seg, False, np.array([0]), np.array([0.4]), np.array([1]),
+    ...                         np.array([0.7]), 3.0)
+    >>> s.round(12).tolist(), u.round(12).tolist(), ok.tolist()
+    ([0.5], [0.5], [True])
+    """
+    i, j, s, u = i.copy(), j.copy(), s.astype(float), u.astype(float)
+    a = power_basis(segments)
+    live = np.arange(len(i))
+    for _ in range(ITERATIONS):
+        ai, aj, sl, ul = a[i[live]], a[j[live]], s[live], u[live]
+        f = _at(ai, sl) - _at(aj, ul)
+        done = np.hypot(f[:, 0], f[:, 1]) <= 1e-2 * RESIDUAL * extent
+        if done.all():
+            break
+        live, f, ai, aj, sl, ul = live[~done], f[~done], ai[~done], aj[~done], sl[~done], ul[~done]
+        di, dj = speed_vectors(ai, sl), speed_vectors(aj, ul)
+        det = -cross(di, dj)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ds = np.nan_to_num(cross(f, dj) / det)
+            du = np.nan_to_num(cross(di, -f) / det)
+        i[live], s[live] = _step(segments, closed, i[live], sl + np.clip(ds, -0.5, 0.5))
+        j[live], u[live] = _step(segments, closed, j[live], ul + np.clip(du, -0.5, 0.5))
+    f = _at(a[i], s) - _at(a[j], u)
+    ok = np.hypot(f[:, 0], f[:, 1]) <= RESIDUAL * extent
+    return i, s, j, u, ok
+
+
+def trivial(
+    segments: Array, closed: bool, i: Index, s: Array, j: Index, u: Array, extent: float
+) -> NDArray[np.bool_]:
+    """Pairs naming one point twice, or meeting within ``JOINT * E`` of their shared joint."""
+    k = len(segments)
+    gap = np.abs((i + s) - (j + u))
+    if closed:
+        gap = np.minimum(gap, k - gap)
+    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    joint = np.where(hi - lo == 1, hi, np.where(closed & (lo == 0) & (hi == k - 1), 0, -1))
+    near = positions(segments, i, s) - segments[joint, 0]
+    close = (joint >= 0) & (np.hypot(near[:, 0], near[:, 1]) <= JOINT * extent)
+    close &= gap <= 1e-3  # both branches just beside the joint
+    same: NDArray[np.bool_] = (gap <= NEAR) | close
+    return same
+
+
+def osculating(
+    segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float
+) -> NDArray[np.bool_]:
+    """Pairs whose branches share tangent line and curvature: an overlap, not a point."""
+    a = power_basis(segments)
+    di, dj = speed_vectors(a[i], s), speed_vectors(a[j], u)
+    ni, nj = np.hypot(di[:, 0], di[:, 1]), np.hypot(dj[:, 0], dj[:, 1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tangent = np.abs(cross(di, dj)) <= 1e-6 * ni * nj
+        turn = np.where(np.einsum("qd,qd->q", di, dj) < 0, -1.0, 1.0)
+        ki = cross(di, 2.0 * a[i, 2] + 6.0 * s[:, None] * a[i, 3]) / ni**3
+        kj = turn * cross(dj, 2.0 * a[j, 2] + 6.0 * u[:, None] * a[j, 3]) / nj**3
+        same = np.abs(ki - kj) <= 1e-6 * (np.abs(ki) + np.abs(kj) + 1.0 / extent)
+    out: NDArray[np.bool_] = tangent & same
+    return out

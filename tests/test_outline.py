@@ -1,0 +1,80 @@
+"""The crossing search's polyline: the points of ``sample.flatten``, computed from rows."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import spline
+from spline.inflection import shape_of
+from spline.outline import outline, turns_back
+from spline.sample import flatten
+
+
+def flattened(segments, tol):
+    """``sample.flatten`` with consecutive repeats dropped (what shapely must see)."""
+    line = flatten(segments, tol)
+    fresh = np.ones(len(line.points), dtype=bool)
+    fresh[1:] = np.any(line.points[1:] != line.points[:-1], axis=1)
+    return line.points[fresh], line.segment[fresh], line.s[fresh]
+
+
+def curves():
+    rng = np.random.default_rng(3)
+    out = []
+    for n, closed in ((3, False), (7, True), (40, True), (200, False), (2000, True)):
+        theta = np.sort(rng.uniform(0, 2 * np.pi, n))
+        r = 1 + 0.3 * rng.random(n)
+        out.append((np.c_[r * np.cos(theta), r * np.sin(theta)] * 1e3 + 5e7, closed))
+    out.append((rng.normal(size=(300, 2)), False))  # a scribble: many segments split
+    return out
+
+
+@pytest.mark.parametrize(("points", "closed"), curves())
+@pytest.mark.parametrize("tol", [1e-1, 1e-3, 1e-6])
+def test_outline_is_flatten_with_repeats_dropped(points, closed, tol):
+    seg = spline.build(points, closed=closed).segments
+    sh = shape_of(seg)
+    scale = np.ptp(points) * tol
+    got = outline(sh.x, sh.y, scale)
+    want = flattened(seg, scale)
+    for g, w in zip(got, want, strict=True):
+        np.testing.assert_array_equal(g, w)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.integers(-50, 50), st.integers(-50, 50)), min_size=2, max_size=30, unique=True
+    ),
+    st.sampled_from([1e-4, 1e-2, 1.0]),
+    st.booleans(),
+)
+def test_outline_matches_flatten_on_random_polygons(points, tol, closed):
+    if closed and len(points) < 3:
+        closed = False
+    seg = spline.build(points, closed=closed).segments
+    sh = shape_of(seg)
+    for g, w in zip(outline(sh.x, sh.y, tol), flattened(seg, tol), strict=True):
+        np.testing.assert_array_equal(g, w)
+
+
+def test_outline_refuses_too_many_points_as_flatten_does():
+    seg = spline.build([[0, 0], [1, 1], [2, 0]]).segments
+    sh = shape_of(seg)
+    with pytest.raises(spline.SplineError, match="more than the limit"):
+        outline(sh.x, sh.y, 1e-20)
+
+
+@pytest.mark.parametrize(
+    ("v", "closed", "back"),
+    [
+        ([[0, 0], [1, 0], [1, 1]], False, False),
+        ([[0, 0], [2, 0], [1, 0]], False, True),  # runs back along itself
+        ([[0, 0], [2, 0], [3, 0]], False, False),  # straight on
+        ([[0, 0], [2, 0], [1, 1], [0, 0]], True, False),
+        ([[1, 0], [2, 0], [0, 0], [1, 0]], True, True),  # closing edge turns back
+    ],
+)
+def test_turns_back(v, closed, back):
+    assert turns_back(np.array(v, dtype=float), closed) is back
