@@ -19,17 +19,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .points import Array
+from .roots import quadratic_roots
 
 if TYPE_CHECKING:
-    from .inflection import Shape
+    from .shape import Shape
 
 _BLOCK = 1 << 14  # segments per block
 
 
 def _extremes(x: Array) -> tuple[Array, Array]:
     """Per-segment minimum and maximum ``(k,)`` of one coordinate's cubic rows ``(4, k)``."""
-    from .inflection import quadratic_roots
-
     d0, d1, d2 = x[1] - x[0], x[2] - x[1], x[3] - x[2]
     roots = quadratic_roots(d0, 2.0 * (d1 - d0), d0 - 2.0 * d1 + d2)
     low, high = np.minimum(x[0], x[3]), np.maximum(x[0], x[3])
@@ -46,7 +45,7 @@ def _extremes(x: Array) -> tuple[Array, Array]:
 def bbox(segments: Array | Shape) -> Array:
     """Exact bounding box ``[xmin, ymin, xmax, ymax]`` ``(4,)``.
 
-    ``segments`` is ``(k, 4, 2)`` (trusted), or a :class:`spline.inflection.Shape`.
+    ``segments`` is ``(k, 4, 2)`` (trusted), or a :class:`spline.shape.Shape`.
 
     >>> bbox(np.array([[[0, 0], [0, 1], [1, 1], [1, 0]]], dtype=float)).tolist()
     [0.0, 0.0, 1.0, 0.75]

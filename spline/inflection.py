@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .points import Array
+from .roots import quadratic_roots as quadratic_roots
 from .shape import STRAIGHT as STRAIGHT
 from .shape import Shape as Shape
 from .shape import as_shape
@@ -76,23 +77,6 @@ def straight(segments: Array | Shape) -> Mask:
     [True, False]
     """
     return as_shape(segments).flat
-
-
-def quadratic_roots(c: Array, b: Array, a: Array) -> Array:
-    """Real roots ``(k, 2, ...)`` of ``c + b s + a s^2`` (``(k, ...)`` arrays); NaN if none.
-
-    ``q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2``, roots ``q / a`` and ``c / q``; a
-    vanishing ``a`` leaves the linear root ``-c / b`` and an infinite one.
-
-    >>> quadratic_roots(np.array([2.0]), np.array([-3.0]), np.array([1.0])).tolist()
-    [[2.0, 1.0]]
-    """
-    disc = b * b - 4.0 * a * c
-    with np.errstate(invalid="ignore", divide="ignore"):
-        q = -0.5 * (b + np.where(b < 0, -1.0, 1.0) * np.sqrt(disc))
-        roots = np.stack([q / a, c / q], axis=1)
-    out: Array = np.where((disc < 0)[:, None], np.nan, roots)
-    return out
 
 
 def located(sh: Shape, seg: Index, s: Array) -> Located:

@@ -39,8 +39,8 @@ from numpy.typing import NDArray
 from .bounds import bbox as bbox  # re-exported: the report and callers use region.bbox
 from .convexity import angles, angles_xy, direction_rows
 from .crossings import region_covers
-from .inflection import quadratic_roots
 from .points import Array
+from .roots import quadratic_roots
 from .sample import flatten
 from .shape import Shape, as_shape, shape_of
 
