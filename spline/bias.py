@@ -228,6 +228,15 @@ class Records(NamedTuple):
     ys: Array
 
 
+def cases(r: Solved) -> NDArray[np.int8]:
+    """The case code of every segment of a solved block: 0 degenerate, 1 i, 2 ii, 3 iii."""
+    case = r.case_i.astype(np.int8)
+    if r.reflected.any():
+        # parallel tangents are the limit of both; they are labelled case ii
+        case[r.reflected] = np.where((r.x < 0) & ~r.parallel, 3, 2)[r.reflected]
+    return case
+
+
 def records(r: Solved, a0: Array, a1: Array) -> Records:
     """The records of a solved block, given its natural magnitudes."""
     kind = np.full(len(r.h), BEHIND, dtype=np.int8)
@@ -236,9 +245,7 @@ def records(r: Solved, a0: Array, a1: Array) -> Records:
     kind[r.along0 & r.along1] = COLLINEAR
     kind[r.zero] = ZERO
     kind[r.case_i | r.reflected] = 0
-    case = r.case_i.astype(np.int8)
-    # parallel tangents are the limit of both; they are labelled case ii
-    case[r.reflected] = np.where((r.x < 0) & ~r.parallel, 3, 2)[r.reflected]
+    case = cases(r)
     tiny = EPS * r.h
     # x and y as multiples of the heuristic's tangents (a = x |m|)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):

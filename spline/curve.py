@@ -29,8 +29,10 @@ DEFAULT_TENSION = {"natural": 2.0, "none": 1.0, "manual": 1.0}
 
 @dataclass(frozen=True, eq=False)
 class Drawing:
-    """The build's by-products for drawing: quadratic segments and their apexes."""
+    """The build's cheap by-products: the cases, quadratic segments and their apexes."""
 
+    case: NDArray[np.int8]
+    """``(k,)``: the natural-bias case, 0 degenerate, 1 i, 2 ii, 3 iii."""
     quadratic: NDArray[np.bool_]
     """``(k,)``: natural case i at tension 2 at both ends (exactly a parabola)."""
     apex: Array
@@ -63,8 +65,10 @@ class Curve:
     given : (n, 2) array or None
         The given tangents at the points used (``tangents='given'``).
     drawing : Drawing
-        What path data needs besides the segments, made by the build: the
-        ``quadratic`` mask and the ``apex`` of the case i segments.
+        The build's cheap by-products: the natural-bias ``case`` of every
+        segment (0 degenerate, 1 i, 2 ii, 3 iii, whatever the bias mode),
+        the ``quadratic`` mask and the ``apex`` of the case i segments (also
+        as :attr:`case`, :attr:`quadratic`, :attr:`apex`).
 
     The natural-bias records below are computed on first use (the drawing
     commands never need them, and they would double the build's time and
@@ -72,9 +76,8 @@ class Curve:
 
     directions : (k, 2, 2) array
         Unit directions of the tangents leaving and arriving.
-    case, kind : (k,) int8 arrays
-        Natural-bias case (0 degenerate, 1 i, 2 ii, 3 iii) and degenerate kind
-        (codes of :data:`spline.bias.KINDS`).
+    kind : (k,) int8 array
+        Degenerate kind (codes of :data:`spline.bias.KINDS`).
     natural : (k, 2) array
         Natural magnitudes ``a0``, ``a1`` before tension.
     xy : (k, 2) array
@@ -106,7 +109,7 @@ class Curve:
     @property
     def case(self) -> NDArray[np.int8]:
         """Natural-bias case per segment: 0 degenerate, 1 i, 2 ii, 3 iii."""
-        return self._records.case
+        return self.drawing.case
 
     @property
     def kind(self) -> NDArray[np.int8]:
@@ -276,7 +279,8 @@ def _assemble(
     """The kernel after the door: everything here is validated."""
     start = _segment_starts(len(p), closed, ends)
     segments = np.empty((len(start), 4, 2))
-    drawing = Drawing(np.empty(len(start), dtype=bool), np.empty((len(start), 2)))
+    k = len(start)
+    drawing = Drawing(np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)))
     first, last = _ends(len(p), closed, ends)
 
     def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
@@ -287,6 +291,7 @@ def _assemble(
             apex[:, 0] = q0[:, 0] + r.x * r.e0x
             apex[:, 1] = q0[:, 1] + r.x * r.e0y
         apex[~r.case_i] = np.nan
+        drawing.case[lo:hi] = _bias.cases(r)
         quadratic = drawing.quadratic[lo:hi]
         quadratic[:] = r.case_i & (t0 == 2.0) & (t1 == 2.0) & (mode == "natural")
         if mode == "natural":
@@ -353,7 +358,6 @@ def _blocks(
 @dataclass(frozen=True)
 class _Records:
     directions: Array
-    case: NDArray[np.int8]
     kind: NDArray[np.int8]
     natural: Array
     xy: Array
@@ -364,7 +368,6 @@ def _records(c: Curve) -> _Records:
     k = len(c.segments)
     out = _Records(
         np.empty((k, 2, 2)),
-        np.empty(k, dtype=np.int8),
         np.empty(k, dtype=np.int8),
         np.empty((k, 2)),
         np.empty((k, 2)),
@@ -377,7 +380,7 @@ def _records(c: Curve) -> _Records:
         e[:, 0, 0], e[:, 0, 1], e[:, 1, 0], e[:, 1, 1] = r.e0x, r.e0y, r.e1x, r.e1y
         out.natural[lo:hi, 0], out.natural[lo:hi, 1] = a0, a1
         out.xy[lo:hi, 0], out.xy[lo:hi, 1] = rec.xs, rec.ys
-        out.case[lo:hi], out.kind[lo:hi] = rec.case, rec.kind
+        out.kind[lo:hi] = rec.kind
 
     _blocks(c.points, c.closed, c.heuristic, c.ends, c.given, fill)
     return out
