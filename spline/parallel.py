@@ -1,9 +1,10 @@
-"""Blocks of work in a few threads: numpy releases the GIL inside its loops.
+"""Work in a few threads: numpy (and shapely) release the GIL inside their loops.
 
 The kernels (the build, uniform sampling) cut their work into blocks that
 stay in cache and write disjoint slices of preallocated outputs, so the
 blocks may run in any order and at the same time: the result is the same
-bits as a serial run.  Two threads make the build about 1.4x faster on two
+bits as a serial run.  The report runs its independent parts (crossings,
+length, inflections) side by side the same way.  Two threads make the build about 1.4x faster on two
 idle cores; on a busy machine they cost little.
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
+from typing import Any
 
 #: Threads for the blocks (at most 4: memory bandwidth, not cores, limits these
 #: kernels); 1 runs every block in the calling thread.
@@ -32,3 +34,19 @@ def each_block(task: Callable[[int], None], starts: range) -> None:
     with ThreadPoolExecutor(THREADS) as pool:
         for _ in pool.map(task, starts):
             pass
+
+
+def concurrently(tasks: list[Callable[[], Any]], *, worth: bool = True) -> list[Any]:
+    """The results of independent ``tasks``, run in :data:`THREADS` threads if ``worth``.
+
+    For parts of an analysis that share only read-only inputs; the longest
+    task should come first.  Small inputs pass ``worth=False``: a pool costs
+    about a millisecond.
+    """
+    if THREADS < 2 or not worth or len(tasks) < 2:
+        return [task() for task in tasks]
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(min(THREADS, len(tasks))) as pool:
+        futures = [pool.submit(task) for task in tasks]
+        return [f.result() for f in futures]

@@ -30,11 +30,12 @@ from typing import TypedDict
 import numpy as np
 
 from .convexity import convex
-from .crossings import self_intersections
+from .crossings import Crossings, self_intersections
 from .curve import Curve
 from .errors import SplineError
 from .inflection import Located, special_points
 from .length import shape_length
+from .parallel import concurrently
 from .records import SegmentInfo, SegmentTable, case_counts, records, segment_info, segment_table
 from .region import bbox, contains_polygon, signed_area
 from .shape import shape_of
@@ -124,6 +125,9 @@ def _points(found: Located) -> list[PointInfo]:
     ]
 
 
+_THREADED = 1 << 15  # segments from which the report's parts run in threads
+
+
 def _tolerance(tolerance: object, size: float) -> float:
     if tolerance is None:
         return DEFAULT_TOLERANCE * size
@@ -151,16 +155,22 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     box = bbox(sh)
     size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
     tol = _tolerance(tolerance, size)
-    found = self_intersections(seg, closed, tol, size, shape=sh)
+
+    def crossing() -> tuple[Crossings, float | None, bool | None]:
+        found = self_intersections(seg, closed, tol, size, shape=sh)
+        simple = len(found.point) == 0 and not found.overlap
+        area = signed_area(sh) if closed else None
+        contains = None
+        if closed:
+            contains = contains_polygon(
+                seg, curve.points, simple=simple, tolerance=tol, shape=sh, area=area
+            )
+        return found, area, contains
+
+    parts = [crossing, lambda: shape_length(sh), lambda: special_points(sh)]
+    (found, area, contains), length, special = concurrently(parts, worth=len(seg) >= _THREADED)
     simple = len(found.point) == 0 and not found.overlap
-    area = signed_area(sh) if closed else None
     orientation = None if area is None else "counterclockwise" if area >= 0 else "clockwise"
-    contains = None
-    if closed:
-        contains = contains_polygon(
-            seg, curve.points, simple=simple, tolerance=tol, shape=sh, area=area
-        )
-    special = special_points(sh)
     return Report(
         closed=closed,
         points=len(curve.points),
@@ -170,7 +180,7 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
         simple=simple,
         self_intersections=[(x, y) for x, y in found.point.tolist()],
         contains_polygon=contains,
-        length=shape_length(sh),
+        length=length,
         area=None if area is None else abs(area),
         orientation=orientation,
         bbox=(float(box[0]), float(box[1]), float(box[2]), float(box[3])),

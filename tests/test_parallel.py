@@ -49,3 +49,29 @@ def test_a_failing_block_raises_in_the_caller(monkeypatch):
 
     with pytest.raises(ValueError, match="block 30"):
         parallel.each_block(task, range(0, 100, 10))
+
+
+def test_the_report_is_the_same_in_threads(monkeypatch):
+    from spline import report
+
+    t = np.linspace(0, 2 * np.pi, 400, endpoint=False)
+    p = np.c_[np.cos(3 * t), np.sin(2 * t)]  # a Lissajous figure: crossings, inflections
+    c = spline.build(p, closed=True)
+    monkeypatch.setattr(report, "_THREADED", 1)
+    monkeypatch.setattr(parallel, "THREADS", 1)
+    serial = report.report(c).as_dict()
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    threaded = report.report(c).as_dict()
+    assert serial["self_intersections"] and serial["inflections"]
+    assert threaded == serial
+
+
+def test_concurrently_keeps_the_order_and_raises(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    assert parallel.concurrently([lambda: 1, lambda: 2, lambda: 3]) == [1, 2, 3]
+
+    def bad() -> None:
+        raise KeyError("part")
+
+    with pytest.raises(KeyError, match="part"):
+        parallel.concurrently([lambda: 1, bad])
