@@ -2,8 +2,7 @@
 
 Notation: ``v`` the values ``(N, c)`` (``N`` rows of ``c`` fields), ``P`` the
 precision (decimals kept), ``a = |v|``, ``n = floor(a)`` the integer part and
-``r = rint((a - n) 10^P)`` the fraction digits as an integer; a *quad* is four
-bytes of text held in one uint32.  Rows are often points ``p``.
+``r = rint((a - n) 10^P)`` the fraction digits as an integer.
 
 The text of a number is ``format(v, f".{P}f")`` (correctly rounded, ties to
 even, on the exact binary value), with trailing fraction zeros and a trailing
@@ -15,75 +14,37 @@ so the few products within ``y 2^-51`` of a half-integer, the values with
 and spliced in.  Non-finite values come out as Python spells them (``nan``,
 ``inf``, ``-inf``); callers that need valid SVG or CSV check finiteness first.
 
-Technique: every row is a fixed run of quads, digits looked up four at a time;
-bytes a number does not use (leading and trailing zeros, the '.' of an integer,
-a '+' sign) are NUL, and ``bytes.translate`` deletes them, so separators
-and prefixes must not hold NUL bytes.
+Technique: rows go in blocks of ``_BLOCK`` numbers (large enough to hide
+numpy's cost per call, small enough for the cache); a block is a matrix of
+fixed-size slots of text with NUL bytes where a number has no character
+(:mod:`cli.textblock`: one lookup per field from :mod:`cli.slots` when the
+field is short and the call large, else one lookup per four bytes from
+:mod:`cli.digits`), and ``bytes.translate`` deletes the NULs, so separators
+and prefixes must not hold NUL bytes.  The rare cases are found with one
+reduction per block (a maximum), so a block without them pays no mask.
+:func:`row_chunks` gives the text block by block, and :class:`Formatter`
+formats rows made piece by piece, so that a large output is never held
+whole.  Measured and left out: a thread per core over blocks
+(``bytes.translate`` holds the GIL and half the time is there; two threads
+were no faster on two shared cores).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
-from functools import lru_cache
-from typing import NamedTuple
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import digits, textblock
+
 MAX_PRECISION = 17
-_BLOCK = 1 << 15  # numbers per block: hides numpy's per-call cost, keeps temporaries small
-_FAST_LIMIT = 2.0**52  # below it float division by 10^e and floor are exact on integers
-_NEAR_HALF = 2.0**-51  # 4x the product's rounding error bound, 2^-53 relative
+_BLOCK = 1 << 16  # numbers per block: measured best of 2^12..2^17 (2 MB of temporaries)
 
 Bytes = NDArray[np.uint8]
 Mask = NDArray[np.bool_]
 Quads = NDArray[np.uint32]
 Floats = NDArray[np.float64]
-
-
-def _lookup(
-    blank_lead: bool, blank_trail: bool, keep_last: bool = False, dot: bool = False
-) -> Quads:
-    """The text of 0000..9999 as quads (in memory order), some zeros blanked to NUL."""
-    d = np.arange(10000)[:, None] // np.array([1000, 100, 10, 1]) % 10
-    text = d + ord("0")
-    nonzero = np.cumsum(d != 0, axis=1) > 0
-    if blank_lead:
-        text[~nonzero & ~(keep_last & (np.arange(4) == 3))] = 0
-    if blank_trail:
-        text[(np.cumsum((d != 0)[:, ::-1], axis=1) == 0)[:, ::-1]] = 0
-    if dot:  # byte 0 is a leading zero of values below 1000: it becomes the '.'
-        text[:, 0] = np.where(text[:, 1:].any(axis=1), ord("."), 0)
-    out: Quads = text.astype(np.uint8).view(np.uint32).ravel()
-    return out
-
-
-class _Tables(NamedTuple):
-    int_lead: Quads
-    int_units: Quads
-    frac: Quads
-    frac_dot: Quads
-
-
-@lru_cache(maxsize=1)
-def _tables() -> _Tables:
-    """The digit tables, built on first use (a few ms that start-up need not pay).
-
-    Indexed by ``g + 10000 z``: ``z = 0`` the four digits in full, ``z = 1`` with
-    the zeros blanked that no other digit needs (integers: no nonzero digit
-    before them; fractions: none after).
-    """
-    full = _lookup(False, False)
-    return _Tables(
-        np.concatenate([full, _lookup(True, False)]),
-        np.concatenate([full, _lookup(True, False, keep_last=True)]),
-        np.concatenate([full, _lookup(False, True)]),
-        np.concatenate([_lookup(False, False, dot=True), _lookup(False, True, dot=True)]),
-    )
-
-
-_MINUS = np.frombuffer(b"-\0\0\0", dtype=np.uint32)[0]
 
 
 def format_number(x: float, precision: int) -> str:
@@ -150,17 +111,77 @@ def format_rows(
     >>> format_rows([[1 / 3, 2 / 3]], [1, 3], [b" ", b""])
     b'0.3 0.667'
     """
-    v, digits, keep_arr, prefix_arr = _checked(values, precision, seps, prefix, keep)
-    groups = [(p, [j for j, d in enumerate(digits) if d == p]) for p in sorted(set(digits))]
-    pieces: list[bytes | bytearray] = []
-    step = max(1, _BLOCK // max(1, v.shape[1]))
-    for lo in range(0, len(v), step):
-        hi = lo + step
-        block = _Block(v[lo:hi], digits, groups, tuple(seps))
-        block_keep = None if keep_arr is None else keep_arr[lo:hi]
-        block_prefix = prefix_arr if prefix_arr.shape[0] == 1 else prefix_arr[lo:hi]
-        pieces.append(_block(block, block_prefix, block_keep))
-    return b"".join(pieces)
+    return b"".join(row_chunks(values, precision, seps, prefix, keep=keep))
+
+
+def row_chunks(
+    values: ArrayLike,
+    precision: int | Sequence[int],
+    seps: Sequence[bytes],
+    prefix: bytes | Bytes = b"",
+    *,
+    keep: ArrayLike | None = None,
+) -> Iterator[bytes | bytearray]:
+    """:func:`format_rows` as consecutive pieces of whole rows (checked now, formatted lazily).
+
+    >>> [bytes(b) for b in row_chunks([[1.0], [2.0]], 0, [b";"])]
+    [b'1;2;']
+    """
+    v, places, keep_arr, prefix_arr = _checked(values, precision, seps, prefix, keep)
+    return Formatter(places, seps, len(v))._chunks(v, prefix_arr, keep_arr)
+
+
+class Formatter:
+    """Rows of ``c`` numbers formatted piece after piece, sharing buffers and tables.
+
+    For callers that make their rows in pieces, to hold no large table of
+    values: ``rows`` is how many rows all the pieces will have, which decides
+    whether whole-field tables pay for themselves (:mod:`cli.slots`).  The text
+    equals :func:`format_rows` of each piece.
+
+    >>> f = Formatter(1, [b",", b"\\n"], rows=2)
+    >>> f.text([[1.25, 2.0]]) + f.text([[3.0, -0.5]], b">")
+    b'1.2,2\\n>3,-0.5\\n'
+    """
+
+    def __init__(self, precision: int | Sequence[int], seps: Sequence[bytes], rows: int = 0):
+        if not all(isinstance(s, bytes) and 0 not in s for s in seps):
+            raise ValueError(f"`seps` must be bytes without NUL, got {seps!r}")
+        self.places = _precisions(precision, len(seps))
+        self.seps = tuple(seps)
+        self.groups = tuple(
+            (p, tuple(j for j, d in enumerate(self.places) if d == p))
+            for p in sorted(set(self.places))
+        )
+        self.rows = rows
+        self._work = digits.Work()
+
+    def text(
+        self, values: ArrayLike, prefix: bytes | Bytes = b"", keep: ArrayLike | None = None
+    ) -> bytes:
+        """The text of some rows, as :func:`format_rows` with this precision and these seps."""
+        v = np.asarray(values, dtype=np.float64)
+        if v.ndim == 2 and v.shape[1] != len(self.seps):
+            raise ValueError(f"`values` must have {len(self.seps)} columns, got shape {v.shape}")
+        v, _, keep_arr, prefix_arr = _checked(v, self.places, self.seps, prefix, keep)
+        return b"".join(self._chunks(v, prefix_arr, keep_arr))
+
+    def _chunks(self, v: Floats, prefix: Bytes, keep: Mask | None) -> Iterator[bytes | bytearray]:
+        step = max(1, _BLOCK // max(1, v.shape[1]))
+        for lo in range(0, len(v), step):
+            hi = lo + step
+            block = textblock.Block(v[lo:hi], self.places, self.groups, self.seps,
+                                    max(self.rows, len(v)))  # fmt: skip
+            block_keep = None if keep is None else keep[lo:hi]
+            block_prefix = prefix if prefix.shape[0] == 1 else prefix[lo:hi]
+            head, raw, text, odd = textblock.quad_matrix(block, block_prefix, block_keep,
+                                                         self._work)  # fmt: skip
+            if odd is None:
+                if head:
+                    yield head
+                yield raw.translate(None, b"\0")
+            else:  # rare: only then find the rows
+                yield _spliced(raw, text, odd, block, block_prefix, block_keep)
 
 
 def _checked(
@@ -174,7 +195,7 @@ def _checked(
     v = np.asarray(values, dtype=np.float64)
     if v.ndim != 2:
         raise ValueError(f"`values` must be a 2-D (N, c) array, got shape {v.shape}")
-    digits = _precisions(precision, v.shape[1])
+    places = _precisions(precision, v.shape[1])
     if len(seps) != v.shape[1] or not all(isinstance(s, bytes) and 0 not in s for s in seps):
         raise ValueError(f"`seps` must be {v.shape[1]} bytes without NUL, got {seps!r}")
     prefix_arr = np.asarray(prefix)
@@ -187,16 +208,16 @@ def _checked(
     keep_arr = None if keep is None else np.asarray(keep, dtype=bool)
     if keep_arr is not None and keep_arr.shape != v.shape:
         raise ValueError(f"`keep` must have the shape {v.shape} of `values`, got {keep_arr.shape}")
-    return v, digits, keep_arr, prefix_arr
+    return v, places, keep_arr, prefix_arr
 
 
 def _precisions(precision: int | Sequence[int], columns: int) -> tuple[int, ...]:
     """Decimals per column, each an int in [0, 17]."""
-    digits: tuple[object, ...] = (precision,) * columns
+    given: tuple[object, ...] = (precision,) * columns
     if isinstance(precision, Sequence | np.ndarray):
-        digits = tuple(precision)
+        given = tuple(precision)
     out = []
-    for p in digits:
+    for p in given:
         if isinstance(p, bool) or not isinstance(p, int | np.integer):
             raise ValueError(f"`precision` must be an int or {columns} ints, got {precision!r}")
         if not 0 <= p <= MAX_PRECISION:
@@ -207,152 +228,29 @@ def _precisions(precision: int | Sequence[int], columns: int) -> tuple[int, ...]
     return tuple(out)
 
 
-class _Block(NamedTuple):
-    v: Floats  # (N, c) values
-    digits: tuple[int, ...]  # decimals per column
-    groups: list[tuple[int, list[int]]]  # columns by precision
-    seps: tuple[bytes, ...]
+def _spliced(
+    raw: bytearray, text: Quads, fallback: Mask, b: textblock.Block, prefix: Bytes,
+    keep: Mask | None,
+) -> bytes:  # fmt: skip
+    """The block's text with its rare fallback rows formatted exactly.
 
-
-@dataclass(frozen=True)
-class _Layout:
-    """A field's quads: ``[sign, integer digits...][., fraction digits..., separator]``.
-
-    The sign and the '.' sit in bytes that are always leading zeros of their
-    quad; each separator takes the last bytes of the tail, past the digits.
+    The rows are blanked, the NULs squeezed out once, and each row's exact text
+    spliced in where the characters before it end (counted run by run).
     """
-
-    precision: int
-    int_quads: int
-    spans: tuple[tuple[int, int, int], ...]  # per tail quad: first, last digit, zeros after
-    seps: Quads  # (c, tail quads), OR-ed into the tail quads of each column
-
-
-@lru_cache(maxsize=256)
-def _layout(width: int, precision: int, seps: tuple[bytes, ...]) -> _Layout:
-    dot = 1 if precision else 0
-    tail = (dot + precision + max(map(len, seps), default=0) + 3) // 4
-    sep_bytes = b"".join(bytes(4 * tail - len(s)) + s for s in seps)
-    spans = tuple(
-        (max(4 * j, 1), min(4 * j + 3, precision), 4 * j + 3 - min(4 * j + 3, precision))
-        for j in range(tail)
-    )
-    sep_quads = np.frombuffer(sep_bytes, dtype=np.uint32).reshape(len(seps), tail)
-    return _Layout(precision, (width + 4) // 4, spans, sep_quads)
-
-
-def _split(x: Floats, precision: int) -> tuple[Floats, Floats, Mask, Mask]:
-    """Integer part ``n`` and fraction digits ``r`` (integral floats), sign, fallback."""
-    a = np.abs(x)
-    ok = a < _FAST_LIMIT  # False for NaN and inf too
-    a = np.where(ok, a, 0.0)
-    n = np.floor(a)
-    y = a - n  # exact
-    y *= 10.0**precision  # rounded
-    r = np.rint(y)
-    # |y - r| + y 2^-51 >= 1/2 flags the products too near a half-integer (``a`` reused)
-    np.abs(np.subtract(y, r, out=a), out=a)
-    y *= _NEAR_HALF
-    a += y
-    fallback = (a >= 0.5) | ~ok
-    carry = r == 10.0**precision
-    r[carry | fallback] = 0.0  # keeps every later digit group exact and in range
-    n += carry
-    return n, r, (x < 0) & (n + r > 0), fallback
-
-
-def _int_quads(n: Floats, count: int) -> list[Quads]:
-    """Integer digits, right aligned, leading zeros blank (a lone 0 stays)."""
-    out: list[Quads] = []
-    blank = np.full(n.shape, 10000, dtype=np.int32)  # no nonzero digit yet: second table half
-    for j in range(count):
-        e = 4 * (count - 1 - j)
-        g = np.floor(n / 10.0**e) if e else n
-        if j:
-            g = g - 10000.0 * np.floor(g / 10000.0)
-        gi = g.astype(np.int32)
-        table = _tables().int_units if j == count - 1 else _tables().int_lead
-        out.append(np.take(table, gi + blank))
-        if j < count - 1:
-            blank *= gi == 0
-    return out
-
-
-def _tail_quads(r: Floats, lay: _Layout) -> list[Quads]:
-    """'.', fraction digits and separator; trailing zeros (and a lone '.') blank."""
-    p = lay.precision
-    out: list[Quads] = []
-    blank = np.full(r.shape, 10000, dtype=np.int32)  # no nonzero digit after this quad
-    for j in range(len(lay.spans) - 1, -1, -1):
-        lo, hi, pad = lay.spans[j]
-        if lo > hi:
-            out.append(np.broadcast_to(lay.seps[:, j], r.shape))
-            continue
-        g = np.floor(r / 10.0 ** (p - hi)) if p > hi else r
-        if lo > 1:
-            g = g - 10.0 ** (hi - lo + 1) * np.floor(g / 10.0 ** (hi - lo + 1))
-        gi = (g * 10.0**pad if pad else g).astype(np.int32)
-        quad = np.take(_tables().frac_dot if j == 0 else _tables().frac, gi + blank)
-        out.append(quad | lay.seps[:, j] if lay.seps[:, j].any() else quad)
-        if j:
-            blank *= gi == 0
-    return out[::-1]
-
-
-def _block(b: _Block, prefix: Bytes, keep: Mask | None) -> bytes | bytearray:
-    """Text of a block of rows: a quad matrix, its NUL bytes squeezed out."""
-    rows, columns = b.v.shape
-    parts = [_group_quads(b.v[:, cols], p, tuple(b.seps[j] for j in cols)) for p, cols in b.groups]
-    width = [0] * columns
-    for (_, cols), (quads, _) in zip(b.groups, parts, strict=True):
-        for j in cols:
-            width[j] = len(quads)
-    lead = (prefix.shape[1] + 3) // 4
-    raw = bytearray(4 * rows * (lead + sum(width)))  # squeezed in place, without a copy
-    text = np.frombuffer(raw, dtype=np.uint32).reshape(rows, lead + sum(width))
-    chars = text.view(np.uint8)
-    chars[:, 4 * lead - prefix.shape[1] : 4 * lead] = prefix
-    start = [lead + sum(width[:j]) for j in range(columns)]
-    odd = np.zeros((rows, columns), dtype=bool)
-    for (_, cols), (quads, fallback) in zip(b.groups, parts, strict=True):
-        kept = None if keep is None else keep[:, cols]
-        for j, q in enumerate(quads):
-            q = q if kept is None else q * kept
-            if len(cols) == columns:  # one precision: a strided slice takes every column
-                text[:, lead + j :: len(quads)] = q
-            else:
-                for k, col in enumerate(cols):
-                    text[:, start[col] + j] = q[:, k]
-        odd[:, cols] = fallback if kept is None else fallback & kept
-    if odd.any():  # rare: only then find the rows
-        return _spliced(text, odd.sum(axis=1) > 0, b, prefix, keep)
-    return raw.translate(None, b"\0")
-
-
-def _group_quads(v: Floats, precision: int, seps: tuple[bytes, ...]) -> tuple[list[Quads], Mask]:
-    """The quads ``(N, k)`` of columns sharing a precision, and their fallback fields."""
-    n, r, negative, fallback = _split(v, precision)
-    lay = _layout(len(str(int(n.max(initial=0)))), precision, seps)
-    quads = _int_quads(n, lay.int_quads) + _tail_quads(r, lay)
-    quads[0] = quads[0] | np.multiply(negative, _MINUS, dtype=np.uint32)
-    return quads, fallback
-
-
-def _spliced(text: Quads, fallback: Mask, b: _Block, prefix: Bytes, keep: Mask | None) -> bytes:
-    """The block's text with its rare fallback rows formatted exactly."""
     text[fallback] = 0
-    chars = text.view(np.uint8)
-    length = np.count_nonzero(chars, axis=1)
-    starts = np.cumsum(length) - length
-    base = chars.tobytes().translate(None, b"\0")
-    pieces: list[bytes] = []
-    done = 0
-    for i in np.flatnonzero(fallback):
+    flat = text.view(np.uint8).reshape(-1)
+    width = 4 * text.shape[1]
+    base = raw.translate(None, b"\0")
+    pieces: list[bytes | bytearray] = []
+    done = count = placed = 0  # bytes of `flat` counted, characters in them, characters placed
+    for i in np.flatnonzero(fallback).tolist():
+        count += int(np.count_nonzero(flat[done : i * width]))
+        done = i * width
         kept = range(b.v.shape[1]) if keep is None else np.flatnonzero(keep[i])
         row = prefix[0 if len(prefix) == 1 else i].tobytes() + b"".join(
-            format_number(b.v[i, j], b.digits[j]).encode() + b.seps[j] for j in kept
+            format_number(b.v[i, j], b.places[j]).encode() + b.seps[j] for j in kept
         )
-        pieces += [base[done : starts[i]], row]
-        done = int(starts[i])
-    pieces.append(base[done:])
+        pieces += [base[placed:count], row]
+        placed = count
+    pieces.append(base[placed:])
     return b"".join(pieces)

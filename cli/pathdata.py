@@ -18,23 +18,31 @@ the SVG writer writes it, unless it is longer than an attribute may be
 segment boundaries into chunks of at most ``limit`` bytes, each a subpath that
 starts with ``M`` at its first point.  Split chunks carry no ``Z``: a ``Z`` in
 the last chunk would close to that chunk's start, not the curve's.
+
+The commands are formatted ``_PIECE`` segments at a time (a
+:class:`cli.numbers.Formatter` per command shape), so neither a table of the
+whole curve nor a second copy of its text is made: chunks are joined from
+the pieces directly.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .numbers import format_rows
+from .numbers import Formatter, format_rows
 
 MAX_ATTRIBUTE_BYTES = 8_000_000
 _M_SEPS = [b",", b""]
 _C_SEPS = [b",", b" ", b",", b" ", b",", b""]
 _Q_SEPS = [b",", b" ", b",", b""]
 _MAX_RUNS = 64  # more runs of one command than this: one table with a mask is quicker
-_QUAD_KEEP = np.array([True, True, False, False, True, True])  # Q: the apex, then the end
+_PIECE = 1 << 13  # segments formatted at a time: their tables stay small
 
 Floats = NDArray[np.float64]
+Points = NDArray[np.complex128]  # a point (x, y) as x + iy
 
 
 def path_data(
@@ -68,8 +76,9 @@ def path_data(
     >>> path_data(seg, [False, True], [[0, 0], [5, -1.5]], False, 2)
     b'M0,0C1,-2 3,-2 4,0Q5,1.5 6,-1'
     """
-    start, rows = _pieces(segments, quadratic, apex, precision, y_down)
-    return start + rows + (b"Z" if _flag(closed, "closed") else b"")
+    tail = b"Z" if _flag(closed, "closed") else b""
+    start, pieces = _pieces(segments, quadratic, apex, precision, y_down)
+    return b"".join([start, *(text for text, _ in pieces), tail])
 
 
 def split_path(
@@ -95,27 +104,46 @@ def split_path(
     if isinstance(limit, bool) or not isinstance(limit, int | np.integer) or limit < 1:
         raise ValueError(f"`limit` must be a positive int, got {limit!r}")
     tail = b"Z" if _flag(closed, "closed") else b""
-    start, rows = _pieces(segments, quadratic, apex, precision, y_down)
-    if len(start) + len(rows) + len(tail) <= limit:
-        return [start + rows + tail]
+    start, pieces = _pieces(segments, quadratic, apex, precision, y_down)
     seg = np.asarray(segments, dtype=np.float64)
-    chunks = []
-    pos = index = 0  # where the chunk starts in `rows`, and its first segment
-    while pos < len(rows):
-        move = b"M" + format_rows(
-            _drawn_table(seg[index : index + 1, 0], y_down), precision, _M_SEPS
-        )
-        room = limit - len(move)
-        end = len(rows)
-        if end - pos > room:  # cut before the last command letter that leaves the chunk in room
-            window = (pos + 1, pos + room + 1)
-            end = max(rows.rfind(b"C", *window), rows.rfind(b"Q", *window))
-            if end < 0:
-                raise ValueError(f"`limit` must hold one segment's path data, got {limit}")
-        chunks.append(move + rows[pos:end])
-        index += rows.count(b"C", pos, end) + rows.count(b"Q", pos, end)
-        pos = end
-    return chunks
+    chunks: list[bytes] = []
+    move, parts, size, index = start, [], 0, 0  # the chunk's M, its commands, its first segment
+    for part in pieces:
+        parts.append(part)
+        size += len(part[0])
+        while len(move) + size > limit:
+            head, done, parts = _cut(parts, limit - len(move))
+            chunks.append(b"".join([move, *head]))
+            index += done
+            size = sum(len(text) for text, _ in parts)
+            move = b"M" + format_rows(_drawn_table(seg[index : index + 1, 0], y_down),
+                                      precision, _M_SEPS)  # fmt: skip
+    rows = [text for text, _ in parts]
+    if not chunks:  # the whole path in one piece, closed if the Z fits too
+        return [b"".join([start, *rows, tail if len(start) + size + len(tail) <= limit else b""])]
+    return chunks + [b"".join([move, *rows])] if size else chunks
+
+
+def _cut(
+    parts: list[tuple[bytes, int]], room: int
+) -> tuple[list[bytes], int, list[tuple[bytes, int]]]:
+    """Commands cut before the last command letter in ``room`` bytes (after the first letter).
+
+    ``parts`` are (text, segments) of whole segments; returns the texts before
+    the cut, how many segments they hold, and the parts after it.
+    """
+    starts = np.cumsum([0] + [len(text) for text, _ in parts[:-1]])
+    j = int(np.searchsorted(starts, room, side="right")) - 1  # the part holding byte `room`
+    for i in range(j, -1, -1):
+        text, count = parts[i]
+        lo, hi = (1 if i == 0 else 0), min(len(text), room - int(starts[i]) + 1)
+        end = max(text.rfind(b"C", lo, hi), text.rfind(b"Q", lo, hi))
+        if end >= 0:
+            before = text.count(b"C", 0, end) + text.count(b"Q", 0, end)
+            done = sum(c for _, c in parts[:i]) + before
+            head = [t for t, _ in parts[:i]] + [text[:end]]
+            return head, done, [(text[end:], count - before), *parts[i + 1 :]]
+    raise ValueError(f"`limit` must hold one segment's path data, got {room}")
 
 
 def drawn_bbox(bbox: ArrayLike, y_down: bool = False) -> tuple[float, float, float, float]:
@@ -139,34 +167,64 @@ def _flag(value: object, name: str) -> bool:
 
 def _pieces(
     segments: ArrayLike, quadratic: ArrayLike, apex: ArrayLike, precision: int, y_down: bool
-) -> tuple[bytes, bytes]:
-    """``M x,y`` and the segment commands (``C`` and ``Q`` appear nowhere else)."""
+) -> tuple[bytes, Iterator[tuple[bytes, int]]]:
+    """``M x,y`` and the segment commands in pieces (text, segments), checked now.
+
+    ``C`` and ``Q`` appear nowhere else.  A piece's table is made for a few
+    thousand segments at a time, so no table of the whole curve is held; a
+    point ``(x, y)`` is one complex number, so that a pair moves, and its y is
+    negated (``conj``), in one operation.
+    """
     seg, quad, top = _checked(segments, quadratic, apex)
     y_down = _flag(y_down, "y_down")
     start = b"M" + format_rows(_drawn_table(seg[:1, 0], y_down), precision, _M_SEPS)
+    points = np.ascontiguousarray(seg).view(np.complex128)[..., 0]  # (k, 4)
+    tops = np.ascontiguousarray(top).view(np.complex128)[:, 0]
     cuts = np.flatnonzero(quad[1:] != quad[:-1]) + 1
     if len(cuts) >= _MAX_RUNS:
-        return start, _mixed(seg, quad, top, precision, y_down)
-    texts = []
-    for a, b in zip([0, *cuts], [*cuts, len(seg)], strict=True):
-        # runs of one command: uniform rows, the fastest way through format_rows
-        if quad[a]:
-            table, seps, letter = np.concatenate([top[a:b], seg[a:b, 3]], axis=1), _Q_SEPS, b"Q"
-        else:
-            table, seps, letter = seg[a:b, 1:].reshape(b - a, 6), _C_SEPS, b"C"
-        texts.append(format_rows(_drawn_table(table, y_down), precision, seps, letter))
-    return start, b"".join(texts)
+        return start, _mixed(points, quad, tops, precision, y_down)
+    return start, _runs(points, quad, tops, precision, y_down, [0, *cuts, len(seg)])
 
 
-def _mixed(
-    seg: Floats, quad: NDArray[np.bool_], top: Floats, precision: int, y_down: bool
-) -> bytes:
+def _drawn(pairs: list[Points], y_down: bool) -> Floats:
+    """A table of the given point columns, as drawn."""
+    table = np.empty((len(pairs[0]), len(pairs)), dtype=np.complex128)
+    for j, column in enumerate(pairs):
+        table[:, j] = column
+    if not y_down:
+        np.conjugate(table, out=table)
+    out: Floats = table.view(np.float64)
+    return out
+
+
+def _runs(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int, y_down: bool,
+          bounds: list[int]) -> Iterator[tuple[bytes, int]]:  # fmt: skip
+    """Runs of one command: uniform rows, the fastest way through the formatter."""
+    quadratics = int(quad.sum())
+    cubic = Formatter(precision, _C_SEPS, len(points) - quadratics)
+    square = Formatter(precision, _Q_SEPS, quadratics)
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        for lo in range(a, b, _PIECE):
+            hi = min(b, lo + _PIECE)
+            p = points[lo:hi]
+            if quad[a]:
+                yield square.text(_drawn([tops[lo:hi], p[:, 3]], y_down), b"Q"), hi - lo
+            else:
+                yield cubic.text(_drawn([p[:, 1], p[:, 2], p[:, 3]], y_down), b"C"), hi - lo
+
+
+def _mixed(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int,
+           y_down: bool) -> Iterator[tuple[bytes, int]]:  # fmt: skip
     """Commands when C and Q alternate often: one table, a Q row drops its middle pair."""
-    q = quad[:, None]
-    table = np.concatenate([np.where(q, top, seg[:, 1]), np.where(q, 0.0, seg[:, 2]), seg[:, 3]], 1)
-    prefix = np.where(quad, ord("Q"), ord("C")).astype(np.uint8)[:, None]
-    keep = np.where(q, _QUAD_KEEP, True)
-    return format_rows(_drawn_table(table, y_down), precision, _C_SEPS, prefix, keep=keep)
+    rows = Formatter(precision, _C_SEPS, len(points))
+    for lo in range(0, len(points), _PIECE):
+        hi = min(len(points), lo + _PIECE)
+        q, p = quad[lo:hi], points[lo:hi]
+        table = _drawn([np.where(q, tops[lo:hi], p[:, 1]), p[:, 2], p[:, 3]], y_down)
+        prefix = np.where(q, np.uint8(ord("Q")), np.uint8(ord("C")))[:, None]
+        keep = np.ones((hi - lo, 6), dtype=bool)
+        keep.view(np.uint16)[:, 1] = np.where(q, 0, 0x0101)  # Q: drop the second pair
+        yield rows.text(table, prefix, keep), hi - lo
 
 
 def _drawn_table(table: Floats, y_down: bool) -> Floats:
@@ -192,6 +250,7 @@ def _checked(
     top = np.asarray(apex, dtype=np.float64)
     if top.shape != (len(seg), 2):
         raise ValueError(f"`apex` must be a ({len(seg)}, 2) array, got shape {top.shape}")
-    if not np.isfinite(seg).all() or not np.isfinite(np.where(quad[:, None], top, 0.0)).all():
+    pair = np.isfinite(top).view(np.uint16)[:, 0] == 0x0101  # both coordinates finite
+    if not (np.isfinite(seg).all() and (pair | ~quad).all()):
         raise ValueError("`segments` and `apex` (where quadratic) must be finite")
     return seg, quad, top

@@ -9,13 +9,14 @@ needed for 1/extent.
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 
 from .errors import UsageProblem
 from .inputs import InputError
-from .numbers import format_rows
+from .numbers import row_chunks
 from .pipeline import Built
 
 COLUMNS = ("segment", "s", "curvature")
@@ -77,6 +78,17 @@ def sample_bytes(
     named: list[tuple[Built, int]], how: tuple[str, float], opts: dict[str, Any]
 ) -> bytes:
     """Every curve's polyline in the chosen format."""
+    return b"".join(sample_chunks(named, how, opts))
+
+
+def sample_chunks(
+    named: list[tuple[Built, int]], how: tuple[str, float], opts: dict[str, Any]
+) -> Iterator[bytes | bytearray]:
+    """:func:`sample_bytes` in consecutive pieces, to write without holding the text whole.
+
+    Every polyline is made (and every refusal raised) now, before the first
+    piece; the text is formatted as the pieces are taken.
+    """
     extra = [c for c in opts["columns"].split(",") if c]
     fmt = opts["fmt"]
     blocks = []
@@ -87,7 +99,7 @@ def sample_bytes(
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
     if fmt == "wkt":
-        return b"".join(_wkt(item, table, digits) for item, table, digits in blocks)
+        return (piece for item, table, digits in blocks for piece in _wkt(item, table, digits))
     if fmt == "json":
         return _json(blocks, extra)
     return _geojson(blocks, extra)
@@ -98,53 +110,70 @@ def _csv_name(name: str) -> bytes:
     return quoted.encode() + b","
 
 
-def _csv(blocks: list[Any], extra: list[str], several: bool) -> bytes:
+def _csv(blocks: list[Any], extra: list[str], several: bool) -> Iterator[bytes | bytearray]:
     header = (["curve"] if several else []) + ["x", "y", *extra]
-    out = [",".join(header).encode() + b"\n"]
+    yield ",".join(header).encode() + b"\n"
     for item, table, digits in blocks:
         seps = [b","] * (table.shape[1] - 1) + [b"\n"]
         prefix = _csv_name(item.name) if several else b""
-        out.append(format_rows(table, digits, seps, prefix))
-    return b"".join(out)
+        yield from row_chunks(table, digits, seps, prefix)
 
 
-def _wkt(item: Built, table: Any, digits: list[int]) -> bytes:
-    body = format_rows(table, digits, [b" ", b", "])[:-2]
-    if item.curve.closed:
-        return b"POLYGON ((" + body + b"))\n"
-    return b"LINESTRING (" + body + b")\n"
+def _trimmed(pieces: Iterator[bytes | bytearray], count: int) -> Iterator[bytes | bytearray]:
+    """The pieces without their last ``count`` bytes (a separator after the last row)."""
+    held: bytes | bytearray = b""
+    for piece in pieces:
+        if len(piece) >= count:
+            if held:
+                yield held
+            held = piece
+        else:
+            held = bytes(held) + bytes(piece)
+    yield held[: len(held) - count]
 
 
-def _coords(table: Any, digits: list[int]) -> bytes:
-    return b"[" + format_rows(table[:, :2], digits[:2], [b", ", b"], "], prefix=b"[")[:-2] + b"]"
+def _wkt(item: Built, table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+    yield b"POLYGON ((" if item.curve.closed else b"LINESTRING ("
+    yield from _trimmed(row_chunks(table, digits, [b" ", b", "]), 2)
+    yield b"))\n" if item.curve.closed else b")\n"
 
 
-def _json_numbers(values: Any, digits: int) -> bytes:
-    return b"[" + format_rows(values[:, None], [digits], [b", "])[:-2] + b"]"
+def _coords(table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+    yield b"["
+    yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "], prefix=b"["), 2)
+    yield b"]"
 
 
-def _json(blocks: list[Any], extra: list[str]) -> bytes:
-    parts = []
-    for item, table, digits in blocks:
+def _json_numbers(values: Any, digits: int) -> Iterator[bytes | bytearray]:
+    yield b"["
+    yield from _trimmed(row_chunks(values[:, None], [digits], [b", "]), 2)
+    yield b"]"
+
+
+def _json(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
+    yield b"[\n"
+    for k, (item, table, digits) in enumerate(blocks):
         head = {"name": item.name, "closed": item.curve.closed}
-        text = json.dumps(head)[:-1].encode() + b', "points": ' + _coords(table, digits)
+        yield (b",\n" if k else b"") + json.dumps(head)[:-1].encode() + b', "points": '
+        yield from _coords(table, digits)
         for j, name in enumerate(extra, start=2):
-            text += f', "{name}": '.encode() + _json_numbers(table[:, j], digits[j])
-        parts.append(text + b"}")
-    return b"[\n" + b",\n".join(parts) + b"\n]\n"
+            yield f', "{name}": '.encode()
+            yield from _json_numbers(table[:, j], digits[j])
+        yield b"}"
+    yield b"\n]\n"
 
 
-def _geojson(blocks: list[Any], extra: list[str]) -> bytes:
-    features = []
-    for item, table, digits in blocks:
-        coords = _coords(table, digits)
-        kind = "Polygon" if item.curve.closed else "LineString"
-        geometry = b'{"type": "' + kind.encode() + b'", "coordinates": '
-        geometry += (b"[" + coords + b"]" if item.curve.closed else coords) + b"}"
+def _geojson(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
+    yield b'{"type": "FeatureCollection", "features": [\n'
+    for k, (item, table, digits) in enumerate(blocks):
         props = json.dumps({"name": item.name})[:-1].encode()
+        yield (b",\n" if k else b"") + b'{"type": "Feature", "properties": ' + props
         for j, name in enumerate(extra, start=2):
-            props += f', "{name}": '.encode() + _json_numbers(table[:, j], digits[j])
-        features.append(
-            b'{"type": "Feature", "properties": ' + props + b'}, "geometry": ' + geometry + b"}"
-        )
-    return b'{"type": "FeatureCollection", "features": [\n' + b",\n".join(features) + b"\n]}\n"
+            yield f', "{name}": '.encode()
+            yield from _json_numbers(table[:, j], digits[j])
+        kind = "Polygon" if item.curve.closed else "LineString"
+        yield b'}, "geometry": {"type": "' + kind.encode() + b'", "coordinates": '
+        yield b"[" if item.curve.closed else b""
+        yield from _coords(table, digits)
+        yield (b"]" if item.curve.closed else b"") + b"}}"
+    yield b"\n]}\n"

@@ -1,5 +1,6 @@
 """cli.numbers: vectorised fixed-point text against Python's format and exact decimals."""
 
+from contextlib import contextmanager, nullcontext
 from decimal import ROUND_HALF_EVEN, Decimal, localcontext
 from fractions import Fraction
 
@@ -8,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli import numbers
-from cli.numbers import default_precision, format_number, format_rows
+from cli import numbers, slots
+from cli.numbers import Formatter, default_precision, format_number, format_rows, row_chunks
 
 
 def trimmed(text: str) -> str:
@@ -200,3 +201,130 @@ def test_default_precision_is_the_fewest_decimals(extent):
 def test_default_precision_refuses(extent):
     with pytest.raises(ValueError, match="extent"):
         default_precision(extent)
+
+
+# ------------------------------------------------------------------ whole-field tables, pieces
+
+
+@contextmanager
+def whole_field_tables():
+    """Every eligible layout takes :mod:`cli.slots`, however small the call; counts its blocks."""
+    calls = []
+    indices, worth = slots.indices, slots._WORTH
+
+    def spy(*args):
+        calls.append(1)
+        return indices(*args)
+
+    slots._WORTH, slots.indices = 0, spy
+    slots._cache.clear()
+    try:
+        yield calls
+    finally:
+        slots._WORTH, slots.indices = worth, indices
+        slots._cache.clear()
+
+
+def near_halves(p: int) -> st.SearchStrategy[float]:
+    """(k + 1/2) 10^-P and its neighbours: the products the kernels must not trust."""
+    return st.builds(
+        lambda k, step: (
+            float(np.nextafter((k + 0.5) / 10**p, np.inf * step)) if step else (k + 0.5) / 10**p
+        ),
+        st.integers(-(10 ** (4 - p)), 10 ** (4 - p) - 1),
+        st.sampled_from([-1, 0, 1]),
+    )
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.data(), st.integers(0, 3), st.sampled_from([[b",", b"\n"], [b" ", b""], [b", ", b"]"]]))
+def test_whole_field_tables_equal_python_format(data, p, seps):
+    small = st.floats(min_value=-(10.0 ** (4 - p)) + 1, max_value=10.0 ** (4 - p) - 1)
+    values = data.draw(
+        st.lists(
+            st.tuples(st.one_of(small, near_halves(p), st.just(-0.0)), small),
+            min_size=1,
+            max_size=40,
+        )
+    )
+    expected = "".join(
+        f"{python_text(x, p)}{seps[0].decode()}{python_text(y, p)}{seps[1].decode()}"
+        for x, y in values
+    )
+    with whole_field_tables() as calls:
+        assert format_rows(values, p, seps).decode() == expected
+    assert calls  # the table path was taken
+
+
+@pytest.mark.parametrize("tables", [False, True])
+@pytest.mark.parametrize("p", [0, 1, 2, 3])
+def test_every_short_number_and_its_half(tables, p):
+    # every value with four significant digits at P decimals, and the halves between them
+    k = np.arange(-9999, 10000)
+    values = np.concatenate([k / 10**p, (k + 0.5) / 10**p, -(k + 0.5) / 10**p])
+    context = whole_field_tables() if tables else nullcontext([1])
+    with context as calls:
+        text = format_rows(values[:, None], p, [b"\n"]).decode()
+    assert calls
+    assert text.split("\n")[:-1] == [python_text(x, p) for x in values.tolist()]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(magnitudes, magnitudes, magnitudes), min_size=1, max_size=30),
+    st.integers(0, 3),
+    st.lists(st.booleans(), min_size=90, max_size=90),
+    st.booleans(),
+)
+def test_row_prefixes_and_dropped_fields_in_either_path(rows, p, drops, tables):
+    # per-row prefixes with an empty last separator: each prefix is written at the end of the
+    # row before (cli.textblock); dropped fields lose their separator
+    v = np.array(rows, dtype=float)
+    if tables:
+        v = np.clip(v, -99.0, 99.0)
+    seps = [b",", b" ", b""]
+    letters = [b"CQ"[i % 2] for i in range(len(v))]
+    prefix = np.array(letters, dtype=np.uint8)[:, None]
+    keep = np.array(drops[: v.size]).reshape(v.shape) | (np.arange(3) == 0)
+    expected = "".join(
+        chr(letter)
+        + "".join(
+            python_text(x, p) + s.decode() for x, s, k in zip(r, seps, kept, strict=True) if k
+        )
+        for letter, r, kept in zip(letters, v.tolist(), keep, strict=True)
+    )
+    with whole_field_tables() if tables else nullcontext():
+        assert format_rows(v, p, seps, prefix, keep=keep).decode() == expected
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(-99, 99), st.floats(-99, 99)), min_size=1, max_size=40),
+    st.integers(1, 7),
+    st.integers(1, 9),
+    st.booleans(),
+)
+def test_pieces_and_blocks_give_the_text_of_one_call(rows, block, piece, tables):
+    v = np.array(rows, dtype=float)
+    seps = [b",", b"\n"]
+    whole = "".join(f"{python_text(x, 3)},{python_text(y, 3)}\n" for x, y in rows).encode()
+    old = numbers._BLOCK
+    numbers._BLOCK = block  # a few numbers per block: many block boundaries
+    try:
+        with whole_field_tables() if tables else nullcontext():
+            chunks = [bytes(c) for c in row_chunks(v, 3, seps)]
+            formatter = Formatter(3, seps, rows=len(v))
+            pieces = b"".join(formatter.text(v[i : i + piece]) for i in range(0, len(v), piece))
+    finally:
+        numbers._BLOCK = old
+    assert b"".join(chunks) == pieces == format_rows(v, 3, seps) == whole
+    assert len(chunks) == -(-len(v) // max(1, block // 2))  # one chunk per block
+
+
+def test_formatter_refuses_bad_settings():
+    with pytest.raises(ValueError, match="seps"):
+        Formatter(2, [b",", b"\0"])
+    with pytest.raises(ValueError, match="precision"):
+        Formatter([1, 2, 3], [b",", b""])
+    with pytest.raises(ValueError, match="columns"):
+        Formatter(2, [b",", b""]).text([[1.0, 2.0, 3.0]])

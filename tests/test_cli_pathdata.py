@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli import pathdata
+from cli import pathdata, slots
 from cli.pathdata import drawn_bbox, path_data, split_path
 
 # a cubic, then a quadratic with apex (5, -1.5), then (closed only) back to the start
@@ -175,3 +175,70 @@ def test_drawn_bbox():
     assert drawn_bbox((1.0, -2.0, 3.0, 4.0), y_down=True) == (1.0, -2.0, 3.0, 4.0)
     with pytest.raises(ValueError, match="bbox"):
         drawn_bbox((3.0, 0.0, 1.0, 1.0))
+
+
+def greedy_split(seg, quad, apex, closed, p, limit):
+    """The chunks cut from the whole path data: before the last command letter that fits."""
+    whole = path_data(seg, quad, apex, closed, p)
+    if len(whole) <= limit:
+        return [whole]
+    start = whole[: re.search(rb"[CQ]", whole).start()]
+    rows = whole[len(start) :].removesuffix(b"Z") if closed else whole[len(start) :]
+    points = [start[1:]] + [m.group(1) for m in re.finditer(rb"[CQ][^CQ]* ([^ CQ]+)", rows)]
+    chunks, pos, index = [], 0, 0
+    while pos < len(rows):
+        move = b"M" + points[index]
+        room = limit - len(move)
+        end = len(rows)
+        if end - pos > room:
+            end = max(
+                rows.rfind(b"C", pos + 1, pos + room + 1), rows.rfind(b"Q", pos + 1, pos + room + 1)
+            )
+            if end < 0:
+                raise ValueError("limit")
+        chunks.append(move + rows[pos:end])
+        index += rows.count(b"C", pos, end) + rows.count(b"Q", pos, end)
+        pos = end
+    return chunks
+
+
+@settings(max_examples=80, deadline=None)
+@given(curves(max_k=60), st.booleans(), st.integers(0, 4), st.integers(30, 400), st.integers(1, 9))
+def test_split_in_pieces_equals_the_cuts_of_the_whole_path(curve, closed, p, limit, piece):
+    seg, quad, apex = curve
+    old = pathdata._PIECE
+    pathdata._PIECE = piece  # pieces of a few segments: cuts fall inside and between them
+    try:
+        try:
+            chunks = split_path(seg, quad, apex, closed, p, limit=limit)
+        except ValueError:
+            chunks = None
+    finally:
+        pathdata._PIECE = old
+    try:
+        expected = greedy_split(seg, quad, apex, closed, p, limit)
+    except ValueError:
+        expected = None
+    assert chunks == expected
+
+
+@pytest.mark.parametrize("tables", [False, True])
+def test_a_long_mixed_curve_in_pieces(monkeypatch, tables):
+    # many segments alternating C and Q: pieces, row prefixes, and whole-field tables or not
+    k = 40_000
+    rng = np.random.default_rng(11)
+    seg = rng.uniform(-30, 30, size=(k, 4, 2))
+    seg[1:, 0] = seg[:-1, 3]
+    quad = rng.random(k) < 0.9
+    apex = rng.uniform(-30, 30, size=(k, 2))
+    calls = []
+    indices = slots.indices
+    monkeypatch.setattr(slots, "_WORTH", 0 if tables else 10**9)
+    monkeypatch.setattr(slots, "_cache", {})
+    monkeypatch.setattr(slots, "indices", lambda *args: calls.append(1) or indices(*args))
+    text = path_data(seg, quad, apex, True, 3)
+    assert text == reference(seg, quad, apex, True, 3, False)
+    chunks = split_path(seg, quad, apex, True, 3, limit=100_000)
+    assert chunks == greedy_split(seg, quad, apex, True, 3, 100_000)
+    assert len(chunks) > 5
+    assert bool(calls) == tables

@@ -345,3 +345,91 @@ def test_every_point_is_interpolated_and_a_closed_polyline_returns(coords, close
     assert len(got) == k * n + 1
     want = np.vstack([p, p[:1]]) if closed else p
     np.testing.assert_allclose(got[::n], want, atol=1e-12 * 64)
+
+
+# ----------------------------------------------------------------------------- streaming
+
+
+def built(*names: str):
+    from cli.pipeline import CurveOptions, each_input
+
+    errors: list[str] = []
+    good = [
+        item
+        for _, b in each_input([str(SAMPLES / n) for n in names], CurveOptions(), errors)
+        for item in b
+    ]
+    assert not errors
+    return [(item, 4) for item in good]
+
+
+@pytest.mark.parametrize(
+    ("fmt", "columns"),
+    [
+        ("csv", ""),
+        ("csv", "segment,s,curvature"),
+        ("wkt", ""),
+        ("json", "s,curvature"),
+        ("geojson", "segment"),
+    ],
+)
+def test_streamed_pieces_are_the_whole_output(cli, monkeypatch, fmt, columns):
+    from cli import numbers
+    from cli.samples import sample_bytes, sample_chunks
+
+    named = built("hexagon.csv", "wave.txt")
+    opts = {"columns": columns, "fmt": fmt}
+    whole = sample_bytes(named, ("per_segment", 5), opts)
+    monkeypatch.setattr(numbers, "_BLOCK", 12)  # a few rows per block: many pieces
+    pieces = list(sample_chunks(named, ("per_segment", 5), opts))
+    assert len(pieces) > 10
+    assert b"".join(pieces) == whole
+    args = ["sample", "--per-segment", "5", "--precision", "4", "--format", fmt]
+    run = cli(*args, *(["--columns", columns] if columns else []), str(SAMPLES / "hexagon.csv"),
+              str(SAMPLES / "wave.txt"))  # fmt: skip
+    assert run.text.encode() == whole
+
+
+def test_a_stream_failing_midway_leaves_the_old_file(tmp_path):
+    from cli.output import write_output
+    from cli.samples import sample_bytes, sample_chunks
+
+    named = built("hexagon.csv")
+    opts = {"columns": "s", "fmt": "csv"}
+    target = tmp_path / "out.csv"
+    target.write_bytes(b"old\n")
+
+    def failing():
+        pieces = sample_chunks(named, ("per_segment", 50), opts)
+        yield next(pieces)
+        yield next(pieces)
+        raise RuntimeError("disk on fire")
+
+    with pytest.raises(RuntimeError, match="disk on fire"):
+        write_output(str(target), failing())
+    assert target.read_bytes() == b"old\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.csv"]  # no partial file left
+    write_output(str(target), sample_chunks(named, ("per_segment", 50), opts))
+    assert target.read_bytes() == sample_bytes(named, ("per_segment", 50), opts)
+
+
+def test_refusals_come_before_the_first_piece(monkeypatch):
+    # every polyline is made when the pieces are asked for, before any is formatted
+    import spline.sample
+    from cli.inputs import InputError
+    from cli.samples import sample_chunks
+    from spline import SplineError
+
+    named = built("hexagon.csv", "wave.txt")
+    made = []
+
+    def second_refuses(segments, n):
+        made.append(n)
+        if len(made) == 2:
+            raise SplineError("too many points")
+        return per_segment(segments, n)
+
+    per_segment = spline.sample.per_segment
+    monkeypatch.setattr(spline.sample, "per_segment", second_refuses)
+    with pytest.raises(InputError, match="wave.*too many points"):
+        sample_chunks(named, ("per_segment", 5), {"columns": "", "fmt": "csv"})
