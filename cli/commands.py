@@ -1,9 +1,11 @@
 """The four commands: read, build, format, write.  No maths here.
 
-Outputs are computed whole before anything is written.  ``path``, ``sample``
-and ``check`` write every curve of every input to one output; when any input
-is bad, every bad input is reported, nothing is written and the exit code is 2
-(an incomplete file would look up to date to Make).  ``svg --out-dir`` writes
+Outputs are computed whole before anything is written, except ``sample``'s
+text, which is formatted block by block as it is written (its polylines, and
+every refusal, are made first; a file is still replaced atomically).
+``path``, ``sample`` and ``check`` write every curve of every input to one
+output; when any input is bad, every bad input is reported, nothing is written
+and the exit code is 2 (an incomplete file would look up to date to Make).  ``svg --out-dir`` writes
 one file per good input and still exits 2 when any input was bad.
 """
 
@@ -132,7 +134,7 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
 
 def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal sample``: sampled polylines."""
-    from .samples import sample_bytes, sampling_of
+    from .samples import sample_chunks, sampling_of
 
     refuse_overwriting_inputs(opts["output"], sources)
     how = sampling_of(opts)
@@ -140,7 +142,8 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     if errors:
         return _fail(errors)
     named = [(item, _precision(built, opts)) for _, built in good for item in built]
-    write_output(opts["output"], [sample_bytes(named, how, opts)])
+    # streamed: every polyline (and every refusal) is made before the first piece
+    write_output(opts["output"], sample_chunks(named, how, opts))
     return 0
 
 
