@@ -70,11 +70,10 @@ def default_precision(extent: float) -> int:
     """
     if not np.isfinite(extent) or extent < 0:
         raise ValueError(f"`extent` must be a finite number >= 0, got {extent!r}")
-    from fractions import Fraction  # only here: it costs start-up (decimal)
-
-    exact = Fraction(float(extent))
+    # the binary value exactly, as a ratio of integers (no fractions import)
+    num, den = float(extent).as_integer_ratio()
     for p in range(MAX_PRECISION + 1):
-        if exact * 10**p >= 5000:
+        if num * 10**p >= 5000 * den:
             return p
     return MAX_PRECISION
 
