@@ -32,7 +32,7 @@ def _umask() -> int:
     return mask
 
 
-def write_atomic(path: str, chunks: Iterable[bytes]) -> None:
+def write_atomic(path: str, chunks: Iterable[bytes | bytearray]) -> None:
     """Write ``chunks`` to ``path`` via a temporary sibling and ``os.replace``.
 
     A symlink is followed (its target is replaced); a FIFO or a device such as
@@ -77,7 +77,7 @@ def _partial(folder: Path, name: str) -> tuple[int, str]:
     raise FileExistsError(errno.EEXIST, "no free temporary name", str(folder))
 
 
-def _write_special(path: str, target: Path, chunks: Iterable[bytes]) -> None:
+def _write_special(path: str, target: Path, chunks: Iterable[bytes | bytearray]) -> None:
     try:
         with open(target, "wb") as out:
             for chunk in chunks:
@@ -86,7 +86,7 @@ def _write_special(path: str, target: Path, chunks: Iterable[bytes]) -> None:
         raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
 
 
-def write_output(path: str, chunks: Iterable[bytes]) -> None:
+def write_output(path: str, chunks: Iterable[bytes | bytearray]) -> None:
     """Write to stdout for ``-``, else atomically to the file."""
     if path == "-":
         out = sys.stdout.buffer
