@@ -12,8 +12,9 @@ Decisions:
   fields separated by exactly one delimiter byte (one space for a whitespace
   table), ``ncols`` on every line; no blank or comment lines, no spaces around
   fields; whitespace after the last row is ignored.  A field is ``[+-]``
-  digits with an optional ``.`` (``.5`` and ``5.`` too), no exponent, at most
-  15 digits in all.
+  digits with an optional ``.`` (``.5`` and ``5.`` too), here no exponent and
+  at most 15 digits in all; a block with longer fields or exponents (repr,
+  ``%.18e``, ``%g``) is :mod:`.fast_wide`'s, once its separators and signs check.
 * Any mix of decimal counts and integers is exact; the common case is the
   fast one: per block of rows (:data:`_BLOCK` bytes, cut at a line end) every
   field with the decimals of the first (fixed-point output), or no dots.
@@ -35,10 +36,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from . import fast_wide
 from .fast_digits import Buffer, mantissas
 
 _BLOCK = 1 << 19  # bytes per block
 _DIGITS = 15  # most digits in a field: M < 10^15 < 2^53
+_PAD = 24  # bytes read before a field's end
 
 U8, U64 = np.uint8, np.uint64
 _POW10 = np.array([float(10**k) for k in range(_DIGITS + 1)])
@@ -55,18 +58,18 @@ def parse(data: bytes, start: int, delim: str | None, ncols: int) -> NDArray[np.
     # CRLF or LF line ends, the same on every line (a CR anywhere else gives None)
     newline = b"\r\n" if data.find(b"\r", start, end) >= 0 else b"\n"
     sep = ord(delim or " ")
-    whole = Buffer(data) if end - start > max(_BLOCK, 16) else None
+    whole = Buffer(data) if end - start > max(_BLOCK, _PAD) else None
     blocks = []
     lo = start
     while lo < end:
         hi = data.find(b"\n", min(lo + _BLOCK, end), end) + 1
-        if whole is not None and lo >= 16 and hi:
+        if whole is not None and lo >= _PAD and hi:
             block = _block(whole, lo, hi, sep, ncols, len(newline))
         else:
-            # the first bytes (no 16 before them) or the last line (no newline): a copy
+            # the first bytes (no 24 before them) or the last line (no newline): a copy
             stop = hi or end
-            copy = Buffer(bytes(16) + data[lo:stop] + (b"" if hi else newline))
-            block = _block(copy, 16, len(copy.data), sep, ncols, len(newline))
+            copy = Buffer(bytes(_PAD) + data[lo:stop] + (b"" if hi else newline))
+            block = _block(copy, _PAD, len(copy.data), sep, ncols, len(newline))
         if block is None:
             return None
         blocks.append(block)
@@ -122,8 +125,12 @@ def _fields(
     sign = neg | (first == 43)
     signs = np.count_nonzero(sign)
     lfs = n // ncols if newline == 2 else 0
-    if np.count_nonzero((b - U8(48)) > 9) != n + lfs + len(dots) + signs:
+    others = int(np.count_nonzero((b - U8(48)) > 9) - (n + lfs + len(dots) + signs))
+    if others and frac is not None:
         return None  # another non-digit: a second dot, a sign inside, an exponent, ...
+    if others:
+        x = fast_wide.fields(buf, lo, ends, starts, sign, neg, dots, others)
+        return None if x is None else x.reshape(-1, ncols)
     # L, the digits of each field, and where its dot is in the window of its last 16 bytes
     length = ends - starts
     if signs:
@@ -147,8 +154,13 @@ def _fields(
         dot = np.full(n, 16, np.int64)  # 16: no dot
         dot[tok] = 15 - decimals[tok]
         length[tok] -= 1
-    if int(length.min()) < 1 or int(length.max()) > _DIGITS:
+    if int(length.min()) < 1:
         return None
+    if int(length.max()) > _DIGITS:
+        if frac is not None:
+            return None
+        x = fast_wide.fields(buf, lo, ends, starts, sign, neg, dots, 0)
+        return None if x is None else x.reshape(-1, ncols)
     x = mantissas(buf, ends + (lo - 16), length, dot)
     if frac:
         x /= float(10**frac)

@@ -11,8 +11,9 @@ Decisions (the delimiter, header, columns, comments and number grammar are
   they need not be contiguous and keep file order; an empty value is unnamed.
 * tx, ty are read only with ``need_tangents``; other columns are ignored, not
   validated.  NaN, inf and overflow are errors.
-* Speed: all-numeric bodies are parsed at once, by :mod:`.fast_table` (plain
-  fixed-point or integer tables) or else ``np.loadtxt``; anything else, or any
+* Speed: all-numeric bodies are parsed at once, by :mod:`.fast_table` (decimal
+  fields of up to 19 digits with an optional exponent of up to 4 digits) or
+  else ``np.loadtxt``; anything else, or any
   failure, takes the row-by-row path, which finds the first error in file order.
 """
 
@@ -85,7 +86,7 @@ def _fast(data: bytes, layout: Layout) -> dict[str, Array] | None:
 
 
 def _loadtxt(body: bytes, layout: Layout) -> Array | None:
-    """What :mod:`.fast_table` leaves (exponents, mixed widths, spaces): ``np.loadtxt``."""
+    """What :mod:`.fast_table` leaves (long exponents, spaces around fields): ``np.loadtxt``."""
     if body.translate(None, _NUMERIC + b" \t\n" + (layout.delim or "").encode()):
         return None
     try:
