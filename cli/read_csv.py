@@ -13,8 +13,8 @@ Decisions (the delimiter, header, columns, comments and number grammar are
   validated.  NaN, inf and overflow are errors.
 * Speed: all-numeric bodies are parsed at once, by :mod:`.fast_table` (decimal
   fields of up to 19 digits with an optional exponent of up to 4 digits) or
-  else ``np.loadtxt``; anything else, or any
-  failure, takes the row-by-row path, which finds the first error in file order.
+  else ``np.loadtxt``; anything else, or any failure, takes the row-by-row
+  path, which finds the first error in file order.
 """
 
 from __future__ import annotations
