@@ -282,25 +282,29 @@ def _assemble(
     k = len(start)
     drawing = Drawing(np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)))
     first, last = _ends(len(p), closed, ends)
+    two = t == 2.0  # per point: a quadratic needs tension 2 at both ends
 
     def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
         t0, t1 = first(t, lo, hi), last(t, lo, hi)
         apex = drawing.apex[lo:hi]
-        # the natural a0 of case i is x: the apex p0 + x e0, as the records give it
-        with np.errstate(invalid="ignore", over="ignore"):  # x is inf where singular
-            apex[:, 0] = q0[:, 0] + r.x * r.e0x
-            apex[:, 1] = q0[:, 1] + r.x * r.e0y
-        apex[~r.case_i] = np.nan
+        # the natural a0 of case i is x: the apex p0 + x e0, as the records give
+        # it; NaN elsewhere (x itself may be inf there)
+        x = np.where(r.case_i, r.x, np.nan)
+        apex[:, 0] = q0[:, 0] + x * r.e0x
+        apex[:, 1] = q0[:, 1] + x * r.e0y
         drawing.case[lo:hi] = _bias.cases(r)
         quadratic = drawing.quadratic[lo:hi]
-        quadratic[:] = r.case_i & (t0 == 2.0) & (t1 == 2.0) & (mode == "natural")
         if mode == "natural":
+            np.logical_and(r.case_i, first(two, lo, hi), out=quadratic)
+            quadratic &= last(two, lo, hi)
             a0, a1 = _bias.natural_magnitudes(r)
-        elif mode == "none":
-            a0, a1 = r.n0, r.n1
         else:
-            b0 = first(b, lo, hi)
-            a0, a1 = (1.0 + b0) * r.h, (1.0 - b0) * r.h
+            quadratic[:] = False
+            if mode == "none":
+                a0, a1 = r.n0, r.n1
+            else:
+                b0 = first(b, lo, hi)
+                a0, a1 = (1.0 + b0) * r.h, (1.0 - b0) * r.h
         k0, k1 = t0 * a0, t1 * a1
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
         bezier_into(segments[lo:hi], q0, q1, m0, m1)
@@ -321,7 +325,7 @@ def _assemble(
     )
 
 
-BLOCK = 16384  # segments per block: temporaries of 128 KB, which stay in cache
+BLOCK = 32768  # segments per block: temporaries of 256 KB, which stay in cache
 
 
 def _blocks(

@@ -50,10 +50,10 @@ class ArcTable(NamedTuple):
     cum: Array
 
 
-def checked_segments(segments: ArrayLike) -> Array:
-    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e300``.
+def segments_array(segments: ArrayLike) -> Array:
+    """The shape half of the door: contiguous float64 ``(k, 4, 2)``, ``k >= 1``.
 
-    >>> checked_segments([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
+    >>> segments_array([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
     (1, 4, 2)
     """
     try:
@@ -63,10 +63,20 @@ def checked_segments(segments: ArrayLike) -> Array:
         raise SplineError(f"`segments` must be an array of numbers, got {text}") from exc
     if p.ndim != 3 or p.shape[1:] != (4, 2) or len(p) == 0:
         raise SplineError(f"`segments` must have shape (k, 4, 2) with k >= 1, got {p.shape}")
+    return np.ascontiguousarray(p)
+
+
+def checked_segments(segments: ArrayLike) -> Array:
+    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e300``.
+
+    >>> checked_segments([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
+    (1, 4, 2)
+    """
+    p = segments_array(segments)
     if not (-HUGE <= p.min() and p.max() <= HUGE):  # NaN fails too
         at = tuple(int(i) for i in np.argwhere(~(np.abs(p) <= HUGE))[0])
         raise SplineError(f"`segments` must be finite and <= {HUGE:g}, got {p[at]!r} at {at}")
-    return np.ascontiguousarray(p)
+    return p
 
 
 def arc_table(segments: ArrayLike) -> ArcTable:

@@ -21,12 +21,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SplineError
+from .parallel import concurrently
 
 Array = NDArray[np.float64]
 
 #: Coordinates (and given tangents) must be within +-MAX_COORDINATE: the report
 #: squares cross products of coordinates, which overflows near 1e77.
 MAX_COORDINATE = 1e75
+_PARALLEL = 1 << 17  # points from which the door's passes run in threads
 
 
 @dataclass(frozen=True)
@@ -78,20 +80,29 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
             p = p.reshape(0, 2)
         else:
             raise SplineError(f"`points` must have shape (n, 2), got shape {p.shape}")
-    # two reductions, no temporaries; NaN fails both comparisons
-    if p.size and not (-MAX_COORDINATE <= p.min() and p.max() <= MAX_COORDINATE):
+    n_input = len(p)
+    keep = np.empty(n_input, dtype=bool)
+
+    def distinct() -> None:
+        if n_input:
+            keep[0] = True
+        # a point as one complex number: one comparison per point (-0.0 == 0.0 still)
+        z = np.ascontiguousarray(p).view(np.complex128)[:, 0]
+        np.not_equal(z[1:], z[:-1], out=keep[1:])
+
+    # independent passes over the points, side by side on large inputs; the
+    # copy is made in case nothing is dropped (the curve must not alias the input)
+    big = n_input >= _PARALLEL
+    low, high, copy, _ = concurrently(
+        [lambda: p.min(initial=0.0), lambda: p.max(initial=0.0), p.copy, distinct], worth=big
+    )
+    # NaN fails both comparisons
+    if not (-MAX_COORDINATE <= low and high <= MAX_COORDINATE):
         _check_finite(p, "points")
         _check_range(p, "points")
-    n_input = len(p)
     if n_input < 2:
         raise SplineError(f"`points` needs at least 2 points, got {n_input}")
-    keep = np.empty(n_input, dtype=bool)
-    keep[0] = True
-    # two comparisons beat a reduction over an axis of length 2
-    x, y = p[:, 0], p[:, 1]
-    np.not_equal(x[1:], x[:-1], out=keep[1:])
-    keep[1:] |= y[1:] != y[:-1]
-    index = np.flatnonzero(keep)
+    index = np.arange(n_input) if keep.all() else np.flatnonzero(keep)
     # the closing duplicate: kept neighbours differ, so the trailing run of
     # copies of P_0 has at most one kept point, the last
     if closed and len(index) > 1 and (p[index[-1]] == p[0]).all():
@@ -102,8 +113,7 @@ def prepare_points(points: ArrayLike, closed: bool) -> Prepared:
         raise SplineError(
             f"`points` needs at least {need} distinct points for {kind}, got {len(index)}"
         )
-    # a copy either way: the curve must not alias the caller's array
-    used = p.copy() if len(index) == n_input else p[index]
+    used = copy if len(index) == n_input else p[index]
     return Prepared(p=np.ascontiguousarray(used), index=index, n_input=n_input)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SplineError
-from .length import checked_segments, locate, tabulate
+from .length import HUGE, checked_segments, locate, segments_array, tabulate
 from .parallel import each_block
 
 Array = NDArray[np.float64]
@@ -130,14 +130,16 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     """``n`` samples per segment at ``s = j / n``: ``k n + 1`` points.
 
     One matrix product: ``(k, 8)`` control points times the ``(8, 2n)``
-    Bernstein matrix ``kron(B^T, I_2)``, written straight into the output.
+    Bernstein matrix ``kron(B^T, I_2)``, written straight into the output, in
+    tasks of :data:`_TASK` segments that also check their part of the input
+    (the full door, :func:`checked_curve`, runs only when one finds a problem).
 
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]])
     >>> line = per_segment(seg, 2)
     >>> line.points[:, 0].tolist(), line.segment.tolist(), line.s.tolist()
     ([0.0, 1.5, 3.0, 4.5, 6.0], [0, 0, 1, 1, 1], [0.0, 0.5, 0.0, 0.5, 1.0])
     """
-    p = checked_curve(segments)
+    p = segments_array(segments)
     if not isinstance(n, Integral) or isinstance(n, bool) or n < 1:
         raise SplineError(f"`n` must be an integer >= 1, got {n!r}")
     k, n = len(p), int(n)
@@ -146,14 +148,24 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     basis = np.kron(bernstein(s).T, np.eye(2))
     points = np.empty((k * n + 1, 2))
     rows, out = p.reshape(k, 8), points[:-1].reshape(k, 2 * n)
+    tasks = range(0, k, _TASK)
+    plain = np.zeros(len(tasks), dtype=bool)
 
     def task(lo: int) -> None:
+        hi = min(lo + _TASK, k)
+        # the door, per task: in range (NaN fails) and joined exactly to the next
+        block = rows[lo:hi]
+        inside = bool(-HUGE <= block.min() and block.max() <= HUGE)
+        nxt = min(hi + 1, k)
+        plain[lo // _TASK] = inside and np.array_equal(p[lo + 1 : nxt, 0], p[lo : nxt - 1, 3])
         # blocks stay under OpenBLAS's threading threshold: threaded, this
-        # small product runs about three times slower on two cores
-        for a in range(lo, min(lo + _TASK, k), _ROWS):
+        # small product runs about three times slower on a busy machine
+        for a in range(lo, hi, _ROWS):
             np.matmul(rows[a : a + _ROWS], basis, out=out[a : a + _ROWS])
 
-    each_block(task, range(0, k, _TASK))
+    each_block(task, tasks)
+    if not plain.all():  # the whole door: its exact message, or joins within rounding
+        checked_curve(p)
     points[-1] = p[-1, 3]
     return Polyline(points, located=lambda: _uniform_located(k, n))
 

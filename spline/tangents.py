@@ -36,8 +36,10 @@ def _pairs_from_points(m: Array, closed: bool) -> tuple[Array, Array]:
     at the end).
     """
     if closed:
-        m = np.concatenate([m, m[:1]])
-        return m[:-1], m[1:]
+        ext = np.empty((2, len(m) + 1)).T  # component-major: see catmull_rom
+        ext[:-1] = m
+        ext[-1] = m[0]
+        return ext[:-1], ext[1:]
     return m[:-1], m[1:]
 
 
@@ -54,15 +56,17 @@ def _parabola_ends(p: Array, m: Array) -> Array:
 def catmull_rom(p: Array, closed: bool) -> tuple[Array, Array]:
     """``m_i = (p_{i+1} - p_{i-1}) / 2`` (the paper's eq. 1)."""
     n = len(p)
+    # component-major storage ((2, n) transposed): the kernel reads each
+    # component of a block as a contiguous run
     if closed:  # one row more: the first tangent again, so that no roll copies
-        ext = np.empty((n + 1, 2))
+        ext = np.empty((2, n + 1)).T
         np.subtract(p[2:], p[:-2], out=ext[1 : n - 1])
         ext[0] = p[1] - p[-1]
         ext[n - 1] = p[0] - p[-2]
         ext[:n] *= 0.5
         ext[n] = ext[0]
         return ext[:n], ext[1:]
-    m = np.empty_like(p)
+    m = np.empty((2, n)).T
     np.subtract(p[2:], p[:-2], out=m[1:-1])
     m[1:-1] *= 0.5
     return _pairs_from_points(_parabola_ends(p, m), closed)

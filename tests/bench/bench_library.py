@@ -52,18 +52,19 @@ def _tasks(p: np.ndarray, closed: bool) -> dict[str, Callable[[], Any]]:
     k = len(seg)
     basis = _bernstein(np.arange(PER_SEGMENT) / PER_SEGMENT)
     control = np.ascontiguousarray(seg.transpose(1, 0, 2).reshape(4, 2 * k))
-    tasks: dict[str, Callable[[], Any]] = {
-        "build": lambda: spline.build(p, closed=closed),
-        "matmul": lambda: basis @ control,
-    }
+    # run order within a round: OpenBLAS's threads keep spinning for a while
+    # after the matrix product returns, slowing whatever runs next, so the
+    # product comes last and a peer (or a new process) follows it
+    tasks: dict[str, Callable[[], Any]] = {"build": lambda: spline.build(p, closed=closed)}
     ours = per_segment(seg, PER_SEGMENT).points[:-1].reshape(k, PER_SEGMENT, 2)
     peer = (basis @ control).reshape(PER_SEGMENT, k, 2).transpose(1, 0, 2)
     _same("matmul", ours, peer, p)
-    if not closed:
-        return tasks
-    tasks["sample"] = lambda: per_segment(seg, PER_SEGMENT)
-    tasks["fill"] = lambda: np.empty((PER_SEGMENT * k + 1, 2)).fill(1.0)
-    tasks["scipy"] = _scipy(seg, p)
+    if closed:
+        tasks["sample"] = lambda: per_segment(seg, PER_SEGMENT)
+        tasks["scipy"] = _scipy(seg, p)
+    tasks["matmul"] = lambda: basis @ control
+    if closed:
+        tasks["fill"] = lambda: np.empty((PER_SEGMENT * k + 1, 2)).fill(1.0)
     return tasks
 
 
