@@ -5,15 +5,15 @@ Bernstein matrix at ``s = j/16``, ``P`` the ``(4, 2k)`` control points (row
 ``i`` holds every segment's ``i``-th control point).  Prints one JSON object:
 per task the wall times of every repeat (s) and the peak of one extra call
 under ``tracemalloc`` (MB, the call's own allocations; numpy reports its
-buffers to tracemalloc).  Tasks (closed inputs: all; open: ``build`` and
-``matmul``):
+buffers to tracemalloc).  Tasks (closed inputs: all; open: all but
+``sample``):
 
 - ``build``: ``spline.build(p, closed=...)`` (natural bias, defaults);
 - ``matmul``: ``B @ P``, 16 points per segment, ``P`` laid out beforehand (the
   practical limit of evaluation);
 - ``sample``: ``spline.sample.per_segment(segments, 16)``;
 - ``fill``: ``np.empty((16 k + 1, 2)).fill(1.0)``, the memory-fill rate of an
-  output of the same size (the physical limit);
+  output of the same size (the physical limit; shown for closed inputs);
 - ``scipy``: evaluation of a built ``scipy.interpolate.CubicHermiteSpline`` on
   knots ``0..k`` at ``16 k + 1`` parameters.  The tangent at knot ``i`` is
   ``3 (c1 - p0)`` of segment ``i`` (the last knot: ``3 (p1 - c2)`` of the last
@@ -52,19 +52,19 @@ def _tasks(p: np.ndarray, closed: bool) -> dict[str, Callable[[], Any]]:
     k = len(seg)
     basis = _bernstein(np.arange(PER_SEGMENT) / PER_SEGMENT)
     control = np.ascontiguousarray(seg.transpose(1, 0, 2).reshape(4, 2 * k))
-    # run order within a round: OpenBLAS's threads keep spinning for a while
-    # after the matrix product returns, slowing whatever runs next, so the
-    # product comes last and a peer (or a new process) follows it
-    tasks: dict[str, Callable[[], Any]] = {"build": lambda: spline.build(p, closed=closed)}
+    # the order within a round: OpenBLAS's threads keep spinning for a while
+    # after the matrix product returns and slow whatever runs next, and the
+    # fill's large free makes the next large allocation fault its pages in
+    # again; so both peers come last, and each of ours follows a peer or ours
     ours = per_segment(seg, PER_SEGMENT).points[:-1].reshape(k, PER_SEGMENT, 2)
     peer = (basis @ control).reshape(PER_SEGMENT, k, 2).transpose(1, 0, 2)
     _same("matmul", ours, peer, p)
+    tasks: dict[str, Callable[[], Any]] = {"scipy": _scipy(seg, p)}
+    tasks["build"] = lambda: spline.build(p, closed=closed)
     if closed:
         tasks["sample"] = lambda: per_segment(seg, PER_SEGMENT)
-        tasks["scipy"] = _scipy(seg, p)
     tasks["matmul"] = lambda: basis @ control
-    if closed:
-        tasks["fill"] = lambda: np.empty((PER_SEGMENT * k + 1, 2)).fill(1.0)
+    tasks["fill"] = lambda: np.empty((PER_SEGMENT * k + 1, 2)).fill(1.0)
     return tasks
 
 
