@@ -40,7 +40,7 @@ MAX_DEPTH = 64  # JSON nesting
 FORMATS = ("auto", "csv", "json", "geojson")
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class InputCurve:
     """One curve read from the input, validated and ready for :func:`spline.build`."""
 
@@ -54,7 +54,7 @@ class InputCurve:
     place: str
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class ReadOptions:
     """What the command line says about the input."""
 

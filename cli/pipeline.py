@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     import spline.relax
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class CurveOptions:
     """The library's keywords, as given on the command line."""
 
@@ -34,7 +34,7 @@ class CurveOptions:
     warn: bool = True
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class Built:
     """One input curve and the library's curve built from it."""
 

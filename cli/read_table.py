@@ -37,7 +37,7 @@ SPECIAL = ("tx", "ty", "tension", "bias", "curve")
 Row = tuple[int, str]
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class Layout:
     """The shape of the table: ``top`` is the header's (or first row's) line."""
 

@@ -50,7 +50,9 @@ _RGB = re.compile(r"rgb\(\s*(\d{1,3})\s*,\s*(\d{1,3})\s*,\s*(\d{1,3})\s*\)")
 _NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?"
 _NUMBER_TEXT = re.compile(r"-?(?:\d+\.?\d*|\.\d+)")
 _LENGTH = re.compile(rf"({_NUMBER})\s*(px|mm|cm|in|pt|pc|%)?")
-_NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+# what XML 1.0 forbids, as a short positive class: the negated form of the
+# allowed ranges takes 8 ms to compile, on every run of svg
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
 _MARK = b'<path d="'
 _PLACEHOLDER = "M0,0"
 _CLASS = re.compile(r"[a-z][a-z0-9-]*(?: [a-z][a-z0-9-]*)*")
@@ -69,7 +71,7 @@ LAYER_ATTRIBUTES = frozenset(
 )
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class DrawnCurve:
     """One curve to draw: its name, its path data chunks and its box as drawn."""
 
@@ -78,7 +80,7 @@ class DrawnCurve:
     bbox: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax, y down
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class Layer:
     """An extra ``<g>`` after the curves: class, attributes, paths, texts, sub-groups.
 
@@ -100,7 +102,7 @@ class Layer:
     text_scale: str | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class SvgOptions:
     """How to draw: colours, stroke width (None: 1/500 of the box), size, viewBox decimals."""
 
@@ -353,7 +355,7 @@ def _spliced(document: bytes, chunks: list[bytes]) -> bytes:
     return b"".join(out)
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class _Frame:
     """The viewBox, size and stroke width as text, computed exactly with fractions."""
 

@@ -27,7 +27,7 @@ ENDS = ("parabola", "paper")
 DEFAULT_TENSION = {"natural": 2.0, "none": 1.0, "manual": 1.0}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(eq=False)
 class Drawing:
     """The build's cheap by-products: the cases, quadratic segments and their apexes."""
 
@@ -359,7 +359,7 @@ def _blocks(
     each_block(one, range(0, k, BLOCK))
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class _Records:
     directions: Array
     kind: NDArray[np.int8]

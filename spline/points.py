@@ -31,7 +31,7 @@ MAX_COORDINATE = 1e75
 _PARALLEL = 1 << 17  # points from which the door's passes run in threads
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class Prepared:
     """Validated points: ``p`` the kept points, ``index`` their input indices."""
 
