@@ -36,7 +36,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from . import fast_wide
 from .fast_digits import Buffer, mantissas
 
 _BLOCK = 1 << 19  # bytes per block
@@ -129,6 +128,8 @@ def _fields(
     if others and frac is not None:
         return None  # another non-digit: a second dot, a sign inside, an exponent, ...
     if others:
+        from . import fast_wide  # exponents and long mantissas only
+
         x = fast_wide.fields(buf, lo, ends, starts, sign, neg, dots, others)
         return None if x is None else x.reshape(-1, ncols)
     # L, the digits of each field, and where its dot is in the window of its last 16 bytes
@@ -159,6 +160,8 @@ def _fields(
     if int(length.max()) > _DIGITS:
         if frac is not None:
             return None
+        from . import fast_wide
+
         x = fast_wide.fields(buf, lo, ends, starts, sign, neg, dots, 0)
         return None if x is None else x.reshape(-1, ncols)
     x = mantissas(buf, ends + (lo - 16), length, dot)

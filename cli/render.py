@@ -32,7 +32,6 @@ def path_bytes(item: Built, precision: int, y_down: bool) -> bytes:
 
 def svg_options(opts: dict[str, Any]) -> Any:
     """Validated drawing options (colours, widths) before any input is read."""
-    from .overlays import parse_compare, parse_show
     from .svgdoc import SvgOptions, parse_colour, parse_length, parse_stroke_width
 
     def checked(flag: str, parse: Any, value: Any) -> Any:
@@ -43,8 +42,11 @@ def svg_options(opts: dict[str, Any]) -> Any:
 
             raise UsageProblem(f"{flag}: {exc}") from None
 
-    checked("--show", parse_show, opts.get("show", ""))
-    checked("--compare", parse_compare, opts.get("compare"))
+    if opts.get("show") or opts.get("compare"):  # the overlays module only when asked
+        from .overlays import parse_compare, parse_show
+
+        checked("--show", parse_show, opts.get("show", ""))
+        checked("--compare", parse_compare, opts.get("compare"))
     return SvgOptions(
         stroke=checked("--stroke", parse_colour, opts["stroke"]),
         fill=checked("--fill", parse_colour, opts["fill"]),
@@ -79,6 +81,8 @@ def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings
 def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str, Any],
             settings: Any) -> list[Any]:  # fmt: skip
     """Comparisons, overlays, then the legend (cli/overlays.py)."""
+    if not opts.get("show") and not opts.get("compare"):
+        return []
     from .overlays import compare_layers, legend_layer, overlay_layers, parse_compare, parse_show
 
     names, compare = parse_show(opts.get("show") or ""), parse_compare(opts.get("compare"))
