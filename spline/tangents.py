@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .parallel import each_block
 from .points import Array
 
 HEURISTICS = ("catmull-rom", "centripetal", "chordal", "bisector", "given")
@@ -53,6 +54,19 @@ def _parabola_ends(p: Array, m: Array) -> Array:
     return m
 
 
+def _halves(p: Array, out: Array) -> None:
+    """``out[i] = (p[i + 2] - p[i]) / 2`` for the interior, in blocks side by side."""
+    k = len(out)
+    step = max(k // 4 + 1, 1 << 16)
+
+    def part(lo: int) -> None:
+        hi = min(lo + step, k)
+        np.subtract(p[lo + 2 : hi + 2], p[lo:hi], out=out[lo:hi])
+        out[lo:hi] *= 0.5
+
+    each_block(part, range(0, k, step))
+
+
 def catmull_rom(p: Array, closed: bool) -> tuple[Array, Array]:
     """``m_i = (p_{i+1} - p_{i-1}) / 2`` (the paper's eq. 1)."""
     n = len(p)
@@ -60,15 +74,13 @@ def catmull_rom(p: Array, closed: bool) -> tuple[Array, Array]:
     # component of a block as a contiguous run
     if closed:  # one row more: the first tangent again, so that no roll copies
         ext = np.empty((2, n + 1)).T
-        np.subtract(p[2:], p[:-2], out=ext[1 : n - 1])
-        ext[0] = p[1] - p[-1]
-        ext[n - 1] = p[0] - p[-2]
-        ext[:n] *= 0.5
+        _halves(p, ext[1 : n - 1])
+        ext[0] = 0.5 * (p[1] - p[-1])
+        ext[n - 1] = 0.5 * (p[0] - p[-2])
         ext[n] = ext[0]
         return ext[:n], ext[1:]
     m = np.empty((2, n)).T
-    np.subtract(p[2:], p[:-2], out=m[1:-1])
-    m[1:-1] *= 0.5
+    _halves(p, m[1:-1])
     return _pairs_from_points(_parabola_ends(p, m), closed)
 
 
