@@ -7,6 +7,7 @@ import pytest
 
 import spline
 from spline import curve, parallel, sample
+from spline import tangents as tangent_module
 from spline.sample import per_segment
 
 
@@ -22,6 +23,7 @@ def test_threads_give_the_serial_bits(monkeypatch, closed, tangents):
     monkeypatch.setattr(curve, "BLOCK", 97)
     monkeypatch.setattr(sample, "_ROWS", 31)
     monkeypatch.setattr(sample, "_TASK", 93)
+    monkeypatch.setattr(tangent_module, "_PART", 50)
     p = np.cumsum(rng.normal(size=(97 * 40 + 13, 2)), axis=0)
     monkeypatch.setattr(parallel, "THREADS", 1)
     serial = spline.build(p, closed=closed, tangents=tangents)
