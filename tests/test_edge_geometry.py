@@ -332,3 +332,33 @@ def test_build_refuses_or_stays_finite_at_the_top_of_the_float_range(closed: boo
         except spline.SplineError:
             return
     assert np.isfinite(c.segments).all()
+
+
+@pytest.mark.parametrize("scale", [1e-170, 1e-300])
+@pytest.mark.parametrize("tangents", ["catmull-rom", "centripetal", "bisector"])
+def test_tiny_coordinates_build_the_scaled_curve(scale: float, tangents: str) -> None:
+    """Squares of such coordinates underflow: the lengths fall back to hypot.
+
+    Scaling by a power of two is exact, so the segments are the unit curve's
+    times the scale, up to rounding.
+    """
+    unit = _wobbly_circle()
+    factor = 2.0 ** np.round(np.log2(scale))  # exact scaling
+    small = spline.build(unit * factor, closed=True, tangents=tangents)
+    big = spline.build(unit, closed=True, tangents=tangents)
+    np.testing.assert_array_equal(small.case, big.case)
+    np.testing.assert_allclose(small.segments, big.segments * factor, rtol=1e-12, atol=0)
+
+
+def test_subnormal_coordinates_still_give_a_finite_interpolating_curve() -> None:
+    """At 2^-1060 a coordinate keeps 14 bits: no comparison with the unit curve."""
+    p = _wobbly_circle() * 2.0**-1060
+    c = spline.build(p, closed=True)
+    assert np.isfinite(c.segments).all()
+    np.testing.assert_array_equal(c.segments[:, 0], c.points)
+
+
+def _wobbly_circle() -> np.ndarray:
+    rng = np.random.default_rng(11)
+    t = np.sort(rng.uniform(0, 2 * np.pi, 40))
+    return np.c_[np.cos(t), np.sin(t)] * (1 + 0.3 * rng.uniform(size=40)[:, None])
