@@ -79,8 +79,7 @@ class Solved(NamedTuple):
     e1y: Array
     x: Array  # natural solution in units of e0, e1 (NaN / inf where singular)
     y: Array
-    xr: Array  # the same with e0 mirrored: NaN where not S-shaped (x, y if none is)
-    yr: Array
+    mirror: tuple[NDArray[np.intp], Array, Array]  # reflected segments and their x', y'
     case_i: NDArray[np.bool_]
     reflected: NDArray[np.bool_]
     zero: NDArray[np.bool_]
@@ -141,13 +140,16 @@ def solve(dx: Array, dy: Array, m0x: Array, m0y: Array, m1x: Array, m1y: Array) 
         anti = parallel & (e0x * e1x + e0y * e1y < 0)
         s_shape |= parallel & ~anti
     s_shape &= good
-    reflected, xr, yr = s_shape, x, y
+    reflected, mirror = s_shape, _NO_MIRROR
     if s_shape.any():
-        reflected, xr, yr = _mirrored(dx, dy, h, e0x, e0y, e1x, e1y, top, s_shape)
+        reflected, mirror = _mirrored(dx, dy, h, e0x, e0y, e1x, e1y, top, s_shape)
     return Solved(
-        h, n0, n1, e0x, e0y, e1x, e1y, x, y, xr, yr,
+        h, n0, n1, e0x, e0y, e1x, e1y, x, y, mirror,
         case_i, reflected, zero, along0, along1, parallel, anti,
     )  # fmt: skip
+
+
+_NO_MIRROR = (np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0))
 
 
 def _mirrored(
@@ -160,52 +162,34 @@ def _mirrored(
     e1y: Array,
     top: Array,
     s_shape: NDArray[np.bool_],
-) -> tuple[NDArray[np.bool_], Array, Array]:
+) -> tuple[NDArray[np.bool_], tuple[NDArray[np.intp], Array, Array]]:
     """The solve with ``e0`` mirrored in the chord, ``2 (e0 . u) u - e0``.
 
-    Only the S-shaped segments need it: ``xr``, ``yr`` are left as NaN
-    elsewhere, and ``reflected`` marks the segments it solves with both > 0.
+    Only the S-shaped segments need it, so only they are solved (gathered when
+    few, whole-block passes when many: the same values).  Returns the mask of
+    the segments it solves with both ``x' > 0``, ``y' > 0``, and those
+    segments' indices with their ``x'``, ``y'``.
     """
-    if 8 * np.count_nonzero(s_shape) > len(dx):  # many: whole-block passes beat gathers
-        return _mirrored_all(dx, dy, h, e0x, e0y, e1x, e1y, top, s_shape)
-    i = np.flatnonzero(s_shape)
-    ux, uy = dx[i] / h[i], dy[i] / h[i]
-    ax, ay = e0x[i], e0y[i]
+    i: slice | NDArray[np.intp] = slice(None)  # many: whole-block passes beat gathers
+    if 8 * np.count_nonzero(s_shape) <= len(dx):
+        i = np.flatnonzero(s_shape)
+    sx, sy, sh, ax, ay = dx[i], dy[i], h[i], e0x[i], e0y[i]
+    ux, uy = sx / sh, sy / sh
     twice = 2.0 * (ax * ux + ay * uy)
     mx, my = twice * ux - ax, twice * uy - ay
     det_r = mx * e1y[i] - my * e1x[i]
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         xi = top[i] / det_r
-        yi = (mx * dy[i] - my * dx[i]) / det_r
-    xr = np.full(len(dx), np.nan)
-    yr = np.full(len(dx), np.nan)
-    xr[i], yr[i] = xi, yi
+        yi = (mx * sy - my * sx) / det_r
+    ok = (np.abs(det_r) > EPS) & (xi > 0) & (yi > 0)
     reflected = np.zeros(len(dx), dtype=bool)
-    reflected[i] = (np.abs(det_r) > EPS) & (xi > 0) & (yi > 0)
-    return reflected, xr, yr
-
-
-def _mirrored_all(
-    dx: Array,
-    dy: Array,
-    h: Array,
-    e0x: Array,
-    e0y: Array,
-    e1x: Array,
-    e1y: Array,
-    top: Array,
-    s_shape: NDArray[np.bool_],
-) -> tuple[NDArray[np.bool_], Array, Array]:
-    """:func:`_mirrored` by whole-block passes (the same values where S-shaped)."""
-    ux, uy = dx / h, dy / h
-    twice = 2.0 * (e0x * ux + e0y * uy)
-    mx, my = twice * ux - e0x, twice * uy - e0y
-    det_r = mx * e1y - my * e1x
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        xr = top / det_r
-        yr = (mx * dy - my * dx) / det_r
-    reflected = s_shape & (np.abs(det_r) > EPS) & (xr > 0) & (yr > 0)
-    return reflected, xr, yr
+    if isinstance(i, slice):
+        ok &= s_shape
+        reflected[:] = ok
+        index = np.flatnonzero(ok)
+        return reflected, (index, xi[index], yi[index])
+    reflected[i] = ok
+    return reflected, (i[ok], xi[ok], yi[ok])
 
 
 def natural_magnitudes(r: Solved) -> tuple[Array, Array]:
@@ -213,9 +197,9 @@ def natural_magnitudes(r: Solved) -> tuple[Array, Array]:
     half = 0.5 * r.h
     a0 = np.where(r.case_i, r.x, half)
     a1 = np.where(r.case_i, r.y, half)
-    if r.reflected.any():
-        a0[r.reflected] = r.xr[r.reflected]
-        a1[r.reflected] = r.yr[r.reflected]
+    index, xr, yr = r.mirror
+    if len(index):
+        a0[index], a1[index] = xr, yr
     return a0, a1
 
 
