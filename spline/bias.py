@@ -215,9 +215,10 @@ class Records(NamedTuple):
 def cases(r: Solved) -> NDArray[np.int8]:
     """The case code of every segment of a solved block: 0 degenerate, 1 i, 2 ii, 3 iii."""
     case = r.case_i.astype(np.int8)
-    if r.reflected.any():
+    index = r.mirror[0]
+    if len(index):
         # parallel tangents are the limit of both; they are labelled case ii
-        case[r.reflected] = np.where((r.x < 0) & ~r.parallel, 3, 2)[r.reflected]
+        case[index] = np.where((r.x[index] < 0) & ~r.parallel[index], 3, 2)
     return case
 
 
