@@ -249,17 +249,24 @@ def natural(d: Array, m0: Array, m1: Array) -> Magnitudes:
     return Magnitudes(e0, e1, a0, a1, rec.case, rec.kind, rec.xs, rec.ys)
 
 
+def mode_magnitudes(mode: str, r: Solved, b: Array) -> tuple[Array, Array]:
+    """Magnitudes before tension of a solved block for ``mode``, per segment ``(k,)``.
+
+    ``natural`` the paper's; ``none`` keeps the heuristic's ``|m0|``,
+    ``|m1|``; ``manual`` gives ``(1 + b) h`` and ``(1 - b) h``.
+    """
+    if mode == "natural":
+        return natural_magnitudes(r)
+    if mode == "none":
+        return r.n0, r.n1
+    return (1.0 + b) * r.h, (1.0 - b) * r.h
+
+
 def magnitudes(
     mode: str, d: Array, m0: Array, m1: Array, nat: Magnitudes, b: Array
 ) -> tuple[Array, Array]:
-    """Magnitudes before tension for ``mode``; directions are always ``nat.e0``, ``nat.e1``.
-
-    ``none`` keeps the heuristic's ``|m0|``, ``|m1|``; ``manual`` gives
-    ``(1 + b) h`` and ``(1 - b) h``; ``natural`` the paper's.
-    """
+    """:func:`mode_magnitudes` on whole arrays; directions are always ``nat.e0``, ``nat.e1``."""
     if mode == "natural":
         return nat.a0, nat.a1
-    if mode == "none":
-        return length(m0[:, 0], m0[:, 1]), length(m1[:, 0], m1[:, 1])
-    h = length(d[:, 0], d[:, 1])
-    return (1.0 + b) * h, (1.0 - b) * h
+    r = solve(d[:, 0], d[:, 1], m0[:, 0], m0[:, 1], m1[:, 0], m1[:, 1])
+    return mode_magnitudes(mode, r, b)

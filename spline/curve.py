@@ -297,14 +297,9 @@ def _assemble(
         if mode == "natural":
             np.logical_and(r.case_i, first(two, lo, hi), out=quadratic)
             quadratic &= last(two, lo, hi)
-            a0, a1 = _bias.natural_magnitudes(r)
         else:
             quadratic[:] = False
-            if mode == "none":
-                a0, a1 = r.n0, r.n1
-            else:
-                b0 = first(b, lo, hi)
-                a0, a1 = (1.0 + b0) * r.h, (1.0 - b0) * r.h
+        a0, a1 = _bias.mode_magnitudes(mode, r, first(b, lo, hi) if mode == "manual" else b)
         k0, k1 = t0 * a0, t1 * a1
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
         bezier_into(segments[lo:hi], q0, q1, m0, m1)
@@ -325,7 +320,7 @@ def _assemble(
     )
 
 
-BLOCK = 32768  # segments per block: temporaries of 256 KB, which stay in cache
+BLOCK = 32768  # segments per block: temporaries of 256 KB, which stay in the L3 cache
 
 
 def _blocks(
