@@ -282,7 +282,8 @@ def _assemble(
     k = len(start)
     drawing = Drawing(np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)))
     first, last = _ends(len(p), closed, ends)
-    two = t == 2.0  # per point: a quadratic needs tension 2 at both ends
+    # per point: a quadratic needs natural bias and tension 2 at both ends
+    two = t == 2.0 if mode == "natural" else None
 
     def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
         t0, t1 = first(t, lo, hi), last(t, lo, hi)
