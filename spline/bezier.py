@@ -42,7 +42,7 @@ def _eval(seg: Array, s: ArrayLike, order: int, index: ArrayLike | None) -> Arra
     basis = _basis(np.asarray(s, dtype=np.float64), order)
     out: Array
     if index is None:
-        out = np.einsum("mj,kjd->kmd", basis, power(seg))
+        out = np.asarray(np.einsum("mj,kjd->kmd", basis, power(seg)), dtype=np.float64)
     else:
         idx: NDArray[np.intp] = np.asarray(index, dtype=np.intp)
         a = power(seg[idx])  # only the segments asked for

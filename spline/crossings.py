@@ -191,11 +191,14 @@ def self_intersections(
         overlap = overlap or over
     if not closed and np.hypot(*(segments[-1, 3] - origin)) <= NEAR * extent:  # back at start
         parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
-    i, si, j, uj = (np.concatenate([p[n] for p in parts]) for n in range(4))
+    i = np.concatenate([p[0] for p in parts]).astype(np.intp)
+    si = np.concatenate([p[1] for p in parts]).astype(np.float64)
+    j = np.concatenate([p[2] for p in parts]).astype(np.intp)
+    uj = np.concatenate([p[3] for p in parts]).astype(np.float64)
     if not len(i):
         none = np.zeros(0, dtype=np.intp)
         return Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
-    found = _merged(segments - origin, i.astype(np.intp), si, j.astype(np.intp), uj, extent)
+    found = _merged(segments - origin, i, si, j, uj, extent)
     return found._replace(point=found.point + origin, overlap=overlap)
 
 
