@@ -242,8 +242,6 @@ def unbiased_convex(points: list[tuple[float, float]]) -> bool:
 
 def test_convex_polygon_whose_unbiased_curve_is_not_convex(cli):
     name = "unbiased-nonconvex.csv"
-    if not (SAMPLES / name).exists():
-        pytest.skip(f"samples/{name} is not there yet")
     ((points, _),) = sample_curves(name)
     assert not unbiased_convex(points)
     natural, none = (

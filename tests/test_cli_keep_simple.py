@@ -107,7 +107,7 @@ def test_every_command_takes_the_flag(tmp_path, command):
     assert run.out != invoke([*command, src]).out
 
 
-@pytest.mark.parametrize("name", [n for n in REAL if (SAMPLES / n).is_file()])
+@pytest.mark.parametrize("name", REAL)
 def test_real_outlines_pass_require_simple(name):
     src = str(SAMPLES / name)
     run = invoke(["check", src, "--keep-simple", "--require", "simple", "--format", "json"])
@@ -117,8 +117,6 @@ def test_real_outlines_pass_require_simple(name):
 
 
 def test_greece_needs_it():
-    if not (SAMPLES / "greece.json").is_file():
-        pytest.skip("no greece.json sample")
     src = str(SAMPLES / "greece.json")
     assert invoke(["check", src, "--require", "simple"]).code == 1
     run = invoke(["check", src, "--keep-simple", "--format", "json"])

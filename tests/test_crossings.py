@@ -76,7 +76,7 @@ def test_translation_moves_the_crossing_only(offset):
     hit = self_intersections(c.segments + offset, True, 1e-6 * size, size)
     assert len(hit.point) == 1
     # the centre to the rounding of the shifted coordinates
-    np.testing.assert_allclose(hit.point[0] - offset, [0.0, 0.0], atol=4 * np.spacing(offset))
+    np.testing.assert_allclose(hit.point[0] - offset, [0.0, 0.0], atol=4 * abs(np.spacing(offset)))
 
 
 def test_simple_curves_have_none():

@@ -221,22 +221,23 @@ def test_truncated_files_fail_cleanly_from_a_file_too(
 
 # ----------------------------------------------------------------- regressions
 
-# a regression file whose bug is open: its entry in /tmp/cli_bugs.md
-OPEN: dict[str, str] = {}
 FILES = sorted(p.name for p in REGRESSIONS.iterdir() if p.is_file())
+# every input that once broke a reader: the folder may grow, never lose one
+KNOWN = {
+    "csv-bare-cr-in-quoted-line.csv",
+    "fuzz-a3bd5955-bare-cr.txt",
+    "huge-coordinates.csv",
+    "name-lone-surrogate.json",
+    "name-nul.json",
+    "subnormal-coordinates.csv",
+}
 
 
-def regression(name: str) -> object:
-    reason = OPEN.get(name)
-    marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
-    return pytest.param(name, marks=marks, id=name)
+def test_the_regression_folder_keeps_every_known_input() -> None:
+    assert KNOWN <= set(FILES), sorted(KNOWN - set(FILES))
 
 
-def test_the_regression_folder_holds_the_open_ones() -> None:
-    assert set(OPEN) <= set(FILES)
-
-
-@pytest.mark.parametrize("name", [regression(n) for n in FILES])
+@pytest.mark.parametrize("name", FILES)
 def test_regressions_replay_cleanly(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str
 ) -> None:

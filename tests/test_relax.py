@@ -75,19 +75,17 @@ def dense_simple(curve):
     return shapely.LineString(pts[keep]).is_simple
 
 
+OUTLINE_SAMPLES = ["greece.json", "iceland.geojson", "italy.geojson", "glyph-B.csv", "glyph-S.csv"]
+
+
 def outlines():
-    """Closed simple outlines of ``samples/`` (countries, glyphs), when present."""
+    """Closed simple outlines of ``samples/`` (countries, glyphs); a missing one fails."""
     from cli.inputs import ReadOptions, read_input
 
     found = []
-    for name in ["greece.json", "iceland.geojson", "italy.geojson", "glyph-B.csv", "glyph-S.csv"]:
-        path = SAMPLES / name
-        if path.is_file():
-            found += read_input(name, path.read_bytes(), ReadOptions())
+    for name in OUTLINE_SAMPLES:
+        found += read_input(name, (SAMPLES / name).read_bytes(), ReadOptions())
     return [c for c in found if c.closed]
-
-
-OUTLINES = outlines()
 
 
 @pytest.mark.parametrize("name", sorted(SHAPES))
@@ -107,10 +105,11 @@ def test_generated_shapes_cross_before_and_not_after(name):
     assert crossed >= 3  # the shapes are hard: several requests cross themselves
 
 
-@pytest.mark.skipif(not OUTLINES, reason="no real outlines in samples/")
 @pytest.mark.parametrize("bias, b", BIASES[:3])
 def test_real_outlines_stay_simple(bias, b):
-    for item in OUTLINES:
+    found = outlines()
+    assert {c.source for c in found} == set(OUTLINE_SAMPLES)
+    for item in found:
         for t in TENSIONS:
             r = keep_simple(item.points, closed=True, tension=t, bias=bias, bias_value=b)
             assert r.polygon_simple, item.name

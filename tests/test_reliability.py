@@ -340,17 +340,29 @@ def test_kill_9_at_several_moments_of_a_large_svg_write(tmp_path: Path) -> None:
             break
     for timer in timers:
         timer.join()
-    for name, p in runs.items():
+    for p in runs.values():
         p.wait()
+    whole = launch("whole")  # the new drawing, in full
+    assert whole.wait() == 0
+    new = (tmp_path / "whole" / "out.svg").read_bytes()
+    assert new.endswith(b"</svg>\n") and new != old
+    kept = 0
+    for name, p in runs.items():
         out = (tmp_path / name / "out.svg").read_bytes()
-        if p.returncode == -signal.SIGKILL:
-            assert out == old, name
-        else:  # too late to kill: then the run finished, and the new file is whole
-            assert p.returncode == 0 and out.endswith(b"</svg>\n"), name
+        # the contract: the old file or the whole new one, never a part.  A kill can land
+        # after the rename and before the exit (a loaded machine stretches that moment):
+        # then the run was killed and the new file is there, whole.
+        assert out in (old, new), name
+        assert p.returncode in (0, -signal.SIGKILL), name
+        if p.returncode == 0:
+            assert out == new, name
+        kept += out == old
         strays = [n for n in os.listdir(tmp_path / name) if n != "out.svg"]
         assert all(PARTIAL.fullmatch(n) for n in strays), strays
     assert seen is not None and proc.returncode == -signal.SIGKILL
     assert sum(p.returncode == -signal.SIGKILL for p in runs.values()) >= 2
+    # the kill at 0.2 s lands before any output exists (reading and building take longer)
+    assert runs["0.2"].returncode == -signal.SIGKILL and kept >= 1
 
 
 # --------------------------------------------------------------- -o naming an input
