@@ -94,6 +94,23 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
     return default_precision(size)
 
 
+def _sample_precision(built: list[Built], opts: dict[str, Any], how: tuple[str, float]) -> int:
+    """``--precision``, else the default, raised to keep the rounding within the sampling's bound.
+
+    The bound is a tenth of ``--tolerance`` (the polyline is flattened within
+    the rest, so the written one is within the tolerance) or ``--spacing``/1000.
+    """
+    from .numbers import MAX_PRECISION, rounding_precision
+
+    precision = _precision(built, opts)
+    kind, value = how
+    bound = {"tolerance": value / 10, "spacing": value / 1000}.get(kind)
+    if opts.get("precision") is not None or bound is None:
+        return precision
+    needed = rounding_precision(bound)  # None: finer than 17 decimals, which is the most
+    return max(precision, MAX_PRECISION if needed is None else needed)
+
+
 def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal path``: one line of path data per curve."""
     from .render import path_bytes
@@ -141,7 +158,7 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     good, errors = _gather(sources, opts, quiet)
     if errors:
         return _fail(errors)
-    named = [(item, _precision(built, opts)) for _, built in good for item in built]
+    named = [(item, _sample_precision(built, opts, how)) for _, built in good for item in built]
     # streamed: every polyline (and every refusal) is made before the first piece
     write_output(opts["output"], sample_chunks(named, how, opts))
     return 0

@@ -78,6 +78,66 @@ def default_precision(extent: float) -> int:
     return MAX_PRECISION
 
 
+def rounding_precision(bound: float) -> int | None:
+    """Fewest decimals whose rounding moves a point ``(x, y)`` by at most ``bound``.
+
+    The smallest ``P`` with ``0.5 sqrt(2) 10^-P <= bound`` (each coordinate moves
+    at most half a unit of the last decimal); None when 17 decimals are not enough.
+
+    >>> rounding_precision(1e-3), rounding_precision(0.5), rounding_precision(1e-30)
+    (3, 1, None)
+    """
+    half_diagonal = 0.5 * 2.0**0.5
+    for p in range(MAX_PRECISION + 1):
+        if half_diagonal * 10.0**-p <= bound:
+            return p
+    return None
+
+
+def equal_text(a: ArrayLike, b: ArrayLike, precision: int) -> Mask:
+    """Elementwise: is ``format_number(a, P) == format_number(b, P)``?
+
+    Decided on ``rint(v 10^P)``; where the product is too close to a tie (or too
+    large) for its own rounding to be trusted, on the text itself.
+
+    >>> equal_text([0.125, 1.0, -0.0001], [0.12, 1.04, 0.0], 2).tolist()
+    [True, False, True]
+    """
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    scale = 10.0**precision
+    ya, yb = a * scale, b * scale
+    same: Mask = np.rint(ya) == np.rint(yb)
+    unsure = np.zeros(same.shape, dtype=bool)
+    for y in (ya, yb):
+        # the product's relative error is at most 2^-53: within that of a half, the text decides
+        unsure |= np.abs(np.abs(y - np.rint(y)) - 0.5) <= 2.0**-50 * np.abs(y)
+        unsure |= ~(np.abs(y) < 2.0**52)
+    for i in np.flatnonzero(unsure).tolist():
+        same[i] = format_number(a[i], precision) == format_number(b[i], precision)
+    return same
+
+
+def repeated_rows(xy: ArrayLike, precision: int) -> Mask:
+    """Rows ``(N, 2)`` whose text at ``P`` decimals is that of the row before: ``(N,)`` bools.
+
+    >>> repeated_rows([[0, 0], [0.0004, 0], [0.001, 0], [0.001, 0]], 3).tolist()
+    [False, True, False, True]
+    """
+    v = np.asarray(xy, dtype=np.float64)
+    out = np.zeros(len(v), dtype=bool)
+    if len(v) < 2:
+        return out
+    # only rows closer than a unit of the last decimal can print the same
+    step = 10.0**-precision
+    gap = np.abs(v[1:] - v[:-1])
+    near = np.flatnonzero((gap[:, 0] <= step) & (gap[:, 1] <= step))
+    if len(near):
+        same = equal_text(v[near + 1, 0], v[near, 0], precision)
+        same &= equal_text(v[near + 1, 1], v[near, 1], precision)
+        out[near[same] + 1] = True
+    return out
+
+
 def format_rows(
     values: ArrayLike,
     precision: int | Sequence[int],

@@ -1,9 +1,12 @@
 """``sample``: polylines from the library, written as CSV, JSON, GeoJSON or WKT.
 
 A closed curve's polyline ends at its first point, and is a Polygon in GeoJSON
-and WKT.  Numbers use the fixed-point formatter; ``s`` always has 9 decimals,
-``segment`` none, ``curvature`` the precision of the coordinates plus the digits
-needed for 1/extent.
+and WKT.  No polyline has two consecutive points with the same text: rounding
+can make neighbours equal, and the repeat is left out (GIS readers reject
+rings with repeated vertices).  ``--tolerance E`` is kept by the written
+polyline, rounding included (:func:`flattening`).  Numbers use the fixed-point
+formatter; ``s`` always has 9 decimals, ``segment`` none, ``curvature`` the
+precision of the coordinates plus the digits needed for 1/extent.
 """
 
 from __future__ import annotations
@@ -36,7 +39,22 @@ def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
     return chosen[0] if chosen else ("per_segment", 16)
 
 
-def _polyline(item: Built, how: tuple[str, float]) -> Any:
+def flattening(tolerance: float, precision: int) -> float:
+    """The library's tolerance for ``--tolerance E`` written at ``P`` decimals: ``E - r``.
+
+    ``r = 0.5 sqrt(2) 10^-P`` is how far rounding can move a point, so the
+    written polyline stays within ``E`` of the curve.  The default precision
+    keeps ``r <= E / 10``; a coarser ``--precision`` is the caller's choice, and
+    the polyline is then flattened within ``0.9 E`` and rounded as asked.
+
+    >>> flattening(1e-3, 5), flattening(1e-3, 1)
+    (0.0009929289321881345, 0.0009000000000000001)
+    """
+    r = 0.5 * 2.0**0.5 * 10.0**-precision
+    return tolerance - r if r <= tolerance / 10 else 0.9 * tolerance
+
+
+def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
     """The library's polyline; its refusals (too many points) name the file and curve."""
     from spline import SplineError, sample
 
@@ -47,7 +65,7 @@ def _polyline(item: Built, how: tuple[str, float]) -> Any:
             return sample.per_segment(seg, int(value))
         if kind == "spacing":
             return sample.by_spacing(seg, value)
-        return sample.flatten(seg, value)
+        return sample.flatten(seg, flattening(value, precision))
     except SplineError as exc:
         where = item.source
         raise InputError(where.source, where.place, f"curve {item.name!r}: {exc}") from None
@@ -74,6 +92,30 @@ def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[An
     return np.column_stack(cols), digits
 
 
+def _distinct(item: Built, table: Any, precision: int) -> Any:
+    """The rows without those whose written point repeats the one before.
+
+    Rounding can make neighbours equal; GIS readers reject such rings.  A
+    polyline left with too few points (2 open, 3 and the closing one closed) is
+    refused: the precision is too coarse for the curve.
+    """
+    from .numbers import repeated_rows
+
+    repeated = repeated_rows(table[:, :2], precision)
+    if repeated.any():
+        table = table[~repeated]  # a copy only when needed: the table can be large
+    least = 4 if item.curve.closed else 2
+    if len(table) < least:
+        where = item.source
+        raise InputError(
+            where.source,
+            where.place,
+            f"curve {item.name!r}: only {len(table)} distinct point{'' if len(table) == 1 else 's'}"
+            f" at {precision} decimals; raise --precision",
+        )
+    return table
+
+
 def sample_bytes(
     named: list[tuple[Built, int]], how: tuple[str, float], opts: dict[str, Any]
 ) -> bytes:
@@ -93,9 +135,9 @@ def sample_chunks(
     fmt = opts["fmt"]
     blocks = []
     for item, precision in named:
-        line = _polyline(item, how)
+        line = _polyline(item, how, precision)
         table, digits = _table(item, line, extra, precision)
-        blocks.append((item, table, digits))
+        blocks.append((item, _distinct(item, table, precision), digits))
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
     if fmt == "wkt":

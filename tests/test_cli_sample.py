@@ -121,7 +121,19 @@ def test_precision(cli, precision):
         assert len(token.partition(".")[2]) <= int(precision)
     s = np.arange(16) / 16
     want = np.concatenate([bezier_points(segments, s).reshape(-1, 2), segments[-1:, 3]])
-    assert np.abs(got - want).max() <= 0.5 * 10.0 ** -int(precision) + 1e-12
+
+    # rounded as Python rounds, then a point whose text repeats the one before is left out
+    def shown(v: float) -> str:  # fixed point, no "-0"
+        return (
+            f"{v:.{precision}f}".lstrip("-")
+            if float(f"{v:.{precision}f}") == 0
+            else f"{v:.{precision}f}"
+        )
+
+    text = [(shown(x), shown(y)) for x, y in want]
+    kept = [j for j in range(len(text)) if j == 0 or text[j] != text[j - 1]]
+    assert len(got) == len(kept) and (precision != "0" or len(kept) < len(want))
+    assert np.abs(got - want[kept]).max() <= 0.5 * 10.0 ** -int(precision) + 1e-12
 
 
 # ----------------------------------------------------------------------------- spacing, tolerance
@@ -173,6 +185,104 @@ def test_tolerance_keeps_every_chord_within_e_of_the_curve(cli, tolerance):
     assert worst <= e * (1 + 1e-6)
     assert worst >= e / 8  # not absurdly dense either
     assert xy(table)[-1].tolist() == xy(table)[0].tolist()  # closed: ends at the first point
+
+
+def dense_curve(segments: np.ndarray, per_segment: int = 20001) -> np.ndarray:
+    return bezier_points(segments, np.linspace(0, 1, per_segment)).reshape(-1, 2)
+
+
+@pytest.mark.parametrize("name", ["hexagon.csv", "wave.txt", "spiral.tsv"])
+@pytest.mark.parametrize("tolerance", ["0.01", "1e-4", "1e-6"])
+def test_tolerance_holds_for_the_written_polyline_at_the_default_precision(cli, name, tolerance):
+    """Rounding included: the text is within E of the curve, both ways, with no repeats."""
+    import shapely
+
+    run = cli("sample", "--tolerance", tolerance, str(SAMPLES / name))
+    assert (run.code, run.err) == (0, [])
+    got = xy(rows(run.text))
+    ((segments, _),) = reference(name)
+    e = float(tolerance)
+    curve = shapely.LineString(dense_curve(segments))
+    written = shapely.LineString(got)
+    # every written point is the curve's, moved by rounding at most E / 10
+    assert shapely.distance(curve, shapely.points(got)).max() <= e / 10
+    # and the curve never strays more than E from the written polyline
+    assert shapely.distance(written, shapely.points(dense_curve(segments, 401))).max() <= e
+    assert not (got[1:] == got[:-1]).all(axis=1).any()
+
+
+@pytest.mark.parametrize("spacing", ["0.5", "0.001"])
+def test_spacing_rounds_within_a_thousandth_of_the_spacing(cli, spacing):
+    import shapely
+
+    run = cli("sample", "--spacing", spacing, str(SAMPLES / "wave.txt"))
+    got = xy(rows(run.text))
+    ((segments, _),) = reference("wave.txt")
+    curve = shapely.LineString(dense_curve(segments))
+    assert shapely.distance(curve, shapely.points(got)).max() <= float(spacing) / 1000
+
+
+FORMATS = ["csv", "json", "geojson", "wkt"]
+
+
+def polylines(text: str, fmt: str) -> list[np.ndarray]:
+    """Every written polyline (a Polygon's exterior ring) of a ``sample`` output."""
+    import shapely.wkt
+
+    if fmt == "csv":
+        table = rows(text)
+        names = [r.get("curve", "") for r in table]
+        return [xy([r for r, n in zip(table, names, strict=True) if n == k]) for k in set(names)]
+    if fmt == "json":
+        return [np.array(c["points"], float) for c in json.loads(text)]
+    if fmt == "geojson":
+        geometries = [f["geometry"] for f in json.loads(text)["features"]]
+        return [np.array(g["coordinates"][0] if g["type"] == "Polygon" else g["coordinates"],
+                         float) for g in geometries]  # fmt: skip
+    shapes = [shapely.wkt.loads(line) for line in text.splitlines()]
+    return [np.array(getattr(g, "exterior", g).coords) for g in shapes]
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+@pytest.mark.parametrize(
+    "options",
+    [["--per-segment", "2000"], ["--precision", "0"], ["--spacing", "1e-3", "--precision", "2"]],
+)
+def test_no_written_polyline_repeats_a_vertex(cli, fmt, options):
+    """Rounding makes neighbours equal here; each is written once, and rings stay closed."""
+    run = cli("sample", *options, "--format", fmt, str(SAMPLES / "several.csv"))
+    assert (run.code, run.err) == (0, [])
+    lines = polylines(run.text, fmt)
+    assert len(lines) == 2
+    for line in lines:
+        assert len(line) >= 3 and not (line[1:] == line[:-1]).all(axis=1).any()
+
+
+@pytest.mark.parametrize("fmt", ["geojson", "wkt"])
+def test_iceland_at_a_fine_tolerance_is_a_valid_polygon(cli, fmt):
+    """The report's case: the default precision used to print 3 decimals, making a bow tie."""
+    import shapely
+    import shapely.wkt
+
+    run = cli("sample", str(SAMPLES / "iceland.geojson"), "--tolerance", "1.09e-5", "--format", fmt)
+    assert (run.code, run.err) == (0, [])
+    if fmt == "wkt":
+        shapes = [shapely.wkt.loads(line) for line in run.text.splitlines()]
+    else:
+        shapes = [shapely.geometry.shape(f["geometry"]) for f in json.loads(run.text)["features"]]
+    assert shapes and all(shapely.is_valid(g) for g in shapes), [
+        shapely.is_valid_reason(g) for g in shapes
+    ]
+
+
+def test_a_precision_too_coarse_for_a_curve_is_one_line(cli, tmp_path):
+    target = tmp_path / "out.csv"
+    run = cli("sample", "--precision", "0", "-o", str(target), stdin="0,0\n0.2,0.1\n0.3,0\n")
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [
+        "cardinal: <stdin>:1: curve 'stdin': only 1 distinct point at 0 decimals; raise --precision"
+    ]
+    assert not target.exists()
 
 
 # ----------------------------------------------------------------------------- formats
