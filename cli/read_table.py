@@ -7,9 +7,13 @@ Decisions:
   wrong number of fields that lacks the delimiter but has another is reported
   as mixed delimiters.
 * A first row with a non-empty, non-numeric cell is a header (names are
-  case-insensitive).  x, y default to the columns named so, else to the first
-  columns numeric in the first data row, other than tx, ty, tension, bias,
-  curve.  ``--x``/``--y`` take a name or a 1-based number.
+  case-insensitive).  x, y default to the columns named so, else to the
+  columns with a usual geographic name (:data:`GEO_NAMES`: x from ``lon``,
+  ``lng``, ``long``, ``longitude`` or ``easting``, y from ``lat``,
+  ``latitude`` or ``northing``, whatever their order: a ``lat,lon`` file is not
+  read transposed), else to the first columns numeric in the first data row,
+  other than tx, ty, tension, bias, curve.  ``--x``/``--y`` take a name or a
+  1-based number.
 * ``#`` at the start of a line or after whitespace (outside quotes) comments
   out the rest of the line; blank lines are skipped; double-quoted fields
   (``""`` for a quote) never span lines.
@@ -33,6 +37,11 @@ _WS_FIELD = re.compile(r'"((?:[^"]|"")*)"|([^\s"]+)')
 DELIMS = (",", "\t", ";")
 DELIM_NAMES = {",": "','", "\t": "tab", ";": "';'", None: "spaces"}
 SPECIAL = ("tx", "ty", "tension", "bias", "curve")
+# header names of x and y besides "x" and "y", in order of preference
+GEO_NAMES = {
+    "x": ("lon", "lng", "long", "longitude", "easting"),
+    "y": ("lat", "latitude", "northing"),
+}
 
 Row = tuple[int, str]
 
@@ -141,8 +150,13 @@ def _columns(
     for role, value in (("x", options.x), ("y", options.y)):
         if value is not None:
             cols[role] = _pick(source, where, value, names, len(cells), role)
-        elif names and role in names:
-            cols[role] = names.index(role)
+    for role in ("x", "y"):
+        if role not in cols and names:
+            taken = set(cols.values())
+            known = [names.index(n) for n in (role, *GEO_NAMES[role]) if n in names]
+            known = [k for k in known if k not in taken]
+            if known:
+                cols[role] = known[0]
     free = [
         k
         for k, cell in enumerate(cells)

@@ -86,8 +86,39 @@ def test_csv_columns_by_name_and_number() -> None:
     expected = [[5.0, 0.0], [6.0, 2.0], [8.0, 1.0]]
     assert by_name.points.tolist() == expected
     assert by_number.points.tolist() == expected
-    # only --x: y is the first numeric column left
-    assert one(text, x="lon").points.tolist() == [[5.0, 7.0], [6.0, 8.0], [8.0, 9.0]]
+    # only --x: y is the column named lat, else the first numeric column left
+    assert one(text, x="lon").points.tolist() == expected
+    plain = "id,a,b\n7,0,5\n8,2,6\n9,1,8\n"
+    assert one(plain, x="b").points.tolist() == [[5.0, 7.0], [6.0, 8.0], [8.0, 9.0]]
+
+
+# (header, rows): each holds the points (lon, lat) = (5, 50), (6, 52), (8, 51)
+GEO_HEADERS = [
+    ("lat,lon", "50,5\n52,6\n51,8\n"),
+    ("LAT,LON", "50,5\n52,6\n51,8\n"),
+    ("lon,lat", "5,50\n6,52\n8,51\n"),
+    ("Latitude;Longitude", "50;5\n52;6\n51;8\n"),
+    ("lng\tlat", "5\t50\n6\t52\n8\t51\n"),
+    ("name,long,lat", "a,5,50\nb,6,52\nc,8,51\n"),
+    ("northing easting", "50 5\n52 6\n51 8\n"),
+    ("id,latitude,elevation,longitude", "1,50,100,5\n2,52,90,6\n3,51,80,8\n"),
+]
+
+
+@pytest.mark.parametrize(("header", "rows"), GEO_HEADERS)
+def test_csv_longitude_and_easting_are_x_whatever_the_order(header, rows) -> None:
+    assert one(f"{header}\n{rows}").points.tolist() == [[5, 50], [6, 52], [8, 51]]
+
+
+def test_csv_x_and_y_names_win_over_geographic_ones() -> None:
+    text = "lat,lon,x,y\n50,5,0,0\n52,6,1,2\n51,8,3,1\n"
+    assert one(text).points.tolist() == [[0, 0], [1, 2], [3, 1]]
+    # an explicit --y takes the longitude: x falls back to the first free numeric column
+    assert one("lat,lon\n50,5\n52,6\n51,8\n", y="lon").points.tolist() == [
+        [50, 5],
+        [52, 6],
+        [51, 8],
+    ]
 
 
 def test_csv_first_numeric_columns_skip_text_and_special_columns() -> None:
