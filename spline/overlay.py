@@ -44,7 +44,7 @@ SIZES = {
     "comb": 1 / 10,  # the longest comb tooth
     "line": 1 / 1000,  # stroke width of overlay lines
     "compare": 1 / 500,  # stroke width of the comparisons (the curves' default)
-    "dash": 1 / 100,  # the unit of comparison dash patterns
+    "dash": 1 / 200,  # the unit of comparison dash patterns: the longest period is E/14
     "text": 1 / 30,  # legend font size
 }
 

@@ -237,6 +237,25 @@ def test_compare_draws_each_setting_with_its_own_style_and_a_legend() -> None:
         assert x <= tx <= x + w and bottom < ty <= y + h  # under the curves, in the view
 
 
+# the README's table of comparison dashes, in units of E / 200
+README_DASHES = [(6, 3), (2, 2), (8, 3, 2, 3), (4, 4), (1, 3), (10, 4)]
+
+
+def test_compare_dashes_are_in_units_of_e_over_200_and_show_in_the_legend() -> None:
+    root = svg("--compare", "tension=0.5,1,1.5,2.5,3,3.5", stdin=WAVE)
+    extent = dense_extent(curve_segments(root))
+    legend = group(root, "legend")
+    keys = [g for g in legend.iter(SVG + "g") if g.get("class") == "legend-key"][1:]
+    for j, (pattern, key) in enumerate(zip(README_DASHES, keys, strict=True), start=1):
+        dashes = [float(v) for v in group(root, f"compare compare-{j}").attrib[
+            "stroke-dasharray"].split()]  # fmt: skip
+        np.testing.assert_allclose(dashes, np.array(pattern) * extent / 200, rtol=1e-3)
+        assert [float(v) for v in key.attrib["stroke-dasharray"].split()] == dashes
+        # the key line holds a whole period: every dash and gap of the pattern shows
+        (line,) = polylines(ds(key)[0])
+        assert np.hypot(*(line[1] - line[0])) >= sum(dashes), j
+
+
 def test_compare_bias_matches_path_with_that_bias() -> None:
     for bias in ("none", "manual", "natural"):
         root = svg("--compare", bias, stdin=WAVE)
