@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import sys
+
 import click
 
 from .inputs import InputError
@@ -15,8 +18,26 @@ class UsageProblem(Exception):
 
 
 def say(message: str) -> None:
-    """One line on stderr, prefixed with the program name."""
-    click.echo(f"cardinal: {' '.join(message.split())}", err=True)
+    """One line on stderr, prefixed with the program name (nothing when stderr is closed)."""
+    try:
+        click.echo(f"cardinal: {' '.join(message.split())}", err=True)
+    except BrokenPipeError:
+        pass
+
+
+def closed_pipe() -> int:
+    """The reader of our output went away (``| head``): stop quietly with exit 0.
+
+    A closed pipe is how a shell says "enough", not an error, so that
+    ``set -o pipefail`` recipes keep working.  Whatever is still buffered for
+    stdout goes to the null device, or Python would complain at exit.
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # no real stdout (a test runner): nothing is buffered
+        pass
+    return 0
 
 
 def report_failure(exc: BaseException) -> int:

@@ -15,14 +15,17 @@ from typing import Any
 
 import click
 
-from .options import curve_options, output_options
+from .options import PathText, curve_options, inputs_argument, output_option, output_options
 
+# every example runs from any folder: its points come from stdin
+SQUARE = "printf 'x,y\\n0,0\\n4,0\\n4,3\\n0,3\\n'"
 EXAMPLES = {
-    "svg": "cardinal svg samples/hexagon.csv -o hexagon.svg",
+    "svg": f"{SQUARE} | cardinal svg --closed -o square.svg",
     "path": "printf '0,0\\n1,1\\n2,0\\n' | cardinal path --tension 3",
-    "sample": "cardinal sample samples/hexagon.csv --per-segment 8 --format csv",
-    "check": "cardinal check samples/pentagram.json --format json --require simple",
+    "sample": f"{SQUARE} | cardinal sample --closed --tolerance 0.01 --format geojson",
+    "check": f"{SQUARE} | cardinal check --closed --require convex",
 }
+SHOW = "points, polygon, tangents, handles, apex, inflections, intersections, relaxed, comb"
 
 
 def _epilog(command: str) -> str:
@@ -37,6 +40,7 @@ def cardinal() -> None:
     Reads point lists (CSV, TSV, JSON, GeoJSON; files or - for stdin) and
     writes exact cubic Beziers as SVG or path data, sampled polylines, or a
     geometry report.  Input is y-up; SVG output negates y unless --y-down.
+    Higher tension means longer tangents (looser curves), the opposite of d3.
     """
 
 
@@ -45,25 +49,58 @@ def _command(name: str, short: str) -> Callable[[Callable[..., Any]], click.Comm
 
 
 @_command("svg", "Write an SVG document per input.")
-@click.argument("inputs", nargs=-1, metavar="[INPUT]...")
+@inputs_argument
 @curve_options
 @output_options
-@click.option("--out-dir", type=click.Path(file_okay=False), help="One SVG per input here.")
-@click.option("--stroke", default="black", show_default=True, help="Stroke colour.")
-@click.option("--fill", default="none", show_default=True, help="Fill colour.")
-@click.option("--stroke-width", default=None, help="Stroke width (default: 1/500 of the view).")
-@click.option("--width", default=None, help="Width attribute, e.g. 800 or 120mm.")
-@click.option("--height", default=None, help="Height attribute.")
+@click.option(
+    "--out-dir",
+    type=PathText("dir"),
+    metavar="DIR",
+    show_default="none: one input, written to -o; DIR is created when missing",
+    help="One SVG per input, named after its stem, in DIR.",
+)
+@click.option(
+    "--stroke", default="black", show_default=True, metavar="COLOUR", help="Stroke colour."
+)
+@click.option(
+    "--fill",
+    default="none",
+    show_default=True,
+    metavar="COLOUR",
+    help="Fill colour: a CSS name, #rgb, #rrggbb, #rrggbbaa, rgb(r, g, b), none.",
+)
+@click.option(
+    "--stroke-width",
+    default=None,
+    metavar="W",
+    show_default="1/500 of the drawing's larger side",
+    help="Stroke width, in the input's units.",
+)
+@click.option(
+    "--width",
+    default=None,
+    metavar="LENGTH",
+    show_default="800 on the larger side, the other in proportion",
+    help="Width attribute: a number with an optional unit (px, mm, cm, in, pt, pc, %).",
+)
+@click.option(
+    "--height",
+    default=None,
+    metavar="LENGTH",
+    show_default="in proportion to --width, else 800 on the larger side",
+    help="Height attribute.",
+)
 @click.option(
     "--show",
     default="",
+    show_default="none",
     metavar="LIST",
-    help="Overlays, comma-separated: any of points,polygon,tangents,handles,apex,"
-    "inflections,intersections,comb.",
+    help=f"Overlays, comma-separated: any of {SHOW}.",
 )
 @click.option(
     "--compare",
     default=None,
+    show_default="none",
     metavar="SETTING",
     help="Draw the points again with bias none, natural or manual, or tension=T1,T2,...",
 )
@@ -75,7 +112,7 @@ def svg(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 
 
 @_command("path", "Print path data (the d attribute), one line per curve.")
-@click.argument("inputs", nargs=-1, metavar="[INPUT]...")
+@inputs_argument
 @curve_options
 @output_options
 @click.pass_context
@@ -86,12 +123,28 @@ def path(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 
 
 @_command("sample", "Write sampled polylines.")
-@click.argument("inputs", nargs=-1, metavar="[INPUT]...")
+@inputs_argument
 @curve_options
 @output_options
-@click.option("--per-segment", type=click.IntRange(min=1, max=100_000), help="N per segment.")
-@click.option("--spacing", type=click.FloatRange(min=0, min_open=True), help="Arc length D.")
-@click.option("--tolerance", type=click.FloatRange(min=0, min_open=True), help="Max distance E.")
+@click.option(
+    "--per-segment",
+    type=click.IntRange(min=1, max=100_000),
+    metavar="N",
+    show_default="16, unless --spacing or --tolerance",
+    help="N points per segment.",
+)
+@click.option(
+    "--spacing",
+    type=click.FloatRange(min=0, min_open=True),
+    metavar="D",
+    help="Points every D of arc length.",
+)
+@click.option(
+    "--tolerance",
+    type=click.FloatRange(min=0, min_open=True),
+    metavar="E",
+    help="Adaptive: the written polyline within E of the curve.",
+)
 @click.option(
     "--format",
     "fmt",
@@ -102,6 +155,7 @@ def path(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 @click.option(
     "--columns",
     default="",
+    show_default="x,y only",
     metavar="LIST",
     help="Extra columns: any of segment,s,curvature (comma-separated).",
 )
@@ -113,14 +167,17 @@ def sample(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 
 
 @_command("check", "Report convexity, crossings, inflections, area, length.")
-@click.argument("inputs", nargs=-1, metavar="[INPUT]...")
+@inputs_argument
 @curve_options
-@click.option("-o", "--output", default="-", metavar="PATH", help="Output file (- is stdout).")
-@click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text")
+@output_option
+@click.option(
+    "--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True
+)
 @click.option(
     "--require",
     multiple=True,
     type=click.Choice(["convex", "simple", "contains-polygon"]),
+    show_default="nothing",
     help="Exit 1 when a curve lacks this property (repeatable).",
 )
 @click.pass_context
@@ -134,12 +191,16 @@ def _finish(
     ctx: click.Context, run: Callable[..., int], inputs: tuple[str, ...], opts: Any
 ) -> None:
     """The one boundary where failures become messages and exit codes."""
-    from .errors import report_failure
+    from .errors import closed_pipe, report_failure
+    from .options import resolve_bias
 
     sources = list(inputs) or ["-"]
     debug = opts.pop("debug")
     try:
+        resolve_bias(opts)
         code = run(sources, opts, quiet=opts.pop("quiet"))
+    except BrokenPipeError:
+        code = closed_pipe()
     except Exception as exc:  # noqa: BLE001 - the boundary: every failure is one line
         if debug:
             raise

@@ -1,4 +1,10 @@
-"""The options shared by the commands, with the library's words and defaults."""
+"""The options shared by the commands, with the library's words and defaults.
+
+Every default a user can get is stated in ``--help``.  Paths (inputs, ``-o``,
+``--out-dir``) are of type :class:`PathText`: shell completion offers file
+names, and the value reaches the command as typed, so that missing or
+unreadable files get the one-line messages of the readers and writers.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +12,7 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 import click
+from click.shell_completion import CompletionItem
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -22,6 +29,51 @@ def _stack(*decorators: Callable[[F], F]) -> Callable[[F], F]:
     return apply
 
 
+class PathText(click.types.StringParamType):
+    """A file (or, with ``kind="dir"``, a folder) name: completed by the shell, not checked.
+
+    A string type (whose base is the same in every click release we support),
+    not ``click.Path``: the readers and writers give missing, unreadable or
+    misplaced files their one-line messages.
+    """
+
+    name = "path"
+
+    def __init__(self, kind: str = "file") -> None:
+        self.kind = kind
+
+    def shell_complete(
+        self, ctx: click.Context, param: click.Parameter, incomplete: str
+    ) -> list[CompletionItem]:
+        # the shell completes names of this kind itself (click's bash, zsh and fish scripts)
+        return [CompletionItem(incomplete, type=self.kind)]
+
+
+def resolve_bias(opts: dict[str, Any]) -> None:
+    """``--bias-value`` implies ``--bias manual``; with another ``--bias`` it is a usage error.
+
+    The one exception is ``--compare manual``, which draws the comparison with
+    that bias value.  Fills in the defaults (natural, 0).
+    """
+    value, bias = opts.get("bias_value"), opts.get("bias")
+    if value is None:
+        opts["bias"], opts["bias_value"] = bias or "natural", 0.0
+    elif bias is None:
+        opts["bias"] = "manual"
+    elif bias != "manual" and (opts.get("compare") or "").strip() != "manual":
+        from .errors import UsageProblem
+
+        raise UsageProblem(
+            f"--bias-value {value:g} has no effect with --bias {bias}; "
+            "use --bias manual (or leave --bias out)"
+        )
+
+
+def inputs_argument(func: F) -> F:
+    """INPUT...: files, or ``-`` for stdin (the default)."""
+    return click.argument("inputs", nargs=-1, metavar="[INPUT]...", type=PathText())(func)
+
+
 curve_options = _stack(
     click.option(
         "--tangents",
@@ -33,36 +85,38 @@ curve_options = _stack(
     click.option(
         "--bias",
         type=click.Choice(BIASES),
-        default="natural",
-        show_default=True,
+        default=None,
+        show_default="natural; manual with --bias-value",
         help="Tangent magnitudes.",
     ),
     click.option(
         "--bias-value",
         type=click.FloatRange(-1, 1, min_open=True, max_open=True),
-        default=0.0,
-        show_default=True,
+        default=None,
+        show_default="0; a bias column wins",
         metavar="B",
-        help="b in (-1, 1) for --bias manual.",
+        help="b in (-1, 1) for --bias manual (implies it).",
     ),
     click.option(
         "--tension",
         type=click.FloatRange(min=0),
         default=None,
+        show_default="2 for natural, 1 for none and manual; a tension column wins",
         metavar="T",
-        help="t >= 0 (default 2 for natural, 1 otherwise; a tension column overrides).",
+        help="t >= 0; 0 is the control polygon.",
     ),
     click.option(
         "--closed/--open",
         default=None,
-        help="Override what the input says.",
+        show_default="what the input says",
+        help='Close the curve or leave it open (input: a Polygon, "closed", last point = first).',
     ),
     click.option(
         "--ends",
         type=click.Choice(["parabola", "paper"]),
         default="parabola",
         show_default=True,
-        help="End rule of open curves.",
+        help="End rule of open curves (paper: the end points only shape the end tangents).",
     ),
     click.option(
         "--keep-simple",
@@ -74,25 +128,55 @@ curve_options = _stack(
         type=click.Choice(["auto", "csv", "json", "geojson"]),
         default="auto",
         show_default=True,
+        help="auto: JSON when the input starts with [ or {, else a text table.",
     ),
-    click.option("--x", "x_column", metavar="COL", help="CSV column of x (name or number)."),
-    click.option("--y", "y_column", metavar="COL", help="CSV column of y (name or number)."),
+    click.option(
+        "--x",
+        "x_column",
+        metavar="COL",
+        show_default="x, else lon/lng/long/longitude/easting, else the first numeric column",
+        help="CSV column of x (name or 1-based number).",
+    ),
+    click.option(
+        "--y",
+        "y_column",
+        metavar="COL",
+        show_default="y, else lat/latitude/northing, else the next numeric column",
+        help="CSV column of y (name or 1-based number).",
+    ),
     click.option("-q", "--quiet", is_flag=True, help="No warnings or progress on stderr."),
     click.option("--debug", is_flag=True, hidden=True, help="Show tracebacks."),
 )
 
+
+def output_option(func: F) -> F:
+    """``-o/--output``: a file, replaced atomically, or ``-`` for stdout."""
+    return click.option(
+        "-o",
+        "--output",
+        default="-",
+        show_default="-, stdout",
+        metavar="PATH",
+        type=PathText(),
+        help="Output file, replaced whole once written.",
+    )(func)
+
+
 output_options = _stack(
-    click.option("-o", "--output", default="-", metavar="PATH", help="Output file (- is stdout)."),
+    output_option,
     click.option(
         "--precision",
         type=click.IntRange(0, 17),
         default=None,
+        show_default="the fewest whose rounding is within 1e-4 of the extent; sample: also within "
+        "a tenth of --tolerance, or --spacing/1000",
         metavar="P",
-        help="Decimals (default: within 1e-4 of the drawing's extent).",
+        help="Decimals in the output (0 to 17).",
     ),
     click.option(
         "--y-down/--y-up",
         default=False,
+        show_default="--y-up: svg and path write y negated; sample never negates",
         help="Input is already in SVG coordinates (y down).",
     ),
 )

@@ -82,6 +82,8 @@ def _write_special(path: str, target: Path, chunks: Iterable[bytes | bytearray])
         with open(target, "wb") as out:
             for chunk in chunks:
                 out.write(chunk)
+    except BrokenPipeError:
+        raise  # a FIFO's reader left, as on stdout: the boundary stops quietly
     except OSError as exc:
         raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
 
@@ -123,10 +125,14 @@ def safe_stem(source: str) -> str:
 
 
 def out_dir_targets(out_dir: str, sources: list[str], suffix: str) -> list[str]:
-    """One path per input inside ``out_dir``; two inputs with one stem are refused."""
+    """One path per input inside ``out_dir``; two inputs with one stem are refused.
+
+    A missing ``out_dir`` is created, parents too (as ``mkdir -p``), once the
+    names are known to be good; something else than a folder there is refused.
+    """
     folder = Path(out_dir)
-    if not folder.is_dir():
-        raise OutputError(f"{out_dir}: not a folder (create it first)")
+    if (folder.exists() or folder.is_symlink()) and not folder.is_dir():
+        raise OutputError(f"{out_dir}: not a folder")
     seen: dict[str, str] = {}
     targets = []
     root = folder.resolve()
@@ -142,4 +148,8 @@ def out_dir_targets(out_dir: str, sources: list[str], suffix: str) -> list[str]:
         if target.resolve().parent != root:
             raise OutputError(f"{source}: output name {stem!r} leaves {out_dir}")
         targets.append(str(target))
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{out_dir}: cannot create the folder: {exc.strerror}") from None
     return targets

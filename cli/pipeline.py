@@ -60,9 +60,16 @@ def shown(source: str) -> str:
     return "<stdin>" if source == "-" else source
 
 
-def read_bytes(source: str) -> bytes:
-    """The whole input, refusing inputs above the documented size limit."""
+def read_bytes(source: str, hint: bool = False) -> bytes:
+    """The whole input, refusing inputs above the documented size limit.
+
+    With ``hint``, a terminal on stdin gets one line saying what it waits for.
+    """
     if source == "-":
+        if hint and sys.stdin.isatty():
+            from .errors import say
+
+            say("reading points from stdin; Ctrl-D to end")
         data = sys.stdin.buffer.read()
         check_size(shown(source), len(data))
         return data
@@ -111,7 +118,7 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
 
 def curves_of(source: str, options: CurveOptions) -> list[Built]:
     """Every curve of one input, built; raises InputError for the first problem."""
-    data = read_bytes(source)
+    data = read_bytes(source, hint=options.warn)
     items = read_input(shown(source), data, options.read)
     return [build_curve(item, options) for item in items]
 

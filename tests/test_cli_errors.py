@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import SAMPLES, files_in, invoke
+from conftest import SAMPLES, files_in
 
 COMMANDS = ["path", "svg", "sample", "check"]
 CARDINAL = Path(sys.executable).parent / "cardinal"
@@ -418,6 +418,75 @@ def test_a_warning_names_each_curve(cli):
 # ----------------------------------------------------------------------------- help and version
 
 
+# every option whose default a user can get, and the words that state it
+DEFAULTS = {
+    "all": {
+        "--tangents": "catmull-rom",
+        "--bias": "natural",
+        "--bias-value": "0",
+        "--tension": "2 for natural, 1 for none and manual",
+        "--closed / --open": "what the input says",
+        "--ends": "parabola",
+        "--input-format": "auto",
+        "--x": "lon",
+        "--y": "lat",
+        "-o, --output": "stdout",
+    },
+    "svg": {
+        "--precision": "1e-4 of the extent",
+        "--y-down / --y-up": "--y-up",
+        "--out-dir": "created when missing",
+        "--stroke": "black",
+        "--fill": "none",
+        "--stroke-width": "1/500",
+        "--width": "800",
+        "--height": "800",
+        "--show": "none",
+        "--compare": "none",
+    },
+    "path": {"--precision": "1e-4 of the extent", "--y-down / --y-up": "--y-up"},
+    "sample": {
+        "--precision": "a tenth of --tolerance",
+        "--per-segment": "16",
+        "--format": "csv",
+        "--columns": "x,y only",
+    },
+    "check": {"--format": "text", "--require": "nothing"},
+}
+
+
+def help_entries(text: str) -> dict[str, str]:
+    """Option -> its help entry (the row and its continuation lines), whitespace folded."""
+    import re
+
+    entries: dict[str, list[str]] = {}
+    current = None
+    for line in text.split("Options:", 1)[1].split("Example:", 1)[0].splitlines():
+        row = re.match(r"  ((?:-[a-zA-Z], )?--[a-z-]+(?: / --[a-z-]+)?)\b", line)
+        if row:
+            current = row[1]
+            entries[current] = [line[row.end() :]]
+        elif current:
+            entries[current].append(line)
+    return {k: " ".join(" ".join(v).split()) for k, v in entries.items()}
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_states_every_default(cli, command):
+    entries = help_entries(cli(command, "--help").text)
+    for option, words in {**DEFAULTS["all"], **DEFAULTS[command]}.items():
+        entry = entries[option.strip()]
+        assert "default:" in entry and words in entry, (option, entry)
+
+
+def test_help_of_svg_lists_every_overlay(cli):
+    from cli.overlays import OVERLAYS
+
+    text = " ".join(cli("svg", "--help").text.split())
+    for name in OVERLAYS:
+        assert name in text.split("--show LIST", 1)[1].split("--compare", 1)[0], name
+
+
 @pytest.mark.parametrize("command", COMMANDS)
 def test_help_has_a_runnable_example(cli, command):
     run = cli(command, "--help")
@@ -450,16 +519,16 @@ def process(args: list[str], cwd: Path, stdin: bytes = b"") -> subprocess.Comple
 
 @needs_script
 def test_examples_of_the_help_run_in_a_shell(tmp_path):
-    from cli.main import EXAMPLES
-
-    (tmp_path / "samples").symlink_to(SAMPLES)
-    for command, example in EXAMPLES.items():
+    """Each command's --help example, as printed, from an empty folder: no sample needed."""
+    for command in ("svg", "path", "sample", "check"):
+        help_text = process([str(CARDINAL), command, "--help"], tmp_path).stdout.decode()
+        example = help_text.split("Example:\n", 1)[1].strip()
+        assert example.startswith("printf ") and "samples/" not in example, example
         done = process(["sh", "-c", example], tmp_path)
-        stderr = done.stderr.decode()
-        assert "Traceback" not in stderr and "Error" not in stderr, (command, stderr)
-        # check's example requires a property the pentagram lacks: exit 1 by design
-        assert done.returncode == (1 if "--require simple" in example else 0), (command, stderr)
-    assert (tmp_path / "hexagon.svg").read_bytes().startswith(b"<?xml")
+        assert (done.returncode, done.stderr) == (0, b""), (command, done.stderr)
+        assert done.stdout or command == "svg"
+    assert files_in(tmp_path) == ["square.svg"]
+    assert (tmp_path / "square.svg").read_bytes().startswith(b"<?xml")
 
 
 @needs_script
@@ -477,13 +546,54 @@ def test_a_real_process_bad_input_one_line_and_no_traceback(tmp_path):
     )
 
 
+def many_curves(count: int = 300, points: int = 40) -> bytes:
+    """``count`` closed wavy curves in one CSV (a ``curve`` column): every output is large."""
+    import numpy as np
+
+    a = np.arange(points) * (2 * np.pi / points)
+    rows = [
+        f"c{j},{10 * j + (3 + 0.3 * np.sin(5 * t)) * np.cos(t):.6f},{3 * np.sin(t):.6f}"
+        for j in range(count)
+        for t in a
+    ]
+    return ("curve,x,y\n" + "\n".join(rows) + "\n").encode()
+
+
+PIPED = [
+    ["path"],
+    ["svg"],
+    ["sample"],
+    ["sample", "--format", "json"],
+    ["sample", "--format", "geojson"],
+    ["sample", "--format", "wkt"],
+    ["check"],
+    ["check", "--format", "json"],
+]
+
+
 @needs_script
-def test_a_closed_pipe_is_not_a_traceback(tmp_path):
-    done = process(["sh", "-c", f"{CARDINAL} sample - --per-segment 20000 | head -c 10"], tmp_path,
-                   stdin=(SAMPLES / "spiral.tsv").read_bytes())  # fmt: skip
-    whole = invoke(["sample", "-", "--per-segment", "20000"], (SAMPLES / "spiral.tsv").read_bytes())
-    assert len(whole.out) > 1 << 20 and done.stdout == whole.out[:10]  # the pipe did close early
-    assert b"Traceback" not in done.stderr and len(done.stderr.splitlines()) <= 1
+@pytest.mark.parametrize("args", PIPED, ids=" ".join)
+def test_a_closed_pipe_stops_quietly_with_exit_0(tmp_path, args):
+    """``cardinal ... | head -c 10`` under ``set -o pipefail``: no message, the pipeline is 0."""
+    (tmp_path / "many.csv").write_bytes(many_curves())
+    script = f"set -o pipefail; {CARDINAL} {' '.join(args)} many.csv | head -c 10"
+    done = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True, timeout=120)
+    assert (done.returncode, done.stderr) == (0, b""), done.stderr
+    assert len(done.stdout) == 10
+    # the output is far larger than a pipe's buffer: the write did meet the closed pipe
+    full = subprocess.run([str(CARDINAL), *args, "many.csv"], cwd=tmp_path, capture_output=True)
+    assert full.returncode == 0 and len(full.stdout) > 1 << 17  # 128 KiB: two pipe buffers
+    assert full.stdout.startswith(done.stdout)
+
+
+@needs_script
+def test_a_closed_fifo_named_by_o_stops_quietly_too(tmp_path):
+    (tmp_path / "many.csv").write_bytes(many_curves())
+    os.mkfifo(tmp_path / "fifo")
+    script = f"head -c 5 fifo > head.txt & {CARDINAL} sample many.csv -o fifo; echo $? > rc; wait"
+    done = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True, timeout=120)
+    assert done.stderr == b"" and (tmp_path / "rc").read_text() == "0\n"
+    assert (tmp_path / "head.txt").read_bytes() == b"curve"  # several curves: a curve column
 
 
 @pytest.mark.parametrize(
@@ -522,6 +632,34 @@ def test_a_failed_write_leaves_the_old_file_and_no_partial_file(cli, tmp_path, m
     assert files_in(tmp_path) == ["out.txt"] and target.read_text() == "old"
 
 
+def on_a_terminal(args: list[str], cwd: Path, typed: bytes) -> tuple[int, bytes, bytes]:
+    """Run ``args`` with a pseudo-terminal on stdin, type ``typed`` and Ctrl-D."""
+    import pty
+
+    primary, secondary = pty.openpty()
+    proc = subprocess.Popen(
+        args, stdin=secondary, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd
+    )
+    os.close(secondary)
+    os.write(primary, typed + b"\x04")  # Ctrl-D at the start of a line: end of input
+    out, err = proc.communicate(timeout=60)
+    os.close(primary)
+    return proc.returncode, out, err
+
+
+@needs_script
+def test_a_terminal_on_stdin_gets_a_hint(tmp_path):
+    """With no input and a terminal on stdin, one line says what the command waits for."""
+    code, out, err = on_a_terminal([str(CARDINAL), "path"], tmp_path, b"0,0\n1,1\n2,0\n")
+    assert code == 0 and out.startswith(b"M0,0")
+    assert err == b"cardinal: reading points from stdin; Ctrl-D to end\n"
+    # not with -q, and never when stdin is a pipe
+    code, out, err = on_a_terminal([str(CARDINAL), "path", "-q"], tmp_path, b"0,0\n1,1\n")
+    assert (code, err) == (0, b"") and out.startswith(b"M0,0")
+    piped = process([str(CARDINAL), "path"], tmp_path, stdin=b"0,0\n1,1\n")
+    assert (piped.returncode, piped.stderr) == (0, b"")
+
+
 @needs_script
 def test_shell_completion(tmp_path):
     env = {"_CARDINAL_COMPLETE": "bash_source"}
@@ -530,3 +668,62 @@ def test_shell_completion(tmp_path):
     env = {"_CARDINAL_COMPLETE": "bash_complete", "COMP_WORDS": "cardinal sa", "COMP_CWORD": "1"}
     done = subprocess.run([str(CARDINAL)], env={**os.environ, **env}, capture_output=True)
     assert done.stdout.decode().split() == ["plain,sample"]
+
+
+@needs_script
+@pytest.mark.parametrize(
+    ("words", "kind"),
+    [
+        ("cardinal path sam", "file"),
+        ("cardinal sample a.csv sam", "file"),
+        ("cardinal svg -o fig", "file"),
+        ("cardinal check --output rep", "file"),
+        ("cardinal svg a.csv --out-dir fig", "dir"),
+    ],
+)
+def test_shell_completion_offers_file_names_for_paths(tmp_path, words, kind):
+    """click's protocol: ``file`` (or ``dir``) tells the shell to complete names itself."""
+    for shell in ("bash", "zsh"):
+        env = {
+            "_CARDINAL_COMPLETE": f"{shell}_complete",
+            "COMP_WORDS": words,
+            "COMP_CWORD": str(len(words.split()) - 1),
+        }
+        done = subprocess.run(
+            [str(CARDINAL)], env={**os.environ, **env}, capture_output=True, cwd=tmp_path
+        )
+        lines = done.stdout.decode().split("\n" if shell == "zsh" else None)
+        word = words.split()[-1]
+        assert lines[:2] == ([kind, word] if shell == "zsh" else [f"{kind},{word}"]), lines
+
+
+# ----------------------------------------------------------------------------- options
+
+
+def test_bias_value_alone_implies_manual(cli):
+    source = str(SAMPLES / "hexagon.csv")
+    implied = cli("path", source, "--bias-value", "0.5")
+    manual = cli("path", source, "--bias", "manual", "--bias-value", "0.5")
+    assert (implied.code, implied.err) == (0, []) and implied.out == manual.out
+    assert implied.out != cli("path", source).out != cli("path", source, "--bias", "manual").out
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("bias", ["natural", "none"])
+def test_bias_value_with_another_bias_is_a_usage_error(cli, tmp_path, command, bias):
+    extra = ["--out-dir", str(tmp_path)] if command == "svg" else ["-o", str(tmp_path / "o")]
+    run = cli(command, str(SAMPLES / "hexagon.csv"), "--bias", bias, "--bias-value", "0.5", *extra)
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [
+        f"cardinal: --bias-value 0.5 has no effect with --bias {bias}; "
+        "use --bias manual (or leave --bias out)"
+    ]
+    assert files_in(tmp_path) == []
+
+
+def test_bias_value_reaches_a_manual_comparison(cli):
+    """``--compare manual`` draws with ``--bias-value``: there it does take effect."""
+    source = str(SAMPLES / "hexagon.csv")
+    half = cli("svg", source, "--bias-value", "0.5", "--bias", "natural", "--compare", "manual")
+    zero = cli("svg", source, "--compare", "manual")
+    assert (half.code, half.err) == (0, []) and half.out != zero.out

@@ -354,9 +354,24 @@ def test_several_inputs_need_out_dir_and_out_dir_excludes_output(cli, tmp_path):
     both = cli("svg", a, "--out-dir", str(tmp_path), "-o", str(tmp_path / "x.svg"))
     assert both.err == ["cardinal: use either -o/--output or --out-dir, not both"]
     assert both.code == 2 and files_in(tmp_path) == []
-    missing = cli("svg", a, "--out-dir", str(tmp_path / "nowhere"))
-    assert missing.code == 2
-    assert missing.err == [f"cardinal: {tmp_path / 'nowhere'}: not a folder (create it first)"]
+
+
+def test_out_dir_is_created_when_missing_and_a_file_there_is_one_line(cli, tmp_path):
+    a, b = str(SAMPLES / "hexagon.csv"), str(SAMPLES / "wave.txt")
+    deep = tmp_path / "figures" / "svg"  # parents too, as mkdir -p
+    run = cli("svg", a, b, "--out-dir", str(deep))
+    assert (run.code, run.out, run.err) == (0, b"", [])
+    assert files_in(deep) == ["hexagon.svg", "wave.svg"]
+    (tmp_path / "file").write_text("not a folder")
+    for where in (tmp_path / "file", tmp_path / "file" / "below"):
+        bad = cli("svg", a, "--out-dir", str(where))
+        assert (bad.code, bad.out) == (2, b"")
+        assert len(bad.err) == 1 and bad.err[0].startswith(f"cardinal: {where}: "), bad.err
+    assert bad.err[0].endswith("cannot create the folder: Not a directory")
+    assert cli("svg", a, "--out-dir", str(tmp_path / "file")).err == [
+        f"cardinal: {tmp_path / 'file'}: not a folder"
+    ]
+    assert files_in(tmp_path) == ["figures", "file"]
 
 
 def test_feature_names_become_titles_and_ids(cli):
