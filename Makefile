@@ -2,29 +2,40 @@
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
+# every install takes the exact versions of constraints.txt, the build backend
+# included (no build isolation: setuptools comes from the same file)
+PIP := $(PY) -m pip install -q -c constraints.txt
+RUNTIME := $(VENV)/.runtime
 STAMP := $(VENV)/.installed
+CARDINAL := $(VENV)/bin/cardinal
 
 .DEFAULT_GOAL := help
-.PHONY: help setup rsvg test lint demo figures bench fuzz clean
+.PHONY: help setup rsvg test test-oldest lint demo figures bench fuzz clean
 
 help: ## list the targets
-	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-11s %s\n", $$1, $$2}'
 
-$(STAMP): pyproject.toml
+# the command and its runtime dependencies only (what `make demo` needs)
+$(RUNTIME): pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]'
+	$(PIP) pip setuptools
+	$(PIP) --no-build-isolation -e .
+	touch $@
+
+# the test extra on top: pytest, hypothesis, ruff, mypy, and the peers
+$(STAMP): $(RUNTIME)
+	$(PIP) --no-build-isolation -e '.[test]'
 	touch $@
 
 # bytecode for the project's own modules: the editable install does not compile
 # them, and without it (or with PYTHONDONTWRITEBYTECODE set) every run of
 # `cardinal` compiles them again, about 50 ms of its start-up
 PYC := $(VENV)/.compiled
-$(PYC): $(STAMP) $(wildcard spline/*.py cli/*.py)
+$(PYC): $(RUNTIME) $(wildcard spline/*.py cli/*.py)
 	$(PY) -m compileall -q spline cli
 	touch $@
 
-setup: $(STAMP) $(PYC) ## create .venv, install the project with its test extra, compile it
+setup: $(STAMP) $(PYC) ## create .venv with the pinned toolchain (constraints.txt), compile it
 
 rsvg: ## install rsvg-convert (Debian librsvg2-bin) when missing
 	@command -v rsvg-convert >/dev/null 2>&1 || { \
@@ -39,20 +50,28 @@ lint: $(STAMP) ## ruff and mypy
 test: $(STAMP) $(PYC) rsvg lint ## run ruff, mypy and the test suite (what CI runs)
 	$(PY) -m pytest
 
+# the lower bounds of pyproject.toml's dependencies, in a venv of their own
+OLDEST := numpy==1.24.0 click==8.2.0 svgwrite==1.4 shapely==2.0.0 scipy==1.11.4 \
+  pytest==9.2.0 hypothesis==6.177.1 splines==0.3.3
+test-oldest: ## the test suite on the oldest runtime dependencies pyproject.toml allows
+	test -x .venv-oldest/bin/python || $(PYTHON) -m venv .venv-oldest
+	.venv-oldest/bin/python -m pip install -q $(OLDEST)
+	.venv-oldest/bin/python -m pip install -q --no-deps -e .
+	.venv-oldest/bin/python -m pytest -p no:cacheprovider
+
+# the batch pattern of the README: one process for every sample that changed
+# ($? is the prerequisites newer than the stamp; all of them when the code
+# changed), and one report for them all
 SAMPLES := $(sort $(wildcard $(addprefix samples/*.,csv tsv txt json geojson)))
-DEMO := $(patsubst samples/%,build/%.svg,$(SAMPLES)) $(patsubst samples/%,build/%.check.txt,$(SAMPLES))
-CARDINAL := $(VENV)/bin/cardinal
+demo: build/demo/.stamp build/demo/check.txt ## render every sample into build/demo/ (runtime dependencies only)
+	@echo "rendered $(words $(SAMPLES)) samples: build/demo/*.svg and build/demo/check.txt"
 
-demo: $(DEMO) ## render every sample into build/ (SVG and check report)
-	@echo "rendered $(words $(SAMPLES)) samples: build/*.svg and build/*.check.txt"
+build/demo/.stamp: $(SAMPLES) $(PYC)
+	$(CARDINAL) svg -q $(if $(filter $(PYC),$?),$(SAMPLES),$(filter samples/%,$?)) --out-dir build/demo
+	touch $@
 
-build/%.svg: samples/% $(PYC)
-	@mkdir -p build
-	$(CARDINAL) svg $< -o $@
-
-build/%.check.txt: samples/% $(PYC)
-	@mkdir -p build
-	$(CARDINAL) check $< -o $@
+build/demo/check.txt: $(SAMPLES) $(PYC)
+	$(CARDINAL) check -q $(SAMPLES) -o $@
 
 FIGURE_INPUTS := tests/figures.py $(SAMPLES) $(wildcard cli/*.py spline/*.py)
 figures: build/figures/.stamp ## regenerate the README's figures into build/figures/ (incremental)
@@ -62,7 +81,7 @@ build/figures/.stamp: $(FIGURE_INPUTS) $(PYC)
 	$(PY) tests/figures.py build/figures
 	touch $@
 
-bench: $(PYC) ## benchmark against d3-shape, numpy, scipy, splines (build/bench/results.md); BENCH=--quick: 1 min
+bench: $(STAMP) $(PYC) ## benchmark against d3-shape, numpy, scipy, splines (build/bench/results.md); BENCH=--quick: 1 min
 	$(PY) tests/bench/run.py $(BENCH)
 
 FUZZ_TIME ?= 120
