@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 CARDINAL := $(VENV)/bin/cardinal
 
 .DEFAULT_GOAL := help
-.PHONY: help setup rsvg test test-oldest lint demo figures bench fuzz clean
+.PHONY: help setup tools test test-oldest lint demo figures bench fuzz clean
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-11s %s\n", $$1, $$2}'
@@ -37,17 +37,21 @@ $(PYC): $(RUNTIME) $(wildcard spline/*.py cli/*.py)
 
 setup: $(STAMP) $(PYC) ## create .venv with the pinned toolchain (constraints.txt), compile it
 
-rsvg: ## install rsvg-convert (Debian librsvg2-bin) when missing
-	@command -v rsvg-convert >/dev/null 2>&1 || { \
-	  echo "installing librsvg2-bin"; \
-	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq librsvg2-bin >/dev/null) \
-	  || echo "warning: could not install librsvg2-bin; render tests will be skipped"; }
+# Debian packages the tests use: rsvg-convert (rendering), jq and ogr2ogr (the README's recipes)
+TOOLS := rsvg-convert:librsvg2-bin jq:jq ogr2ogr:gdal-bin
+tools: ## install rsvg-convert, jq and ogr2ogr from Debian when missing (the tests use them)
+	@missing="$(foreach t,$(TOOLS),$$(command -v $(word 1,$(subst :, ,$(t))) >/dev/null 2>&1 || echo $(word 2,$(subst :, ,$(t)))))"; \
+	if [ -n "$$(echo $$missing)" ]; then \
+	  echo "installing $$(echo $$missing)"; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null) \
+	  || echo "warning: could not install $$(echo $$missing); the tests that need them will be skipped"; \
+	fi
 
 lint: $(STAMP) ## ruff and mypy
 	$(VENV)/bin/ruff check spline cli tests
 	$(VENV)/bin/mypy spline cli
 
-test: $(STAMP) $(PYC) rsvg lint ## run ruff, mypy and the test suite (what CI runs)
+test: $(STAMP) $(PYC) tools lint ## run ruff, mypy and the test suite (what CI runs)
 	$(PY) -m pytest
 
 # the lower bounds of pyproject.toml's dependencies, in a venv of their own

@@ -48,6 +48,14 @@ INPUTS = {
 # figures drawn by ``cardinal svg`` alone (its overlays): name -> arguments (without -o)
 GREECE = str(REPO / "samples" / "greece.json")
 DIRECT = {
+    "natural-vs-catmull-rom": [
+        "svg",
+        str(REPO / "samples" / "glyph-S.csv"),
+        "--compare",
+        "none",
+        "--show",
+        "points",
+    ],  # fmt: skip
     "overlays": ["svg", str(REPO / "samples" / "glyph-B.csv"), "--show", "points,comb"],
     "coast-before": ["svg", GREECE, "--show", "intersections"],
     "coast-after": ["svg", GREECE, "--keep-simple", "--show", "relaxed,intersections"],
