@@ -17,6 +17,8 @@ Decisions shared by every format:
 * Names: the input's, else the file stem (``<stdin>`` -> ``stdin``), numbered
   ``stem-1, stem-2, ...`` when several curves are unnamed; holes are
   ``<polygon>-hole-1, ...``; clashes get ``-2``, ``-3``, ... appended.
+* ``--x``/``--y`` name CSV columns: given with a JSON or GeoJSON input they
+  could not take effect, and the input is refused.
 * Errors are :class:`InputError`, one line naming the file and the place.
 """
 
@@ -158,6 +160,9 @@ def read_input(source: str, data: bytes, options: ReadOptions) -> list[InputCurv
     else:
         from . import read_geojson, read_json
 
+        if options.x is not None or options.y is not None:
+            flag = "--x" if options.x is not None else "--y"
+            raise InputError(source, None, f"{flag} names a CSV column; this input is JSON")
         doc = read_json.parse(source, data, text, fast=fmt == "json")
         geo = fmt == "geojson" or (
             options.input_format == "auto" and read_geojson.is_geojson(doc.value)

@@ -192,12 +192,13 @@ def _finish(
 ) -> None:
     """The one boundary where failures become messages and exit codes."""
     from .errors import closed_pipe, report_failure
-    from .options import resolve_bias
+    from .options import refuse_idle_ends, resolve_bias
 
     sources = list(inputs) or ["-"]
     debug = opts.pop("debug")
     try:
         resolve_bias(opts)
+        refuse_idle_ends(opts)
         code = run(sources, opts, quiet=opts.pop("quiet"))
     except BrokenPipeError:
         code = closed_pipe()

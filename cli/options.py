@@ -69,6 +69,14 @@ def resolve_bias(opts: dict[str, Any]) -> None:
         )
 
 
+def refuse_idle_ends(opts: dict[str, Any]) -> None:
+    """``--ends paper`` with ``--closed``: closed curves have no ends, the option is idle."""
+    if opts.get("closed") is True and opts.get("ends") == "paper":
+        from .errors import UsageProblem
+
+        raise UsageProblem("--ends paper has no effect with --closed (closed curves have no ends)")
+
+
 def inputs_argument(func: F) -> F:
     """INPUT...: files, or ``-`` for stdin (the default)."""
     return click.argument("inputs", nargs=-1, metavar="[INPUT]...", type=PathText())(func)

@@ -38,10 +38,15 @@ def write_atomic(path: str, chunks: Iterable[bytes | bytearray]) -> None:
     A symlink is followed (its target is replaced); a FIFO or a device such as
     ``/dev/null`` is written directly, since renaming over it would replace it.
     """
-    target = Path(os.path.realpath(path))
-    if target.exists() and not stat.S_ISREG(target.stat().st_mode):
-        _write_special(path, target, chunks)
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        mode = None
+    if mode is not None and not stat.S_ISREG(mode):
+        # opened by its own name: /dev/stdout on a pipe resolves to no file at all
+        _write_special(path, Path(path), chunks)
         return
+    target = Path(os.path.realpath(path))
     folder = target.parent if str(target.parent) else Path(".")
     try:
         fd, tmp = _partial(folder, target.name)

@@ -587,6 +587,20 @@ def test_a_closed_pipe_stops_quietly_with_exit_0(tmp_path, args):
 
 
 @needs_script
+def test_o_dev_stdout_on_a_pipe_writes_to_the_pipe(tmp_path):
+    """/dev/stdout on a pipe resolves to no file: it is opened by its own name."""
+    (tmp_path / "many.csv").write_bytes(many_curves())
+    script = f"set -o pipefail; {CARDINAL} path many.csv -o /dev/stdout | cat > out.txt"
+    done = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True, timeout=120)
+    assert (done.returncode, done.stderr) == (0, b"")
+    full = subprocess.run([str(CARDINAL), "path", "many.csv"], cwd=tmp_path, capture_output=True)
+    assert (tmp_path / "out.txt").read_bytes() == full.stdout
+    script = f"set -o pipefail; {CARDINAL} sample many.csv -o /dev/stdout | head -c 5"
+    done = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True, timeout=120)
+    assert (done.returncode, done.stderr, done.stdout) == (0, b"", b"curve")
+
+
+@needs_script
 def test_a_closed_fifo_named_by_o_stops_quietly_too(tmp_path):
     (tmp_path / "many.csv").write_bytes(many_curves())
     os.mkfifo(tmp_path / "fifo")
@@ -719,6 +733,27 @@ def test_bias_value_with_another_bias_is_a_usage_error(cli, tmp_path, command, b
         "use --bias manual (or leave --bias out)"
     ]
     assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("flag", ["--x", "--y"])
+@pytest.mark.parametrize("name", ["pentagram.json", "iceland.geojson"])
+def test_x_or_y_with_a_json_input_is_refused(cli, flag, name):
+    """They name CSV columns: with JSON they could not take effect."""
+    source = str(SAMPLES / name)
+    run = cli("path", source, flag, "2")
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [f"cardinal: {source}: {flag} names a CSV column; this input is JSON"]
+    assert cli("path", str(SAMPLES / "hexagon.csv"), flag, "2").code == 0
+
+
+def test_paper_ends_with_closed_is_a_usage_error(cli):
+    source = str(SAMPLES / "spiral.tsv")
+    run = cli("path", source, "--closed", "--ends", "paper")
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [
+        "cardinal: --ends paper has no effect with --closed (closed curves have no ends)"
+    ]
+    assert cli("path", source, "--open", "--ends", "paper").code == 0
 
 
 def test_bias_value_reaches_a_manual_comparison(cli):
