@@ -127,8 +127,9 @@ def repeated_rows(xy: ArrayLike, precision: int) -> Mask:
     out = np.zeros(len(v), dtype=bool)
     if len(v) < 2:
         return out
-    # only rows closer than a unit of the last decimal can print the same
-    step = 10.0**-precision
+    # only rows closer than a unit of the last decimal can print the same (a margin for
+    # 10^-P itself and the differences being rounded)
+    step = 10.0**-precision * (1 + 1e-9)
     gap = np.abs(v[1:] - v[:-1])
     near = np.flatnonzero((gap[:, 0] <= step) & (gap[:, 1] <= step))
     if len(near):

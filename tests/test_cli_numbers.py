@@ -328,3 +328,53 @@ def test_formatter_refuses_bad_settings():
         Formatter([1, 2, 3], [b",", b""])
     with pytest.raises(ValueError, match="columns"):
         Formatter(2, [b",", b""]).text([[1.0, 2.0, 3.0]])
+
+
+# ----------------------------------------------------------------------------- repeated rows
+
+near_values = st.builds(
+    lambda base, k, p: (base, base + k * 10.0**-p / 4, p),
+    st.floats(-1e6, 1e6, allow_nan=False),
+    st.integers(-6, 6),
+    st.integers(0, 9),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(near_values)
+def test_equal_text_is_decided_as_the_decimal_text_is(case):
+    a, b, p = case
+    got = numbers.equal_text([a, a + 0.0], [b, a], p).tolist()
+    assert got == [decimal_text(a, p) == decimal_text(b, p), True]
+
+
+def test_equal_text_at_ties_and_signs():
+    # 0.125 -> 0.12 (half to even), 0.135 is above its tie in binary -> 0.14; -0.004 -> 0
+    assert numbers.equal_text([0.125, 0.135, -0.004, 0.5], [0.12, 0.13, 0.0, -0.5], 2).tolist() == [
+        True,
+        False,
+        True,
+        False,
+    ]
+    assert numbers.equal_text([0.5], [-0.5], 0).tolist() == [True]  # "0" and "-0" -> "0"
+    assert numbers.equal_text([2.0**60], [2.0**60 + 2.0**8], 3).tolist() == [False]
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(st.tuples(st.integers(-30, 30), st.integers(-30, 30)), min_size=1, max_size=40),
+    st.integers(0, 3),
+)
+def test_repeated_rows_are_the_rows_whose_text_repeats(steps, p):
+    xy = np.cumsum(np.array(steps, dtype=float) * 10.0**-p / 7, axis=0) + 0.123
+    text = [(decimal_text(x, p), decimal_text(y, p)) for x, y in xy]
+    want = [j > 0 and text[j] == text[j - 1] for j in range(len(text))]
+    assert numbers.repeated_rows(xy, p).tolist() == want
+
+
+def test_rounding_precision_bounds_the_move_of_a_point():
+    for bound in (1.0, 0.3, 1e-3, 7.07e-5, 1e-9, 1e-16):
+        p = numbers.rounding_precision(bound)
+        assert p is not None and 0.5 * 2**0.5 * 10.0**-p <= bound
+        assert p == 0 or 0.5 * 2**0.5 * 10.0 ** -(p - 1) > bound  # the fewest
+    assert numbers.rounding_precision(1e-18) is None
