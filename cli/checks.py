@@ -101,7 +101,7 @@ def _text(c: Checked) -> str:
     bends, stops = r.located
     lines = [
         f"{c.name} ({c.source}): {'closed' if r.closed else 'open'}, "
-        f"{r.points} points, {r.segments} segments",
+        f"{r.points} points, {r.segments} segment{'' if r.segments == 1 else 's'}",
         f"  convex              {_yes(r.convex)}",
         f"  simple              {_yes(r.simple)}",
         f"  contains polygon    {_yes(r.contains_polygon)}",

@@ -132,6 +132,8 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     from .render import svg_bytes, svg_options
 
     out_dir = opts["out_dir"]
+    if out_dir is not None and not out_dir.strip():
+        raise UsageProblem("--out-dir: an empty folder name (use . for this folder)")
     if out_dir is None and len(sources) > 1:
         raise UsageProblem("several inputs need --out-dir DIR (one SVG per input)")
     if out_dir is not None and opts["output"] != "-":
@@ -151,10 +153,13 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
 
 def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal sample``: sampled polylines."""
-    from .samples import sample_chunks, sampling_of
+    from .samples import coarse_rounding, sample_chunks, sampling_of
 
     refuse_overwriting_inputs(opts["output"], sources)
     how = sampling_of(opts)
+    warning = coarse_rounding(opts, how)
+    if warning and not quiet:
+        say(warning)
     good, errors = _gather(sources, opts, quiet)
     if errors:
         return _fail(errors)

@@ -191,7 +191,7 @@ def _finish(
     ctx: click.Context, run: Callable[..., int], inputs: tuple[str, ...], opts: Any
 ) -> None:
     """The one boundary where failures become messages and exit codes."""
-    from .errors import closed_pipe, report_failure
+    from .errors import UsageProblem, closed_pipe, report_failure
     from .options import refuse_idle_ends, resolve_bias
 
     sources = list(inputs) or ["-"]
@@ -199,6 +199,8 @@ def _finish(
     try:
         resolve_bias(opts)
         refuse_idle_ends(opts)
+        if sources.count("-") > 1:
+            raise UsageProblem("stdin (-) can be read only once; name it once")
         code = run(sources, opts, quiet=opts.pop("quiet"))
     except BrokenPipeError:
         code = closed_pipe()

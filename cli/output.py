@@ -37,6 +37,7 @@ def write_atomic(path: str, chunks: Iterable[bytes | bytearray]) -> None:
 
     A symlink is followed (its target is replaced); a FIFO or a device such as
     ``/dev/null`` is written directly, since renaming over it would replace it.
+    A replaced file keeps its permission bits; a new one gets ``0666 & ~umask``.
     """
     try:
         mode = os.stat(path).st_mode
@@ -47,6 +48,11 @@ def write_atomic(path: str, chunks: Iterable[bytes | bytearray]) -> None:
         _write_special(path, Path(path), chunks)
         return
     target = Path(os.path.realpath(path))
+    # a file that is there keeps its permissions, and one we may not write is not replaced
+    # (as a shell's > would refuse it; renaming over it would not ask)
+    mode = 0o666 & ~_umask() if mode is None else stat.S_IMODE(mode) & 0o777
+    if target.exists() and not os.access(target, os.W_OK):
+        raise OutputError(f"{path}: cannot write: Permission denied")
     folder = target.parent if str(target.parent) else Path(".")
     try:
         fd, tmp = _partial(folder, target.name)
@@ -56,7 +62,7 @@ def write_atomic(path: str, chunks: Iterable[bytes | bytearray]) -> None:
         with os.fdopen(fd, "wb") as out:
             for chunk in chunks:
                 out.write(chunk)
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, mode)
         os.replace(tmp, target)
     except BaseException as exc:
         try:

@@ -12,8 +12,9 @@ Decisions:
   ``lng``, ``long``, ``longitude`` or ``easting``, y from ``lat``,
   ``latitude`` or ``northing``, whatever their order: a ``lat,lon`` file is not
   read transposed), else to the first columns numeric in the first data row,
-  other than tx, ty, tension, bias, curve.  ``--x``/``--y`` take a name or a
-  1-based number.
+  other than tx, ty, tension, bias, curve.  A pair wins over single names
+  (``lat,lon,x`` is read as lon, lat), and a name used that two columns carry
+  is refused.  ``--x``/``--y`` take a name or a 1-based number.
 * ``#`` at the start of a line or after whitespace (outside quotes) comments
   out the rest of the line; blank lines are skipped; double-quoted fields
   (``""`` for a quote) never span lines.
@@ -150,13 +151,19 @@ def _columns(
     for role, value in (("x", options.x), ("y", options.y)):
         if value is not None:
             cols[role] = _pick(source, where, value, names, len(cells), role)
+    if names and "x" not in cols and "y" not in cols:
+        # a named pair first: x with y, else a longitude with a latitude, never one of each
+        pairs = [("x", "y"), *((a, b) for a in GEO_NAMES["x"] for b in GEO_NAMES["y"])]
+        found = next(((a, b) for a, b in pairs if a in names and b in names), None)
+        if found:
+            cols["x"], cols["y"] = (_named(source, where, names, n) for n in found)
     for role in ("x", "y"):
         if role not in cols and names:
             taken = set(cols.values())
-            known = [names.index(n) for n in (role, *GEO_NAMES[role]) if n in names]
-            known = [k for k in known if k not in taken]
+            known = [n for n in (role, *GEO_NAMES[role]) if n in names]
+            known = [n for n in known if names.index(n) not in taken]
             if known:
-                cols[role] = known[0]
+                cols[role] = _named(source, where, names, known[0])
     free = [
         k
         for k, cell in enumerate(cells)
@@ -170,11 +177,24 @@ def _columns(
     return cols
 
 
+def _named(source: str, where: str, names: list[str], name: str) -> int:
+    """The column called ``name``; a name on two columns is ambiguous and refused."""
+    found = [k for k, n in enumerate(names) if n == name]
+    if len(found) > 1:
+        numbers = " and ".join(str(k + 1) for k in found[:2])
+        raise InputError(
+            source,
+            where,
+            f"column {quote(name)} appears twice (columns {numbers}); choose one by number",
+        )
+    return found[0]
+
+
 def _pick(
     source: str, where: str, value: str, names: list[str] | None, ncols: int, role: str
 ) -> int:
     if names and value.lower() in names:
-        return names.index(value.lower())
+        return _named(source, where, names, value.lower())
     if re.fullmatch(r"[0-9]+", value):
         if 1 <= int(value) <= ncols:
             return int(value) - 1

@@ -34,9 +34,31 @@ def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
     for column in extra:
         if column not in COLUMNS:
             raise UsageProblem(f"--columns: unknown column {column!r} (use segment, s, curvature)")
+        if extra.count(column) > 1:
+            raise UsageProblem(f"--columns: {column!r} given twice")
     if extra and opts["fmt"] == "wkt":
         raise UsageProblem("--columns cannot be used with --format wkt")
     return chosen[0] if chosen else ("per_segment", 16)
+
+
+def coarse_rounding(opts: dict[str, Any], how: tuple[str, float]) -> str | None:
+    """The warning for a ``--precision`` that rounds by more than the sampling's bound.
+
+    ``None`` when the precision is the default (which keeps the bound) or fine enough.
+    """
+    kind, value = how
+    given = opts.get("precision")
+    bound = {"tolerance": value / 10, "spacing": value / 1000}.get(kind)
+    if given is None or bound is None:
+        return None
+    r = 0.5 * 2.0**0.5 * 10.0**-given
+    if r <= bound:
+        return None
+    share = "a tenth" if kind == "tolerance" else "a thousandth"
+    return (
+        f"warning: --precision {given} moves points by up to {r:.3g}, more than {share} of "
+        f"--{kind} {value:g}; the written polyline is that much less exact"
+    )
 
 
 def flattening(tolerance: float, precision: int) -> float:

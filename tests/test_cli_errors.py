@@ -756,6 +756,43 @@ def test_paper_ends_with_closed_is_a_usage_error(cli):
     assert cli("path", source, "--open", "--ends", "paper").code == 0
 
 
+def test_stdin_named_twice_is_a_usage_error(cli):
+    run = cli("path", "-", "-", stdin=(SAMPLES / "hexagon.csv").read_text())
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == ["cardinal: stdin (-) can be read only once; name it once"]
+
+
+def test_an_empty_out_dir_is_a_usage_error(cli, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    run = cli("svg", str(SAMPLES / "hexagon.csv"), "--out-dir", "")
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == ["cardinal: --out-dir: an empty folder name (use . for this folder)"]
+    assert files_in(tmp_path) == []
+
+
+def test_a_replaced_file_keeps_its_permissions(cli, tmp_path):
+    target = tmp_path / "private.txt"
+    target.write_text("old")
+    target.chmod(0o600)
+    run = cli("path", str(SAMPLES / "hexagon.csv"), "-o", str(target))
+    assert (run.code, run.err) == (0, [])
+    assert stat.S_IMODE(target.stat().st_mode) == 0o600 and target.read_text().startswith("M")
+
+
+def test_a_file_we_may_not_write_is_not_replaced(cli, tmp_path, monkeypatch):
+    """As a shell's > refuses it (root may write anything, so the check is what is tested)."""
+    from cli import output
+
+    target = tmp_path / "locked.txt"
+    target.write_text("old")
+    monkeypatch.setattr(output.os, "access", lambda path, mode: False)
+    run = cli("path", str(SAMPLES / "hexagon.csv"), "-o", str(target))
+    monkeypatch.undo()
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [f"cardinal: {target}: cannot write: Permission denied"]
+    assert target.read_text() == "old" and files_in(tmp_path) == ["locked.txt"]
+
+
 def test_bias_value_reaches_a_manual_comparison(cli):
     """``--compare manual`` draws with ``--bias-value``: there it does take effect."""
     source = str(SAMPLES / "hexagon.csv")

@@ -121,6 +121,22 @@ def test_csv_x_and_y_names_win_over_geographic_ones() -> None:
     ]
 
 
+def test_csv_a_named_pair_wins_over_single_names() -> None:
+    """x with y, or a longitude with a latitude: never x from one pair and y from the other."""
+    assert one("lat,lon,x\n50,5,9\n52,6,8\n").points.tolist() == [[5, 50], [6, 52]]
+    assert one("x,lat\n5,50\n6,52\n").points.tolist() == [[5, 50], [6, 52]]
+
+
+@pytest.mark.parametrize(
+    ("text", "options"), [("x,x\n0,5\n1,6\n", {}), ("x,X,y\n0,5,1\n1,6,2\n", {"x": "x"})]
+)
+def test_csv_a_name_on_two_columns_is_refused(text, options) -> None:
+    assert error(text, **options) == (
+        "pts.csv:1: column 'x' appears twice (columns 1 and 2); choose one by number"
+    )
+    assert one(text, x="2", y="1").points.tolist()[0] == [5, 0]
+
+
 def test_csv_first_numeric_columns_skip_text_and_special_columns() -> None:
     text = "label,tension,a,b\nstart,1,0,0\nmid,2,1,2\nend,1,3,1\n"
     c = one(text)

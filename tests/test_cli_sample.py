@@ -246,7 +246,11 @@ def polylines(text: str, fmt: str) -> list[np.ndarray]:
 @pytest.mark.parametrize("fmt", FORMATS)
 @pytest.mark.parametrize(
     "options",
-    [["--per-segment", "2000"], ["--precision", "0"], ["--spacing", "1e-3", "--precision", "2"]],
+    [
+        ["--per-segment", "2000"],
+        ["--precision", "0"],
+        ["--spacing", "1e-3", "--precision", "2", "-q"],
+    ],
 )
 def test_no_written_polyline_repeats_a_vertex(cli, fmt, options):
     """Rounding makes neighbours equal here; each is written once, and rings stay closed."""
@@ -273,6 +277,36 @@ def test_iceland_at_a_fine_tolerance_is_a_valid_polygon(cli, fmt):
     assert shapes and all(shapely.is_valid(g) for g in shapes), [
         shapely.is_valid_reason(g) for g in shapes
     ]
+
+
+@pytest.mark.parametrize(
+    ("options", "warning"),
+    [
+        (
+            ["--tolerance", "1e-4", "--precision", "2"],
+            "cardinal: warning: --precision 2 moves points by up to 0.00707, more than a tenth "
+            "of --tolerance 0.0001; the written polyline is that much less exact",
+        ),
+        (
+            ["--spacing", "0.5", "--precision", "3"],
+            "cardinal: warning: --precision 3 moves points by up to 0.000707, more than a "
+            "thousandth of --spacing 0.5; the written polyline is that much less exact",
+        ),
+    ],
+)
+def test_an_explicit_coarse_precision_is_written_as_asked_with_a_warning(cli, options, warning):
+    source = str(SAMPLES / "hexagon.csv")
+    run = cli("sample", source, *options)
+    assert run.code == 0 and run.err == [warning]
+    quiet = cli("sample", source, *options, "-q")
+    assert (quiet.err, quiet.out) == ([], run.out)
+    fine = cli("sample", source, options[0], options[1], "--precision", "9")
+    assert fine.err == []
+
+
+def test_columns_given_twice_is_a_usage_error(cli):
+    run = cli("sample", "--columns", "s,segment,s", str(SAMPLES / "hexagon.csv"))
+    assert (run.code, run.out, run.err) == (2, b"", ["cardinal: --columns: 's' given twice"])
 
 
 def test_a_precision_too_coarse_for_a_curve_is_one_line(cli, tmp_path):
