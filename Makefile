@@ -54,10 +54,12 @@ lint: $(STAMP) ## ruff and mypy
 test: $(STAMP) $(PYC) tools lint ## run ruff, mypy and the test suite (what CI runs)
 	$(PY) -m pytest
 
-# the lower bounds of pyproject.toml's dependencies, in a venv of their own
+# the lower bounds of pyproject.toml's runtime dependencies (the first four), with
+# everything else exact; on Python 3.11 (numpy 1.24 has no wheels for 3.12 and later)
 OLDEST := numpy==1.24.0 click==8.2.0 svgwrite==1.4 shapely==2.0.0 scipy==1.11.4 \
-  pytest==9.2.0 hypothesis==6.177.1 splines==0.3.3
-test-oldest: ## the test suite on the oldest runtime dependencies pyproject.toml allows
+  pytest==9.2.0 hypothesis==6.177.1 splines==0.3.3 iniconfig==2.3.1 packaging==26.4 \
+  pluggy==1.7.0 Pygments==2.21.0 sortedcontainers==2.4.0
+test-oldest: ## the test suite on the oldest runtime dependencies pyproject.toml allows (Python 3.11)
 	test -x .venv-oldest/bin/python || $(PYTHON) -m venv .venv-oldest
 	.venv-oldest/bin/python -m pip install -q $(OLDEST)
 	.venv-oldest/bin/python -m pip install -q --no-deps -e .
@@ -75,6 +77,7 @@ build/demo/.stamp: $(SAMPLES) $(PYC)
 	touch $@
 
 build/demo/check.txt: $(SAMPLES) $(PYC)
+	@mkdir -p build/demo
 	$(CARDINAL) check -q $(SAMPLES) -o $@
 
 FIGURE_INPUTS := tests/figures.py $(SAMPLES) $(wildcard cli/*.py spline/*.py)

@@ -15,7 +15,7 @@ from typing import Any
 
 from .errors import REQUIRE, USAGE, UsageProblem, say
 from .inputs import ReadOptions
-from .output import out_dir_targets, refuse_overwriting_inputs, write_output
+from .output import make_folder, out_dir_targets, refuse_overwriting_inputs, write_output
 from .pipeline import Built, CurveOptions, each_input, shown
 from .progress import Progress
 
@@ -94,23 +94,6 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
     return default_precision(size)
 
 
-def _sample_precision(built: list[Built], opts: dict[str, Any], how: tuple[str, float]) -> int:
-    """``--precision``, else the default, raised to keep the rounding within the sampling's bound.
-
-    The bound is a tenth of ``--tolerance`` (the polyline is flattened within
-    the rest, so the written one is within the tolerance) or ``--spacing``/1000.
-    """
-    from .numbers import MAX_PRECISION, rounding_precision
-
-    precision = _precision(built, opts)
-    kind, value = how
-    bound = {"tolerance": value / 10, "spacing": value / 1000}.get(kind)
-    if opts.get("precision") is not None or bound is None:
-        return precision
-    needed = rounding_precision(bound)  # None: finer than 17 decimals, which is the most
-    return max(precision, MAX_PRECISION if needed is None else needed)
-
-
 def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal path``: one line of path data per curve."""
     from .render import path_bytes
@@ -146,6 +129,8 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     good, errors = _gather(sources, opts, quiet)
     if errors and out_dir is None:
         return _fail(errors)
+    if out_dir is not None and good:
+        make_folder(out_dir)
     for source, built in good:
         write_output(where[source], [svg_bytes(built, _precision(built, opts), opts, settings)])
     return _fail(errors) if errors else 0
@@ -153,17 +138,22 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
 
 def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal sample``: sampled polylines."""
-    from .samples import coarse_rounding, sample_chunks, sampling_of
+    from .rounding import coarse_rounding, sample_precision
+    from .samples import sample_chunks, sampling_of
 
     refuse_overwriting_inputs(opts["output"], sources)
     how = sampling_of(opts)
-    warning = coarse_rounding(opts, how)
+    warning = coarse_rounding(opts["precision"], how)
     if warning and not quiet:
         say(warning)
     good, errors = _gather(sources, opts, quiet)
     if errors:
         return _fail(errors)
-    named = [(item, _sample_precision(built, opts, how)) for _, built in good for item in built]
+    named = [
+        (item, sample_precision(_precision(built, opts), opts["precision"], how))
+        for _, built in good
+        for item in built
+    ]
     # streamed: every polyline (and every refusal) is made before the first piece
     write_output(opts["output"], sample_chunks(named, how, opts))
     return 0

@@ -9,13 +9,21 @@ shapely) are imported inside the commands that need them.
 from __future__ import annotations
 
 import os
+import sys
 import warnings
 from collections.abc import Callable
 from typing import Any
 
 import click
 
-from .options import PathText, curve_options, inputs_argument, output_option, output_options
+from .options import (
+    PathText,
+    curve_options,
+    inputs_argument,
+    output_option,
+    output_options,
+    sample_output_options,
+)
 
 # every example runs from any folder: its points come from stdin
 SQUARE = "printf 'x,y\\n0,0\\n4,0\\n4,3\\n0,3\\n'"
@@ -125,7 +133,7 @@ def path(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 @_command("sample", "Write sampled polylines.")
 @inputs_argument
 @curve_options
-@output_options
+@sample_output_options
 @click.option(
     "--per-segment",
     type=click.IntRange(min=1, max=100_000),
@@ -218,7 +226,16 @@ def main() -> None:
     # the last line of defence of the one-line stderr contract: numpy's
     # floating-point warnings never reach the user
     warnings.filterwarnings("ignore", category=RuntimeWarning)
-    cardinal(prog_name="cardinal")
+    try:
+        cardinal(prog_name="cardinal")
+    except SystemExit as exc:
+        # click exits 1 when its own output (--help, --version, a usage message) meets a
+        # closed pipe, and it says so by wrapping stdout; a closed pipe is exit 0 here
+        if exc.code == 1 and type(sys.stdout).__name__ == "_PacifyFlushWrapper":
+            from .errors import closed_pipe
+
+            raise SystemExit(closed_pipe()) from None
+        raise
 
 
 if __name__ == "__main__":

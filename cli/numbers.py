@@ -78,22 +78,6 @@ def default_precision(extent: float) -> int:
     return MAX_PRECISION
 
 
-def rounding_precision(bound: float) -> int | None:
-    """Fewest decimals whose rounding moves a point ``(x, y)`` by at most ``bound``.
-
-    The smallest ``P`` with ``0.5 sqrt(2) 10^-P <= bound`` (each coordinate moves
-    at most half a unit of the last decimal); None when 17 decimals are not enough.
-
-    >>> rounding_precision(1e-3), rounding_precision(0.5), rounding_precision(1e-30)
-    (3, 1, None)
-    """
-    half_diagonal = 0.5 * 2.0**0.5
-    for p in range(MAX_PRECISION + 1):
-        if half_diagonal * 10.0**-p <= bound:
-            return p
-    return None
-
-
 def equal_text(a: ArrayLike, b: ArrayLike, precision: int) -> Mask:
     """Elementwise: is ``format_number(a, P) == format_number(b, P)``?
 
@@ -125,17 +109,18 @@ def repeated_rows(xy: ArrayLike, precision: int) -> Mask:
     """
     v = np.asarray(xy, dtype=np.float64)
     out = np.zeros(len(v), dtype=bool)
-    if len(v) < 2:
-        return out
     # only rows closer than a unit of the last decimal can print the same (a margin for
     # 10^-P itself and the differences being rounded)
     step = 10.0**-precision * (1 + 1e-9)
-    gap = np.abs(v[1:] - v[:-1])
-    near = np.flatnonzero((gap[:, 0] <= step) & (gap[:, 1] <= step))
-    if len(near):
-        same = equal_text(v[near + 1, 0], v[near, 0], precision)
-        same &= equal_text(v[near + 1, 1], v[near, 1], precision)
-        out[near[same] + 1] = True
+    for lo in range(1, len(v), _BLOCK):  # in blocks: no temporary as large as the table
+        hi = min(lo + _BLOCK, len(v))
+        near = np.abs(v[lo:hi, 0] - v[lo - 1 : hi - 1, 0]) <= step
+        near &= np.abs(v[lo:hi, 1] - v[lo - 1 : hi - 1, 1]) <= step
+        k = np.flatnonzero(near) + lo
+        if len(k):
+            same = equal_text(v[k, 0], v[k - 1, 0], precision)
+            same &= equal_text(v[k, 1], v[k - 1, 1], precision)
+            out[k[same]] = True
     return out
 
 

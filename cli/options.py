@@ -52,15 +52,17 @@ class PathText(click.types.StringParamType):
 def resolve_bias(opts: dict[str, Any]) -> None:
     """``--bias-value`` implies ``--bias manual``; with another ``--bias`` it is a usage error.
 
-    The one exception is ``--compare manual``, which draws the comparison with
-    that bias value.  Fills in the defaults (natural, 0).
+    The exception is ``--compare manual``, which draws the comparison with that
+    bias value: then the main curve keeps the default (natural) bias.  Fills in
+    the defaults (natural, 0).
     """
     value, bias = opts.get("bias_value"), opts.get("bias")
+    compare_manual = (opts.get("compare") or "").strip() == "manual"
     if value is None:
         opts["bias"], opts["bias_value"] = bias or "natural", 0.0
     elif bias is None:
-        opts["bias"] = "manual"
-    elif bias != "manual" and (opts.get("compare") or "").strip() != "manual":
+        opts["bias"] = "natural" if compare_manual else "manual"
+    elif bias != "manual" and not compare_manual:
         from .errors import UsageProblem
 
         raise UsageProblem(
@@ -170,21 +172,26 @@ def output_option(func: F) -> F:
     )(func)
 
 
-output_options = _stack(
-    output_option,
-    click.option(
+def precision_option(sampled: bool = False) -> Callable[[F], F]:
+    """``--precision``; for ``sample`` its default also keeps the sampling's bound."""
+    rule = "the fewest whose rounding is within 1e-4 of the extent"
+    if sampled:
+        rule += ", and within a tenth of --tolerance or --spacing/1000"
+    return click.option(
         "--precision",
         type=click.IntRange(0, 17),
         default=None,
-        show_default="the fewest whose rounding is within 1e-4 of the extent; sample: also within "
-        "a tenth of --tolerance, or --spacing/1000",
+        show_default=rule,
         metavar="P",
         help="Decimals in the output (0 to 17).",
-    ),
-    click.option(
-        "--y-down/--y-up",
-        default=False,
-        show_default="--y-up: svg and path write y negated; sample never negates",
-        help="Input is already in SVG coordinates (y down).",
-    ),
+    )
+
+
+y_down_option = click.option(
+    "--y-down/--y-up",
+    default=False,
+    show_default="--y-up: svg and path write y negated; sample never negates",
+    help="Input is already in SVG coordinates (y down).",
 )
+output_options = _stack(output_option, precision_option(), y_down_option)
+sample_output_options = _stack(output_option, precision_option(sampled=True), y_down_option)

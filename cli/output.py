@@ -99,13 +99,42 @@ def _write_special(path: str, target: Path, chunks: Iterable[bytes | bytearray])
         raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
 
 
+_FD = re.compile(r"/dev/fd/([0-9]+)|/proc/self/fd/([0-9]+)|/dev/std(out|err)")
+
+
+def _open_descriptor(path: str) -> int | None:
+    """The descriptor that ``/dev/stdout``, ``/dev/fd/N`` or ``/proc/self/fd/N`` names."""
+    match = _FD.fullmatch(path)
+    if match is None:
+        return None
+    if match[3]:
+        return 1 if match[3] == "out" else 2
+    return int(match[1] or match[2])
+
+
 def write_output(path: str, chunks: Iterable[bytes | bytearray]) -> None:
-    """Write to stdout for ``-``, else atomically to the file."""
-    if path == "-":
+    """Write to stdout for ``-``, to the descriptor a ``/dev/fd`` name names, else atomically.
+
+    ``-o /dev/stdout`` is stdout itself, wherever it goes: renaming over the
+    file a shell redirected stdout to would drop what others wrote there.
+    """
+    fd = 1 if path == "-" else _open_descriptor(path)
+    if fd == 1:
+        if sys.stdout is None:
+            raise OutputError("stdout is closed; name a file with -o")
         out = sys.stdout.buffer
         for chunk in chunks:
             out.write(chunk)
         out.flush()
+    elif fd is not None:
+        try:
+            with os.fdopen(os.dup(fd), "wb") as handle:
+                for chunk in chunks:
+                    handle.write(chunk)
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
     else:
         write_atomic(path, chunks)
 
@@ -138,8 +167,8 @@ def safe_stem(source: str) -> str:
 def out_dir_targets(out_dir: str, sources: list[str], suffix: str) -> list[str]:
     """One path per input inside ``out_dir``; two inputs with one stem are refused.
 
-    A missing ``out_dir`` is created, parents too (as ``mkdir -p``), once the
-    names are known to be good; something else than a folder there is refused.
+    Something else than a folder at ``out_dir`` is refused; a missing one is
+    made by :func:`make_folder` once there is a file to write.
     """
     folder = Path(out_dir)
     if (folder.exists() or folder.is_symlink()) and not folder.is_dir():
@@ -159,8 +188,12 @@ def out_dir_targets(out_dir: str, sources: list[str], suffix: str) -> list[str]:
         if target.resolve().parent != root:
             raise OutputError(f"{source}: output name {stem!r} leaves {out_dir}")
         targets.append(str(target))
+    return targets
+
+
+def make_folder(out_dir: str) -> None:
+    """Create ``out_dir`` and its parents when missing, as ``mkdir -p``."""
     try:
-        folder.mkdir(parents=True, exist_ok=True)
+        Path(out_dir).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"{out_dir}: cannot create the folder: {exc.strerror}") from None
-    return targets

@@ -4,7 +4,7 @@ A closed curve's polyline ends at its first point, and is a Polygon in GeoJSON
 and WKT.  No polyline has two consecutive points with the same text: rounding
 can make neighbours equal, and the repeat is left out (GIS readers reject
 rings with repeated vertices).  ``--tolerance E`` is kept by the written
-polyline, rounding included (:func:`flattening`).  Numbers use the fixed-point
+polyline, rounding included (:mod:`cli.rounding`).  Numbers use the fixed-point
 formatter; ``s`` always has 9 decimals, ``segment`` none, ``curvature`` the
 precision of the coordinates plus the digits needed for 1/extent.
 """
@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from . import rounding
 from .errors import UsageProblem
 from .inputs import InputError
 from .numbers import row_chunks
@@ -41,41 +42,6 @@ def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
     return chosen[0] if chosen else ("per_segment", 16)
 
 
-def coarse_rounding(opts: dict[str, Any], how: tuple[str, float]) -> str | None:
-    """The warning for a ``--precision`` that rounds by more than the sampling's bound.
-
-    ``None`` when the precision is the default (which keeps the bound) or fine enough.
-    """
-    kind, value = how
-    given = opts.get("precision")
-    bound = {"tolerance": value / 10, "spacing": value / 1000}.get(kind)
-    if given is None or bound is None:
-        return None
-    r = 0.5 * 2.0**0.5 * 10.0**-given
-    if r <= bound:
-        return None
-    share = "a tenth" if kind == "tolerance" else "a thousandth"
-    return (
-        f"warning: --precision {given} moves points by up to {r:.3g}, more than {share} of "
-        f"--{kind} {value:g}; the written polyline is that much less exact"
-    )
-
-
-def flattening(tolerance: float, precision: int) -> float:
-    """The library's tolerance for ``--tolerance E`` written at ``P`` decimals: ``E - r``.
-
-    ``r = 0.5 sqrt(2) 10^-P`` is how far rounding can move a point, so the
-    written polyline stays within ``E`` of the curve.  The default precision
-    keeps ``r <= E / 10``; a coarser ``--precision`` is the caller's choice, and
-    the polyline is then flattened within ``0.9 E`` and rounded as asked.
-
-    >>> flattening(1e-3, 5), flattening(1e-3, 1)
-    (0.0009929289321881345, 0.0009000000000000001)
-    """
-    r = 0.5 * 2.0**0.5 * 10.0**-precision
-    return tolerance - r if r <= tolerance / 10 else 0.9 * tolerance
-
-
 def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
     """The library's polyline; its refusals (too many points) name the file and curve."""
     from spline import SplineError, sample
@@ -87,7 +53,7 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
             return sample.per_segment(seg, int(value))
         if kind == "spacing":
             return sample.by_spacing(seg, value)
-        return sample.flatten(seg, flattening(value, precision))
+        return sample.flatten(seg, rounding.flattening(value, precision))
     except SplineError as exc:
         where = item.source
         raise InputError(where.source, where.place, f"curve {item.name!r}: {exc}") from None
@@ -114,19 +80,28 @@ def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[An
     return np.column_stack(cols), digits
 
 
-def _distinct(item: Built, table: Any, precision: int) -> Any:
-    """The rows without those whose written point repeats the one before.
+def _distinct(
+    item: Built, line: Any, extra: list[str], precision: int, fixed: bool
+) -> tuple[Any, list[int]]:
+    """The table and its decimals, without the rows whose point repeats the one before.
 
-    Rounding can make neighbours equal; GIS readers reject such rings.  A
-    polyline left with too few points (2 open, 3 and the closing one closed) is
-    refused: the precision is too coarse for the curve.
+    Rounding can make neighbours equal; GIS readers reject such rings.  A curve
+    that the input's default precision would leave with too few points (2
+    open, 3 and the closing one closed: an islet beside a continent) gets more
+    decimals; with an explicit ``--precision`` (``fixed``) it is refused.
     """
-    from .numbers import repeated_rows
+    from .numbers import MAX_PRECISION, repeated_rows
 
-    repeated = repeated_rows(table[:, :2], precision)
-    if repeated.any():
-        table = table[~repeated]  # a copy only when needed: the table can be large
     least = 4 if item.curve.closed else 2
+    while True:
+        table, digits = _table(item, line, extra, precision)
+        repeated = repeated_rows(table[:, :2], precision)
+        kept = len(table) - int(np.count_nonzero(repeated))
+        if kept >= least or fixed or precision == MAX_PRECISION:
+            break
+        precision += 1
+    if kept < len(table):
+        table = _compacted(table, repeated)
     if len(table) < least:
         where = item.source
         raise InputError(
@@ -135,7 +110,23 @@ def _distinct(item: Built, table: Any, precision: int) -> Any:
             f"curve {item.name!r}: only {len(table)} distinct point{'' if len(table) == 1 else 's'}"
             f" at {precision} decimals; raise --precision",
         )
-    return table
+    return table, digits
+
+
+def _compacted(table: Any, drop: Any) -> Any:
+    """``table[~drop]`` in place, block by block: no second table of its size.
+
+    The table is this command's own (the polyline's points, or the columns
+    stacked from them); rows only move towards the front, so each block is
+    read before anything is written over it.
+    """
+    block = 1 << 16
+    done = 0
+    for lo in range(0, len(table), block):
+        rows = table[lo : lo + block][~drop[lo : lo + block]]  # a copy of one block at most
+        table[done : done + len(rows)] = rows
+        done += len(rows)
+    return table[:done]
 
 
 def sample_bytes(
@@ -156,10 +147,10 @@ def sample_chunks(
     extra = [c for c in opts["columns"].split(",") if c]
     fmt = opts["fmt"]
     blocks = []
+    fixed = opts.get("precision") is not None
     for item, precision in named:
         line = _polyline(item, how, precision)
-        table, digits = _table(item, line, extra, precision)
-        blocks.append((item, _distinct(item, table, precision), digits))
+        blocks.append((item, *_distinct(item, line, extra, precision, fixed)))
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
     if fmt == "wkt":

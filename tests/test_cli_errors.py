@@ -601,6 +601,38 @@ def test_o_dev_stdout_on_a_pipe_writes_to_the_pipe(tmp_path):
 
 
 @needs_script
+@pytest.mark.parametrize("args", [["--help"], ["sample", "--help"], ["--version"]], ids=" ".join)
+def test_clicks_own_output_into_a_closed_pipe_is_exit_0(tmp_path, args):
+    """click exits 1 when its help meets a closed pipe; here that is exit 0 like the rest."""
+    script = f"set -o pipefail; {CARDINAL} {' '.join(args)} | head -c 1"
+    for _ in range(3):
+        done = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True)
+        assert (done.returncode, done.stderr, len(done.stdout)) == (0, b"", 1)
+
+
+@needs_script
+def test_o_dev_stdout_redirected_to_a_file_adds_to_it(tmp_path):
+    """Not a rename over the shell's file: what the others wrote there stays."""
+    script = (
+        f"{{ echo head; {CARDINAL} path {SAMPLES / 'hexagon.csv'} -o /dev/stdout; echo tail; }}"
+    )
+    done = subprocess.run(["bash", "-c", script + " > out.txt"], cwd=tmp_path, capture_output=True)
+    assert (done.returncode, done.stderr) == (0, b"")
+    lines = (tmp_path / "out.txt").read_text().splitlines()
+    assert lines[0] == "head" and lines[1].startswith("M0,0") and lines[2:] == ["tail"]
+
+
+@needs_script
+def test_a_closed_stdout_is_one_line(tmp_path):
+    script = f"{CARDINAL} path {SAMPLES / 'hexagon.csv'} >&-"
+    done = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True)
+    assert (done.returncode, done.stderr) == (
+        2,
+        b"cardinal: stdout is closed; name a file with -o\n",
+    )
+
+
+@needs_script
 def test_a_closed_fifo_named_by_o_stops_quietly_too(tmp_path):
     (tmp_path / "many.csv").write_bytes(many_curves())
     os.mkfifo(tmp_path / "fifo")
@@ -799,3 +831,5 @@ def test_bias_value_reaches_a_manual_comparison(cli):
     half = cli("svg", source, "--bias-value", "0.5", "--bias", "natural", "--compare", "manual")
     zero = cli("svg", source, "--compare", "manual")
     assert (half.code, half.err) == (0, []) and half.out != zero.out
+    # without --bias the main curve stays natural: the comparison is not with itself
+    assert cli("svg", source, "--bias-value", "0.5", "--compare", "manual").out == half.out

@@ -370,11 +370,3 @@ def test_repeated_rows_are_the_rows_whose_text_repeats(steps, p):
     text = [(decimal_text(x, p), decimal_text(y, p)) for x, y in xy]
     want = [j > 0 and text[j] == text[j - 1] for j in range(len(text))]
     assert numbers.repeated_rows(xy, p).tolist() == want
-
-
-def test_rounding_precision_bounds_the_move_of_a_point():
-    for bound in (1.0, 0.3, 1e-3, 7.07e-5, 1e-9, 1e-16):
-        p = numbers.rounding_precision(bound)
-        assert p is not None and 0.5 * 2**0.5 * 10.0**-p <= bound
-        assert p == 0 or 0.5 * 2**0.5 * 10.0 ** -(p - 1) > bound  # the fewest
-    assert numbers.rounding_precision(1e-18) is None

@@ -279,29 +279,47 @@ def test_iceland_at_a_fine_tolerance_is_a_valid_polygon(cli, fmt):
     ]
 
 
-@pytest.mark.parametrize(
-    ("options", "warning"),
-    [
-        (
-            ["--tolerance", "1e-4", "--precision", "2"],
-            "cardinal: warning: --precision 2 moves points by up to 0.00707, more than a tenth "
-            "of --tolerance 0.0001; the written polyline is that much less exact",
-        ),
-        (
-            ["--spacing", "0.5", "--precision", "3"],
-            "cardinal: warning: --precision 3 moves points by up to 0.000707, more than a "
-            "thousandth of --spacing 0.5; the written polyline is that much less exact",
-        ),
-    ],
-)
-def test_an_explicit_coarse_precision_is_written_as_asked_with_a_warning(cli, options, warning):
+def test_an_explicit_precision_keeps_the_tolerance_while_it_can(cli):
+    """Flattened within E - r: at 3 decimals the written polyline is still within 0.01."""
+    import shapely
+
+    run = cli("sample", str(SAMPLES / "hexagon.csv"), "--tolerance", "0.01", "--precision", "3")
+    assert (run.code, run.err) == (0, [])
+    ((segments, _),) = reference("hexagon.csv")
+    written = shapely.LineString(xy(rows(run.text)))
+    assert shapely.distance(written, shapely.points(dense_curve(segments, 401))).max() <= 0.01
+
+
+def test_an_explicit_precision_too_coarse_for_the_tolerance_warns(cli):
     source = str(SAMPLES / "hexagon.csv")
+    options = ["--tolerance", "0.01", "--precision", "2"]
     run = cli("sample", source, *options)
-    assert run.code == 0 and run.err == [warning]
+    assert run.code == 0 and run.err == [
+        "cardinal: warning: --precision 2 moves points by up to 0.00707, more than half of "
+        "--tolerance 0.01: the written polyline may be 0.0121 from the curve"
+    ]
     quiet = cli("sample", source, *options, "-q")
     assert (quiet.err, quiet.out) == ([], run.out)
-    fine = cli("sample", source, options[0], options[1], "--precision", "9")
-    assert fine.err == []
+
+
+def test_a_small_curve_beside_a_large_one_gets_the_decimals_it_needs(cli):
+    """At the input's default precision (0 decimals here) the islet would be one point."""
+    text = (
+        "curve,x,y\nbig,0,0\nbig,10000,0\nbig,10000,10000\nbig,0,10000\n"
+        "islet,5000,5000\nislet,5000.3,5000\nislet,5000.1,5000.3\n"
+    )
+    run = cli("sample", "--per-segment", "4", "--closed", stdin=text)
+    assert (run.code, run.err) == (0, [])
+    table = rows(run.text)
+    big = [r for r in table if r["curve"] == "big"]
+    islet = [r for r in table if r["curve"] == "islet"]
+    assert all("." not in r["x"] + r["y"] for r in big)  # the input's precision
+    points = [(r["x"], r["y"]) for r in islet]
+    assert len(points) >= 4 and points[0] == points[-1] and len(set(points)) == len(points) - 1
+    assert all(a != b for a, b in zip(points, points[1:], strict=False))
+    assert any("." in x + y for x, y in points)  # more decimals than the big square's
+    fixed = cli("sample", "--per-segment", "4", "--closed", "--precision", "0", stdin=text)
+    assert fixed.code == 2 and "curve 'islet': only" in fixed.err[0]
 
 
 def test_columns_given_twice_is_a_usage_error(cli):

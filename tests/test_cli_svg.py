@@ -372,6 +372,9 @@ def test_out_dir_is_created_when_missing_and_a_file_there_is_one_line(cli, tmp_p
         f"cardinal: {tmp_path / 'file'}: not a folder"
     ]
     assert files_in(tmp_path) == ["figures", "file"]
+    # nothing to write: no folder either
+    bad = cli("svg", str(tmp_path / "missing.csv"), "--out-dir", str(tmp_path / "new"))
+    assert bad.code == 2 and files_in(tmp_path) == ["figures", "file"]
 
 
 def test_feature_names_become_titles_and_ids(cli):
