@@ -20,7 +20,7 @@ import numpy as np
 from . import rounding
 from .errors import UsageProblem
 from .inputs import InputError
-from .numbers import row_chunks
+from .numbers import MAX_PRECISION, row_chunks
 from .pipeline import Built
 
 COLUMNS = ("segment", "s", "curvature")
@@ -76,7 +76,7 @@ def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[An
         else:
             k = curvature(item.curve.segments, line.s, line.segment)
             cols.append(np.where(np.isfinite(k), k, 0.0))
-            digits.append(precision + 4)
+            digits.append(min(precision + 4, MAX_PRECISION))
     return np.column_stack(cols), digits
 
 
@@ -90,7 +90,7 @@ def _distinct(
     open, 3 and the closing one closed: an islet beside a continent) gets more
     decimals; with an explicit ``--precision`` (``fixed``) it is refused.
     """
-    from .numbers import MAX_PRECISION, repeated_rows
+    from .numbers import repeated_rows
 
     least = 4 if item.curve.closed else 2
     while True:

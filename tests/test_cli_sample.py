@@ -322,6 +322,16 @@ def test_a_small_curve_beside_a_large_one_gets_the_decimals_it_needs(cli):
     assert fixed.code == 2 and "curve 'islet': only" in fixed.err[0]
 
 
+@pytest.mark.parametrize("precision", ["14", "17"])
+def test_curvature_at_the_finest_precisions(cli, precision):
+    """The curvature column has 4 more decimals than x and y, but never more than 17."""
+    run = cli(
+        "sample", "--precision", precision, "--columns", "curvature", str(SAMPLES / "hexagon.csv")
+    )
+    assert (run.code, run.err) == (0, [])
+    assert max(len(r["curvature"].partition(".")[2]) for r in rows(run.text)) <= 17
+
+
 def test_columns_given_twice_is_a_usage_error(cli):
     run = cli("sample", "--columns", "s,segment,s", str(SAMPLES / "hexagon.csv"))
     assert (run.code, run.out, run.err) == (2, b"", ["cardinal: --columns: 's' given twice"])
