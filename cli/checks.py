@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from .inputs import InputError
 from .pipeline import Built, shown
 
 if TYPE_CHECKING:
@@ -28,11 +29,14 @@ class Checked:
     relaxed: list[dict[str, Any]] | None
 
 
-def reports_of(good: list[tuple[str, list[Built]]]) -> list[Checked]:
-    """One report per curve, named, in input order."""
+def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[Checked]:
+    """One report per curve, named, in input order; a failed one's message goes to ``errors``."""
     import gc
 
+    from spline import SplineError
     from spline.report import report
+
+    from .errors import user_terms
 
     out = []
     # records built from the reports (JSON) are many small objects with no
@@ -42,7 +46,14 @@ def reports_of(good: list[tuple[str, list[Built]]]) -> list[Checked]:
         for source, built in good:
             for item in built:
                 relaxed = None if item.relaxed is None else _relaxed(item)
-                out.append(Checked(item.name, shown(source), report(item.curve), relaxed))
+                try:
+                    checked = report(item.curve)
+                except SplineError as exc:
+                    where = item.source
+                    message = f"curve {item.name!r}: {user_terms(str(exc))}"
+                    errors.append(str(InputError(where.source, where.place, message)))
+                    continue
+                out.append(Checked(item.name, shown(source), checked, relaxed))
     finally:
         gc.enable()
     return out

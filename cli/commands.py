@@ -11,11 +11,21 @@ one file per good input and still exits 2 when any input was bad.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from .errors import REQUIRE, USAGE, UsageProblem, say
-from .inputs import ReadOptions
-from .output import make_folder, out_dir_targets, refuse_overwriting_inputs, write_output
+from .inputs import InputError, ReadOptions
+from .output import (
+    OutFolder,
+    OutputError,
+    out_dir_targets,
+    refuse_overwriting_inputs,
+    resolved,
+    write_output,
+)
 from .pipeline import Built, CurveOptions, each_input, shown
 from .progress import Progress
 
@@ -74,9 +84,17 @@ def _fail(errors: list[str]) -> int:
     return USAGE
 
 
+@contextmanager
+def about(source: str) -> Iterator[None]:
+    """A failure of the library or a writer on one input becomes that input's error."""
+    try:
+        yield
+    except ValueError as exc:  # SplineError too; InputError is not one
+        raise InputError(shown(source), None, str(exc)) from None
+
+
 def _precision(built: list[Built], opts: dict[str, Any]) -> int:
     """``--precision``, else the fewest decimals that keep 1e-4 of the extent."""
-    from .inputs import InputError
     from .numbers import MAX_PRECISION, default_precision
     from .render import extent
 
@@ -99,6 +117,7 @@ def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     from .render import path_bytes
 
     refuse_overwriting_inputs(opts["output"], sources)
+    target = resolved(opts["output"])
     good, errors = _gather(sources, opts, quiet)
     if errors:
         return _fail(errors)
@@ -106,7 +125,7 @@ def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     for _, built in good:
         precision = _precision(built, opts)
         lines.extend(path_bytes(item, precision, opts["y_down"]) + b"\n" for item in built)
-    write_output(opts["output"], lines)
+    write_output(opts["output"], lines, target)
     return 0
 
 
@@ -126,13 +145,29 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     for target in targets:
         refuse_overwriting_inputs(target, sources)
     where = dict(zip(sources, targets, strict=True))
+    target = resolved(opts["output"])
     good, errors = _gather(sources, opts, quiet)
-    if errors and out_dir is None:
-        return _fail(errors)
-    if out_dir is not None and good:
-        make_folder(out_dir)
-    for source, built in good:
-        write_output(where[source], [svg_bytes(built, _precision(built, opts), opts, settings)])
+    if out_dir is None:
+        if errors:
+            return _fail(errors)
+        ((source, built),) = good
+        with about(source):
+            document = svg_bytes(built, _precision(built, opts), opts, settings)
+        write_output(opts["output"], [document], target)
+        return 0
+    # every input is tried: each failure is a line, the good files are written
+    if good:
+        folder = OutFolder(out_dir)
+        try:
+            for source, built in good:
+                try:
+                    with about(source):
+                        document = svg_bytes(built, _precision(built, opts), opts, settings)
+                    folder.write(os.path.basename(where[source]), [document])
+                except (InputError, OutputError) as exc:
+                    errors.append(str(exc))
+        finally:
+            folder.close()
     return _fail(errors) if errors else 0
 
 
@@ -142,6 +177,7 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     from .samples import sample_chunks, sampling_of
 
     refuse_overwriting_inputs(opts["output"], sources)
+    target = resolved(opts["output"])
     how = sampling_of(opts)
     warning = coarse_rounding(opts["precision"], how)
     if warning and not quiet:
@@ -155,7 +191,7 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
         for item in built
     ]
     # streamed: every polyline (and every refusal) is made before the first piece
-    write_output(opts["output"], sample_chunks(named, how, opts))
+    write_output(opts["output"], sample_chunks(named, how, opts), target)
     return 0
 
 
@@ -164,11 +200,14 @@ def run_check(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     from .checks import failed_requirements, report_bytes, reports_of
 
     refuse_overwriting_inputs(opts["output"], sources)
+    target = resolved(opts["output"])
     good, errors = _gather(sources, opts, quiet)
     if errors:
         return _fail(errors)
-    reports = reports_of(good)
-    write_output(opts["output"], [report_bytes(reports, opts["fmt"])])
+    reports = reports_of(good, errors)
+    if errors:
+        return _fail(errors)
+    write_output(opts["output"], [report_bytes(reports, opts["fmt"])], target)
     failures = failed_requirements(reports, opts["require"])
     for message in failures:
         say(message)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import sys
 
 import click
@@ -15,6 +16,32 @@ USAGE, REQUIRE = 2, 1
 
 class UsageProblem(Exception):
     """A combination of options that cannot work (exit 2)."""
+
+
+# the library's parameter names, in the command line's words
+_TERMS = {
+    "points": "coordinates",
+    "tension": "the tension",
+    "bias_value": "the bias",
+    "given_tangents": "the given tangents (tx, ty)",
+    "ends='paper'": "--ends paper",
+    "spacing": "--spacing",
+    "tolerance": "--tolerance",
+    "n": "--per-segment",
+    "segments": "the curve's control points",
+}
+_PARAMETER = re.compile(r"`([^`]+)`")
+_NUMPY_REPR = re.compile(r"np\.(?:float|int)\d*\(([^()]*)\)")
+
+
+def user_terms(message: str) -> str:
+    """A library message in the command line's terms: options and words, no numpy reprs.
+
+    >>> user_terms("`segments` must be finite, got np.float64(inf)")
+    "the curve's control points must be finite, got inf"
+    """
+    message = _NUMPY_REPR.sub(r"\1", message)
+    return _PARAMETER.sub(lambda m: _TERMS.get(m[1], m[1]), message)
 
 
 def say(message: str) -> None:

@@ -20,6 +20,7 @@ from pathlib import Path
 PARTIAL = ".cardinal-partial"
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 MAX_NAME = 120
+NAME_BYTES = 255  # the longest file name (one path component) of common file systems
 
 
 class OutputError(Exception):
@@ -32,60 +33,134 @@ def _umask() -> int:
     return mask
 
 
-def write_atomic(path: str, chunks: Iterable[bytes | bytearray]) -> None:
+def resolved(path: str) -> str:
+    """Where ``-o path`` will write, decided before anything is read.
+
+    A symlink that is there now is followed (its target is replaced, as the
+    README says); one that appears later is not: the write replaces it.
+    ``-``, ``/dev/fd`` names, FIFOs and devices stay as they are.
+    """
+    if path == "-" or _open_descriptor(path) is not None:
+        return path
+    try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return path
+    except OSError:
+        pass
+    return os.path.realpath(path)
+
+
+def write_atomic(path: str, chunks: Iterable[bytes | bytearray], target: str | None = None) -> None:
     """Write ``chunks`` to ``path`` via a temporary sibling and ``os.replace``.
 
-    A symlink is followed (its target is replaced); a FIFO or a device such as
-    ``/dev/null`` is written directly, since renaming over it would replace it.
-    A replaced file keeps its permission bits; a new one gets ``0666 & ~umask``.
+    ``target`` is :func:`resolved` of ``path``, taken at the start of the run
+    (by default now).  A FIFO or a device such as ``/dev/null`` is written
+    directly, since renaming over it would replace it.  The rest is decided at
+    write time, on the final name, in the folder opened once (:func:`_replace_in`).
     """
+    final = resolved(path) if target is None else target
     try:
-        mode = os.stat(path).st_mode
+        mode = os.stat(final, follow_symlinks=False).st_mode
     except OSError:
         mode = None
-    if mode is not None and not stat.S_ISREG(mode):
+    if mode is not None and not (stat.S_ISREG(mode) or stat.S_ISLNK(mode)):
         # opened by its own name: /dev/stdout on a pipe resolves to no file at all
-        _write_special(path, Path(path), chunks)
+        _write_special(path, Path(final), chunks)
         return
-    target = Path(os.path.realpath(path))
-    # a file that is there keeps its permissions, and one we may not write is not replaced
-    # (as a shell's > would refuse it; renaming over it would not ask)
-    mode = 0o666 & ~_umask() if mode is None else stat.S_IMODE(mode) & 0o777
-    if target.exists() and not os.access(target, os.W_OK):
-        raise OutputError(f"{path}: cannot write: Permission denied")
-    folder = target.parent if str(target.parent) else Path(".")
+    target_path = Path(final)
+    folder = _open_folder(str(target_path.parent), path)
     try:
-        fd, tmp = _partial(folder, target.name)
+        _replace_in(folder, target_path.name, path, chunks)
+    finally:
+        os.close(folder)
+
+
+def _open_folder(folder: str, shown: str) -> int:
+    try:
+        return os.open(folder, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
     except OSError as exc:
-        raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
+        raise OutputError(f"{shown}: cannot write: {exc.strerror}") from None
+
+
+def _replace_in(folder: int, name: str, shown: str, chunks: Iterable[bytes | bytearray]) -> None:
+    """Write ``name`` in the open ``folder`` atomically, never following a link there.
+
+    What sits at ``name`` is looked at now, without following it: a file keeps
+    its permission bits, and one the user may not write is refused (as a
+    shell's ``>`` would; renaming over it would not ask); a symlink is
+    replaced, not followed, so a link made there during the run cannot send the
+    output elsewhere; a folder is refused.  The partial file is made with
+    ``O_EXCL | O_NOFOLLOW`` in the same folder and renamed over ``name``.
+    """
+    try:
+        there = os.stat(name, dir_fd=folder, follow_symlinks=False)
+    except FileNotFoundError:
+        there = None
+    except OSError as exc:
+        raise OutputError(f"{shown}: cannot write: {exc.strerror}") from None
+    mode = 0o666 & ~_umask()
+    if there is not None and stat.S_ISDIR(there.st_mode):
+        raise OutputError(f"{shown}: cannot write: Is a folder")
+    if there is not None and stat.S_ISREG(there.st_mode):
+        if not os.access(name, os.W_OK, dir_fd=folder):
+            raise OutputError(f"{shown}: cannot write: Permission denied")
+        mode = stat.S_IMODE(there.st_mode) & 0o777
+    try:
+        fd, tmp = _partial(folder, name)
+    except OSError as exc:
+        raise OutputError(f"{shown}: cannot write: {exc.strerror}") from None
     try:
         with os.fdopen(fd, "wb") as out:
             for chunk in chunks:
                 out.write(chunk)
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
+            os.fchmod(out.fileno(), mode)
+        os.replace(tmp, name, src_dir_fd=folder, dst_dir_fd=folder)
     except BaseException as exc:
         try:
-            os.unlink(tmp)
+            os.unlink(tmp, dir_fd=folder)
         except OSError:
             pass
-        if isinstance(exc, OSError):
-            raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
+        if isinstance(exc, OSError) and not isinstance(exc, BrokenPipeError):
+            raise OutputError(f"{shown}: cannot write: {exc.strerror}") from None
         raise
 
 
-def _partial(folder: Path, name: str) -> tuple[int, str]:
+def _partial(folder: int, name: str) -> tuple[int, bytes]:
     """A new file ``.<name>.<random>.cardinal-partial`` in ``folder``, mode 0600.
 
-    What ``tempfile.mkstemp`` does, without its import (a few ms of start-up).
+    What ``tempfile.mkstemp`` does, without its import (a few ms of start-up),
+    relative to the open folder and never through a link.  A long ``name`` is
+    cut so that the partial name keeps within the 255 bytes a file name may have.
     """
+    base = os.fsencode(name)[: NAME_BYTES - len(b"..") - 12 - len(PARTIAL)]
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC
     for _ in range(100):
-        path = os.path.join(folder, f".{name}.{os.urandom(6).hex()}{PARTIAL}")
+        tmp = b"." + base + b"." + os.urandom(6).hex().encode() + PARTIAL.encode()
         try:
-            return os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o600), path
+            return os.open(tmp, flags, 0o600, dir_fd=folder), tmp
         except FileExistsError:
             continue
-    raise FileExistsError(errno.EEXIST, "no free temporary name", str(folder))
+    raise FileExistsError(errno.EEXIST, "no free temporary name", name)
+
+
+class OutFolder:
+    """An output folder opened once (``mkdir -p`` first): its files are written by name.
+
+    Every file is decided at write time relative to the open folder
+    (:func:`_replace_in`), so nothing swapped in during the run, a symlink at a
+    target or in place of the folder, can make a write leave it.
+    """
+
+    def __init__(self, out_dir: str) -> None:
+        make_folder(out_dir)
+        self.shown = out_dir
+        self.fd = _open_folder(out_dir, out_dir)
+
+    def write(self, name: str, chunks: Iterable[bytes | bytearray]) -> None:
+        _replace_in(self.fd, name, os.path.join(self.shown, name), chunks)
+
+    def close(self) -> None:
+        os.close(self.fd)
 
 
 def _write_special(path: str, target: Path, chunks: Iterable[bytes | bytearray]) -> None:
@@ -112,7 +187,7 @@ def _open_descriptor(path: str) -> int | None:
     return int(match[1] or match[2])
 
 
-def write_output(path: str, chunks: Iterable[bytes | bytearray]) -> None:
+def write_output(path: str, chunks: Iterable[bytes | bytearray], target: str | None = None) -> None:
     """Write to stdout for ``-``, to the descriptor a ``/dev/fd`` name names, else atomically.
 
     ``-o /dev/stdout`` is stdout itself, wherever it goes: renaming over the
@@ -136,7 +211,7 @@ def write_output(path: str, chunks: Iterable[bytes | bytearray]) -> None:
         except OSError as exc:
             raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
     else:
-        write_atomic(path, chunks)
+        write_atomic(path, chunks, target)
 
 
 def refuse_overwriting_inputs(output: str, inputs: Iterable[str]) -> None:
@@ -168,7 +243,8 @@ def out_dir_targets(out_dir: str, sources: list[str], suffix: str) -> list[str]:
     """One path per input inside ``out_dir``; two inputs with one stem are refused.
 
     Something else than a folder at ``out_dir`` is refused; a missing one is
-    made by :func:`make_folder` once there is a file to write.
+    made by :class:`OutFolder` once there is a file to write.  The names are
+    checked here; where they land is decided again at write time.
     """
     folder = Path(out_dir)
     if (folder.exists() or folder.is_symlink()) and not folder.is_dir():

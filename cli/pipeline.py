@@ -98,22 +98,40 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
         kwargs["bias_value"] = options.bias_value if item.bias is None else item.bias
     if options.tangents == "given":
         kwargs["given_tangents"] = item.tangents
+    from .errors import say, user_terms
+
     try:
         if not options.keep_simple:
-            return Built(item, spline.build(item.points, **kwargs))
+            return _in_range(Built(item, spline.build(item.points, **kwargs)))
         from spline.relax import keep_simple
 
         relaxed = keep_simple(item.points, **kwargs)
     except spline.SplineError as exc:
-        raise InputError(item.source, item.place, f"curve {item.name!r}: {exc}") from None
+        message = f"curve {item.name!r}: {user_terms(str(exc))}"
+        raise InputError(item.source, item.place, message) from None
     if options.warn and not relaxed.polygon_simple:
-        from .errors import say
-
         say(
             f"warning: {item.source}: curve {item.name!r}: the input polygon is not "
             "simple; --keep-simple does nothing"
         )
-    return Built(item, relaxed.curve, relaxed)
+    return _in_range(Built(item, relaxed.curve, relaxed))
+
+
+LARGEST = 1e300  # control points beyond this overflow the analyses' products
+
+
+def _in_range(built: Built) -> Built:
+    """Refuse a curve whose control points overflow (a huge tension, say), naming it."""
+    seg = built.curve.segments
+    if not (-LARGEST <= seg.min() and seg.max() <= LARGEST):  # NaN fails too
+        item = built.source
+        raise InputError(
+            item.source,
+            item.place,
+            f"curve {item.name!r}: its control points reach beyond ±1e300 "
+            "(a tension too large for these coordinates?)",
+        )
+    return built
 
 
 def curves_of(source: str, options: CurveOptions) -> list[Built]:

@@ -55,8 +55,11 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
             return sample.by_spacing(seg, value)
         return sample.flatten(seg, rounding.flattening(value, precision))
     except SplineError as exc:
+        from .errors import user_terms
+
         where = item.source
-        raise InputError(where.source, where.place, f"curve {item.name!r}: {exc}") from None
+        message = f"curve {item.name!r}: {user_terms(str(exc))}"
+        raise InputError(where.source, where.place, message) from None
 
 
 def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[Any, list[int]]:

@@ -50,6 +50,8 @@ _RGB = re.compile(r"rgb\(\s*(\d{1,3})\s*,\s*(\d{1,3})\s*,\s*(\d{1,3})\s*\)")
 _NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?"
 _NUMBER_TEXT = re.compile(r"-?(?:\d+\.?\d*|\.\d+)")
 _LENGTH = re.compile(rf"({_NUMBER})\s*(px|mm|cm|in|pt|pc|%)?")
+MAX_LENGTH_DIGITS = 30  # significant digits of a width or height
+LENGTH_RANGE = (Fraction(1, 10**9), Fraction(10**15))  # any real drawing's size, in any unit
 # what XML 1.0 forbids, as a short positive class: the negated form of the
 # allowed ranges takes 8 ms to compile, on every run of svg
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
@@ -163,11 +165,23 @@ def parse_length(text: str) -> str:
     ('210mm', '150', '50%')
     """
     m = _LENGTH.fullmatch(text.strip().lower()) if isinstance(text, str) else None
-    value = Fraction(m.group(1)) if m else Fraction(0)
-    if m is None or value <= 0 or value > 1e300:
+    shown = text[:40] + ("..." if len(text) > 40 else "") if isinstance(text, str) else text
+    mantissa, _, exponent = m.group(1).partition("e") if m else ("", "", "")
+    digits = mantissa.replace(".", "").strip("0")
+    if m is None or not digits:
         raise ValueError(
-            f"invalid length {text!r}: use a positive number with an optional unit "
+            f"invalid length {shown!r}: use a positive number with an optional unit "
             f"({', '.join(UNITS)})"
+        )
+    # judged before any exact arithmetic: 1e-1000000 is ten characters, and its
+    # fraction (or a number of a million digits) would take minutes
+    value = Fraction(0)
+    if len(digits) <= MAX_LENGTH_DIGITS and len(exponent.lstrip("+-")) <= 4:
+        value = Fraction(m.group(1))
+    if not LENGTH_RANGE[0] <= value <= LENGTH_RANGE[1]:
+        raise ValueError(
+            f"invalid length {shown!r}: use a number from 1e-9 to 1e15 of at most "
+            f"{MAX_LENGTH_DIGITS} digits, with an optional unit ({', '.join(UNITS)})"
         )
     return _exact_text(value) + (m.group(2) or "")
 

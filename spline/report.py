@@ -22,7 +22,8 @@ itself built on first use from ``Report.curve``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from numbers import Real
 from typing import TypedDict
@@ -36,6 +37,7 @@ from .errors import SplineError
 from .inflection import Located, special_points
 from .length import shape_length
 from .parallel import concurrently
+from .points import Array
 from .records import SegmentInfo, SegmentTable, case_counts, records, segment_info, segment_table
 from .region import bbox, contains_polygon, signed_area
 from .shape import shape_of
@@ -137,6 +139,46 @@ def _tolerance(tolerance: object, size: float) -> float:
     return float(tolerance)  # type: ignore[arg-type]
 
 
+# extents whose squares and products neither underflow nor overflow: outside, the
+# report is computed on the curve moved to its first point and scaled by a power of two
+_UNIT_RANGE = (2.0**-200, 2.0**200)
+
+
+def _rescaled(curve: Curve, tolerance: float | None, size: float) -> Report:
+    """The report of a very small or very large curve, computed at unit size.
+
+    NB: scaling by ``2^k`` is exact, so the decisions (convex, simple,
+    orientation, contains) are those of the curve at unit size: a triangle of
+    1e-170 is the triangle of 1 (its area would underflow otherwise).
+    """
+    k = -math.frexp(size)[1]
+    origin = curve.segments[0, 0].copy()
+
+    def down(xy: Array) -> Array:
+        out: Array = np.ldexp(xy - origin, k)
+        return out
+
+    def up(xy: Array) -> Array:
+        out: Array = np.ldexp(np.asarray(xy, dtype=np.float64), -k) + origin
+        return out
+
+    unit = replace(curve, segments=down(curve.segments), points=down(curve.points))
+    r = report(unit, tolerance=None if tolerance is None else math.ldexp(float(tolerance), k))
+    crossings = up(np.array(r.self_intersections).reshape(-1, 2))
+    box = up(np.array(r.bbox).reshape(2, 2)).ravel()
+    bends, stops = (found._replace(point=up(found.point)) for found in r.located)
+    return replace(
+        r,
+        self_intersections=[(x, y) for x, y in crossings.tolist()],
+        length=math.ldexp(r.length, -k),
+        area=None if r.area is None else math.ldexp(r.area, -2 * k),
+        bbox=(float(box[0]), float(box[1]), float(box[2]), float(box[3])),
+        tolerance=math.ldexp(r.tolerance, -k),
+        located=(bends, stops),
+        curve=curve,
+    )
+
+
 def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     """The geometry report of ``curve``.
 
@@ -154,6 +196,8 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     sh = shape_of(seg)
     box = bbox(sh)
     size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
+    if size > 0 and not _UNIT_RANGE[0] <= size <= _UNIT_RANGE[1]:
+        return _rescaled(curve, tolerance, size)
     tol = _tolerance(tolerance, size)
 
     def crossing() -> tuple[Crossings, float | None, bool | None]:

@@ -122,13 +122,13 @@ BAD_INPUTS = [
         "pts.csv",
         b"x,y\n0,0\n1,1\n2,0\n",
         ["--ends", "paper"],
-        "pts.csv:2: curve 'pts': `ends='paper'` needs at least 4 distinct points, got 3",
+        "pts.csv:2: curve 'pts': --ends paper needs at least 4 distinct points, got 3",
     ),
     (
         "a.json",
         b'{"name": "arc", "points": [[0,0],[1,1],[2,0]]}',
         ["--ends", "paper"],
-        "a.json: $: curve 'arc': `ends='paper'` needs at least 4 distinct points, got 3",
+        "a.json: $: curve 'arc': --ends paper needs at least 4 distinct points, got 3",
     ),
     ("a.json", b"[[0,0],[1,1]", [], "a.json:1:13: invalid JSON: Expecting ',' delimiter"),
     ("a.json", b"[[0,0],[1,1]] [[2,2]]", [], "a.json:1:15: invalid JSON: Extra data"),
@@ -667,7 +667,7 @@ def test_a_failed_write_leaves_the_old_file_and_no_partial_file(cli, tmp_path, m
     target = tmp_path / "out.txt"
     target.write_text("old")
 
-    def refuse(src: object, dst: object) -> None:
+    def refuse(src: object, dst: object, **kwargs: object) -> None:
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(output.os, "replace", refuse)
@@ -817,7 +817,7 @@ def test_a_file_we_may_not_write_is_not_replaced(cli, tmp_path, monkeypatch):
 
     target = tmp_path / "locked.txt"
     target.write_text("old")
-    monkeypatch.setattr(output.os, "access", lambda path, mode: False)
+    monkeypatch.setattr(output.os, "access", lambda path, mode, **kwargs: False)
     run = cli("path", str(SAMPLES / "hexagon.csv"), "-o", str(target))
     monkeypatch.undo()
     assert (run.code, run.out) == (2, b"")

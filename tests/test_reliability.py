@@ -237,7 +237,7 @@ class HalfThenDie:
 def fdopen(fd, *args, **kwargs):
     return HalfThenDie(real_fdopen(fd, *args, **kwargs))
 
-def replace(src, dst):
+def replace(src, dst, **kwargs):
     os.kill(os.getpid(), signal.SIGKILL)
 
 if moment == "mid-write":

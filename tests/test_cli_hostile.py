@@ -1,0 +1,195 @@
+"""Hostile input, round two: races, hangs, unbounded reads, failures one by one, signals.
+
+Each test reproduces a break of the README's contract as an attacker or an
+unlucky user would meet it: a real concurrent symlink, a ten-byte option,
+devices and pipes that never end, a batch where one input fails in each way,
+a signal in the middle of a write.  Hangs are bounded by the subprocess
+timeout (a limit, not a timing assertion); memory by ``RLIMIT_AS`` on the
+child process.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import SAMPLES, files_in, invoke
+
+CARDINAL = Path(sys.executable).parent / "cardinal"
+TRIANGLE = b"x,y\n0,0\n4,0\n1,3\n"
+READ = {"x86_64": "0 ", "aarch64": "63 "}.get(platform.machine())  # the read syscall's number
+
+pytestmark = pytest.mark.skipif(not CARDINAL.exists(), reason="the cardinal script is not here")
+
+
+def blocked_on_stdin(proc: subprocess.Popen[bytes], limit: float = 30.0) -> None:
+    """Wait until ``proc`` sits in ``read(0, ...)``: it has done everything it does before."""
+    end = time.monotonic() + limit
+    while time.monotonic() < end and proc.poll() is None:
+        try:
+            call = Path(f"/proc/{proc.pid}/syscall").read_text()
+        except OSError:
+            call = ""
+        if READ is not None and call.startswith(READ + "0x0 "):
+            return
+        if READ is None:  # another machine: give it time instead
+            time.sleep(2.0)
+            return
+        time.sleep(0.01)
+    raise AssertionError("the command never waited on stdin")
+
+
+def limited(megabytes: int) -> object:
+    """A ``preexec_fn`` capping the child's address space."""
+
+    def cap() -> None:
+        size = megabytes << 20
+        resource.setrlimit(resource.RLIMIT_AS, (size, size))
+
+    return cap
+
+
+# ----------------------------------------------------------------------------- out-dir race
+
+
+def test_a_symlink_made_during_the_run_cannot_send_out_dir_output_elsewhere(tmp_path):
+    """The link appears after every check made before reading; the write replaces it."""
+    outside = tmp_path / "outside.txt"
+    outside.write_bytes(b"precious\n")
+    (tmp_path / "race").mkdir()
+    proc = subprocess.Popen(
+        [str(CARDINAL), "svg", "-", "--out-dir", "race"],
+        cwd=tmp_path,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    blocked_on_stdin(proc)
+    (tmp_path / "race" / "stdin.svg").symlink_to("../outside.txt")
+    out, err = proc.communicate(TRIANGLE, timeout=60)
+    assert (proc.returncode, out, err) == (0, b"", b"")
+    assert outside.read_bytes() == b"precious\n"
+    written = tmp_path / "race" / "stdin.svg"
+    assert not written.is_symlink() and written.read_bytes().startswith(b"<?xml")
+    assert files_in(tmp_path / "race") == ["stdin.svg"]
+
+
+def test_a_folder_swapped_for_a_link_during_the_run_is_not_followed(tmp_path):
+    """``--out-dir`` is opened once, when the first file is written."""
+    (tmp_path / "elsewhere").mkdir()
+    proc = subprocess.Popen(
+        [str(CARDINAL), "svg", "-", "--out-dir", "out"],
+        cwd=tmp_path,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    blocked_on_stdin(proc)
+    os.symlink("elsewhere", tmp_path / "out")  # the folder did not exist: now a link
+    out, err = proc.communicate(TRIANGLE, timeout=60)
+    # the user named out/: a link there is the user's folder, followed once at opening
+    assert proc.returncode == 0, err
+    assert files_in(tmp_path / "elsewhere") == ["stdin.svg"]
+
+
+def test_a_symlink_at_the_target_of_o_made_during_the_run_is_replaced(tmp_path):
+    outside = tmp_path / "outside.txt"
+    outside.write_bytes(b"precious\n")
+    proc = subprocess.Popen(
+        [str(CARDINAL), "path", "-", "-o", "out.txt"],
+        cwd=tmp_path,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    blocked_on_stdin(proc)
+    (tmp_path / "out.txt").symlink_to("outside.txt")
+    _, err = proc.communicate(TRIANGLE, timeout=60)
+    assert proc.returncode == 0, err
+    assert outside.read_bytes() == b"precious\n"
+    assert not (tmp_path / "out.txt").is_symlink()
+    assert (tmp_path / "out.txt").read_bytes().startswith(b"M0,0")
+
+
+# ----------------------------------------------------------------------------- hangs
+
+
+@pytest.mark.parametrize("option", ["--width", "--height"])
+@pytest.mark.parametrize("value", ["1e-1000000", "1e+999999999", "9" * 100_000, "0." + "0" * 5000])
+def test_a_huge_length_value_is_refused_at_once(tmp_path, option, value):
+    done = subprocess.run(
+        [str(CARDINAL), "svg", str(SAMPLES / "hexagon.csv"), "-o", "w.svg", option, value],
+        cwd=tmp_path,
+        capture_output=True,
+        timeout=30,  # the hang: minutes before the fix
+    )
+    assert done.returncode == 2 and files_in(tmp_path) == []
+    (line,) = done.stderr.decode().splitlines()
+    assert line.startswith(f"cardinal: {option}: invalid length ") and len(line) < 200
+
+
+# ----------------------------------------------------------------------------- one by one
+
+
+def test_out_dir_tries_every_input_and_reports_every_failure(tmp_path, monkeypatch):
+    """A bad input, a drawing too small to write, a folder at a target, a full disk."""
+    from cli import output
+
+    for name, data in [
+        ("a.csv", TRIANGLE),
+        ("bad.csv", b"x,y\n0,0\n1,oops\n"),
+        ("tiny.csv", b"x,y\n0,0\n1e-300,0\n0,1e-300\n"),
+        ("d.csv", TRIANGLE),
+        ("e.csv", TRIANGLE),
+        ("full.csv", TRIANGLE),
+        ("g.csv", TRIANGLE),
+    ]:
+        (tmp_path / name).write_bytes(data)
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "e.svg").mkdir()  # a folder where e.svg goes
+    real = os.replace
+
+    def full_for_one(src: object, dst: object, **kwargs: object) -> None:
+        if dst == "full.svg":
+            raise OSError(28, "No space left on device")
+        real(src, dst, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(output.os, "replace", full_for_one)
+    monkeypatch.chdir(tmp_path)
+    names = ["a.csv", "bad.csv", "tiny.csv", "d.csv", "e.csv", "full.csv", "g.csv"]
+    run = invoke(["svg", *names, "--out-dir", "out"])
+    assert run.code == 2 and run.out == b""
+    assert run.err == [
+        "cardinal: bad.csv:3:2: not a number in column 'y': 'oops'",
+        "cardinal: tiny.csv: the drawing's extent 1e-300 is too small for fixed-point output "
+        "with at most 17 decimals; scale the input",
+        "cardinal: out/e.svg: cannot write: Is a folder",
+        "cardinal: out/full.svg: cannot write: No space left on device",
+    ]
+    assert files_in(tmp_path / "out") == ["a.svg", "d.svg", "e.svg", "g.svg"]
+    assert (tmp_path / "out" / "g.svg").read_bytes().startswith(b"<?xml")
+
+
+def test_a_fill_on_a_split_curve_fails_that_input_only(tmp_path, monkeypatch):
+    """A path over 8 MB is split; a fill cannot be split with it: that input fails alone."""
+    import numpy as np
+
+    a = np.arange(400_000) * (2 * np.pi / 400_000)
+    xy = np.column_stack([1e6 * np.cos(a) + 0.123456, 1e6 * np.sin(a) + 0.654321])
+    (tmp_path / "long.csv").write_bytes(
+        b"x,y\n" + "".join(f"{x:.6f},{y:.6f}\n" for x, y in xy).encode()
+    )
+    (tmp_path / "short.csv").write_bytes(TRIANGLE)
+    monkeypatch.chdir(tmp_path)
+    run = invoke(
+        ["svg", "long.csv", "short.csv", "--fill", "red", "--precision", "6", "--out-dir", "out"]
+    )
+    assert run.code == 2
+    assert len(run.err) == 1 and run.err[0].startswith("cardinal: long.csv: a fill needs"), run.err
+    assert files_in(tmp_path / "out") == ["short.svg"]
