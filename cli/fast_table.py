@@ -39,6 +39,7 @@ from numpy.typing import NDArray
 from .fast_digits import Buffer, mantissas
 
 _BLOCK = 1 << 19  # bytes per block
+_LONGEST = 4 * _BLOCK  # bytes of a block at most: past that (one line that long), not plain
 _DIGITS = 15  # most digits in a field: M < 10^15 < 2^53
 _PAD = 24  # bytes read before a field's end
 
@@ -74,6 +75,22 @@ def parse(data: bytes, start: int, delim: str | None, ncols: int) -> NDArray[np.
         blocks.append(block)
         lo = hi or end
     return np.concatenate(blocks) if len(blocks) > 1 else blocks[0]
+
+
+def giant(data: bytes, start: int) -> bool:
+    """Whether ``data[start:]`` has a line of megabytes: then no table here is plain.
+
+    Such a line (one huge field, say) would make the vectorised parsers'
+    per-byte arrays many times the input; the caller reads it as text instead.
+    """
+    lo, end = start, len(data)
+    while lo < end:
+        hi = data.find(b"\n", min(lo + _BLOCK, end), end)
+        hi = end if hi < 0 else hi + 1
+        if hi - lo > _LONGEST:
+            return True
+        lo = hi
+    return False
 
 
 def _block(

@@ -7,11 +7,13 @@ means for its output.
 
 from __future__ import annotations
 
+import os
+import stat
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, BinaryIO
 
 from .inputs import InputCurve, InputError, ReadOptions, check_size, read_input
 
@@ -60,27 +62,57 @@ def shown(source: str) -> str:
     return "<stdin>" if source == "-" else source
 
 
-def read_bytes(source: str, hint: bool = False) -> bytes:
-    """The whole input, refusing inputs above the documented size limit.
+CHUNK = 1 << 20  # bytes per read of a stream
+COUNT_PAST = 64 << 20  # bytes read past the limit, and dropped, to say how large a stream was
 
-    With ``hint``, a terminal on stdin gets one line saying what it waits for.
+
+def read_bytes(source: str, hint: bool = False) -> bytes:
+    """The whole input, at most the size limit: from a file, a device, a FIFO or stdin.
+
+    A regular file's size is known before reading; anything else (a pipe,
+    ``/dev/zero``, ``<(...)``, ``/proc`` files) is read a chunk at a time and
+    refused once past the limit, so that memory never grows beyond it.  With
+    ``hint``, a terminal on stdin gets one line saying what it waits for.
     """
     if source == "-":
         if hint and sys.stdin.isatty():
             from .errors import say
 
             say("reading points from stdin; Ctrl-D to end")
-        data = sys.stdin.buffer.read()
-        check_size(shown(source), len(data))
-        return data
+        return _bounded(sys.stdin.buffer, shown(source))
     try:
         with open(source, "rb") as handle:
-            handle.seek(0, 2)
-            check_size(source, handle.tell())
-            handle.seek(0)
-            return handle.read()
+            size = os.fstat(handle.fileno())
+            if stat.S_ISREG(size.st_mode):
+                check_size(source, size.st_size)  # before reading a byte
+            return _bounded(handle, source)
     except OSError as exc:
-        raise InputError(source, None, f"cannot read: {exc.strerror}") from None
+        reason = exc.strerror or type(exc).__name__
+        raise InputError(source, None, f"cannot read: {reason}") from None
+
+
+def _bounded(stream: BinaryIO, where: str) -> bytes:
+    """Read ``stream`` to its end, refusing it (one line) once it passes the limit."""
+    import cli.inputs as limits  # the limit is read here, when reading: tests lower it
+
+    limit = limits.MAX_INPUT_BYTES
+    chunks: list[bytes] = []
+    total = 0
+    while total <= limit:
+        chunk = stream.read(min(CHUNK, limit + 1 - total))
+        if not chunk:
+            return b"".join(chunks)
+        chunks.append(chunk)
+        total += len(chunk)
+    chunks.clear()  # too large: what was read goes now; the rest is only counted
+    while total <= limit + COUNT_PAST:
+        chunk = stream.read(CHUNK)
+        if not chunk:
+            check_size(where, total)
+        total += len(chunk)
+    raise InputError(
+        where, None, f"over {limit + COUNT_PAST} bytes, more than the limit of {limit} (1 GiB)"
+    )
 
 
 def build_curve(item: InputCurve, options: CurveOptions) -> Built:

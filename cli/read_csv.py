@@ -69,6 +69,8 @@ def _repeated(data: bytes) -> bytes | None:
 def _fast(data: bytes, layout: Layout) -> dict[str, Array] | None:
     """The all-numeric body at once: :mod:`.fast_table`, else ``np.loadtxt``; None when off."""
     start = offset(data, layout.first)
+    if fast_table.giant(data, start):
+        return None
     arr = fast_table.parse(data, start, layout.delim, layout.ncols)
     if arr is None:
         if data.find(b"\r", start) >= 0:
@@ -126,7 +128,12 @@ def _collect(
     return cells, lines
 
 
+_LONG_CELL = 1000  # characters: longer fields are converted one by one
+
+
 def _floats(cells: list[str]) -> Array | None:
+    if cells and max(map(len, cells)) > _LONG_CELL:
+        return None  # a giant field: cell by cell, without copies of it (and a short message)
     joined = "".join(cells)
     if not joined.isascii() or joined.encode().translate(None, _NUMERIC):
         return None

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from dataclasses import dataclass
 from typing import NoReturn
 
@@ -92,8 +93,9 @@ def parse(source: str, data: bytes, text: str, fast: bool) -> Doc:
         raise InputError(source, f"{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}") from None
     except RecursionError:
         raise InputError(source, None, f"nested deeper than {MAX_DEPTH} levels") from None
-    except ValueError as exc:  # an integer of more than 4300 digits
-        raise InputError(source, None, f"invalid JSON: {quote(str(exc))}") from None
+    except ValueError:  # Python's own limit on the digits of an integer
+        limit = sys.get_int_max_str_digits()
+        raise InputError(source, None, f"an integer of more than {limit} digits") from None
     return Doc(source, value, b"true" in data or b"false" in data)
 
 

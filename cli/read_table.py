@@ -31,7 +31,8 @@ from typing import NoReturn
 
 from .inputs import MAX_COLUMNS, InputError, ReadOptions, quote
 
-NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+# possessive: a field of a million digits and a letter fails at once, with no backtracking
+NUMBER = re.compile(r"[+-]?(?:[0-9]++(?:\.[0-9]*+)?|\.[0-9]++)(?:[eE][+-]?[0-9]++)?")
 NONFINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
 _COMMENT = re.compile(r'"[^"]*"|(?<!\S)#')
 _WS_FIELD = re.compile(r'"((?:[^"]|"")*)"|([^\s"]+)')

@@ -193,3 +193,93 @@ def test_a_fill_on_a_split_curve_fails_that_input_only(tmp_path, monkeypatch):
     assert run.code == 2
     assert len(run.err) == 1 and run.err[0].startswith("cardinal: long.csv: a fill needs"), run.err
     assert files_in(tmp_path / "out") == ["short.svg"]
+
+
+# ----------------------------------------------------------------------------- bounded reads
+
+HARNESS = """
+import resource, sys
+cap = int(sys.argv[1]) << 20
+resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+import cli.inputs
+cli.inputs.MAX_INPUT_BYTES = int(sys.argv[2])
+from cli.main import main
+sys.argv = ["cardinal", *sys.argv[3:]]
+main()
+"""
+
+
+def capped(args: list[str], cwd: Path, megabytes: int, limit: int, stdin: object = None):
+    """``cardinal ARGS`` in a child capped at ``megabytes`` of memory, input limit ``limit``."""
+    return subprocess.run(
+        [sys.executable, "-c", HARNESS, str(megabytes), str(limit), *args],
+        cwd=cwd,
+        stdin=stdin,
+        capture_output=True,
+        timeout=120,
+    )
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
+def test_an_endless_device_is_refused_at_the_limit(tmp_path, device):
+    limit = 50 << 20
+    done = capped(["path", device], tmp_path, 600, limit)
+    assert done.returncode == 2
+    assert done.stderr.decode() == (
+        f"cardinal: {device}: over {limit + (64 << 20)} bytes, more than the limit of {limit} "
+        "(1 GiB)\n"
+    )
+
+
+def test_an_endless_stdin_is_refused_at_the_limit(tmp_path):
+    limit = 50 << 20
+    with open("/dev/zero", "rb") as zero:
+        done = capped(["path"], tmp_path, 600, limit, stdin=zero)
+    assert done.returncode == 2 and b"more than the limit of 52428800" in done.stderr
+    # a pipe a little over the limit: its size is said exactly
+    feed = subprocess.Popen(["head", "-c", str(limit + 1000), "/dev/zero"], stdout=subprocess.PIPE)
+    done = capped(["path"], tmp_path, 600, limit, stdin=feed.stdout)
+    feed.wait()
+    assert done.stderr.decode() == (
+        f"cardinal: <stdin>: {limit + 1000} bytes, more than the limit of {limit} (1 GiB)\n"
+    )
+
+
+def test_a_huge_field_is_quoted_short_and_read_in_a_few_times_its_size(tmp_path):
+    """100 MB of digits in one field: a one-line message, memory within a few times the input."""
+    (tmp_path / "huge.csv").write_bytes(b"0,0\n1," + b"7" * 100_000_000 + b"\n2,0\n")
+    done = capped(["path", "huge.csv"], tmp_path, 850, 1 << 30)
+    assert done.returncode == 2
+    (line,) = done.stderr.decode().splitlines()
+    assert line == ("cardinal: huge.csv:2:2: number out of range in column 2: " + "7" * 40 + "...")
+    (tmp_path / "word.csv").write_bytes(b"x,y\n0,0\n1," + b"7" * 100_000_000 + b"z\n")
+    done = capped(["path", "word.csv"], tmp_path, 850, 1 << 30)
+    assert done.stderr.decode() == (
+        f"cardinal: word.csv:3:2: not a number in column 'y': '{'7' * 40}'...\n"
+    )
+
+
+@pytest.mark.parametrize(
+    "script",
+    [
+        "{c} path <(printf '0,0\\n1,1\\n')",  # process substitution
+        "printf '0,0\\n1,1\\n' | {c} path /dev/stdin",  # /dev/stdin on a pipe
+        "mkfifo f; (printf '0,0\\n1,1\\n' > f &); {c} path f",  # a FIFO
+    ],
+)
+def test_pipes_under_any_name_are_read_like_stdin(tmp_path, script):
+    done = subprocess.run(
+        ["bash", "-c", script.format(c=CARDINAL)], cwd=tmp_path, capture_output=True, timeout=60
+    )
+    assert (done.returncode, done.stdout, done.stderr) == (
+        0,
+        b"M0,0C0.3333,-0.3333 0.6667,-0.6667 1,-1\n",
+        b"",
+    )
+
+
+def test_a_proc_file_is_read_and_judged_as_text(tmp_path):
+    done = subprocess.run([str(CARDINAL), "path", "/proc/self/status"], capture_output=True)
+    assert done.returncode == 2
+    assert done.stderr.decode().startswith("cardinal: /proc/self/status:")
+    assert "Invalid argument" not in done.stderr.decode()
