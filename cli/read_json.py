@@ -95,7 +95,9 @@ def parse(source: str, data: bytes, text: str, fast: bool) -> Doc:
         raise InputError(source, None, f"nested deeper than {MAX_DEPTH} levels") from None
     except ValueError:  # Python's own limit on the digits of an integer
         limit = sys.get_int_max_str_digits()
-        raise InputError(source, None, f"an integer of more than {limit} digits") from None
+        raise InputError(
+            source, None, f"invalid JSON: an integer of more than {limit} digits"
+        ) from None
     return Doc(source, value, b"true" in data or b"false" in data)
 
 
