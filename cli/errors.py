@@ -52,6 +52,23 @@ def say(message: str) -> None:
         pass
 
 
+class Stopped(BaseException):
+    """A signal asked the run to stop (``SIGINT``, ``SIGTERM``, ``SIGHUP``).
+
+    A ``BaseException``, as ``KeyboardInterrupt`` is: it passes every handler of
+    ordinary failures, and the cleanups on its way (a partial file) still run.
+    """
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def stop_on(signum: int, frame: object) -> None:
+    """The signal handler: stop where the program is, cleaning up on the way out."""
+    raise Stopped(signum)
+
+
 def closed_pipe() -> int:
     """The reader of our output went away (``| head``): stop quietly with exit 0.
 

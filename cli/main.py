@@ -9,6 +9,7 @@ shapely) are imported inside the commands that need them.
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import warnings
 from collections.abc import Callable
@@ -219,15 +220,26 @@ def _finish(
     ctx.exit(code)
 
 
+# the signals that stop a run: Ctrl-C, timeout/systemd/CI cancellation, a closed terminal
+STOPPING = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
 def main() -> None:
-    """Console script entry point."""
+    """Console script entry point: exit 128 + the signal's number on SIGINT, SIGTERM, SIGHUP."""
     # no linear algebra here: one OpenBLAS thread saves its start-up per core
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     # the last line of defence of the one-line stderr contract: numpy's
     # floating-point warnings never reach the user
     warnings.filterwarnings("ignore", category=RuntimeWarning)
+    from .errors import Stopped, stop_on
+
+    for signum in STOPPING:
+        signal.signal(signum, stop_on)
     try:
         cardinal(prog_name="cardinal")
+    except Stopped as stopped:
+        # the partial file is gone (every write cleans up on the way out): the shell's code
+        raise SystemExit(128 + stopped.signum) from None
     except SystemExit as exc:
         # click exits 1 when its own output (--help, --version, a usage message) meets a
         # closed pipe, and it says so by wrapping stdout; a closed pipe is exit 0 here

@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import platform
 import resource
+import signal
 import subprocess
 import sys
 import time
@@ -283,3 +284,65 @@ def test_a_proc_file_is_read_and_judged_as_text(tmp_path):
     assert done.returncode == 2
     assert done.stderr.decode().startswith("cardinal: /proc/self/status:")
     assert "Invalid argument" not in done.stderr.decode()
+
+
+# ----------------------------------------------------------------------------- signals
+
+
+def wavy(n: int) -> bytes:
+    import numpy as np
+
+    a = np.arange(n) * (2.0 * np.pi / n)
+    x = np.rint(1e6 * np.cos(a)).astype(np.int64)
+    y = np.rint(8e5 * np.sin(a) + 1e5 * np.sin(5 * a)).astype(np.int64)
+    return ("%d,%d\n" * n % tuple(np.column_stack([x, y]).ravel().tolist())).encode()
+
+
+@pytest.mark.parametrize(
+    ("signum", "code"), [(signal.SIGTERM, 143), (signal.SIGHUP, 129), (signal.SIGINT, 130)]
+)
+def test_a_signal_during_a_write_leaves_the_old_file_and_no_partial(tmp_path, signum, code):
+    """The text of 4 million points streams for a while: the signal lands inside the write.
+
+    On a loaded machine the poller may see the partial file late, or not at all
+    (then the run is tried again); a signal after the rename finds the new file
+    whole.  Either way no partial file stays and the file is never a part.
+    """
+    (tmp_path / "big.csv").write_bytes(wavy(250_000))
+    args = [str(CARDINAL), "sample", "--closed", "--per-segment", "16", "big.csv", "-o", "out.csv"]
+    for _ in range(3):
+        (tmp_path / "out.csv").write_bytes(b"old\n")
+        proc = subprocess.Popen(args, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        partial = None
+        while partial is None and proc.poll() is None:
+            partial = next(
+                (n for n in os.listdir(tmp_path) if n.endswith(".cardinal-partial")), None
+            )
+            time.sleep(0.001)
+        if partial is not None and proc.poll() is None:
+            proc.send_signal(signum)
+        out, err = proc.communicate(timeout=120)
+        assert sorted(os.listdir(tmp_path)) == ["big.csv", "out.csv"]  # no partial file left
+        written = (tmp_path / "out.csv").read_bytes()
+        if proc.returncode == 0:  # finished before the signal could be sent: again
+            continue
+        assert (proc.returncode, out, err) == (code, b"", b"")
+        assert written == b"old\n" or written.startswith(b"x,y\n") and len(written) > 10**7
+        break
+    else:
+        raise AssertionError("the signal never met a running write")
+
+
+def test_a_signal_before_any_output_writes_nothing(tmp_path):
+    proc = subprocess.Popen(
+        [str(CARDINAL), "path", "-", "-o", "out.txt"],
+        cwd=tmp_path,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    blocked_on_stdin(proc)
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=60)
+    assert (proc.returncode, out, err) == (143, b"", b"")
+    assert files_in(tmp_path) == []
