@@ -18,6 +18,7 @@ from typing import Any
 import click
 
 from .options import (
+    Group,
     PathText,
     curve_options,
     inputs_argument,
@@ -41,7 +42,7 @@ def _epilog(command: str) -> str:
     return f"\b\nExample:\n  {EXAMPLES[command]}"
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="cardinal-spline", prog_name="cardinal")
 def cardinal() -> None:
     """Cardinal splines with natural bias (Fletcher and McAllister).

@@ -49,6 +49,79 @@ class PathText(click.types.StringParamType):
         return [CompletionItem(incomplete, type=self.kind)]
 
 
+class OneLineUsage(click.UsageError):
+    """A usage error said as every error is: one line, ``cardinal: <option>: <what>``."""
+
+    def __init__(self, error: click.UsageError) -> None:
+        super().__init__(error.message, error.ctx)  # exit code 2, as every usage error
+        self.line = _usage_line(error)
+
+    def show(self, file: Any = None) -> None:
+        from .errors import say
+
+        say(self.line)
+
+
+def _usage_line(error: click.UsageError) -> str:
+    """``--tension: 'abc' is not a valid float``; ``no such option: --colour``; ..."""
+    if isinstance(error, click.BadParameter) and error.param is not None:
+        where = error.param.opts[0] if error.param.opts else error.param.name
+        if isinstance(error.param, click.Argument):
+            where = (error.param.metavar or str(error.param.name)).strip("[].")
+        text = f"{where}: {error.message}"
+    else:
+        text = error.format_message()
+        text = text[:1].lower() + text[1:]
+    for click_words, ours in _WORDS:
+        text = text.replace(click_words, ours)
+    command = error.ctx.command_path if error.ctx is not None else "cardinal"
+    return f"{text.rstrip('.')} (see {command} --help)"
+
+
+# click's words for its types, in the words of this tool's help
+_WORDS = (
+    ("is not a valid float range", "is not a number"),
+    ("is not a valid float", "is not a number"),
+    ("is not a valid integer range", "is not a whole number"),
+    ("is not a valid integer", "is not a whole number"),
+    (". Did you mean", "; did you mean"),
+)
+
+
+class Command(click.Command):
+    """A command whose usage errors are one line (:class:`OneLineUsage`)."""
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        try:
+            return super().parse_args(ctx, args)
+        except click.exceptions.NoArgsIsHelpError:
+            raise
+        except click.UsageError as error:
+            raise OneLineUsage(error) from None
+
+
+class Group(click.Group):
+    """The group: its own usage errors (an unknown command) are one line too."""
+
+    command_class = Command
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        try:
+            return super().parse_args(ctx, args)
+        except click.exceptions.NoArgsIsHelpError:
+            raise
+        except click.UsageError as error:
+            raise OneLineUsage(error) from None
+
+    def resolve_command(
+        self, ctx: click.Context, args: list[str]
+    ) -> tuple[str | None, click.Command | None, list[str]]:
+        try:
+            return super().resolve_command(ctx, args)
+        except click.UsageError as error:
+            raise OneLineUsage(error) from None
+
+
 def resolve_bias(opts: dict[str, Any]) -> None:
     """``--bias-value`` implies ``--bias manual``; with another ``--bias`` it is a usage error.
 

@@ -7,13 +7,14 @@ means for its output.
 
 from __future__ import annotations
 
+import io
 import os
 import stat
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Any, BinaryIO
+from typing import TYPE_CHECKING, Any, cast
 
 from .inputs import InputCurve, InputError, ReadOptions, check_size, read_input
 
@@ -79,34 +80,38 @@ def read_bytes(source: str, hint: bool = False) -> bytes:
             from .errors import say
 
             say("reading points from stdin; Ctrl-D to end")
-        return _bounded(sys.stdin.buffer, shown(source))
+        return _bounded(cast(io.BufferedIOBase, sys.stdin.buffer), shown(source))
     try:
         with open(source, "rb") as handle:
             size = os.fstat(handle.fileno())
-            if stat.S_ISREG(size.st_mode):
-                check_size(source, size.st_size)  # before reading a byte
-            return _bounded(handle, source)
+            if not stat.S_ISREG(size.st_mode):
+                return _bounded(handle, source)
+            check_size(source, size.st_size)  # before reading a byte
+            data = handle.read(size.st_size + 1)  # one read: no copy of a large file
+            if len(data) <= size.st_size:
+                return data
+            return _bounded(handle, source, data)  # it grew while being read
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
         raise InputError(source, None, f"cannot read: {reason}") from None
 
 
-def _bounded(stream: BinaryIO, where: str) -> bytes:
-    """Read ``stream`` to its end, refusing it (one line) once it passes the limit."""
+def _bounded(stream: io.BufferedIOBase, where: str, head: bytes = b"") -> bytes:
+    """Read ``stream`` to its end after ``head``, refusing it (one line) past the limit."""
     import cli.inputs as limits  # the limit is read here, when reading: tests lower it
 
     limit = limits.MAX_INPUT_BYTES
-    chunks: list[bytes] = []
-    total = 0
+    chunks: list[bytes] = [head] if head else []
+    total = len(head)
     while total <= limit:
-        chunk = stream.read(min(CHUNK, limit + 1 - total))
+        chunk = stream.read1(min(CHUNK, limit + 1 - total))  # one read: a tty ends at Ctrl-D
         if not chunk:
             return b"".join(chunks)
         chunks.append(chunk)
         total += len(chunk)
     chunks.clear()  # too large: what was read goes now; the rest is only counted
     while total <= limit + COUNT_PAST:
-        chunk = stream.read(CHUNK)
+        chunk = stream.read1(CHUNK)
         if not chunk:
             check_size(where, total)
         total += len(chunk)

@@ -334,7 +334,10 @@ def test_input_error_wins_over_a_failed_requirement(cli, tmp_path):
 
 def test_require_is_a_choice(cli):
     run = cli("check", str(SAMPLES / "hexagon.csv"), "--require", "round")
-    assert run.code == 2 and run.err[-1].startswith("Error: Invalid value for '--require'")
+    assert run.code == 2 and run.err == [
+        "cardinal: --require: 'round' is not one of 'convex', 'simple', 'contains-polygon' "
+        "(see cardinal check --help)"
+    ]
 
 
 # ----------------------------------------------------------------------------- goldens

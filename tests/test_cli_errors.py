@@ -362,27 +362,50 @@ def test_output_through_a_symlink_updates_its_target(cli, tmp_path):
         (["--tension", "two"], "--tension"),
     ],
 )
-def test_option_values_out_of_range_are_click_usage_errors(cli, tmp_path, command, options, option):
+def test_option_values_out_of_range_are_one_line_usage_errors(
+    cli, tmp_path, command, options, option
+):
     target = tmp_path / "out.txt"
     extra = ["--out-dir", str(tmp_path)] if command == "svg" else ["-o", str(target)]
     run = cli(command, str(SAMPLES / "hexagon.csv"), *options, *extra)
     assert (run.code, run.out) == (2, b"")
-    assert run.err[0].startswith(f"Usage: cardinal {command} ")
-    assert run.err[-1].startswith(f"Error: Invalid value for '{option}'")
+    (line,) = run.err
+    assert line.startswith(f"cardinal: {option}: ") and "\n" not in line, line
+    assert line.endswith(f"(see cardinal {command} --help)")
     assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize(
+    ("options", "line"),
+    [
+        (["--tension", "abc"], "--tension: 'abc' is not a number"),
+        (["--tension", "-1"], "--tension: -1.0 is not in the range x>=0"),
+        (["--precision", "1.5"], "--precision: '1.5' is not a whole number"),
+        (["--bias", "auto"], "--bias: 'auto' is not one of 'natural', 'none', 'manual'"),
+        (["--colour", "red"], "no such option '--colour'; did you mean '--closed'?"),
+    ],
+)
+def test_usage_errors_say_the_option_and_the_problem(cli, options, line):
+    run = cli("path", str(SAMPLES / "hexagon.csv"), *options)
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [f"cardinal: {line} (see cardinal path --help)"]
 
 
 @pytest.mark.parametrize("command", ["path", "svg", "sample"])
 def test_precision_range(cli, command):
     for bad in ["-1", "18", "x"]:
         run = cli(command, str(SAMPLES / "hexagon.csv"), "--precision", bad)
-        assert run.code == 2 and run.err[-1].startswith("Error: Invalid value for '--precision'")
+        assert run.code == 2 and len(run.err) == 1
+        assert run.err[0].startswith("cardinal: --precision: ")
 
 
 def test_unknown_option_and_command(cli):
     run = cli("path", "--colour", "red")
-    assert run.code == 2 and run.err[-1].startswith("Error: No such option")
-    assert cli("plot").code == 2
+    assert run.code == 2 and len(run.err) == 1
+    assert run.err[0].startswith("cardinal: no such option '--colour'")
+    plot = cli("plot")
+    assert plot.code == 2
+    assert plot.err == ["cardinal: no such command 'plot' (see cardinal --help)"]
 
 
 # ----------------------------------------------------------------------------- warnings

@@ -295,7 +295,9 @@ def test_usage_errors(args: list[str], line: str) -> None:
 
 def test_path_has_no_overlay_options() -> None:
     run = invoke(["path", "--show", "points"], WAVE)
-    assert run.code == 2 and any("No such option" in e for e in run.err)
+    assert run.code == 2 and run.err == [
+        "cardinal: no such option '--show' (see cardinal path --help)"
+    ]
 
 
 @pytest.mark.skipif(shutil.which("rsvg-convert") is None, reason="rsvg-convert not found")

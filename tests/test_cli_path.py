@@ -248,7 +248,9 @@ def test_precision_is_the_number_of_decimals_and_rounds_correctly(cli, precision
 def test_precision_out_of_range_is_a_usage_error(cli):
     run = cli("path", "--precision", "18", str(SAMPLES / "hexagon.csv"))
     assert run.code == 2 and run.out == b""
-    assert "Invalid value for '--precision'" in run.err[-1]
+    assert run.err == [
+        "cardinal: --precision: 18 is not in the range 0<=x<=17 (see cardinal path --help)"
+    ]
 
 
 def extent_of(segments: np.ndarray) -> float:

@@ -456,10 +456,11 @@ def test_usage_problems(cli, tmp_path, options, message):
         (["--format", "svg"], "--format"),
     ],
 )
-def test_out_of_range_values_are_click_usage_errors(cli, options, option):
+def test_out_of_range_values_are_one_line_usage_errors(cli, options, option):
     run = cli("sample", str(SAMPLES / "hexagon.csv"), *options)
-    assert run.code == 2 and run.out == b""
-    assert run.err[-1].startswith(f"Error: Invalid value for '{option}'")
+    assert run.code == 2 and run.out == b"" and len(run.err) == 1
+    assert run.err[0].startswith(f"cardinal: {option}: ")
+    assert run.err[0].endswith("(see cardinal sample --help)")
 
 
 @pytest.mark.parametrize(
