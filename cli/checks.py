@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from .inputs import InputError
+from .names import shown_text
 from .pipeline import Built, shown
 
 if TYPE_CHECKING:
@@ -53,7 +54,7 @@ def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[C
                     message = f"curve {item.name!r}: {user_terms(str(exc))}"
                     errors.append(str(InputError(where.source, where.place, message)))
                     continue
-                out.append(Checked(item.name, shown(source), checked, relaxed))
+                out.append(Checked(item.name, shown_text(shown(source)), checked, relaxed))
     finally:
         gc.enable()
     return out

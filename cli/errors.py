@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import os
 import re
-import sys
 
 import click
 
@@ -46,8 +44,10 @@ def user_terms(message: str) -> str:
 
 def say(message: str) -> None:
     """One line on stderr, prefixed with the program name (nothing when stderr is closed)."""
+    from .names import shown_text
+
     try:
-        click.echo(f"cardinal: {' '.join(message.split())}", err=True)
+        click.echo(f"cardinal: {shown_text(' '.join(message.split()))}", err=True)
     except BrokenPipeError:
         pass
 
@@ -76,11 +76,9 @@ def closed_pipe() -> int:
     ``set -o pipefail`` recipes keep working.  Whatever is still buffered for
     stdout goes to the null device, or Python would complain at exit.
     """
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):  # no real stdout (a test runner): nothing is buffered
-        pass
+    from .output import drop_stdout
+
+    drop_stdout()
     return 0
 
 

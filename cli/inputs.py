@@ -182,7 +182,7 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurv
     total = sum(len(r.points) for r in raws)
     if total > MAX_POINTS:
         raise InputError(source, None, f"{total} points, more than the limit of {MAX_POINTS}")
-    stem = _stem(source)
+    stem = clean_name(_stem(source))
     unnamed = sum(r.name is None and r.hole is None for r in raws)
     used: set[str] = set()
     names: list[str] = []

@@ -4,17 +4,42 @@ from __future__ import annotations
 
 import re
 
-# lone surrogates, NUL and the other C0/C1 controls (terminal escapes) in names
-_UNPRINTABLE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+# lone surrogates (a file name that is not UTF-8), NUL and the other C0/C1 controls
+# (terminal escapes), and the format characters (Unicode category Cf, Unicode 14; the
+# soft hyphen aside) that reorder or hide text: the bidi marks, embeddings, overrides
+# and isolates, zero-width characters, the BOM, the tag characters
+_UNPRINTABLE = re.compile(
+    "[\x00-\x1f\x7f-\x9f\ud800-\udfff\u0600-\u0605\u061c\u06dd\u070f\u0890\u0891"
+    "\u08e2\u180e\u200b-\u200f\u202a-\u202e\u2060-\u2064\u2066-\u206f\ufeff\ufff9-\ufffb"
+    "\U000110bd\U000110cd\U00013430-\U00013438\U0001bca0-\U0001bca3\U0001d173-\U0001d17a"
+    "\U000e0001\U000e0020-\U000e007f]"
+)
 
 
 def clean_name(name: str) -> str:
     """A name safe to print, encode and put in files: unprintables become U+FFFD.
 
-    >>> clean_name("a\\x1b[2Jb")
-    'a\\ufffd[2Jb'
+    >>> clean_name("a\\x1b[2Jb\\u202e")
+    'a\\ufffd[2Jb\\ufffd'
     """
     return _UNPRINTABLE.sub("\ufffd", name)
+
+
+def shown_text(text: str) -> str:
+    """``text`` (a file name, a message) safe on a terminal: unprintables as ``\\x..`` escapes.
+
+    Unlike :func:`clean_name` it keeps what the character was, so that a user
+    can still tell which file is meant.
+
+    >>> print(shown_text("evil\\x1b[2J\\u202etxt.csv"), shown_text("b\\udcffd.csv"))
+    evil\\x1b[2J\\u202etxt.csv b\\udcffd.csv
+    """
+    return _UNPRINTABLE.sub(_escaped, text)
+
+
+def _escaped(match: re.Match[str]) -> str:
+    code = ord(match[0])
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
 
 
 def unique(base: str, used: set[str]) -> str:

@@ -187,6 +187,15 @@ def _open_descriptor(path: str) -> int | None:
     return int(match[1] or match[2])
 
 
+def drop_stdout() -> None:
+    """What stdout still buffers goes to the null device: the exit would fail to write it."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
 def write_output(path: str, chunks: Iterable[bytes | bytearray], target: str | None = None) -> None:
     """Write to stdout for ``-``, to the descriptor a ``/dev/fd`` name names, else atomically.
 
@@ -198,9 +207,15 @@ def write_output(path: str, chunks: Iterable[bytes | bytearray], target: str | N
         if sys.stdout is None:
             raise OutputError("stdout is closed; name a file with -o")
         out = sys.stdout.buffer
-        for chunk in chunks:
-            out.write(chunk)
-        out.flush()
+        try:
+            for chunk in chunks:
+                out.write(chunk)
+            out.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as exc:  # a full disk behind a redirection, say
+            drop_stdout()
+            raise OutputError(f"<stdout>: cannot write: {exc.strerror}") from None
     elif fd is not None:
         try:
             with os.fdopen(os.dup(fd), "wb") as handle:

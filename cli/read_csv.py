@@ -119,7 +119,7 @@ def _collect(
     cells: dict[str, list[str]] = {role: [] for role in layout.cols}
     lines: list[int] = []
     for row in rows:
-        fields = split(row[1], layout.delim)
+        fields = split(row[1], layout.delim, (source, row[0]))
         if len(fields) != layout.ncols:
             ragged(source, layout, row, len(fields))
         for role, c in roles:

@@ -35,7 +35,8 @@ from .inputs import MAX_COLUMNS, InputError, ReadOptions, quote
 NUMBER = re.compile(r"[+-]?(?:[0-9]++(?:\.[0-9]*+)?|\.[0-9]++)(?:[eE][+-]?[0-9]++)?")
 NONFINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
 _COMMENT = re.compile(r'"[^"]*"|(?<!\S)#')
-_WS_FIELD = re.compile(r'"((?:[^"]|"")*)"|([^\s"]+)')
+_QUOTED = re.compile(r'[ \t]*"((?:[^"]|"")*)"[ \t]*')
+_QUOTE_PROBLEM = 'unterminated or misplaced quote (quote a whole field, and double a " inside it)'
 DELIMS = (",", "\t", ";")
 DELIM_NAMES = {",": "','", "\t": "tab", ";": "';'", None: "spaces"}
 SPECIAL = ("tx", "ty", "tension", "bias", "curve")
@@ -84,19 +85,56 @@ def content(source: str, text: str) -> Iterator[Row]:
             yield lineno, line
 
 
-def split(line: str, delim: str | None) -> list[str]:
-    """The fields of a line, stripped; quotes removed."""
-    if '"' in line:
-        if delim is None:
-            return [
-                m[2] if m[1] is None else m[1].replace('""', '"') for m in _WS_FIELD.finditer(line)
-            ]
-        import csv  # only for quoted fields: most tables have none
+def split(line: str, delim: str | None, where: tuple[str, int] = ("", 0)) -> list[str]:
+    """The fields of a line: unquoted ones stripped, quoted ones as written, quotes removed.
 
-        return [f.strip() for f in next(csv.reader([line], delimiter=delim, skipinitialspace=True))]
-    if delim is None:
-        return line.split()
-    return [f.strip() for f in line.split(delim)]
+    ``where`` (source, line number) names the line when a quote is not closed
+    or a quote stands inside an unquoted field (malformed CSV: refused, never
+    guessed at).
+    """
+    if '"' not in line:
+        return line.split() if delim is None else [f.strip() for f in line.split(delim)]
+    fields: list[str] = []
+    pos, n = 0, len(line)
+    while True:
+        if delim is None:
+            while pos < n and line[pos].isspace():
+                pos += 1
+            if pos == n:
+                return fields
+        m = _QUOTED.match(line, pos)
+        closed = m is not None and (
+            m.end() == n or line[m.end()] == delim or (delim is None and line[m.end() - 1] in " \t")
+        )
+        if m and closed:
+            fields.append(m[1].replace('""', '"'))
+            pos = m.end()
+        else:
+            end = _field_end(line, pos, delim)
+            field = line[pos:end]
+            if '"' in field:
+                source, lineno = where
+                column = pos + field.index('"') + 1
+                raise InputError(source, f"{lineno}:{column}", _QUOTE_PROBLEM)
+            fields.append(field.strip())
+            pos = end
+        if pos >= n:
+            return fields
+        pos += 1 if delim is not None else 0
+        if delim is not None and pos == n:
+            fields.append("")
+            return fields
+
+
+def _field_end(line: str, pos: int, delim: str | None) -> int:
+    """Where the unquoted field starting at ``pos`` ends: the next delimiter, or space."""
+    if delim is not None:
+        end = line.find(delim, pos)
+        return len(line) if end < 0 else end
+    end = pos
+    while end < len(line) and not line[end].isspace():
+        end += 1
+    return end
 
 
 def _numeric(cell: str) -> bool:
@@ -115,7 +153,7 @@ def find_layout(source: str, rows: Iterator[Row], options: ReadOptions) -> tuple
         raise InputError(
             source, str(top[0]), f"{width} fields, more than the limit of {MAX_COLUMNS}"
         )
-    fields = split(top[1], delim)
+    fields = split(top[1], delim, (source, top[0]))
     names, first = None, top
     if any(f and not _numeric(f) for f in fields):
         names = [f.lower() for f in fields]
@@ -125,7 +163,7 @@ def find_layout(source: str, rows: Iterator[Row], options: ReadOptions) -> tuple
         first = row
     labels = [quote(f) for f in fields] if names else [str(k + 1) for k in range(len(fields))]
     layout = Layout(delim, len(fields), top[0], first[0], labels, {})
-    cells = split(first[1], delim)
+    cells = split(first[1], delim, (source, first[0]))
     if len(cells) != len(fields):
         ragged(source, layout, first, len(cells))
     cols = _columns(source, (str(top[0]), str(first[0])), names, cells, options)

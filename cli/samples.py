@@ -164,8 +164,16 @@ def sample_chunks(
 
 
 def _csv_name(name: str) -> bytes:
-    quoted = '"' + name.replace('"', '""') + '"' if any(c in name for c in ',"\n\r') else name
-    return quoted.encode() + b","
+    """The curve column's field: quoted whenever reading it back could change it.
+
+    A delimiter or quote, a ``#`` (a comment when read back), spaces at either
+    end (stripped when read back), and a spreadsheet's formula start
+    (``=``, ``+``, ``-``, ``@``).
+    """
+    risky = any(c in name for c in ',"#\t\n\r') or name != name.strip()
+    if risky or not name or name[0] in "=+-@":
+        name = '"' + name.replace('"', '""') + '"'
+    return name.encode() + b","
 
 
 def _csv(blocks: list[Any], extra: list[str], several: bool) -> Iterator[bytes | bytearray]:

@@ -346,3 +346,108 @@ def test_a_signal_before_any_output_writes_nothing(tmp_path):
     out, err = proc.communicate(timeout=60)
     assert (proc.returncode, out, err) == (143, b"", b"")
     assert files_in(tmp_path) == []
+
+
+# ------------------------------------------------------------------------- ordinary I/O failures
+
+
+@pytest.mark.parametrize("command", ["path", "svg", "sample", "check"])
+def test_a_full_disk_behind_stdout_is_one_line(tmp_path, command):
+    with open("/dev/full", "wb") as full:
+        done = subprocess.run(
+            [str(CARDINAL), command, str(SAMPLES / "hexagon.csv")],
+            stdout=full,
+            stderr=subprocess.PIPE,
+        )
+    assert (done.returncode, done.stderr) == (
+        2,
+        b"cardinal: <stdout>: cannot write: No space left on device\n",
+    )
+
+
+def test_a_long_legal_output_name_is_written_and_a_too_long_one_is_one_line(tmp_path):
+    legal, too_long = "b" * 240 + ".txt", "a" * 256
+    ok = subprocess.run(
+        [str(CARDINAL), "path", str(SAMPLES / "hexagon.csv"), "-o", legal], cwd=tmp_path
+    )
+    assert ok.returncode == 0 and files_in(tmp_path) == [legal]
+    bad = subprocess.run(
+        [str(CARDINAL), "path", str(SAMPLES / "hexagon.csv"), "-o", too_long],
+        cwd=tmp_path,
+        capture_output=True,
+    )
+    assert bad.returncode == 2
+    assert bad.stderr == f"cardinal: {too_long}: cannot write: File name too long\n".encode()
+    assert files_in(tmp_path) == [legal]
+
+
+# ----------------------------------------------------------------------------- names
+
+
+HOSTILE_NAMES = ["evil\x1b[2J\u202etxt", "zero\u200dwidth\ufeff", "iso\u2066late\u2069"]
+
+
+@pytest.mark.parametrize("stem", HOSTILE_NAMES)
+def test_names_from_file_stems_are_cleaned_and_sources_escaped(tmp_path, stem):
+    (tmp_path / f"{stem}.csv").write_bytes(TRIANGLE)
+    text = invoke(["check", str(tmp_path / f"{stem}.csv")]).text
+    first = text.splitlines()[0]
+    assert not any(c in first for c in "\x1b\u202e\u200d\ufeff\u2066\u2069"), repr(first)
+    assert first.startswith(
+        stem.translate({ord(c): "\ufffd" for c in "\x1b\u202e\u200d\ufeff\u2066\u2069"})
+    )
+    path = invoke(["path", "--tension", "-1", str(tmp_path / f"{stem}.csv")])
+    bad = invoke(["path", str(tmp_path / f"{stem}.csv")], None)
+    assert bad.code == 0 and path.code == 2
+    assert "\x1b" not in "".join(path.err)
+
+
+def test_a_file_name_that_is_not_utf8_is_reported_by_every_command(tmp_path):
+    name = os.fsdecode(b"bad\xff.csv")
+    (tmp_path / name).write_bytes(TRIANGLE)
+    done = subprocess.run(
+        [str(CARDINAL), "check", name], cwd=tmp_path, capture_output=True, timeout=60
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("bad\ufffd (bad\\udcff.csv): open, 3 points".encode())
+    (tmp_path / os.fsdecode(b"worse\xff.csv")).write_bytes(b"x,y\n0,0\n1,oops\n")
+    done = subprocess.run(
+        [str(CARDINAL), "check", os.fsdecode(b"worse\xff.csv")], cwd=tmp_path, capture_output=True
+    )
+    assert done.stderr == b"cardinal: worse\\udcff.csv:3:2: not a number in column 'y': 'oops'\n"
+
+
+@pytest.mark.parametrize(
+    "name", ["#x", "a #b", "  padded  ", "=SUM(A1)", "+1", "-x", "@here", 'q"t']
+)
+def test_sample_csv_reads_back_every_curve_whatever_its_name(name):
+    doc = [
+        {"name": name, "points": [[0, 0], [1, 2], [3, 1]]},
+        {"name": "plain", "points": [[5, 5], [6, 5]]},
+    ]
+    import json
+
+    out = invoke(["sample", "--per-segment", "1"], json.dumps(doc)).out
+    assert out.decode().splitlines()[1].startswith('"')  # quoted
+    back = invoke(["check", "--format", "json"], out)
+    assert back.code == 0, back.err
+    names = [c["name"] for c in json.loads(back.out)["curves"]]
+    assert names == [name, "plain"]
+
+
+@pytest.mark.parametrize(
+    ("text", "place"),
+    [
+        (b'0,"0\n1,1\n2,0\n', "1:3"),
+        (b'x,y\n0,0\n1,"1\n', "3:3"),
+        (b'x,y\n0,0\n1,1"x\n', "3:4"),
+        (b'0 "0\n1 1\n', "1:3"),
+    ],
+)
+def test_an_unterminated_or_misplaced_quote_is_an_input_error(text, place):
+    run = invoke(["path"], text)
+    assert (run.code, run.out) == (2, b"")
+    assert run.err == [
+        f"cardinal: <stdin>:{place}: unterminated or misplaced quote "
+        '(quote a whole field, and double a " inside it)'
+    ]

@@ -492,8 +492,20 @@ HOSTILE = [
 
 
 def controls_replaced(name: str) -> str:
-    """``name`` with C0 and C1 controls and lone surrogates as U+FFFD (safe to print)."""
-    return re.sub("[\x00-\x1f\x7f-\x9f\ud800-\udfff]", "\ufffd", name)
+    """``name`` with controls, lone surrogates and format characters as U+FFFD (safe to print).
+
+    The format characters (Unicode category Cf) that reorder or hide text: bidi marks,
+    embeddings, overrides and isolates, zero-width characters, the BOM.
+    """
+    import unicodedata
+
+    def unsafe(c: str) -> bool:
+        code = ord(c)
+        if code < 0x20 or 0x7F <= code <= 0x9F or 0xD800 <= code <= 0xDFFF:
+            return True
+        return unicodedata.category(c) == "Cf" and code != 0xAD
+
+    return "".join("\ufffd" if unsafe(c) else c for c in name)
 
 
 def xml_text(name: str) -> str:
