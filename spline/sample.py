@@ -181,11 +181,23 @@ def _uniform_located(k: int, n: int) -> tuple[Index, Array]:
     return segment, ss
 
 
+_POINTS = 1 << 16  # points per block of the non-uniform samplings: temporaries stay small
+
+
 def _ended(p: Array, index: Index, s: Array) -> Polyline:
-    """The polyline through ``(index, s)``, then the curve's end ``(k - 1, 1)``."""
-    index = np.append(index, len(p) - 1)
-    s = np.append(s, 1.0)
-    points = positions(p, index, s)
+    """The polyline through ``(index, s)``, then the curve's end ``(k - 1, 1)``.
+
+    ``index`` and ``s`` have room for the end already (their last entry is
+    set here); the points are evaluated in blocks, into one output.
+    """
+    index[-1], s[-1] = len(p) - 1, 1.0
+    points = np.empty((len(index), 2))
+
+    def task(lo: int) -> None:
+        hi = lo + _POINTS
+        points[lo:hi] = positions(p, index[lo:hi], s[lo:hi])
+
+    each_block(task, range(0, len(index), _POINTS))
     points[-1] = p[-1, 3]
     return Polyline(points, index, s)
 
@@ -211,7 +223,14 @@ def by_spacing(segments: ArrayLike, spacing: float) -> Polyline:
             f"`spacing` {step!r} asks for {ratio:.3g} points, more than the limit {MAX_POINTS}"
         )
     count = max(int(np.ceil(ratio)), 1)
-    index, s = locate(table, np.minimum(step * np.arange(count), total))
+    index, s = np.empty(count + 1, dtype=np.intp), np.empty(count + 1)
+
+    def task(lo: int) -> None:
+        # NB: located in blocks, the arc lengths and the Newton steps stay small
+        hi = min(lo + _POINTS, count)
+        index[lo:hi], s[lo:hi] = locate(table, np.minimum(step * np.arange(lo, hi), total))
+
+    each_block(task, range(0, count, _POINTS))
     index[0], s[0] = 0, 0.0
     return _ended(p, index, s)
 
@@ -255,7 +274,15 @@ def flatten(segments: ArrayLike, tolerance: float) -> Polyline:
             f"`tolerance` {tol!r} asks for {total + 1:.3g} points, more than the limit {MAX_POINTS}"
         )
     mi = m.astype(np.intp)
-    index = np.repeat(np.arange(len(p)), mi)
+    count = int(mi.sum())
+    index, s = np.empty(count + 1, dtype=np.intp), np.empty(count + 1)
+    index[:-1] = np.repeat(np.arange(len(p)), mi)
     start = np.cumsum(mi) - mi
-    s = (np.arange(len(index)) - start[index]) / m[index]
+
+    def task(lo: int) -> None:
+        hi = min(lo + _POINTS, count)
+        i = index[lo:hi]
+        s[lo:hi] = (np.arange(lo, hi) - start[i]) / m[i]
+
+    each_block(task, range(0, count, _POINTS))
     return _ended(p, index, s)

@@ -451,3 +451,17 @@ def test_an_unterminated_or_misplaced_quote_is_an_input_error(text, place):
         f"cardinal: <stdin>:{place}: unterminated or misplaced quote "
         '(quote a whole field, and double a " inside it)'
     ]
+
+
+# ----------------------------------------------------------------------------- memory of samplings
+
+
+@pytest.mark.parametrize("options", [["--spacing", "5e-6"], ["--tolerance", "1e-11"]])
+def test_the_non_uniform_samplings_fit_in_a_few_times_their_output(tmp_path, options):
+    """4 million points (64 MB of coordinates): once over a GB, now a few hundred MB."""
+    done = capped(["sample", str(SAMPLES / "hexagon.csv"), *options, "-o", "out.csv"],
+                  tmp_path, 700, 1 << 30)  # fmt: skip
+    assert (done.returncode, done.stderr) == (0, b"")
+    with open(tmp_path / "out.csv", "rb") as out:
+        rows = sum(1 for _ in out)
+    assert rows > 1_000_000
