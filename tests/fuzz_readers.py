@@ -2,7 +2,10 @@
 
 Every input is read with each ``--input-format`` (auto, csv, json, geojson);
 the closed override and ``--tangents given`` are chosen from a checksum of the
-bytes, so a crash replays from its file alone.  ``cli.inputs.InputError`` is
+bytes, so a crash replays from its file alone.  The bytes are also read back
+through a kind of file chosen the same way (a regular file, a symlink, a FIFO,
+a pipe named ``/dev/fd/N``).  Signals need a process of their own: they are
+in the hypothesis suite (``tests/test_fuzz_inputs.py``), not here.  ``cli.inputs.InputError`` is
 the only failure allowed: any other exception is a crash.
 
 Run it (``atheris==3.0.0``, the last release with a wheel for Python 3.11)::
@@ -57,8 +60,48 @@ def read_every_way(data: bytes, source: str = "fuzz.csv") -> list[str]:
     return outcomes
 
 
+KINDS = ("file", "symlink", "fifo", "pipe")
+
+
+def read_through(data: bytes, kind: str) -> bytes:
+    """``data`` as the command line reads it from a file of ``kind``: a regular file, a
+    symlink to one, a FIFO or a pipe named ``/dev/fd/N`` (both fed by a thread)."""
+    import os
+    import tempfile
+    import threading
+
+    from cli.pipeline import read_bytes
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "in.csv")
+        feeder = None
+        if kind in ("file", "symlink"):
+            with open(os.path.join(folder, "real.csv"), "wb") as out:
+                out.write(data)
+            os.symlink("real.csv", path) if kind == "symlink" else os.rename(
+                os.path.join(folder, "real.csv"), path
+            )
+        elif kind == "fifo":
+            os.mkfifo(path)
+            feeder = threading.Thread(target=lambda: open(path, "wb").write(data), daemon=True)
+        else:
+            r, w = os.pipe()
+            path = f"/dev/fd/{r}"
+            feeder = threading.Thread(target=lambda: (os.write(w, data), os.close(w)), daemon=True)
+        if feeder is not None:
+            feeder.start()
+        try:
+            return read_bytes(path)
+        finally:
+            if kind == "pipe":
+                os.close(r)
+
+
 def _one_input(data: bytes) -> None:
     read_every_way(data)
+    # the file-system side: the same bytes come back through every kind of file
+    kind = KINDS[zlib.crc32(data) // 7 % len(KINDS)]
+    assert read_through(data, kind) == data, kind
 
 
 def main() -> None:

@@ -219,6 +219,145 @@ def test_truncated_files_fail_cleanly_from_a_file_too(
     assert_clean(["check", str(folder / "cut.in")], None, source=str(folder / "cut.in"))
 
 
+# ----------------------------------------------------------------- file systems
+
+# where the input comes from, and what stands where the output goes
+INPUT_KINDS = ["file", "symlink", "fifo", "folder", "missing", "not-utf8-name", "long-name"]
+OUTPUT_KINDS = ["none", "file", "read-only", "symlink", "dangling", "folder", "fifo"]
+
+
+def place_input(folder: Path, kind: str, data: bytes) -> str:
+    """The input ``data`` as ``kind``; a FIFO gets its writer thread."""
+    import os
+    import threading
+
+    name = {"not-utf8-name": os.fsdecode(b"in\xff.csv"), "long-name": "i" * 250}.get(kind, "in.csv")
+    path = folder / name
+    if kind == "symlink":
+        (folder / "real.csv").write_bytes(data)
+        path.symlink_to("real.csv")
+    elif kind == "fifo":
+        os.mkfifo(path)
+
+        def feed() -> None:
+            with open(path, "wb") as pipe:
+                pipe.write(data)
+
+        threading.Thread(target=feed, daemon=True).start()
+    elif kind == "folder":
+        path.mkdir()
+    elif kind != "missing":
+        path.write_bytes(data)
+    return name
+
+
+def place_output(folder: Path, kind: str) -> None:
+    """What stands at ``out.txt`` before the run."""
+    import os
+
+    target = folder / "out.txt"
+    if kind in ("file", "read-only"):
+        target.write_bytes(b"old")
+        if kind == "read-only":
+            target.chmod(0o444)
+    elif kind == "symlink":
+        (folder / "elsewhere.txt").write_bytes(b"old")
+        target.symlink_to("elsewhere.txt")
+    elif kind == "dangling":
+        target.symlink_to("nowhere/x.txt")
+    elif kind == "folder":
+        target.mkdir()
+    elif kind == "fifo":
+        os.mkfifo(target)
+
+
+def partials(folder: Path) -> list[str]:
+    return [p.name for p in folder.rglob("*") if p.name.endswith(".cardinal-partial")]
+
+
+@settings(deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.sampled_from(INPUT_KINDS),
+    st.sampled_from(OUTPUT_KINDS),
+    st.sampled_from(["path", "check", "sample", "svg"]),
+    st.sampled_from([b"x,y\n0,0\n4,0\n1,3\n", b"x,y\n0,0\n1,oops\n"]),
+)
+def test_any_file_system_arrangement_succeeds_or_fails_cleanly(
+    tmp_path_factory: pytest.TempPathFactory, source: str, target: str, command: str, data: bytes
+) -> None:
+    """Inputs and outputs of every kind: exit 0 or one line, never a partial file left.
+
+    A FIFO at the output is read by a thread, as a shell's reader would.
+    """
+    import os
+    import threading
+
+    folder = tmp_path_factory.mktemp("fs")
+    name = place_input(folder, source, data)
+    place_output(folder, target)
+    if target == "fifo":
+        threading.Thread(target=lambda: (folder / "out.txt").read_bytes(), daemon=True).start()
+    args = [command, str(folder / name), "-o", str(folder / "out.txt")]
+    code, out, err = outcome(args, None)
+    assert code in (0, 2), (code, err)
+    assert not any("Traceback" in e or "internal error" in e for e in err), err
+    if code == 2:
+        assert len(err) == 1 and err[0].startswith("cardinal: "), err
+    assert partials(folder) == []
+    if target == "symlink" and code == 0:  # followed once, at the start: its target replaced
+        assert (folder / "out.txt").is_symlink() and (
+            folder / "elsewhere.txt"
+        ).read_bytes() != b"old"
+    if target == "read-only" and os.geteuid() != 0:
+        assert (folder / "out.txt").read_bytes() == b"old"
+
+
+# ----------------------------------------------------------------- signals
+
+
+@settings(deadline=None, max_examples=8, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.sampled_from(["SIGTERM", "SIGHUP", "SIGINT"]),
+    st.floats(0.0, 1.5),
+    st.sampled_from([["svg", "--closed"], ["sample", "--closed"], ["check", "--format", "json"]]),
+)
+def test_a_signal_at_any_moment_leaves_the_old_file_or_the_whole_new_one(
+    tmp_path_factory: pytest.TempPathFactory, name: str, delay: float, args: list[str]
+) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import numpy as np
+
+    cardinal = Path(sys.executable).parent / "cardinal"
+    folder = tmp_path_factory.mktemp("signal")
+    a = np.arange(60_000) * (2 * np.pi / 60_000)
+    xy = np.column_stack([np.rint(1e6 * np.cos(a)), np.rint(8e5 * np.sin(a))]).astype(int)
+    (folder / "in.csv").write_text("".join(f"{x},{y}\n" for x, y in xy.tolist()))
+    (folder / "out.txt").write_bytes(b"old")
+    proc = subprocess.Popen([str(cardinal), *args, "in.csv", "-o", "out.txt"], cwd=folder,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
+    time.sleep(delay)
+    signum = getattr(signal, name)
+    if proc.poll() is None:
+        proc.send_signal(signum)
+    _, err = proc.communicate(timeout=120)
+    # -signum: the signal came while Python was still starting, before the handlers
+    # exist; nothing can have been written then
+    assert proc.returncode in (0, 128 + signum, -signum), err
+    assert partials(folder) == []
+    written = (folder / "out.txt").read_bytes()
+    if proc.returncode == 0:
+        assert written != b"old" and err == b""
+    elif proc.returncode == -signum:
+        assert written == b"old"
+    else:
+        assert err == b""
+    assert written == b"old" or written.endswith(b"\n"), written[-40:]
+
+
 # ----------------------------------------------------------------- regressions
 
 FILES = sorted(p.name for p in REGRESSIONS.iterdir() if p.is_file())
@@ -248,3 +387,11 @@ def test_regressions_replay_cleanly(
     for args in (["path"], ["check"], ["sample"], ["svg"], ["check", "--format", "json"]):
         assert_clean([*args, name], None, source=name)
         assert_clean([*args, "-"], data)
+
+
+@pytest.mark.parametrize("kind", ["file", "symlink", "fifo", "pipe"])
+def test_the_fuzz_target_reads_back_through_every_kind_of_file(kind: str) -> None:
+    from fuzz_readers import read_through
+
+    for data in (b"", b"x,y\n0,0\n1,1\n", bytes(range(256)) * 2000):
+        assert read_through(data, kind) == data
