@@ -465,3 +465,49 @@ def test_the_non_uniform_samplings_fit_in_a_few_times_their_output(tmp_path, opt
     with open(tmp_path / "out.csv", "rb") as out:
         rows = sum(1 for _ in out)
     assert rows > 1_000_000
+
+
+# ----------------------------------------------------------------------------- the user's terms
+
+
+def test_a_tension_too_large_is_said_in_the_users_terms(tmp_path):
+    (tmp_path / "tri.csv").write_bytes(TRIANGLE)
+    for command in ("check", "path", "svg", "sample"):
+        run = invoke([command, str(tmp_path / "tri.csv"), "--tension", "1e308"])
+        assert (run.code, run.out) == (2, b"")
+        assert run.err == [
+            f"cardinal: {tmp_path / 'tri.csv'}:2: curve 'tri': its control points reach beyond "
+            "±1e300 (a tension too large for these coordinates?)"
+        ]
+
+
+def test_library_messages_never_reach_the_user_in_library_words():
+    """Coordinates out of range: no backticked parameter, no numpy repr."""
+    run = invoke(["path"], b"0,0\n1e300,1e300\n2e300,0\n")
+    assert run.code == 2
+    (line,) = run.err
+    assert "`" not in line and "np." not in line
+    assert line == (
+        "cardinal: <stdin>:1: curve 'stdin': coordinates must be within +-1e+75, "
+        "got 1e+300 at point 1"
+    )
+
+
+@pytest.mark.parametrize("scale", [1e-323, 1e-170, 1e-160, 1e-100, 1.0, 1e60, 1e75])
+def test_the_report_decides_the_same_at_every_scale(scale):
+    """A closed triangle: convex, simple, clockwise, containing its polygon, at any size."""
+    import json
+
+    text = f"0,0\n{0.3 * scale!r},{0.8 * scale!r}\n{scale!r},0\n"
+    run = invoke(["check", "--closed", "--format", "json"], text)
+    assert (run.code, run.err) == (0, [])
+    (r,) = json.loads(run.out)["curves"]
+    assert (r["convex"], r["simple"], r["orientation"], r["contains_polygon"]) == (
+        True,
+        True,
+        "clockwise",
+        True,
+    )
+    assert r["length"] > 0
+    assert r["tolerance"] > 0 or scale < 1e-300  # a millionth of a subnormal size is 0
+    assert r["bbox"][2] == pytest.approx(scale * 1.0, rel=0.2)
