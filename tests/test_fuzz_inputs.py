@@ -344,17 +344,16 @@ def test_a_signal_at_any_moment_leaves_the_old_file_or_the_whole_new_one(
     if proc.poll() is None:
         proc.send_signal(signum)
     _, err = proc.communicate(timeout=120)
-    # -signum: the signal came while Python was still starting, before the handlers
-    # exist; nothing can have been written then
-    assert proc.returncode in (0, 128 + signum, -signum), err
     assert partials(folder) == []
     written = (folder / "out.txt").read_bytes()
     if proc.returncode == 0:
         assert written != b"old" and err == b""
-    elif proc.returncode == -signum:
-        assert written == b"old"
-    else:
+    elif proc.returncode == 128 + signum:
         assert err == b""
+    else:
+        # the signal came while Python itself was starting, before the handlers exist
+        # (killed, or a KeyboardInterrupt in its start-up): nothing was written then
+        assert proc.returncode in (-signum, 1) and written == b"old", (proc.returncode, err)
     assert written == b"old" or written.endswith(b"\n"), written[-40:]
 
 
