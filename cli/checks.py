@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from .inputs import InputError
+from .inputs import InputError, quote
 from .names import shown_text
 from .pipeline import Built, shown
 
@@ -51,7 +51,7 @@ def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[C
                     checked = report(item.curve)
                 except SplineError as exc:
                     where = item.source
-                    message = f"curve {item.name!r}: {user_terms(str(exc))}"
+                    message = f"curve {quote(item.name)}: {user_terms(str(exc))}"
                     errors.append(str(InputError(where.source, where.place, message)))
                     continue
                 out.append(Checked(item.name, shown_text(shown(source)), checked, relaxed))
@@ -142,5 +142,5 @@ def failed_requirements(reports: list[Checked], require: tuple[str, ...]) -> lis
                 what = "is open (no polygon to contain)" if value is None else f"is not {name}"
                 if name == "contains-polygon" and value is False:
                     what = "does not contain its polygon"
-                failures.append(f"{c.source}: curve {c.name!r} {what}")
+                failures.append(f"{c.source}: curve {quote(c.name)} {what}")
     return failures

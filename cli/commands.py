@@ -17,15 +17,9 @@ from contextlib import contextmanager
 from typing import Any
 
 from .errors import REQUIRE, USAGE, UsageProblem, say
-from .inputs import InputError, ReadOptions
-from .output import (
-    OutFolder,
-    OutputError,
-    out_dir_targets,
-    refuse_overwriting_inputs,
-    resolved,
-    write_output,
-)
+from .folder import OutFolder, out_dir_names
+from .inputs import InputError, ReadOptions, quote
+from .output import Destination, OutputError, refuse_overwriting_inputs
 from .pipeline import Built, CurveOptions, each_input, shown
 from .progress import Progress
 
@@ -58,7 +52,7 @@ def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
         dropped = item.curve.dropped
         if dropped:
             say(
-                f"warning: {shown(source)}: curve {item.name!r}: dropped {len(dropped)} "
+                f"warning: {shown(source)}: curve {quote(item.name)}: dropped {len(dropped)} "
                 "repeated point(s)"
             )
 
@@ -112,26 +106,37 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
     return default_precision(size)
 
 
+@contextmanager
+def _destination(opts: dict[str, Any], sources: list[str]) -> Iterator[Destination]:
+    """``-o``, looked at before any input is read (:class:`Destination`), closed at the end."""
+    refuse_overwriting_inputs(opts["output"], sources)
+    target = Destination(opts["output"])
+    try:
+        yield target
+    finally:
+        target.close()
+
+
 def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal path``: one line of path data per curve."""
     from .render import path_bytes
 
-    refuse_overwriting_inputs(opts["output"], sources)
-    target = resolved(opts["output"])
-    good, errors = _gather(sources, opts, quiet)
-    if errors:
-        return _fail(errors)
-    lines: list[bytes] = []
-    for _, built in good:
-        precision = _precision(built, opts)
-        lines.extend(path_bytes(item, precision, opts["y_down"]) + b"\n" for item in built)
-    write_output(opts["output"], lines, target)
+    with _destination(opts, sources) as target:
+        good, errors = _gather(sources, opts, quiet)
+        if errors:
+            return _fail(errors)
+        lines: list[bytes] = []
+        for source, built in good:
+            with about(source):
+                precision = _precision(built, opts)
+                lines.extend(path_bytes(item, precision, opts["y_down"]) + b"\n" for item in built)
+        target.write(lines)
     return 0
 
 
 def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal svg``: an SVG document per input."""
-    from .render import svg_bytes, svg_options
+    from .render import svg_options
 
     out_dir = opts["out_dir"]
     if out_dir is not None and not out_dir.strip():
@@ -141,33 +146,46 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     if out_dir is not None and opts["output"] != "-":
         raise UsageProblem("use either -o/--output or --out-dir, not both")
     settings = svg_options(opts)
-    targets = out_dir_targets(out_dir, sources, ".svg") if out_dir is not None else [opts["output"]]
-    for target in targets:
-        refuse_overwriting_inputs(target, sources)
-    where = dict(zip(sources, targets, strict=True))
-    target = resolved(opts["output"])
-    good, errors = _gather(sources, opts, quiet)
-    if out_dir is None:
+    if out_dir is not None:
+        return _svg_files(sources, opts, quiet, settings)
+    with _destination(opts, sources) as target:
+        good, errors = _gather(sources, opts, quiet)
         if errors:
             return _fail(errors)
         ((source, built),) = good
-        with about(source):
-            document = svg_bytes(built, _precision(built, opts), opts, settings)
-        write_output(opts["output"], [document], target)
-        return 0
-    # every input is tried: each failure is a line, the good files are written
-    if good:
-        folder = OutFolder(out_dir)
-        try:
-            for source, built in good:
-                try:
-                    with about(source):
-                        document = svg_bytes(built, _precision(built, opts), opts, settings)
-                    folder.write(os.path.basename(where[source]), [document])
-                except (InputError, OutputError) as exc:
-                    errors.append(str(exc))
-        finally:
-            folder.close()
+        target.write([_document(source, built, opts, settings)])
+    return 0
+
+
+def _document(source: str, built: list[Built], opts: dict[str, Any], settings: Any) -> bytes:
+    from .render import svg_bytes
+
+    with about(source):
+        return svg_bytes(built, _precision(built, opts), opts, settings)
+
+
+def _svg_files(sources: list[str], opts: dict[str, Any], quiet: bool, settings: Any) -> int:
+    """``svg --out-dir``: every input is tried, each failure is a line, the good files written."""
+    out_dir = opts["out_dir"]
+    names, errors = out_dir_names(sources, ".svg")
+    for name in names:
+        if name is not None:
+            refuse_overwriting_inputs(os.path.join(out_dir, name), sources)
+    where = dict(zip(sources, names, strict=True))
+    folder = OutFolder(out_dir)  # opened now: nothing swapped in while reading matters
+    try:
+        todo = [s for s in sources if where[s] is not None]
+        good, bad = _gather(todo, opts, quiet)
+        errors += bad
+        for source, built in good:
+            name = where[source]
+            assert name is not None
+            try:
+                folder.write(name, [_document(source, built, opts, settings)])
+            except (InputError, OutputError) as exc:
+                errors.append(str(exc))
+    finally:
+        folder.close()
     return _fail(errors) if errors else 0
 
 
@@ -176,22 +194,21 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     from .rounding import coarse_rounding, sample_precision
     from .samples import sample_chunks, sampling_of
 
-    refuse_overwriting_inputs(opts["output"], sources)
-    target = resolved(opts["output"])
-    how = sampling_of(opts)
-    warning = coarse_rounding(opts["precision"], how)
-    if warning and not quiet:
-        say(warning)
-    good, errors = _gather(sources, opts, quiet)
-    if errors:
-        return _fail(errors)
-    named = [
-        (item, sample_precision(_precision(built, opts), opts["precision"], how))
-        for _, built in good
-        for item in built
-    ]
-    # streamed: every polyline (and every refusal) is made before the first piece
-    write_output(opts["output"], sample_chunks(named, how, opts), target)
+    with _destination(opts, sources) as target:
+        how = sampling_of(opts)
+        warning = coarse_rounding(opts["precision"], how)
+        if warning and not quiet:
+            say(warning)
+        good, errors = _gather(sources, opts, quiet)
+        if errors:
+            return _fail(errors)
+        named = [
+            (item, sample_precision(_precision(built, opts), opts["precision"], how))
+            for _, built in good
+            for item in built
+        ]
+        # streamed: every polyline (and every refusal) is made before the first piece
+        target.write(sample_chunks(named, how, opts))
     return 0
 
 
@@ -199,15 +216,14 @@ def run_check(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal check``: the geometry report, and ``--require``."""
     from .checks import failed_requirements, report_bytes, reports_of
 
-    refuse_overwriting_inputs(opts["output"], sources)
-    target = resolved(opts["output"])
-    good, errors = _gather(sources, opts, quiet)
-    if errors:
-        return _fail(errors)
-    reports = reports_of(good, errors)
-    if errors:
-        return _fail(errors)
-    write_output(opts["output"], [report_bytes(reports, opts["fmt"])], target)
+    with _destination(opts, sources) as target:
+        good, errors = _gather(sources, opts, quiet)
+        if errors:
+            return _fail(errors)
+        reports = reports_of(good, errors)
+        if errors:
+            return _fail(errors)
+        target.write([report_bytes(reports, opts["fmt"])])
     failures = failed_requirements(reports, opts["require"])
     for message in failures:
         say(message)

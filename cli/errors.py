@@ -43,12 +43,16 @@ def user_terms(message: str) -> str:
 
 
 def say(message: str) -> None:
-    """One line on stderr, prefixed with the program name (nothing when stderr is closed)."""
+    """One line on stderr, prefixed with the program name (nothing when stderr is unusable).
+
+    Unprintables (a line end in a file name, a terminal escape) are escaped
+    before the line is made one line, so that they stay visible.
+    """
     from .names import shown_text
 
     try:
-        click.echo(f"cardinal: {shown_text(' '.join(message.split()))}", err=True)
-    except BrokenPipeError:
+        click.echo(f"cardinal: {' '.join(shown_text(message).split())}", err=True)
+    except OSError:  # stderr closed or full: nowhere left to say it
         pass
 
 

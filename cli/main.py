@@ -232,12 +232,20 @@ def main() -> None:
     # the last line of defence of the one-line stderr contract: numpy's
     # floating-point warnings never reach the user
     warnings.filterwarnings("ignore", category=RuntimeWarning)
-    from .errors import Stopped, stop_on
+    from .errors import Stopped, say, stop_on
+    from .output import drop_stdout
 
     for signum in STOPPING:
         signal.signal(signum, stop_on)
+    if sys.stdout is None and any(a in ("-h", "--help", "--version") for a in sys.argv[1:]):
+        say("stdout is closed; nothing to show the help or version on")
+        raise SystemExit(2)
     try:
         cardinal(prog_name="cardinal")
+    except OSError as exc:  # click's own output (help, version) to a full disk, say
+        drop_stdout()
+        say(f"<stdout>: cannot write: {exc.strerror}")
+        raise SystemExit(2) from None
     except Stopped as stopped:
         # the partial file is gone (every write cleans up on the way out): the shell's code
         raise SystemExit(128 + stopped.signum) from None

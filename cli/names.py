@@ -5,11 +5,12 @@ from __future__ import annotations
 import re
 
 # lone surrogates (a file name that is not UTF-8), NUL and the other C0/C1 controls
-# (terminal escapes), and the format characters (Unicode category Cf, Unicode 14; the
-# soft hyphen aside) that reorder or hide text: the bidi marks, embeddings, overrides
-# and isolates, zero-width characters, the BOM, the tag characters
+# (terminal escapes), the line and paragraph separators, and the format characters
+# (Unicode category Cf, Unicode 14; the soft hyphen aside) that reorder or hide text:
+# the bidi marks, embeddings, overrides and isolates, zero-width characters, the BOM,
+# the tag characters
 _UNPRINTABLE = re.compile(
-    "[\x00-\x1f\x7f-\x9f\ud800-\udfff\u0600-\u0605\u061c\u06dd\u070f\u0890\u0891"
+    "[\x00-\x1f\x7f-\x9f\ud800-\udfff\u2028\u2029\u0600-\u0605\u061c\u06dd\u070f\u0890\u0891"
     "\u08e2\u180e\u200b-\u200f\u202a-\u202e\u2060-\u2064\u2066-\u206f\ufeff\ufff9-\ufffb"
     "\U000110bd\U000110cd\U00013430-\U00013438\U0001bca0-\U0001bca3\U0001d173-\U0001d17a"
     "\U000e0001\U000e0020-\U000e007f]"

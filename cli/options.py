@@ -8,6 +8,7 @@ unreadable files get the one-line messages of the readers and writers.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -52,9 +53,9 @@ class PathText(click.types.StringParamType):
 class OneLineUsage(click.UsageError):
     """A usage error said as every error is: one line, ``cardinal: <option>: <what>``."""
 
-    def __init__(self, error: click.UsageError) -> None:
+    def __init__(self, error: click.UsageError, ctx: click.Context | None = None) -> None:
         super().__init__(error.message, error.ctx)  # exit code 2, as every usage error
-        self.line = _usage_line(error)
+        self.line = _usage_line(error, ctx or error.ctx)
 
     def show(self, file: Any = None) -> None:
         from .errors import say
@@ -62,19 +63,19 @@ class OneLineUsage(click.UsageError):
         say(self.line)
 
 
-def _usage_line(error: click.UsageError) -> str:
+def _usage_line(error: click.UsageError, ctx: click.Context | None) -> str:
     """``--tension: 'abc' is not a valid float``; ``no such option: --colour``; ..."""
     if isinstance(error, click.BadParameter) and error.param is not None:
         where = error.param.opts[0] if error.param.opts else error.param.name
         if isinstance(error.param, click.Argument):
             where = (error.param.metavar or str(error.param.name)).strip("[].")
-        text = f"{where}: {error.message}"
+        text = f"{where}: {_short(error.message)}"
     else:
         text = error.format_message()
         text = text[:1].lower() + text[1:]
     for click_words, ours in _WORDS:
         text = text.replace(click_words, ours)
-    command = error.ctx.command_path if error.ctx is not None else "cardinal"
+    command = ctx.command_path if ctx is not None else "cardinal"
     return f"{text.rstrip('.')} (see {command} --help)"
 
 
@@ -88,6 +89,11 @@ _WORDS = (
 )
 
 
+def _short(message: str) -> str:
+    """click quotes the whole value it refuses: at most 40 characters of it here."""
+    return re.sub(r"'([^']{40})[^']+'", r"'\1...'", message)
+
+
 class Command(click.Command):
     """A command whose usage errors are one line (:class:`OneLineUsage`)."""
 
@@ -97,7 +103,7 @@ class Command(click.Command):
         except click.exceptions.NoArgsIsHelpError:
             raise
         except click.UsageError as error:
-            raise OneLineUsage(error) from None
+            raise OneLineUsage(error, ctx) from None
 
 
 class Group(click.Group):

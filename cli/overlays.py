@@ -21,6 +21,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .inputs import quote
 from .numbers import format_number, format_rows
 from .pathdata import MAX_ATTRIBUTE_BYTES
 from .svgdoc import Layer
@@ -78,7 +79,7 @@ def parse_show(text: str) -> tuple[str, ...]:
     names = [n.strip() for n in text.split(",")] if text.strip() else []
     for name in names:
         if name not in OVERLAYS:
-            raise ValueError(f"unknown overlay {name!r} (use {', '.join(OVERLAYS)})")
+            raise ValueError(f"unknown overlay {quote(name)} (use {', '.join(OVERLAYS)})")
     return tuple(n for n in OVERLAYS if n in names)
 
 
@@ -95,15 +96,18 @@ def parse_compare(text: str | None) -> tuple[Setting, ...]:
         return (Setting(word, word, None),)
     key, eq, values = word.partition("=")
     if key.strip() != "tension" or not eq:
-        raise ValueError(f"use none, natural, manual or tension=T1,T2,...; got {text!r}")
+        raise ValueError(f"use none, natural, manual or tension=T1,T2,...; got {quote(text)}")
+    items = values.split(",")
+    if len(items) > len(PALETTE):
+        raise ValueError(f"at most {len(PALETTE)} tensions, got {len(items)}")
     settings = []
-    for item in values.split(","):
+    for item in items:
         try:
             t = float(item)
         except ValueError:
-            raise ValueError(f"tension must be a number, got {item.strip()!r}") from None
+            raise ValueError(f"tension must be a number, got {quote(item.strip())}") from None
         if not np.isfinite(t) or t < 0:
-            raise ValueError(f"tension must be a finite number >= 0, got {item.strip()!r}")
+            raise ValueError(f"tension must be a finite number >= 0, got {quote(item.strip())}")
         settings.append(Setting(f"t = {format_number(t, 6)}", None, t))
     if len(settings) > len(PALETTE):
         raise ValueError(f"at most {len(PALETTE)} tensions, got {len(settings)}")

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, cast
 
-from .inputs import InputCurve, InputError, ReadOptions, check_size, read_input
+from .inputs import InputCurve, InputError, ReadOptions, check_size, quote, read_input
 
 if TYPE_CHECKING:
     import spline
@@ -144,11 +144,11 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
 
         relaxed = keep_simple(item.points, **kwargs)
     except spline.SplineError as exc:
-        message = f"curve {item.name!r}: {user_terms(str(exc))}"
+        message = f"curve {quote(item.name)}: {user_terms(str(exc))}"
         raise InputError(item.source, item.place, message) from None
     if options.warn and not relaxed.polygon_simple:
         say(
-            f"warning: {item.source}: curve {item.name!r}: the input polygon is not "
+            f"warning: {item.source}: curve {quote(item.name)}: the input polygon is not "
             "simple; --keep-simple does nothing"
         )
     return _in_range(Built(item, relaxed.curve, relaxed))
@@ -165,7 +165,7 @@ def _in_range(built: Built) -> Built:
         raise InputError(
             item.source,
             item.place,
-            f"curve {item.name!r}: its control points reach beyond ±1e300 "
+            f"curve {quote(item.name)}: its control points reach beyond ±1e300 "
             "(a tension too large for these coordinates?)",
         )
     return built

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import rounding
 from .errors import UsageProblem
-from .inputs import InputError
+from .inputs import InputError, quote
 from .numbers import MAX_PRECISION, row_chunks
 from .pipeline import Built
 
@@ -34,9 +34,11 @@ def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
     extra = [c for c in opts["columns"].split(",") if c]
     for column in extra:
         if column not in COLUMNS:
-            raise UsageProblem(f"--columns: unknown column {column!r} (use segment, s, curvature)")
+            raise UsageProblem(
+                f"--columns: unknown column {quote(column)} (use segment, s, curvature)"
+            )
         if extra.count(column) > 1:
-            raise UsageProblem(f"--columns: {column!r} given twice")
+            raise UsageProblem(f"--columns: {quote(column)} given twice")
     if extra and opts["fmt"] == "wkt":
         raise UsageProblem("--columns cannot be used with --format wkt")
     return chosen[0] if chosen else ("per_segment", 16)
@@ -48,17 +50,20 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
 
     kind, value = how
     seg = item.curve.segments
+    flat = rounding.flattening(value, precision) if kind == "tolerance" else value
     try:
         if kind == "per_segment":
             return sample.per_segment(seg, int(value))
         if kind == "spacing":
             return sample.by_spacing(seg, value)
-        return sample.flatten(seg, rounding.flattening(value, precision))
+        return sample.flatten(seg, flat)
     except SplineError as exc:
         from .errors import user_terms
 
+        # the library saw the flattening's tolerance: the user gave another
+        text = str(exc).replace(f"`tolerance` {flat!r}", f"`tolerance` {value!r}")
         where = item.source
-        message = f"curve {item.name!r}: {user_terms(str(exc))}"
+        message = f"curve {quote(item.name)}: {user_terms(text)}"
         raise InputError(where.source, where.place, message) from None
 
 
@@ -110,8 +115,8 @@ def _distinct(
         raise InputError(
             where.source,
             where.place,
-            f"curve {item.name!r}: only {len(table)} distinct point{'' if len(table) == 1 else 's'}"
-            f" at {precision} decimals; raise --precision",
+            f"curve {quote(item.name)}: only {len(table)} distinct "
+            f"point{'' if len(table) == 1 else 's'} at {precision} decimals; raise --precision",
         )
     return table, digits
 

@@ -40,6 +40,7 @@ from xml.etree import ElementTree
 import svgwrite
 from svgwrite.data.colors import colornames
 
+from .inputs import quote
 from .names import unique
 from .numbers import MAX_PRECISION, default_precision
 
@@ -134,25 +135,28 @@ def parse_colour(text: str) -> str:
     if rgb and all(int(v) <= 255 for v in rgb.groups()):
         return "rgb({}, {}, {})".format(*(int(v) for v in rgb.groups()))
     raise ValueError(
-        f"invalid colour {text!r}: use a CSS colour name, #rgb, #rrggbb, #rrggbbaa, "
+        f"invalid colour {quote(text)}: use a CSS colour name, #rgb, #rrggbb, #rrggbbaa, "
         "rgb(r, g, b) with 0-255, or none"
     )
 
 
 def parse_stroke_width(text: str | float) -> float:
-    """A stroke width: a positive finite number, or ValueError.
+    """A stroke width: a positive finite number, at most 1e15 and at least 1e-15, or ValueError.
 
     >>> parse_stroke_width("0.5")
     0.5
     """
+    shown = quote(text) if isinstance(text, str) else repr(text)
     try:
         if isinstance(text, bool):
             raise TypeError
         value = float(text)
     except (TypeError, ValueError):
-        raise ValueError(f"stroke width must be a positive number, got {text!r}") from None
+        raise ValueError(f"stroke width must be a positive number, got {shown}") from None
     if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"stroke width must be a positive finite number, got {text!r}")
+        raise ValueError(f"stroke width must be a positive finite number, got {shown}")
+    if not 1e-15 <= value <= 1e15:
+        raise ValueError(f"stroke width must be from 1e-15 to 1e15, got {shown}")
     return value
 
 
@@ -176,7 +180,8 @@ def parse_length(text: str) -> str:
     # judged before any exact arithmetic: 1e-1000000 is ten characters, and its
     # fraction (or a number of a million digits) would take minutes
     value = Fraction(0)
-    if len(digits) <= MAX_LENGTH_DIGITS and len(exponent.lstrip("+-")) <= 4:
+    short = len(mantissa) <= 2 * MAX_LENGTH_DIGITS  # zeros count too: 1000...0e-4990
+    if short and len(digits) <= MAX_LENGTH_DIGITS and len(exponent.lstrip("+-")) <= 4:
         value = Fraction(m.group(1))
     if not LENGTH_RANGE[0] <= value <= LENGTH_RANGE[1]:
         raise ValueError(
@@ -331,18 +336,18 @@ def _check_curve(curve: DrawnCurve, fill: str) -> None:
     if not isinstance(curve, DrawnCurve) or not isinstance(curve.name, str):
         raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
     if not curve.chunks:
-        raise ValueError(f"curve {curve.name!r} has no path data")
+        raise ValueError(f"curve {quote(curve.name)} has no path data")
     if fill != "none" and len(curve.chunks) > 1:
         raise ValueError(
-            f"a fill needs each curve in one <path>, but curve {curve.name!r} is split into "
+            f"a fill needs each curve in one <path>, but curve {quote(curve.name)} is split into "
             f"{len(curve.chunks)} paths (its path data is too long for one attribute)"
         )
     for d in curve.chunks:
         if not isinstance(d, bytes) or not d.isascii() or b'"' in d or b"<" in d or b"&" in d:
-            raise ValueError(f'curve {curve.name!r}: path data must be ASCII without " < &')
+            raise ValueError(f'curve {quote(curve.name)}: path data must be ASCII without " < &')
     b = curve.bbox
     if len(b) != 4 or not all(math.isfinite(v) for v in b) or b[0] > b[2] or b[1] > b[3]:
-        raise ValueError(f"curve {curve.name!r}: bbox must be finite (xmin, ymin, xmax, ymax)")
+        raise ValueError(f"curve {quote(curve.name)}: bbox must be finite (xmin, ymin, xmax, ymax)")
 
 
 def _serialised(drawing: svgwrite.Drawing) -> bytes:

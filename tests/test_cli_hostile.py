@@ -82,21 +82,106 @@ def test_a_symlink_made_during_the_run_cannot_send_out_dir_output_elsewhere(tmp_
 
 
 def test_a_folder_swapped_for_a_link_during_the_run_is_not_followed(tmp_path):
-    """``--out-dir`` is opened once, when the first file is written."""
+    """``--out-dir`` is made and opened before any input is read: a swap later changes nothing."""
     (tmp_path / "elsewhere").mkdir()
     proc = subprocess.Popen(
-        [str(CARDINAL), "svg", "-", "--out-dir", "out"],
+        [str(CARDINAL), "svg", "-", "--out-dir", "shared/out"],
         cwd=tmp_path,
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     )
     blocked_on_stdin(proc)
-    os.symlink("elsewhere", tmp_path / "out")  # the folder did not exist: now a link
+    assert (tmp_path / "shared" / "out").is_dir()  # made at the start
+    os.rename(tmp_path / "shared" / "out", tmp_path / "shared" / "was")
+    os.symlink("../elsewhere", tmp_path / "shared" / "out")
     out, err = proc.communicate(TRIANGLE, timeout=60)
-    # the user named out/: a link there is the user's folder, followed once at opening
-    assert proc.returncode == 0, err
-    assert files_in(tmp_path / "elsewhere") == ["stdin.svg"]
+    assert (proc.returncode, err) == (0, b"")
+    assert files_in(tmp_path / "elsewhere") == []
+    assert files_in(tmp_path / "shared" / "was") == ["stdin.svg"]
+
+
+def test_the_folder_of_o_swapped_during_the_run_is_not_followed(tmp_path):
+    (tmp_path / "d").mkdir()
+    (tmp_path / "elsewhere").mkdir()
+    proc = subprocess.Popen(
+        [str(CARDINAL), "path", "-", "-o", "d/out.txt"],
+        cwd=tmp_path,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    blocked_on_stdin(proc)
+    os.rename(tmp_path / "d", tmp_path / "d.old")
+    os.symlink("elsewhere", tmp_path / "d")
+    _, err = proc.communicate(TRIANGLE, timeout=60)
+    assert (proc.returncode, err) == (0, b"")
+    assert files_in(tmp_path / "elsewhere") == [] and files_in(tmp_path / "d.old") == ["out.txt"]
+
+
+def test_a_made_folder_left_empty_is_removed(tmp_path):
+    done = subprocess.run(
+        [str(CARDINAL), "svg", "missing.csv", "--out-dir", "new/out"],
+        cwd=tmp_path,
+        capture_output=True,
+    )
+    assert done.returncode == 2 and files_in(tmp_path) == ["new"]  # the parent stays: mkdir -p
+    assert files_in(tmp_path / "new") == []
+
+
+@pytest.mark.parametrize("kind", ["null", "fifo", "folder"])
+def test_o_naming_a_link_follows_it_at_the_start(tmp_path, kind):
+    """A link to /dev/null, a FIFO or a folder: written through, or refused, never replaced."""
+    import threading
+
+    got: list[bytes] = []
+    if kind == "null":
+        os.symlink("/dev/null", tmp_path / "out")
+    elif kind == "fifo":
+        os.mkfifo(tmp_path / "ff")
+        os.symlink("ff", tmp_path / "out")
+        reader = threading.Thread(target=lambda: got.append((tmp_path / "ff").read_bytes()))
+        reader.start()
+    else:
+        (tmp_path / "dd").mkdir()
+        os.symlink("dd", tmp_path / "out")
+    done = subprocess.run(
+        [str(CARDINAL), "path", str(SAMPLES / "hexagon.csv"), "-o", "out"],
+        cwd=tmp_path,
+        capture_output=True,
+        timeout=60,
+    )
+    assert (tmp_path / "out").is_symlink()
+    if kind == "folder":
+        assert (done.returncode, done.stderr) == (
+            2,
+            b"cardinal: out: cannot write: Is a directory\n",
+        )
+    else:
+        assert (done.returncode, done.stderr) == (0, b"")
+    if kind == "fifo":
+        reader.join(timeout=60)
+        assert got and got[0].startswith(b"M0,0")
+
+
+def test_a_fifo_at_the_target_swapped_for_a_link_is_not_followed(tmp_path):
+    """The FIFO seen at the start must still be one at write time (O_NOFOLLOW)."""
+    os.mkfifo(tmp_path / "t")
+    (tmp_path / "victim.txt").write_bytes(b"precious\n")
+    proc = subprocess.Popen(
+        [str(CARDINAL), "path", "-", "-o", "t"],
+        cwd=tmp_path,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    blocked_on_stdin(proc)
+    os.symlink("victim.txt", tmp_path / "link")
+    os.replace(tmp_path / "link", tmp_path / "t")
+    _, err = proc.communicate(TRIANGLE, timeout=60)
+    assert proc.returncode == 2
+    assert err.decode().startswith("cardinal: t: cannot write: ")
+    assert (tmp_path / "victim.txt").read_bytes() == b"precious\n"
 
 
 def test_a_symlink_at_the_target_of_o_made_during_the_run_is_replaced(tmp_path):
@@ -170,7 +255,7 @@ def test_out_dir_tries_every_input_and_reports_every_failure(tmp_path, monkeypat
         "cardinal: bad.csv:3:2: not a number in column 'y': 'oops'",
         "cardinal: tiny.csv: the drawing's extent 1e-300 is too small for fixed-point output "
         "with at most 17 decimals; scale the input",
-        "cardinal: out/e.svg: cannot write: Is a folder",
+        "cardinal: out/e.svg: cannot write: Is a directory",
         "cardinal: out/full.svg: cannot write: No space left on device",
     ]
     assert files_in(tmp_path / "out") == ["a.svg", "d.svg", "e.svg", "g.svg"]
@@ -511,3 +596,86 @@ def test_the_report_decides_the_same_at_every_scale(scale):
     assert r["length"] > 0
     assert r["tolerance"] > 0 or scale < 1e-300  # a millionth of a subnormal size is 0
     assert r["bbox"][2] == pytest.approx(scale * 1.0, rel=0.2)
+
+
+# ----------------------------------------------------------------------- full and closed streams
+
+
+@pytest.mark.parametrize("args", [["--help"], ["svg", "--help"], ["--version"]], ids=" ".join)
+def test_help_and_version_to_a_full_disk_are_one_line(args):
+    with open("/dev/full", "wb") as full:
+        done = subprocess.run([str(CARDINAL), *args], stdout=full, stderr=subprocess.PIPE)
+    assert (done.returncode, done.stderr) == (
+        2,
+        b"cardinal: <stdout>: cannot write: No space left on device\n",
+    )
+
+
+def test_a_full_stderr_keeps_the_exit_code_of_the_error(tmp_path):
+    with open("/dev/full", "wb") as full:
+        usage = subprocess.run([str(CARDINAL), "frob"], stderr=full)
+        missing = subprocess.run([str(CARDINAL), "path", "missing.csv"], stderr=full, cwd=tmp_path)
+    assert usage.returncode == 2 and missing.returncode == 2
+
+
+def test_help_with_stdout_closed_is_one_line():
+    done = subprocess.run(["bash", "-c", f"{CARDINAL} check --help >&-"], capture_output=True)
+    assert (done.returncode, done.stderr) == (
+        2,
+        b"cardinal: stdout is closed; nothing to show the help or version on\n",
+    )
+
+
+# ----------------------------------------------------------------------------- short quotes
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        ["--compare", "x" * 5000],
+        ["--compare", "tension=" + "1," * 100_000 + "1"],
+        ["--stroke-width", "x" * 5000],
+        ["--stroke", "#" + "f" * 5000],
+        ["--show", "points," + "y" * 5000],
+        ["--tension", "z" * 5000],
+        ["--width", "1" + "0" * 5000 + "e-4990"],
+    ],
+    ids=lambda o: o[0],
+)
+def test_a_long_option_value_is_quoted_short(options):
+    run = invoke(["svg", str(SAMPLES / "hexagon.csv"), *options])
+    assert run.code == 2
+    (line,) = run.err
+    assert len(line) < 300 and "Exceeds the limit" not in line, line[:300]
+
+
+def test_a_missing_option_value_points_to_its_commands_help():
+    run = invoke(["svg", str(SAMPLES / "hexagon.csv"), "--width"])
+    assert run.err == ["cardinal: option '--width' requires an argument (see cardinal svg --help)"]
+
+
+def test_stroke_width_is_bounded():
+    for bad in ("1e308", "5e-324"):
+        run = invoke(["svg", str(SAMPLES / "hexagon.csv"), "--stroke-width", bad])
+        assert run.err == [
+            f"cardinal: --stroke-width: stroke width must be from 1e-15 to 1e15, got {bad!r}"
+        ]
+
+
+def test_the_tolerance_in_a_message_is_the_one_given():
+    run = invoke(["sample", str(SAMPLES / "hexagon.csv"), "--tolerance", "1e-300"])
+    assert run.code == 2 and "--tolerance 1e-300 asks for" in run.err[0]
+
+
+def test_line_separators_in_names_and_line_ends_in_file_names_are_visible(tmp_path):
+    import json
+
+    doc = [{"name": "a\u2028b\u2029c", "points": [[0, 0], [1, 1]]}]
+    report = invoke(["check", "--format", "json"], json.dumps(doc)).out
+    assert json.loads(report)["curves"][0]["name"] == "a\ufffdb\ufffdc"
+    bad = tmp_path / "two\nlines.csv"
+    bad.write_bytes(b"x,y\n0,0\n1,oops\n")
+    run = invoke(["path", str(bad)])
+    assert run.err == [
+        f"cardinal: {tmp_path}/two\\nlines.csv:3:2: not a number in column 'y': 'oops'"
+    ]

@@ -316,15 +316,18 @@ def test_out_dir_never_writes_outside_the_folder(cli, tmp_path):
     assert files_in(tmp_path / "deep") == ["..hexagon; rm -rf .csv", "out"]
 
 
-def test_same_stem_is_refused_before_anything_is_written(cli, tmp_path):
+def test_the_second_input_with_a_stem_is_refused_and_the_others_written(cli, tmp_path):
+    """Every input is tried: a clash fails the later input alone, on its own line."""
     out = tmp_path / "out"
     out.mkdir()
     a = copy("hexagon.csv", tmp_path / "a" / "shape.csv")
     b = copy("wave.txt", tmp_path / "b" / "shape.txt")
-    run = cli("svg", a, b, "--out-dir", str(out))
+    c = copy("zigzag.csv", tmp_path / "zigzag.csv")
+    run = cli("svg", a, b, c, "--out-dir", str(out))
     assert run.code == 2 and run.out == b""
     assert run.err == [f"cardinal: {b}: same output name 'shape.svg' as {a}; rename one input"]
-    assert files_in(out) == []
+    assert files_in(out) == ["shape.svg", "zigzag.svg"]
+    assert (out / "shape.svg").read_bytes() == cli("svg", a).out
 
 
 def test_a_bad_input_is_reported_and_the_good_ones_are_still_written(cli, tmp_path):

@@ -340,7 +340,12 @@ def test_joins_are_g1(p: np.ndarray, closed: bool, tangents: str, bias: str) -> 
     a, b = (arriving, np.roll(leaving, -1, axis=0)) if closed else (arriving[:-1], leaving[1:])
     na, nb = np.hypot(*a.T), np.hypot(*b.T)
     assert (na > 0).all() and (nb > 0).all()
-    np.testing.assert_allclose(a / na[:, None], b / nb[:, None], atol=1e-9)
+    # a handle is the difference of two stored control points, each rounded to within
+    # eps of its size: its direction is known to ~2 eps |p| / |handle| (a tiny handle
+    # next to a far point knows its direction less well than 1e-9)
+    rounding = 4 * np.finfo(float).eps * np.abs(seg).max() / np.minimum(na, nb)
+    gap = np.abs(a / na[:, None] - b / nb[:, None]).max(axis=1)
+    assert (gap <= 1e-9 + rounding).all(), (gap, rounding)
 
 
 def similarity(p: np.ndarray, angle: float, scale: float, shift: tuple, mirror: bool) -> np.ndarray:

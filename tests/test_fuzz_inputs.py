@@ -314,6 +314,8 @@ def test_any_file_system_arrangement_succeeds_or_fails_cleanly(
 
 # ----------------------------------------------------------------- signals
 
+_WHOLE: dict[tuple[str, ...], bytes] = {}
+
 
 @settings(deadline=None, max_examples=8, suppress_health_check=[HealthCheck.too_slow])
 @given(
@@ -346,15 +348,22 @@ def test_a_signal_at_any_moment_leaves_the_old_file_or_the_whole_new_one(
     _, err = proc.communicate(timeout=120)
     assert partials(folder) == []
     written = (folder / "out.txt").read_bytes()
+    key = tuple(args)
+    if key not in _WHOLE:  # the whole new file, from a run nobody interrupts
+        (folder / "whole.txt").unlink(missing_ok=True)
+        subprocess.run([str(cardinal), *args, "in.csv", "-o", "whole.txt"], cwd=folder, check=True)
+        _WHOLE[key] = (folder / "whole.txt").read_bytes()
+        (folder / "whole.txt").unlink()
     if proc.returncode == 0:
-        assert written != b"old" and err == b""
+        assert written == _WHOLE[key] and err == b""
     elif proc.returncode == 128 + signum:
         assert err == b""
     else:
-        # the signal came while Python itself was starting, before the handlers exist
-        # (killed, or a KeyboardInterrupt in its start-up): nothing was written then
-        assert proc.returncode in (-signum, 1) and written == b"old", (proc.returncode, err)
-    assert written == b"old" or written.endswith(b"\n"), written[-40:]
+        # the signal came while Python was starting, before the handlers exist, or
+        # after they are gone, once the output is in place: killed by the signal, or
+        # a KeyboardInterrupt in Python's own start-up
+        assert proc.returncode in (-signum, 1), (proc.returncode, err)
+    assert written in (b"old", _WHOLE[key]), written[-40:]
 
 
 # ----------------------------------------------------------------- regressions
