@@ -25,7 +25,7 @@ from spline.report import KEYS, Report
 _BLOCK = 1 << 16  # rows per block: the strings of one block stay small
 # the text of a record before its x, by case and kind
 _PREFIX = [f'{{"case": "{c}", "degenerate": {json.dumps(d)}, "x": ' for c in CASES for d in KINDS]
-_GLUE = (', "y": ', ', "b": ', ', "tension": ')
+_GLUE = (', "y": ', ', "b": ', ', "tension": ', ', "bounded": ')
 
 
 def _reprs(values: np.ndarray) -> list[str]:
@@ -58,14 +58,15 @@ def _segment_parts(table: SegmentTable) -> list[str]:
     for lo in range(0, k, _BLOCK):
         rows = slice(lo, lo + _BLOCK)
         n = len(prefix[rows])
-        cells: list[str] = [""] * (9 * n)
-        cells[0::9] = prefix[rows].tolist()
+        cells: list[str] = [""] * (11 * n)
+        cells[0::11] = prefix[rows].tolist()
         columns = (table.x, table.y, table.b, table.tension)
         for j, column in enumerate(columns):
-            cells[2 * j + 1 :: 9] = _reprs(column[rows])
+            cells[2 * j + 1 :: 11] = _reprs(column[rows])
         for j, glue in enumerate(_GLUE):
-            cells[2 * j + 2 :: 9] = [glue] * n
-        cells[8::9] = ["}, "] * n
+            cells[2 * j + 2 :: 11] = [glue] * n
+        cells[9::11] = np.where(table.bounded[rows], "true", "false").tolist()
+        cells[10::11] = ["}, "] * n
         if lo + n == k:
             cells[-1] = "}]"
         blocks.append("".join(cells))

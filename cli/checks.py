@@ -125,6 +125,8 @@ def _text(c: Checked) -> str:
         "  bbox                " + " ".join(f"{v:.9g}" for v in r.bbox),
         f"  cases               {case_text}",
     ]
+    if r.curve.bound is not None:  # natural bias with a bound: what it did
+        lines.append(f"  bounded             {int(r.table.bounded.sum())} segments")
     if c.relaxed is not None:
         lines.append(f"  relaxed             {len(c.relaxed)} points")
     if r.dropped:

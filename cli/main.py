@@ -202,12 +202,13 @@ def _finish(
 ) -> None:
     """The one boundary where failures become messages and exit codes."""
     from .errors import UsageProblem, closed_pipe, report_failure
-    from .options import refuse_idle_ends, resolve_bias
+    from .options import refuse_idle_bound, refuse_idle_ends, resolve_bias
 
     sources = list(inputs) or ["-"]
     debug = opts.pop("debug")
     try:
         resolve_bias(opts)
+        refuse_idle_bound(opts)
         refuse_idle_ends(opts)
         if sources.count("-") > 1:
             raise UsageProblem("stdin (-) can be read only once; name it once")

@@ -50,6 +50,44 @@ class PathText(click.types.StringParamType):
         return [CompletionItem(incomplete, type=self.kind)]
 
 
+class Bound(click.ParamType):
+    """``--bound``: a finite number > 0, or ``none`` (the paper's unbounded rule)."""
+
+    name = "bound"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        if isinstance(value, float) or value == "none":
+            return value
+        text = str(value).strip()
+        if text.lower() == "none":
+            return "none"
+        try:
+            number = float(text)
+        except ValueError:
+            number = float("nan")
+        if not 0.0 < number < float("inf"):
+            self.fail(f"{text[:40]!r} is not a number > 0 or none", param, ctx)
+        return number
+
+
+class Positive(click.ParamType):
+    """A finite number > 0 (``--simplify``)."""
+
+    name = "float"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        if isinstance(value, float):
+            return value
+        text = str(value).strip()
+        try:
+            number = float(text)
+        except ValueError:
+            number = float("nan")
+        if not 0.0 < number < float("inf"):
+            self.fail(f"{text[:40]!r} is not a finite number > 0", param, ctx)
+        return number
+
+
 class OneLineUsage(click.UsageError):
     """A usage error said as every error is: one line, ``cardinal: <option>: <what>``."""
 
@@ -150,6 +188,23 @@ def resolve_bias(opts: dict[str, Any]) -> None:
         )
 
 
+def refuse_idle_bound(opts: dict[str, Any]) -> None:
+    """``--bound`` bounds natural bias only: with ``--bias none`` or ``manual`` it is idle.
+
+    The exception is ``--compare natural``, whose curves it bounds.
+    """
+    bound, bias = opts.get("bound"), opts.get("bias")
+    if bound is None or bias == "natural" or (opts.get("compare") or "").strip() == "natural":
+        return
+    from .errors import UsageProblem
+
+    shown = "none" if bound == "none" else f"{bound:g}"
+    raise UsageProblem(
+        f"--bound {shown} has no effect with --bias {bias} (it bounds natural bias only; "
+        "none and manual are bounded by construction)"
+    )
+
+
 def refuse_idle_ends(opts: dict[str, Any]) -> None:
     """``--ends paper`` with ``--closed``: closed curves have no ends, the option is idle."""
     if opts.get("closed") is True and opts.get("ends") == "paper":
@@ -193,6 +248,23 @@ curve_options = _stack(
         show_default="2 for natural, 1 for none and manual; a tension column wins",
         metavar="T",
         help="t >= 0; 0 is the control polygon.",
+    ),
+    click.option(
+        "--bound",
+        type=Bound(),
+        default=None,
+        show_default="2",
+        metavar="B|none",
+        help="Natural bias: scale a segment's tangents down to at most B chords "
+        "(none: the paper's unbounded rule).",
+    ),
+    click.option(
+        "--simplify",
+        type=Positive(),
+        default=None,
+        show_default="off",
+        metavar="TOL",
+        help="Keep only the points needed for every input point to lie within TOL of the curve.",
     ),
     click.option(
         "--closed/--open",

@@ -32,6 +32,10 @@ class CurveOptions:
     tension: float | None = None
     bias_value: float = 0.0
     ends: str = "parabola"
+    bound: float | str | None = None
+    """A number, ``"none"`` (unbounded), or None: the library's default."""
+    simplify: float | None = None
+    """``--simplify``'s tolerance (None: every point is kept)."""
     read: ReadOptions = field(default_factory=ReadOptions)
     keep_simple: bool = False
     warn: bool = True
@@ -135,6 +139,8 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
         kwargs["bias_value"] = options.bias_value if item.bias is None else item.bias
     if options.tangents == "given":
         kwargs["given_tangents"] = item.tangents
+    if options.bound is not None and options.bias == "natural":
+        kwargs["bound"] = None if options.bound == "none" else options.bound
     from .errors import say, user_terms
 
     try:

@@ -4,8 +4,8 @@
 array is the one currency of the program.  Pure numpy: no files, no printing.
 """
 
-from .curve import DEFAULT_TENSION, Curve, build
+from .curve import DEFAULT_BOUND, DEFAULT_TENSION, Curve, build
 from .errors import SplineError
 
-__all__ = ["DEFAULT_TENSION", "Curve", "SplineError", "build"]
+__all__ = ["DEFAULT_BOUND", "DEFAULT_TENSION", "Curve", "SplineError", "build"]
 __version__ = "0.1.0"

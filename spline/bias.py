@@ -203,6 +203,24 @@ def natural_magnitudes(r: Solved) -> tuple[Array, Array]:
     return a0, a1
 
 
+def bounded(a0: Array, a1: Array, h: Array, bound: float, scale: Array) -> NDArray[np.bool_]:
+    """The segments whose larger magnitude exceeds ``bound * h``; ``scale`` gets the factor.
+
+    ``scale`` (1 on entry) becomes ``bound h / max(a0, a1)`` there, the one
+    factor for both magnitudes that brings the larger down to the bound.
+
+    >>> s = np.ones(2)
+    >>> bounded(np.array([1.0, 6.0]), np.array([1.0, 3.0]), np.array([2.0, 2.0]), 1.5, s), s
+    (array([False,  True]), array([1. , 0.5]))
+    """
+    larger = np.maximum(a0, a1)
+    limit = bound * h
+    over: NDArray[np.bool_] = larger > limit
+    if over.any():
+        np.divide(limit, larger, out=scale, where=over)
+    return over
+
+
 class Records(NamedTuple):
     """Per segment: case and kind codes, natural ``x``, ``y`` (units of ``|m|``)."""
 

@@ -25,6 +25,12 @@ from .tangents import HEURISTICS, tangent_pairs
 
 ENDS = ("parabola", "paper")
 DEFAULT_TENSION = {"natural": 2.0, "none": 1.0, "manual": 1.0}
+DEFAULT_BOUND = 2.0
+"""Natural magnitudes are at most ``2 |C|`` before tension.  With control points
+``p0 + u``, ``p1 + v`` a segment is ``L(s) + 3 s (1 - s) ((1 - s) u + s v)``,
+``L(s)`` a point of its chord, so it strays at most ``3/4 max(|u|, |v|)``
+from the chord: at most ``t B |C| / 4``, which is ``|C|`` at the default
+tension 2."""
 
 
 @dataclass(eq=False)
@@ -37,6 +43,14 @@ class Drawing:
     """``(k,)``: natural case i at tension 2 at both ends (exactly a parabola)."""
     apex: Array
     """``(k, 2)``: the apex of each case i segment's tangent triangle, NaN elsewhere."""
+    scale: Array
+    """``(k,)``: the factor the bound put on both magnitudes, 1 where it did nothing."""
+
+    @property
+    def bounded(self) -> NDArray[np.bool_]:
+        """``(k,)``: the segments whose magnitudes the bound scaled down."""
+        out: NDArray[np.bool_] = self.scale < 1.0
+        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,6 +73,8 @@ class Curve:
         Tension per point (it scales both tangents at that point).
     mode, heuristic, ends : str
         The ``build`` keywords used.
+    bound : float or None
+        The natural bias's bound (None: unbounded, or a mode it does not apply to).
     dropped : tuple of int
         Input indices of the points dropped (repeats, a closed curve's closing
         duplicate).
@@ -67,8 +83,9 @@ class Curve:
     drawing : Drawing
         The build's cheap by-products: the natural-bias ``case`` of every
         segment (0 degenerate, 1 i, 2 ii, 3 iii, whatever the bias mode),
-        the ``quadratic`` mask and the ``apex`` of the case i segments (also
-        as :attr:`case`, :attr:`quadratic`, :attr:`apex`).
+        the ``quadratic`` mask and the ``apex`` of the case i segments, and
+        the bound's ``scale`` (also as :attr:`case`, :attr:`quadratic`,
+        :attr:`apex`, :attr:`bounded`).
 
     The natural-bias records below are computed on first use (the drawing
     commands never need them, and they would double the build's time and
@@ -96,6 +113,7 @@ class Curve:
     dropped: tuple[int, ...] = ()
     ends: str = "parabola"
     given: Array | None = field(default=None, repr=False)
+    bound: float | None = None
 
     @cached_property
     def _records(self) -> _Records:
@@ -137,12 +155,30 @@ class Curve:
         return self.drawing.quadratic
 
     @property
+    def bounded(self) -> NDArray[np.bool_]:
+        """Segments whose natural magnitudes the bound scaled down (``build(bound=...)``)."""
+        return self.drawing.bounded
+
+    @property
     def apex(self) -> Array:
         """Apex ``(k, 2)`` of each case i segment's tangent triangle (NaN elsewhere).
 
         It is the control point of the quadratic segments (:attr:`quadratic`).
         """
         return self.drawing.apex
+
+
+def _bound(value: object) -> float | None:
+    """The ``bound`` keyword: None, or a finite number > 0."""
+    if value is None:
+        return None
+    try:
+        b = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise SplineError(f"`bound` must be a number > 0 or None, got {value!r}") from None
+    if isinstance(value, bool) or not (0.0 < b < np.inf):
+        raise SplineError(f"`bound` must be a finite number > 0 or None, got {value!r}")
+    return b
 
 
 _ONE = Prepared(np.zeros((1, 2)), np.zeros(1, dtype=np.intp), 1)  # checks a lone number
@@ -193,6 +229,7 @@ def build(
     bias_value: ArrayLike = 0.0,
     ends: str = "parabola",
     given_tangents: ArrayLike | None = None,
+    bound: float | None = DEFAULT_BOUND,
 ) -> Curve:
     """Build a cardinal spline with natural, no or manual bias.
 
@@ -219,6 +256,17 @@ def build(
         the second point to the second to last (``n - 3`` segments).
     given_tangents : (n, 2) array_like, optional
         The tangent at every point, for ``tangents='given'``.
+    bound : float > 0 or None
+        ``natural`` only: when the larger natural magnitude of a segment
+        exceeds ``bound * |C|`` (before tension, ``C`` the chord), both are
+        scaled down by the same factor: the directions stay, and the segment
+        is drawn as at a lower tension on it alone (``Curve.bounded``).
+        Default 2 (:data:`DEFAULT_BOUND`): at the default tension no segment
+        strays farther from its chord than the chord's length.  None is the
+        paper's unbounded rule.  ``none`` and ``manual`` are bounded by
+        construction (``manual``: ``|m| < 2 t |C|``; ``none``: the heuristic's
+        length, for Catmull-Rom half the sum of the two neighbouring chords),
+        so the bound leaves them alone.
 
     Examples
     --------
@@ -250,6 +298,7 @@ def build(
         raise SplineError(
             f"`bias_value` must be in (-1, 1), got {float(b[i])!r} at point {int(prep.index[i])}"
         )
+    bound = _bound(bound) if mode == "natural" else None
     m = None
     if heuristic == "given":
         if given_tangents is None:
@@ -257,7 +306,7 @@ def build(
         m = per_point_vectors(given_tangents, "given_tangents", prep)
     elif given_tangents is not None:
         raise SplineError(f"`given_tangents` needs tangents='given', got tangents={heuristic!r}")
-    curve = _assemble(p, prep.index, closed, heuristic, mode, ends, t, b, m)
+    curve = _assemble(p, prep.index, closed, heuristic, mode, ends, t, b, m, bound)
     if len(prep.index) == prep.n_input:
         return curve
     kept = np.zeros(prep.n_input, dtype=bool)
@@ -275,12 +324,15 @@ def _assemble(
     t: Array,
     b: Array,
     m: Array | None,
+    bound: float | None = None,
 ) -> Curve:
     """The kernel after the door: everything here is validated."""
     start = _segment_starts(len(p), closed, ends)
     segments = np.empty((len(start), 4, 2))
     k = len(start)
-    drawing = Drawing(np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)))
+    drawing = Drawing(
+        np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)), np.ones(k)
+    )
     first, last = _ends(len(p), closed, ends)
     # per point: a quadratic needs natural bias and tension 2 at both ends
     two = t == 2.0 if mode == "natural" else None
@@ -301,6 +353,12 @@ def _assemble(
         else:
             quadratic[:] = False
         a0, a1 = _bias.mode_magnitudes(mode, r, first(b, lo, hi) if mode == "manual" else b)
+        if bound is not None:
+            scale = drawing.scale[lo:hi]
+            over = _bias.bounded(a0, a1, r.h, bound, scale)
+            if over.any():
+                a0, a1 = a0 * scale, a1 * scale
+                quadratic &= ~over  # no longer the parabola through the apex
         k0, k1 = t0 * a0, t1 * a1
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
         bezier_into(segments[lo:hi], q0, q1, m0, m1)
@@ -318,6 +376,7 @@ def _assemble(
         drawing=drawing,
         ends=ends,
         given=m,
+        bound=bound,
     )
 
 

@@ -31,6 +31,7 @@ class SegmentInfo(TypedDict):
     y: float | None
     b: float
     tension: float
+    bounded: bool
 
 
 class SegmentTable(NamedTuple):
@@ -43,6 +44,7 @@ class SegmentTable(NamedTuple):
     y: Array
     b: Array
     tension: Array
+    bounded: NDArray[np.bool_]
 
 
 def _maybe(values: Array) -> list[float | None]:
@@ -62,8 +64,11 @@ def segment_table(curve: Curve) -> SegmentTable:
     total = a0 + a1
     with np.errstate(invalid="ignore", divide="ignore"):
         b = np.where(total > 0, (a0 - a1) / total, 0.0)
-    tension = (t0 * a0 + t1 * a1) / (2.0 * h)
-    return SegmentTable(curve.case, curve.kind, curve.xy[:, 0], curve.xy[:, 1], b, tension)
+    scale = curve.drawing.scale
+    tension = (t0 * a0 + t1 * a1) * scale / (2.0 * h)
+    return SegmentTable(
+        curve.case, curve.kind, curve.xy[:, 0], curve.xy[:, 1], b, tension, curve.bounded
+    )
 
 
 def records(table: SegmentTable) -> list[SegmentInfo]:
@@ -71,10 +76,10 @@ def records(table: SegmentTable) -> list[SegmentInfo]:
     cases = [CASES[c] for c in table.case.tolist()]
     kinds = [KINDS[c] for c in table.kind.tolist()]
     rows = zip(cases, kinds, _maybe(table.x), _maybe(table.y), table.b.tolist(),
-               table.tension.tolist(), strict=True)  # fmt: skip
+               table.tension.tolist(), table.bounded.tolist(), strict=True)  # fmt: skip
     return [
-        {"case": c, "degenerate": k, "x": x, "y": y, "b": bb, "tension": t}
-        for c, k, x, y, bb, t in rows
+        {"case": c, "degenerate": k, "x": x, "y": y, "b": bb, "tension": t, "bounded": u}
+        for c, k, x, y, bb, t, u in rows
     ]
 
 
@@ -90,17 +95,20 @@ def case_counts(curve: Curve) -> dict[str, int]:
 
 
 def segment_info(curve: Curve) -> list[SegmentInfo]:
-    """Per segment: natural case, degenerate kind, ``x``, ``y``, bias ``b`` and tension.
+    """Per segment: natural case, degenerate kind, ``x``, ``y``, bias ``b``, tension, bounded.
 
     ``b = (a0 - a1) / (a0 + a1)`` (0 when both vanish) and the equivalent manual
     tension ``(t0 a0 + t1 a1) / (2 |C|)``, ``t0``, ``t1`` the tensions at the ends,
-    from the natural magnitudes whatever the bias mode; ``x``, ``y`` are None
-    where the heuristic's tangent vanishes.
+    from the natural magnitudes whatever the bias mode (times the bound's
+    factor where natural bias was bounded: the tension the segment is drawn
+    with); ``x``, ``y`` are None where the heuristic's tangent vanishes;
+    ``bounded`` whether the bound scaled the segment's magnitudes down
+    (``build(bound=...)``; always False for ``none`` and ``manual``).
 
     >>> from spline import build
     >>> info = segment_info(build([[0, 0], [1, 1], [2, 0]]))[0]
-    >>> info["case"], info["degenerate"], info["x"], info["y"]
-    ('i', None, 0.5, 0.5)
+    >>> info["case"], info["degenerate"], info["x"], info["y"], info["bounded"]
+    ('i', None, 0.5, 0.5, False)
     >>> round(info["b"], 12), round(info["tension"], 12)  # a0 = sqrt(5) / 2, a1 = 1 / 2
     (0.38196601125, 1.144122805635)
     """

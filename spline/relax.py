@@ -143,9 +143,9 @@ def keep_simple(
     >>> from spline.report import report
     >>> c = [[1, 0.1], [-0.53, 0.85], [-0.53, -0.85], [1, -0.1],  # a thin C, almost closed
     ...      [0.7, -0.07], [-0.37, -0.59], [-0.37, 0.59], [0.7, 0.07]]
-    >>> report(build(c, closed=True)).simple
+    >>> report(build(c, closed=True, bound=None)).simple
     False
-    >>> r = keep_simple(c, closed=True)
+    >>> r = keep_simple(c, closed=True, bound=None)  # the paper's unbounded rule
     >>> r.simple, report(r.curve).simple, r.relaxed.tolist(), r.rounds
     (True, True, [0, 3, 4, 7], 2)
     >>> r.tension.round(12).tolist()  # 2 * 0.7 * 0.7 at the tips of the C

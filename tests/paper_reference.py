@@ -165,17 +165,35 @@ def segment_starts(n: int, closed: bool, ends: str = "parabola") -> list[int]:
     return list(range(n - 1))
 
 
+BOUND = 2  # the README's default bound on natural magnitudes, in chords
+
+
+def bounded(nat: Natural, d: Vec, bound: Num | None) -> Natural:
+    """Both tangents scaled by ``bound |d| / max(|m0|, |m1|)`` when that is below 1."""
+    if bound is None:
+        return nat
+    larger = max(dot(nat.m0, nat.m0), dot(nat.m1, nat.m1))
+    limit = bound * bound * dot(d, d)
+    if larger <= limit:
+        return nat
+    k = Fraction(math.sqrt(float(limit) / float(larger)))
+    return nat._replace(m0=mul(k, nat.m0), m1=mul(k, nat.m1))
+
+
 def natural_segments(
     p: Sequence[Vec],
     closed: bool = False,
     tension: Num | Sequence[Num] = 2,
     tangents: Sequence[Vec] | None = None,
     ends: str = "parabola",
+    bound: Num | None = BOUND,
 ) -> tuple[list[Segment], list[Natural]]:
     """Bezier segments of the natural-bias curve, and each segment's :class:`Natural`.
 
     ``tangents`` overrides the Catmull-Rom heuristic (one tangent per point).
     ``tension`` is a number or one per point; it scales both tangents at its point.
+    ``bound``: the README's bound (None: the paper's unbounded rule); the
+    records keep the unbounded tangents.
     """
     n = len(p)
     m = list(tangents) if tangents is not None else catmull_rom_tangents(p, closed)
@@ -186,6 +204,7 @@ def natural_segments(
         j = (i + 1) % n
         nat = natural_pair(sub(p[j], p[i]), m[i], m[j])
         records.append(nat)
+        nat = bounded(nat, sub(p[j], p[i]), bound)
         segments.append(hermite_to_bezier(p[i], p[j], mul(t[i], nat.m0), mul(t[j], nat.m1)))
     return segments, records
 

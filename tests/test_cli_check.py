@@ -40,7 +40,7 @@ KEYS = {
     "tolerance": float,
     "segment_info": list,
 }
-SEGMENT_KEYS = {"case", "degenerate", "x", "y", "b", "tension"}
+SEGMENT_KEYS = {"case", "degenerate", "x", "y", "b", "tension", "bounded"}
 CASES = {R.CASE_I: "i", R.CASE_II: "ii", R.CASE_III: "iii", R.DEGENERATE: "degenerate"}
 
 
@@ -144,6 +144,7 @@ def test_json_report_keys_and_types(cli, name):
             assert info["case"] in {"i", "ii", "iii", "degenerate"}
             assert all(isinstance(info[k], float | None) for k in ("x", "y"))
             assert isinstance(info["b"], float) and isinstance(info["tension"], float)
+            assert isinstance(info["bounded"], bool)
 
 
 @pytest.mark.parametrize("name", SAMPLE_NAMES)
@@ -411,7 +412,8 @@ def test_areas_of_parabola_curves_by_archimedes(cli, name):
     """Every segment is a parabola: the area is the polygon's plus 2/3 of each tangent triangle."""
     from fractions import Fraction
 
-    for c, (points, _) in zip(report(cli, str(SAMPLES / name)), sample_curves(name), strict=True):
+    unbounded = report(cli, "--bound", "none", str(SAMPLES / name))  # the paper's parabolas
+    for c, (points, _) in zip(unbounded, sample_curves(name), strict=True):
         p = [(Fraction(x), Fraction(y)) for x, y in points]
         n = len(p)
         m = [(p[(i + 1) % n][0] - p[i - 1][0], p[(i + 1) % n][1] - p[i - 1][1]) for i in range(n)]
@@ -425,6 +427,6 @@ def test_areas_of_parabola_curves_by_archimedes(cli, name):
 
 def test_triangle_areas_by_hand(cli):
     # wide: polygon 3, each tangent triangle 3 (apexes (3, -1), (9, 1), (-3, 1)): 3 + 3 * 2 = 9
-    curves = by_name(report(cli, str(SAMPLES / "triangles.json")))
+    curves = by_name(report(cli, "--bound", "none", str(SAMPLES / "triangles.json")))
     assert curves["wide"]["area"] == pytest.approx(9.0, rel=1e-12)
     assert curves["tall"]["area"] == pytest.approx(7.5, rel=1e-12)  # 2.5 + 3 * 2/3 * 2.5

@@ -45,7 +45,7 @@ def test_report_parts_make_the_encoders_line(points, closed):
 def test_non_finite_numbers_are_refused_as_the_encoder_does():
     table = SegmentTable(
         np.array([1], dtype=np.int8), np.array([0], dtype=np.int8), np.array([0.5]),
-        np.array([0.5]), np.array([0.0]), np.array([np.inf]),
+        np.array([0.5]), np.array([0.0]), np.array([np.inf]), np.array([False]),
     )  # fmt: skip
     with pytest.raises(ValueError, match="Out of range float values"):
         segment_json(table)

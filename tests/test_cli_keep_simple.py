@@ -32,7 +32,10 @@ def csv_file(tmp_path, name, points, closed=True):
 
 def test_check_relaxed_json(tmp_path):
     src = csv_file(tmp_path, "c", THIN_C)
-    run = invoke(["check", src, "--format", "json", "--keep-simple", "--require", "simple"])
+    # the thin C needs two rounds on the paper's unbounded curve (the bound itself
+    # takes the tips half way: one round there)
+    run = invoke(["check", src, "--format", "json", "--keep-simple", "--require", "simple",
+                  "--bound", "none"])  # fmt: skip
     assert run.code == 0, run.err
     (curve,) = json.loads(run.text)["curves"]
     assert curve["simple"] is True
@@ -88,8 +91,9 @@ def test_stdin_is_named_in_the_warning():
 
 def test_path_is_the_relaxed_curve(tmp_path):
     src = csv_file(tmp_path, "c", THIN_C)
-    got, closed, _ = parse_path(invoke(["path", src, "--keep-simple", "--precision", "9"]).text)
-    plain, _, _ = parse_path(invoke(["path", src, "--precision", "9"]).text)
+    unbounded = ["--bound", "none", "--precision", "9"]
+    got, closed, _ = parse_path(invoke(["path", src, "--keep-simple", *unbounded]).text)
+    plain, _, _ = parse_path(invoke(["path", src, *unbounded]).text)
     assert closed and got.shape == (8, 4, 2)
     # at the tips the tangents shrink to 0.98 / 2 of the unrelaxed ones (y is negated in SVG)
     tip = 3  # segment 3 leaves input point 3, a tip

@@ -80,10 +80,16 @@ def test_one_path_per_curve_with_q_for_parabolas_and_z_when_closed(cli, name):
     curves = sample_curves(name)
     assert len(elements) == len(curves)
     for element, (points, closed) in zip(elements, curves, strict=True):
-        _, records = R.natural_segments(R.fractions(points), closed)
+        p = R.fractions(points)
+        _, records = R.natural_segments(p, closed)
+        chords = [R.sub(p[(i + 1) % len(p)], p[i]) for i in range(len(records))]
+        bounded = [R.bounded(r, d, R.BOUND) is not r for r, d in zip(records, chords, strict=True)]
         _, is_closed, letters = parse_path(element.attrib["d"])
         assert is_closed == closed
-        assert letters == ["Q" if r.case == R.CASE_I else "C" for r in records]
+        # a parabola: case i, unless the bound shortened its tangents
+        parabola = [r.case == R.CASE_I and not b for r, b in zip(records, bounded, strict=True)]
+        want = ["Q" if q else "C" for q in parabola]
+        assert letters == want
 
 
 @pytest.mark.parametrize("name", SAMPLE_NAMES)

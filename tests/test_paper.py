@@ -21,6 +21,13 @@ from hypothesis import strategies as st
 import spline
 
 F = Fraction
+
+
+def paper_build(*args: object, **kwargs: object) -> spline.Curve:
+    """``spline.build`` with the paper's unbounded natural bias (``bound=None``)."""
+    return spline.build(*args, bound=None, **kwargs)  # type: ignore[arg-type]
+
+
 R2 = math.sqrt(2)
 coord = st.integers(-20, 20)
 grid_point = st.tuples(coord, coord)
@@ -119,11 +126,11 @@ def engine_segment(p0: R.Vec, p1: R.Vec, m0: R.Vec, m1: R.Vec, t: R.Num) -> spli
     """One segment built by the engine from given tangents."""
     pts = [[float(v) for v in p0], [float(v) for v in p1]]
     tan = [[float(v) for v in m0], [float(v) for v in m1]]
-    return spline.build(pts, tangents="given", given_tangents=tan, tension=float(t))
+    return paper_build(pts, tangents="given", given_tangents=tan, tension=float(t))
 
 
 def reference_segment(p0: R.Vec, p1: R.Vec, m0: R.Vec, m1: R.Vec, t: R.Num) -> R.Segment:
-    segs, _ = R.natural_segments([p0, p1], tension=t, tangents=[m0, m1])
+    segs, _ = R.natural_segments([p0, p1], tension=t, tangents=[m0, m1], bound=None)
     return segs[0]
 
 
@@ -166,7 +173,7 @@ def test_hermite_basis_is_the_bezier_of_the_hermite_data() -> None:
     # H(s) = [1 - 3s^2 + 2s^3, 3s^2 - 2s^3, s - 2s^2 + s^3, -s^2 + s^3] (OCR fixed)
     p0, p1, m0, m1 = (F(1), F(-2)), (F(5), F(3)), (F(7), F(1)), (F(-2), F(4))
     seg = R.hermite_to_bezier(p0, p1, m0, m1)
-    c = spline.build([p0, p1], tangents="given", given_tangents=[m0, m1], bias="none")
+    c = paper_build([p0, p1], tangents="given", given_tangents=[m0, m1], bias="none")
     np.testing.assert_allclose(c.segments[0], np.array(R.as_floats([seg])[0]), rtol=1e-15)
     for s in (F(0), F(1, 7), F(1, 2), F(5, 6), F(1)):
         h = (1 - 3 * s**2 + 2 * s**3, 3 * s**2 - 2 * s**3, s - 2 * s**2 + s**3, -(s**2) + s**3)
@@ -371,7 +378,7 @@ def test_s_shape_crossing_on_the_chord_segment_iff_t_gap_at_most_4(
 def test_s_shape_crossing_can_miss_the_chord_segment_at_default_tension() -> None:
     # Mirrored apex (2, -1) over the chord (0,0)-(1,0): m0 = (2, 1), m1 = (-1, 1);
     # x = 1/3, y = -1/3 (case ii), x' = y' = 1, a = 2: q = 1/2 + 2 * 3/8 = 5/4.
-    c = spline.build([[0, 0], [1, 0]], tangents="given", given_tangents=[[2, 1], [-1, 1]])
+    c = paper_build([[0, 0], [1, 0]], tangents="given", given_tangents=[[2, 1], [-1, 1]])
     assert c.case.tolist() == [2]
     np.testing.assert_allclose(c.segments[0], [[0, 0], [4 / 3, 2 / 3], [5 / 3, -2 / 3], [1, 0]])
     s = np.linspace(0, 1, 2001)
@@ -410,7 +417,7 @@ def test_s_shape_equal_deviation_from_the_chord_line(data: tuple, t: Fraction) -
 def test_s_shape_distance_to_the_chord_segment_is_not_symmetric() -> None:
     # The same case ii segment as above: it overhangs p1, so its distance to the
     # closed segment S (not the line) differs on the two sides of Q.
-    c = spline.build([[0, 0], [1, 0]], tangents="given", given_tangents=[[2, 1], [-1, 1]])
+    c = paper_build([[0, 0], [1, 0]], tangents="given", given_tangents=[[2, 1], [-1, 1]])
     s = np.linspace(0, 1, 20001)
     q = bernstein(c.segments, s)[0]
     dist = np.hypot(q[:, 0] - np.clip(q[:, 0], 0, 1), q[:, 1])
@@ -484,7 +491,7 @@ hulls = st.lists(st.tuples(st.integers(0, 60), st.integers(0, 60)), min_size=3, 
 def test_convex_polygon_gives_convex_curve_containing_it(cloud: list, t: float) -> None:
     poly = convex_hull(cloud)
     assume(len(poly) >= 3)
-    c = spline.build(poly, closed=True, tension=t)
+    c = paper_build(poly, closed=True, tension=t)
     assert (c.case == 1).all()
     assert is_convex_curve(c.segments)
     np.testing.assert_array_equal(c.segments[:, 0], np.array(poly, dtype=float))
@@ -503,7 +510,7 @@ def test_convexity_also_holds_for_the_other_heuristics(
     # hypotenuse), so some of its segments are degenerate, yet the curve stays convex
     poly = convex_hull(cloud)
     assume(len(poly) >= 3)
-    c = spline.build(poly, closed=True, tension=t, tangents=tangents)
+    c = paper_build(poly, closed=True, tension=t, tangents=tangents)
     assert tangents == "chordal" or (c.case == 1).all()
     assert is_convex_curve(c.segments)
 
@@ -511,7 +518,7 @@ def test_convexity_also_holds_for_the_other_heuristics(
 def test_chordal_tangents_can_be_anti_parallel_on_a_convex_polygon() -> None:
     # (0,0), (1,0), (0,1): chordal g at (1,0) = (1,0) - (0,1)/(1 + sqrt 2) + (-1,1)/sqrt 2,
     # along (1,1); at (0,1) along (-1,-1) by symmetry: anti-parallel over the hypotenuse
-    c = spline.build([[0, 0], [1, 0], [0, 1]], closed=True, tangents="chordal")
+    c = paper_build([[0, 0], [1, 0], [0, 1]], closed=True, tangents="chordal")
     assert c.case.tolist() == [1, 0, 1] and c.kind[1] == spline.bias.ANTI
     np.testing.assert_allclose(c.directions[1], [[R2 / 2, R2 / 2], [-R2 / 2, -R2 / 2]])
     assert is_convex_curve(c.segments)
@@ -520,8 +527,8 @@ def test_chordal_tangents_can_be_anti_parallel_on_a_convex_polygon() -> None:
 def test_convexity_needs_tension_below_3() -> None:
     # above 3 each case i segment has two inflections (see above): not convex
     square = [[0, 0], [3, 0], [3, 3], [0, 3]]
-    assert is_convex_curve(spline.build(square, closed=True, tension=2.9).segments)
-    assert not is_convex_curve(spline.build(square, closed=True, tension=4).segments)
+    assert is_convex_curve(paper_build(square, closed=True, tension=2.9).segments)
+    assert not is_convex_curve(paper_build(square, closed=True, tension=4).segments)
 
 
 def test_unbiased_curve_of_a_convex_polygon_can_be_non_convex() -> None:
@@ -531,11 +538,11 @@ def test_unbiased_curve_of_a_convex_polygon_can_be_non_convex() -> None:
         R.cross(R.sub(poly[i], poly[i - 1]), R.sub(poly[(i + 1) % 4], poly[i])) > 0
         for i in range(4)
     )
-    plain = spline.build(poly, closed=True, bias="none", tension=1)
+    plain = paper_build(poly, closed=True, bias="none", tension=1)
     a = turning(plain.segments)
     assert a.min() < -1e-3  # the direction turns back
     assert np.abs(a).sum() > 2 * math.pi + 1.0
-    assert is_convex_curve(spline.build(poly, closed=True).segments)
+    assert is_convex_curve(paper_build(poly, closed=True).segments)
 
 
 # --- formulation (C): C1 as printed, G1 in fact -------------------------------------
@@ -545,7 +552,7 @@ def test_natural_bias_is_g1_not_c1() -> None:
     # (0,0), (1,1), (3,1), (4,0): at (1,1) segment 0 arrives with (3/4, 1/4) * 2
     # and segment 1 leaves with (1, 1/3) * 2 (hand computation, test_curve): the
     # same direction, different lengths.
-    c = spline.build([[0, 0], [1, 1], [3, 1], [4, 0]])
+    c = paper_build([[0, 0], [1, 1], [3, 1], [4, 0]])
     arriving = 3 * (c.segments[0, 3] - c.segments[0, 2])
     leaving = 3 * (c.segments[1, 1] - c.segments[1, 0])
     np.testing.assert_allclose(arriving, [1.5, 0.5])
@@ -574,15 +581,16 @@ def assert_matches_reference(points: list, closed: bool, tension: object, ends: 
     if isinstance(tension, list):
         firsts = [i for i, q in enumerate(points) if i == 0 or tuple(q) != tuple(points[i - 1])]
         tens = [tension[i] for i in firsts][: len(kept)]
-    segs, recs = R.natural_segments(R.fractions(kept), closed, tens, ends=ends)
-    c = spline.build(points, closed=closed, tension=tension, ends=ends)
-    np.testing.assert_array_equal(c.points, np.array(kept, dtype=float))
-    ref = np.array(R.as_floats(segs), dtype=float).reshape(-1, 4, 2)
-    assert c.segments.shape == ref.shape
-    for got, want in zip(c.segments, ref, strict=True):
-        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
-    labels = [(int(a), r.case) for a, r in zip(c.case, recs, strict=True)]
-    assert all(a == b for a, b in labels)
+    for bound in (None, R.BOUND):  # the paper's rule, and the default bound on it
+        segs, recs = R.natural_segments(R.fractions(kept), closed, tens, ends=ends, bound=bound)
+        c = spline.build(points, closed=closed, tension=tension, ends=ends, bound=bound)
+        np.testing.assert_array_equal(c.points, np.array(kept, dtype=float))
+        ref = np.array(R.as_floats(segs), dtype=float).reshape(-1, 4, 2)
+        assert c.segments.shape == ref.shape
+        for got, want in zip(c.segments, ref, strict=True):
+            np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
+        labels = [(int(a), r.case) for a, r in zip(c.case, recs, strict=True)]
+        assert all(a == b for a, b in labels)
 
 
 point_lists = st.lists(st.tuples(st.integers(-6, 6), st.integers(-6, 6)), min_size=2, max_size=9)

@@ -118,7 +118,7 @@ def test_real_outlines_stay_simple(bias, b):
 
 
 def test_thin_c_golden():
-    r = keep_simple(THIN_C, closed=True, tension=2)
+    r = keep_simple(THIN_C, closed=True, tension=2, bound=None)  # the paper's curve
     assert r.relaxed.tolist() == [0, 3, 4, 7] and r.rounds == 2
     want = np.full(8, 2.0)
     want[[0, 3, 4, 7]] = 2 * 0.7 * 0.7
