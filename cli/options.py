@@ -50,7 +50,7 @@ class PathText(click.types.StringParamType):
         return [CompletionItem(incomplete, type=self.kind)]
 
 
-class Bound(click.ParamType):
+class Bound(click.types.StringParamType):
     """``--bound``: a finite number > 0, or ``none`` (the paper's unbounded rule)."""
 
     name = "bound"
@@ -70,7 +70,7 @@ class Bound(click.ParamType):
         return number
 
 
-class Positive(click.ParamType):
+class Positive(click.types.StringParamType):
     """A finite number > 0 (``--simplify``)."""
 
     name = "float"
