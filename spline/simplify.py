@@ -1,0 +1,345 @@
+"""``simplify``: a subset of the points whose curve passes within a tolerance of them all.
+
+Notation: ``p`` the distinct points ``(n, 2)``, ``TOL`` the tolerance, a
+*span* the input points from one kept point to the next (the points the
+curve's segment between those two kept points stands for), ``D`` a point's
+deviation: its distance to the curve.
+
+Method:
+
+1. a start: Douglas-Peucker on the polyline, within ``c TOL`` (vectorised,
+   level by level: every span farther than that from its chord is split at
+   its farthest point, all spans of a level at once);
+2. the curve is built through the kept points, with the requested tangents,
+   bias, bound and tension (and ``keep_simple`` when asked), and every point
+   is measured against the segment of its span and the two next to it, on
+   the Bezier segments themselves (:func:`spline.nearest.distances`: the
+   distance to a point of the curve, so never less than the true one);
+3. every span with a point farther than ``TOL`` gets its farthest point back,
+   all such spans of a round at once, and 2 repeats; it ends, at the latest
+   when every point is kept (the curve then passes through every point).
+
+A curve follows a smooth path with fewer points than a polyline, so the
+starts tried are ``c = 4, 2, 1`` and the result is the one with the fewest
+points (the first of equals); the rounds of the first start are usually all
+it needs.  Points at the kept positions have deviation 0; the first and last
+points of an open curve are always kept, and a closed curve keeps its first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .curve import Curve, build
+from .errors import SplineError
+from .nearest import distances
+from .points import Array, per_point, per_point_vectors, prepare_points
+
+Index = NDArray[np.intp]
+STARTS = (4.0, 2.0, 1.0)
+
+
+@dataclass(frozen=True, eq=False)
+class Simplified:
+    """The result of :func:`simplify`.
+
+    Attributes
+    ----------
+    curve : Curve
+        The curve through the kept points (its ``index`` holds their input
+        indices, its ``dropped`` the input's repeated points).
+    kept : (r,) int array
+        Input indices of the kept points, ascending.
+    deviation : (n_input,) array
+        Per input point, its distance to ``curve`` (an upper bound of it, see
+        :mod:`spline.nearest`; a repeated point has its kept copy's).
+    max_deviation : float
+        The largest of ``deviation``: at most the tolerance.
+    tolerance : float
+    relaxed : Relaxed or None
+        ``keep_simple``'s result on the kept points (None without it).
+    """
+
+    curve: Curve
+    kept: Index
+    deviation: Array
+    max_deviation: float
+    tolerance: float
+    relaxed: Any = None
+
+
+def _tolerance(value: object) -> float:
+    try:
+        tol = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}") from None
+    if isinstance(value, bool) or not 0.0 < tol < np.inf:
+        raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}")
+    return tol
+
+
+def _segment_distances(a: Array, b: Array, q: Array) -> Array:
+    """Distance from each ``q`` to the segment from ``a`` to ``b`` (rows ``(m, 2)``)."""
+    d = b - a
+    w = q - a
+    dd = (d * d).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.clip(np.where(dd > 0, (w * d).sum(axis=1) / dd, 0.0), 0.0, 1.0)
+    r = w - u[:, None] * d
+    out: Array = np.hypot(r[:, 0], r[:, 1])
+    return out
+
+
+def _spans(keep: NDArray[np.bool_]) -> tuple[Index, Index]:
+    """The kept indices, and the span of every point (the kept point it follows)."""
+    idx = np.flatnonzero(keep)
+    span = np.cumsum(keep) - 1
+    return idx, span
+
+
+def _splits(dev: Array, span: Index, limit: float) -> Index:
+    """Per span with points farther than ``limit``, the middle one of those points.
+
+    The middle, not the farthest: on noisy data the farthest point is the
+    worst outlier, and a curve through outliers strays again beside them.
+    """
+    where = np.flatnonzero(dev > limit)
+    if not len(where):
+        return where
+    s = span[where]
+    starts = np.flatnonzero(np.concatenate([[True], s[1:] != s[:-1]]))
+    ends = np.append(starts[1:], len(s))
+    out: Index = where[(starts + ends - 1) // 2]
+    return out
+
+
+def _separated(keep: NDArray[np.bool_], p: Array, closed: bool) -> NDArray[np.bool_]:
+    """``keep`` with no two consecutive kept points equal (a path back to where it was).
+
+    The point after the first of two equal kept points differs from it (the
+    points are distinct from their neighbours): it is kept too.
+    """
+    while True:
+        idx = np.flatnonzero(keep)
+        nxt = np.roll(idx, -1) if closed else idx[1:]
+        same = (p[idx[: len(nxt)]] == p[nxt]).all(axis=1)
+        if not same.any():
+            return keep
+        keep[(idx[: len(nxt)][same] + 1) % len(p)] = True
+
+
+def _polyline_start(p: Array, closed: bool, limit: float) -> NDArray[np.bool_]:
+    """Douglas-Peucker's split of the polyline within ``limit``, level by level.
+
+    Every span farther than ``limit`` from its chord is split, all spans of a
+    level at once, at the middle of its points beyond the limit
+    (:func:`_splits`) rather than at the farthest.
+    """
+    n = len(p)
+    ext = np.concatenate([p, p[:1]]) if closed else p
+    keep = np.zeros(len(ext), dtype=bool)
+    keep[0] = keep[-1] = True
+    if closed:  # a triangle starts the ring: the first point, the farthest, the farthest off
+        far = max(int(np.argmax(np.hypot(*(p - p[0]).T))), 1)
+        keep[far] = True
+        off = _segment_distances(np.broadcast_to(p[0], p.shape), np.broadcast_to(p[far], p.shape), p)
+        off[[0, far]] = -1.0
+        keep[int(np.argmax(off))] = True
+    while True:
+        idx, span = _spans(keep)
+        span = np.minimum(span, len(idx) - 2)
+        dev = _segment_distances(ext[idx[span]], ext[idx[span + 1]], ext)
+        dev[idx] = 0.0
+        add = _splits(dev, span, limit)
+        if not len(add):
+            return _separated(keep[:n], p, closed)
+        keep[add] = True
+
+
+def simplify(
+    points: ArrayLike,
+    tolerance: float,
+    *,
+    closed: bool = False,
+    keep_simple: bool = False,
+    **build_kwargs: Any,
+) -> Simplified:
+    """The curve through a subset of ``points`` that passes within ``tolerance`` of them all.
+
+    Parameters
+    ----------
+    points : (n, 2) array_like
+    tolerance : float > 0
+        Every input point lies within it of the returned curve, measured on
+        the Bezier segments (module notes).
+    closed : bool
+    keep_simple : bool
+        Build each candidate with :func:`spline.relax.keep_simple` (a simple
+        polygon's curve stays simple), and measure that curve.
+    **build_kwargs
+        :func:`spline.build`'s keywords (``tangents``, ``bias``, ``tension``,
+        ``bias_value``, ``bound``, ``given_tangents``); per-point values are
+        given per input point.  ``ends='paper'`` is refused: its curve does
+        not reach the first and last points.
+
+    Examples
+    --------
+    >>> a = np.linspace(0, np.pi, 200)
+    >>> r = simplify(np.c_[np.cos(a), np.sin(a)], 1e-3)
+    >>> len(r.kept) < 20, r.max_deviation <= 1e-3, r.kept[[0, -1]].tolist()
+    (True, True, [0, 199])
+    """
+    tol = _tolerance(tolerance)
+    if not isinstance(closed, bool | np.bool_):
+        raise SplineError(f"`closed` must be a bool, got {closed!r}")
+    closed = bool(closed)
+    if build_kwargs.get("ends", "parabola") == "paper":
+        raise SplineError("`ends='paper'` does not reach the end points; simplify needs 'parabola'")
+    prep = prepare_points(points, closed)
+    p, n = prep.p, len(prep.p)
+    kwargs = dict(build_kwargs)
+    per: dict[str, Array] = {}
+    for key in ("tension", "bias_value"):
+        value = kwargs.get(key)
+        if value is not None and np.ndim(value) > 0:
+            per[key] = per_point(value, key, prep)
+    if kwargs.get("given_tangents") is not None:
+        per["given_tangents"] = per_point_vectors(kwargs["given_tangents"], "given_tangents", prep)
+    relax_of: Callable[..., Any] | None = None
+    if keep_simple:
+        from .relax import keep_simple as relax_of
+
+    def curve_of(idx: Index) -> tuple[Curve, Any]:
+        kw = {**kwargs, **{key: value[idx] for key, value in per.items()}}
+        if relax_of is None:
+            return build(p[idx], closed=closed, **kw), None
+        relaxed = relax_of(p[idx], closed=closed, **kw)
+        return relaxed.curve, relaxed
+
+    best: tuple[NDArray[np.bool_], Curve, Any, Array] | None = None
+    for c in STARTS:
+        keep = _polyline_start(p, closed, c * tol)
+        found = _refined(keep, p, closed, tol, curve_of)
+        if best is None or found[0].sum() < best[0].sum():
+            best = found
+        if best[0].sum() <= (3 if closed else 2):
+            break
+    assert best is not None
+    keep, curve, relaxed, dev = best
+    idx = np.flatnonzero(keep)
+    kept = prep.index[idx]
+    dropped = _dropped(prep.index, prep.n_input)
+    curve = replace(curve, index=kept[curve.index], dropped=dropped)
+    deviation = _per_input(dev, prep.index, prep.n_input)
+    if relaxed is not None:
+        relaxed = _relaxed_per_input(relaxed, kept, prep.n_input)
+    return Simplified(curve, kept, deviation, float(dev.max(initial=0.0)), tol, relaxed)
+
+
+def _refined(
+    keep: NDArray[np.bool_],
+    p: Array,
+    closed: bool,
+    tol: float,
+    curve_of: Callable[[Index], tuple[Curve, Any]],
+) -> tuple[NDArray[np.bool_], Curve, Any, Array]:
+    """Points added back, the middle of every straying span's strays per round, until none strays.
+
+    A round measures again only the points whose segment, or a segment beside
+    it, changed (an added point moves its neighbours' tangents, nothing else).
+    """
+    keep = keep.copy()
+    dev = np.full(len(p), np.inf)
+    before: tuple[Index, Array] | None = None
+    while True:
+        idx, span = _spans(keep)
+        curve, relaxed = curve_of(idx)
+        seg = curve.segments
+        fresh = _changed(before, idx, seg, closed)
+        k = len(seg)
+        stale = fresh[np.minimum(span, k - 1)]
+        for step in (-1, 1):
+            other = span + step
+            other = other % k if closed else np.clip(other, 0, k - 1)
+            stale |= fresh[other]
+        where = np.flatnonzero(stale)
+        dev[where] = deviations(seg, closed, p[where], span[where], tol)
+        dev[idx] = 0.0
+        add = _splits(dev, span, tol)
+        if not len(add):
+            return keep, curve, relaxed, dev
+        before = idx, seg
+        keep[add] = True
+        keep = _separated(keep, p, closed)
+
+
+def _changed(
+    before: tuple[Index, Array] | None, idx: Index, seg: Array, closed: bool
+) -> NDArray[np.bool_]:
+    """Per segment: not the same segment, between the same points, as the round before."""
+    if before is None:
+        return np.ones(len(seg), dtype=bool)
+    old_idx, old_seg = before
+    ends = np.roll(idx, -1) if closed else idx[1:]
+    old_ends = np.roll(old_idx, -1) if closed else old_idx[1:]
+    starts = idx[: len(seg)]
+    pos = np.minimum(np.searchsorted(old_idx[: len(old_seg)], starts), len(old_seg) - 1)
+    same = (old_idx[pos] == starts) & (old_ends[pos] == ends[: len(seg)])
+    same &= (old_seg[pos] == seg).all(axis=(1, 2))
+    out: NDArray[np.bool_] = ~same
+    return out
+
+
+def deviations(segments: Array, closed: bool, q: Array, span: Index, tol: float = 0.0) -> Array:
+    """Each point's distance to the curve: its span's segment, else the nearer of the two beside.
+
+    ``span[i]`` is the segment of point ``q[i]`` (``segments`` ``(k, 4, 2)``).
+    The segments beside are measured only for points farther than ``tol``
+    from their own (an upper bound within ``tol`` is all that is needed).
+    """
+    k = len(segments)
+    span = np.minimum(span, k - 1)  # an open curve's last point ends the last segment
+    best, _ = distances(segments[span], q)
+    far = np.flatnonzero(best > tol)
+    if not len(far):
+        return best
+    for step in (-1, 1):
+        other = span[far] + step
+        other = other % k if closed else np.clip(other, 0, k - 1)
+        d, _ = distances(segments[other], q[far])
+        best[far] = np.minimum(best[far], d)
+    return best
+
+
+def _dropped(index: Index, n_input: int) -> tuple[int, ...]:
+    used = np.zeros(n_input, dtype=bool)
+    used[index] = True
+    return tuple(int(i) for i in np.flatnonzero(~used))
+
+
+def _per_input(values: Array, index: Index, n_input: int) -> Array:
+    """Values of the distinct points spread to every input point (a repeat takes its copy's)."""
+    if len(index) == n_input:
+        return values
+    owner = np.maximum(np.searchsorted(index, np.arange(n_input), side="right") - 1, 0)
+    out: Array = values[owner]
+    return out
+
+
+def _relaxed_per_input(relaxed: Any, kept: Index, n_input: int) -> Any:
+    """``keep_simple``'s result on the kept points, its point indices made input indices."""
+    tension = np.full(n_input, np.nan)
+    requested = np.full(n_input, np.nan)
+    tension[kept] = relaxed.tension
+    requested[kept] = relaxed.requested
+    return replace(
+        relaxed,
+        tension=tension,
+        requested=requested,
+        relaxed=kept[relaxed.relaxed],
+    )
