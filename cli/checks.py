@@ -28,6 +28,10 @@ class Checked:
     source: str
     report: Report
     relaxed: list[dict[str, Any]] | None
+    simplified: dict[str, Any] | None = None
+    """``--simplify``'s ``kept`` input indices and ``max_deviation`` (None without it)."""
+    inputs: int = 0
+    """The number of input points."""
 
 
 def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[Checked]:
@@ -54,7 +58,15 @@ def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[C
                     message = f"curve {quote(item.name)}: {user_terms(str(exc))}"
                     errors.append(str(InputError(where.source, where.place, message)))
                     continue
-                out.append(Checked(item.name, shown_text(shown(source)), checked, relaxed))
+                simplified = None
+                if item.simplified is not None:
+                    simplified = {
+                        "kept": item.simplified.kept.tolist(),
+                        "max_deviation": item.simplified.max_deviation,
+                    }
+                named = shown_text(shown(source))
+                inputs = len(item.source.points)
+                out.append(Checked(item.name, named, checked, relaxed, simplified, inputs))
     finally:
         gc.enable()
     return out
@@ -81,6 +93,7 @@ def report_bytes(reports: list[Checked], fmt: str) -> bytes:
         try:
             for n, r in enumerate(reports):
                 extra = {} if r.relaxed is None else {"relaxed": r.relaxed}
+                extra.update(r.simplified or {})
                 parts += report_parts({"name": r.name, "source": r.source}, r.report, extra)
                 parts.append(",\n" if n + 1 < len(reports) else "\n")
         finally:
@@ -129,6 +142,11 @@ def _text(c: Checked) -> str:
         lines.append(f"  bounded             {int(r.table.bounded.sum())} segments")
     if c.relaxed is not None:
         lines.append(f"  relaxed             {len(c.relaxed)} points")
+    if c.simplified is not None:
+        lines.append(
+            f"  kept                {len(c.simplified['kept'])} of {c.inputs} points, "
+            f"max deviation {c.simplified['max_deviation']:.6g}"
+        )
     if r.dropped:
         lines.append(f"  dropped repeats     {len(r.dropped)}")
     return "\n".join(lines) + "\n"

@@ -207,10 +207,14 @@ def refuse_idle_bound(opts: dict[str, Any]) -> None:
 
 def refuse_idle_ends(opts: dict[str, Any]) -> None:
     """``--ends paper`` with ``--closed``: closed curves have no ends, the option is idle."""
-    if opts.get("closed") is True and opts.get("ends") == "paper":
-        from .errors import UsageProblem
+    from .errors import UsageProblem
 
+    if opts.get("closed") is True and opts.get("ends") == "paper":
         raise UsageProblem("--ends paper has no effect with --closed (closed curves have no ends)")
+    if opts.get("simplify") is not None and opts.get("ends") == "paper":
+        raise UsageProblem(
+            "--simplify needs --ends parabola (with paper ends the curve misses the end points)"
+        )
 
 
 def inputs_argument(func: F) -> F:

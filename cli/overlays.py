@@ -36,6 +36,8 @@ OVERLAYS = (
     "intersections",
     "comb",
     "relaxed",
+    "bounded",
+    "kept",
 )
 BIASES = ("none", "natural", "manual")
 LEGEND_FONT = 10  # the legend's font size before its scale (see cli.svgdoc.Layer)
@@ -50,7 +52,10 @@ STYLES = {  # stroke, fill of each overlay
     "intersections": ("#9467bd", "none"),
     "comb": ("#17becf", "none"),
     "relaxed": ("#e377c2", "none"),
+    "bounded": ("#ff7f0e", "none"),
+    "kept": ("#2ca02c", "none"),
 }
+WIDER = {"bounded": 3.0}  # overlays drawn wider than a line: a bounded segment over the curve
 # the comparisons' colour and dash pattern (in units of E / 200), in order
 PALETTE = (
     ("#d62728", (6, 3)),
@@ -163,13 +168,18 @@ def _paths(
     p: int,
     yd: bool,
     relaxed: Sequence[Any] = (),
+    # (kept: the input points are the layer's child, see _inputs)
 ) -> list[bytes]:
     """The path data of overlay ``name`` for every curve (empty paths dropped)."""
     from spline import overlay
 
     out: list[bytes] = []
     for i, c in enumerate(curves):
-        if name == "relaxed":
+        if name == "bounded":
+            out.append(_cubics(c.segments[c.bounded], p, yd))
+        elif name == "kept":
+            out.append(_marks(c.points, _circle(size["marker"], p), p, yd))
+        elif name == "relaxed":
             where = overlay.relaxed_points(c, relaxed[i] if i < len(relaxed) else ())
             out.append(_marks(where, _circle(size["marker"], p), p, yd))
         elif name == "points":
@@ -191,6 +201,14 @@ def _paths(
             out.append(_lines(np.stack([teeth.base, teeth.tip], 2).reshape(-1, 2, 2), p, yd))
             out.append(_lines(teeth.tip, p, yd))
     return [piece for d in out for piece in _chunked(d)]
+
+
+def _cubics(seg: Any, precision: int, y_down: bool) -> bytes:
+    """Segments ``(q, 4, 2)`` each as ``Mx,yCx,y x,y x,y``."""
+    if len(seg) == 0:
+        return b""
+    seps = [b",", b"C", b",", b" ", b",", b" ", b",", b""]
+    return format_rows(_drawn(seg.reshape(len(seg), 8), y_down), precision, seps, b"M")
 
 
 def _chunked(d: bytes, limit: int = MAX_ATTRIBUTE_BYTES) -> list[bytes]:
@@ -217,6 +235,13 @@ def _reflections(curves: Sequence[Any], size: dict[str, float], p: int, yd: bool
     return Layer("overlay-reflection", attrs, [piece for d in paths for piece in _chunked(d)])
 
 
+def _inputs(inputs: Sequence[Any], size: dict[str, float], p: int, yd: bool) -> Layer:
+    """Every input point of the simplified curves, small and grey, under the kept ones."""
+    paths = [_marks(q, _circle(0.3 * size["point"], p), p, yd) for q in inputs if q is not None]
+    attrs = (("stroke", "none"), ("fill", "#999999"))
+    return Layer("overlay-kept-input", attrs, [piece for d in paths for piece in _chunked(d)])
+
+
 def overlay_layers(
     curves: Sequence[Any],
     names: Sequence[str],
@@ -224,10 +249,13 @@ def overlay_layers(
     precision: int,
     y_down: bool,
     relaxed: Sequence[Any] = (),
+    inputs: Sequence[Any] = (),
 ) -> list[Layer]:
     """One ``overlay-NAME`` layer per overlay in ``names``, over every curve.
 
-    ``relaxed``: per curve, the input indices ``--keep-simple`` relaxed (for ``relaxed``).
+    ``relaxed``: per curve, the input indices ``--keep-simple`` relaxed (for
+    ``relaxed``); ``inputs``: per curve, its input points when ``--simplify``
+    dropped some, else None (``kept`` draws them small under the kept ones).
     """
     from spline import overlay
 
@@ -236,10 +264,13 @@ def overlay_layers(
     layers = []
     for name in names:
         stroke, fill = STYLES[name]
-        if name in ("inflections", "intersections", "relaxed"):
+        if name in ("inflections", "intersections", "relaxed", "kept"):
             fill = stroke
-        attrs = [("stroke", stroke), ("fill", fill), ("stroke-width", width)]
+        wide = format_number(WIDER[name] * size["line"], precision + 2) if name in WIDER else width
+        attrs = [("stroke", stroke), ("fill", fill), ("stroke-width", wide)]
         children = [_reflections(curves, size, precision, y_down)] if name == "apex" else []
+        if name == "kept":
+            children = [_inputs(inputs, size, precision, y_down)]
         box = _box(curves, name, extent, y_down)
         layers.append(
             Layer(

@@ -49,6 +49,8 @@ class Built:
     curve: spline.Curve
     relaxed: spline.relax.Relaxed | None = None
     """What ``--keep-simple`` did (None without it)."""
+    simplified: spline.simplify.Simplified | None = None
+    """What ``--simplify`` kept (None without it)."""
 
     @property
     def name(self) -> str:
@@ -141,9 +143,18 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
         kwargs["given_tangents"] = item.tangents
     if options.bound is not None and options.bias == "natural":
         kwargs["bound"] = None if options.bound == "none" else options.bound
-    from .errors import say, user_terms
+    from .errors import user_terms
 
     try:
+        if options.simplify is not None:
+            from spline.simplify import simplify
+
+            found = simplify(
+                item.points, options.simplify, keep_simple=options.keep_simple, **kwargs
+            )
+            if found.relaxed is not None:
+                _warn_not_simple(item, found.relaxed, options.warn)
+            return _in_range(Built(item, found.curve, found.relaxed, found))
         if not options.keep_simple:
             return _in_range(Built(item, spline.build(item.points, **kwargs)))
         from spline.relax import keep_simple
@@ -152,12 +163,18 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
     except spline.SplineError as exc:
         message = f"curve {quote(item.name)}: {user_terms(str(exc))}"
         raise InputError(item.source, item.place, message) from None
-    if options.warn and not relaxed.polygon_simple:
+    _warn_not_simple(item, relaxed, options.warn)
+    return _in_range(Built(item, relaxed.curve, relaxed))
+
+
+def _warn_not_simple(item: InputCurve, relaxed: Any, warn: bool) -> None:
+    from .errors import say
+
+    if warn and not relaxed.polygon_simple:
         say(
             f"warning: {item.source}: curve {quote(item.name)}: the input polygon is not "
             "simple; --keep-simple does nothing"
         )
-    return _in_range(Built(item, relaxed.curve, relaxed))
 
 
 LARGEST = 1e300  # control points beyond this overflow the analyses' products

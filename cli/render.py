@@ -98,7 +98,8 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str
         layers += compare_layers(again, size, precision, boxes)
     relaxed = [() if b.relaxed is None else b.relaxed.relaxed for b in built]
     curves = [b.curve for b in built]
-    layers += overlay_layers(curves, names, size, precision, y_down, relaxed)
+    inputs = [None if b.simplified is None else b.source.points for b in built]
+    layers += overlay_layers(curves, names, size, precision, y_down, relaxed, inputs)
     if compare:
         # under everything drawn so far: the curves and the overlays that leave their box
         boxes = [d.bbox for d in drawn] + [x.bbox for x in layers if x.bbox is not None]

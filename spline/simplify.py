@@ -19,11 +19,15 @@ Method:
    all such spans of a round at once, and 2 repeats; it ends, at the latest
    when every point is kept (the curve then passes through every point).
 
+4. kept points are taken out again where the curve stays within ``TOL``
+   without them (:func:`_pruned`), and a last round measures every point.
+
 A curve follows a smooth path with fewer points than a polyline, so the
-starts tried are ``c = 4, 2, 1`` and the result is the one with the fewest
-points (the first of equals); the rounds of the first start are usually all
-it needs.  Points at the kept positions have deviation 0; the first and last
-points of an open curve are always kept, and a closed curve keeps its first.
+starts tried are the end points alone (``c`` infinite) and ``c = 8, 1``;
+the one that ends with the fewest points is pruned.  Points at the kept
+positions have deviation 0; the first and last points of an open curve are
+always kept, and a closed curve keeps its first.  With ``keep_simple`` a kept
+polygon that crosses itself gets points back in the crossing spans first.
 """
 
 from __future__ import annotations
@@ -41,7 +45,8 @@ from .nearest import distances
 from .points import Array, per_point, per_point_vectors, prepare_points
 
 Index = NDArray[np.intp]
-STARTS = (4.0, 2.0, 1.0)
+STARTS = (np.inf, 8.0, 1.0)  # the ends alone, and Douglas-Peucker within 8 TOL and TOL
+CYCLES = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,7 +152,9 @@ def _polyline_start(p: Array, closed: bool, limit: float) -> NDArray[np.bool_]:
     if closed:  # a triangle starts the ring: the first point, the farthest, the farthest off
         far = max(int(np.argmax(np.hypot(*(p - p[0]).T))), 1)
         keep[far] = True
-        off = _segment_distances(np.broadcast_to(p[0], p.shape), np.broadcast_to(p[far], p.shape), p)
+        off = _segment_distances(
+            np.broadcast_to(p[0], p.shape), np.broadcast_to(p[far], p.shape), p
+        )
         off[[0, far]] = -1.0
         keep[int(np.argmax(off))] = True
     while True:
@@ -201,7 +208,7 @@ def simplify(
     if build_kwargs.get("ends", "parabola") == "paper":
         raise SplineError("`ends='paper'` does not reach the end points; simplify needs 'parabola'")
     prep = prepare_points(points, closed)
-    p, n = prep.p, len(prep.p)
+    p = prep.p
     kwargs = dict(build_kwargs)
     per: dict[str, Array] = {}
     for key in ("tension", "bias_value"):
@@ -211,8 +218,14 @@ def simplify(
     if kwargs.get("given_tangents") is not None:
         per["given_tangents"] = per_point_vectors(kwargs["given_tangents"], "given_tangents", prep)
     relax_of: Callable[..., Any] | None = None
+    simple_input = True
     if keep_simple:
+        from .crossings import polygon_simple
         from .relax import keep_simple as relax_of
+
+        simple_input = polygon_simple(p, closed)
+        if not simple_input:  # keep_simple does nothing (and says so): build plainly
+            relax_of = None
 
     def curve_of(idx: Index) -> tuple[Curve, Any]:
         kw = {**kwargs, **{key: value[idx] for key, value in per.items()}}
@@ -230,7 +243,8 @@ def simplify(
         if best[0].sum() <= (3 if closed else 2):
             break
     assert best is not None
-    keep, curve, relaxed, dev = best
+    keep = _pruned(best[0], p, closed, tol, curve_of)
+    keep, curve, relaxed, dev = _refined(keep, p, closed, tol, curve_of)  # measures it all
     idx = np.flatnonzero(keep)
     kept = prep.index[idx]
     dropped = _dropped(prep.index, prep.n_input)
@@ -238,6 +252,13 @@ def simplify(
     deviation = _per_input(dev, prep.index, prep.n_input)
     if relaxed is not None:
         relaxed = _relaxed_per_input(relaxed, kept, prep.n_input)
+    elif keep_simple:  # the input polygon is not simple: nothing relaxed
+        from .relax import Relaxed
+
+        as_built = Relaxed(
+            curve, curve.tension, curve.tension, np.zeros(0, np.intp), 0, False, False
+        )
+        relaxed = _relaxed_per_input(as_built, kept, prep.n_input)
     return Simplified(curve, kept, deviation, float(dev.max(initial=0.0)), tol, relaxed)
 
 
@@ -259,6 +280,10 @@ def _refined(
     while True:
         idx, span = _spans(keep)
         curve, relaxed = curve_of(idx)
+        if relaxed is not None and not relaxed.polygon_simple:
+            # the kept polygon crosses itself (the input's does not): points back there
+            keep = _uncrossed(keep, p, closed)
+            continue
         seg = curve.segments
         fresh = _changed(before, idx, seg, closed)
         k = len(seg)
@@ -276,6 +301,88 @@ def _refined(
         before = idx, seg
         keep[add] = True
         keep = _separated(keep, p, closed)
+
+
+def _pruned(
+    keep: NDArray[np.bool_],
+    p: Array,
+    closed: bool,
+    tol: float,
+    curve_of: Callable[[Index], tuple[Curve, Any]],
+) -> NDArray[np.bool_]:
+    """Kept points taken out again where the curve stays within ``tol`` without them.
+
+    Taking out kept point ``j`` changes the tangents at ``j - 1`` and ``j +
+    1``, so segments ``j - 2`` to ``j + 1`` only: every fourth kept point is
+    tried at once (their reaches do not overlap), and each one whose reach
+    then strays is put back.  Four passes make a cycle; cycles repeat while
+    they take points out, at most ``CYCLES``.  A stray outside every reach
+    (``keep_simple`` relaxes the whole curve) puts the whole pass back.
+    """
+    keep = keep.copy()
+    need = 3 if closed else 2
+    for _ in range(CYCLES):
+        taken = 0
+        for r in range(4):
+            idx = np.flatnonzero(keep)
+            pos = np.arange(len(idx))
+            lo, hi = (2, len(idx) - 3) if closed else (1, len(idx) - 2)
+            tried = pos[(pos >= lo) & (pos <= hi) & (pos % 4 == r)]
+            if not len(tried) or len(idx) - len(tried) < need:
+                continue
+            trial = keep.copy()
+            trial[idx[tried]] = False
+            t_idx, span = _spans(trial)
+            curve, relaxed = curve_of(t_idx)
+            if relaxed is not None and not relaxed.polygon_simple:
+                continue  # the kept polygon would cross itself
+            dev = deviations(curve.segments, closed, p, span, tol)
+            dev[t_idx] = 0.0
+            stray = np.flatnonzero(dev > tol)
+            first = idx[np.maximum(tried - 2, 0)]  # the reach of each tried point
+            last = idx[np.minimum(tried + 2, len(idx) - 1)]
+            owner = np.searchsorted(first, stray, side="right") - 1
+            inside = (owner >= 0) & (stray <= last[np.maximum(owner, 0)])
+            if not inside.all():
+                continue  # a change beyond the reaches: keep this pass's points
+            trial[idx[tried[np.unique(owner)]]] = True
+            taken += int(np.count_nonzero(~trial[idx[tried]]))
+            keep = trial
+        if not taken:
+            break
+    return keep
+
+
+def _uncrossed(keep: NDArray[np.bool_], p: Array, closed: bool) -> NDArray[np.bool_]:
+    """``keep`` with the middle point of every span whose edge of the kept polygon crosses another.
+
+    Spans without a point inside them cannot be split; the others get theirs,
+    so that at the latest every point is kept (the input polygon is simple).
+    """
+    import shapely
+
+    idx = np.flatnonzero(keep)
+    q = p[idx]
+    ring = np.concatenate([q, q[:1]]) if closed else q
+    edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
+    a, b = shapely.STRtree(edges).query(edges, predicate="intersects")
+    m = len(edges)
+    gap = np.abs(a - b)
+    apart = (gap > 1) & ~(closed & (gap == m - 1))
+    near = (gap == 1) | (closed & (gap == m - 1))
+    if near.any():  # neighbours meet at their shared point only, unless they fold back
+        meet = shapely.intersection(edges[a[near]], edges[b[near]])
+        folded = shapely.get_type_id(meet) != 0  # not a point
+        apart[np.flatnonzero(near)[folded]] = True
+    spans = np.unique(np.concatenate([a[apart], b[apart]]))
+    ends = np.append(idx[1:], len(p)) if closed else np.append(idx[1:], idx[-1])
+    middle = (idx[spans] + ends[spans]) // 2
+    inside = middle > idx[spans]
+    keep = keep.copy()
+    keep[middle[inside] % len(p)] = True
+    if not inside.any():  # no span to split: every point of those spans is kept already
+        keep[:] = True
+    return _separated(keep, p, closed)
 
 
 def _changed(

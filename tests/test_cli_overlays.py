@@ -29,7 +29,8 @@ EIGHT = SAMPLES / "figure8.csv"
 HOSTILE = '"><script>alert(1)</script>&amp;'
 UNKNOWN = (
     "cardinal: --show: unknown overlay 'x' "
-    "(use points, polygon, tangents, handles, apex, inflections, intersections, comb, relaxed)"
+    "(use points, polygon, tangents, handles, apex, inflections, intersections, comb, relaxed, "
+    "bounded, kept)"
 )
 
 
