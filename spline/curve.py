@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from numbers import Real
 from functools import cached_property
 from typing import Any
 
@@ -172,11 +173,10 @@ def _bound(value: object) -> float | None:
     """The ``bound`` keyword: None, or a finite number > 0."""
     if value is None:
         return None
-    try:
-        b = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise SplineError(f"`bound` must be a number > 0 or None, got {value!r}") from None
-    if isinstance(value, bool) or not (0.0 < b < np.inf):
+    if isinstance(value, bool | np.bool_) or not isinstance(value, Real):
+        raise SplineError(f"`bound` must be a number > 0 or None, got {value!r}")
+    b = float(value)
+    if not 0.0 < b < np.inf:
         raise SplineError(f"`bound` must be a finite number > 0 or None, got {value!r}")
     return b
 

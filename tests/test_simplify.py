@@ -1,0 +1,202 @@
+"""``--simplify``: every input point within the tolerance of the curve through the kept points.
+
+The distances are checked against an independent one: the real roots of the
+quintic ``(B(s) - q) . B'(s)`` (numpy's companion-matrix roots) and the
+segment's end points, over every segment of the curve, not only the point's
+own.  Douglas-Peucker's counts come from shapely.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+from conftest import invoke, sample_curves
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import spline
+from spline.nearest import distances
+from spline.report import report
+from spline.simplify import simplify
+
+
+def true_distances(segments: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Each point's distance to the whole curve, by the roots of the quintic."""
+    p0, c1, c2, p1 = (segments[:, j] for j in range(4))
+    a = np.stack([p0, 3 * (c1 - p0), 3 * (p0 - 2 * c1 + c2), p1 - p0 + 3 * (c1 - c2)], 1)
+    out = np.full(len(q), np.inf)
+    for k in range(len(segments)):
+        b = a[k]  # (4, 2): B(s) = sum b_j s^j
+        db = b[1:] * np.array([[1.0], [2.0], [3.0]])
+        for i, point in enumerate(q):
+            x = b.copy()
+            x[0] = x[0] - point
+            # g(s) = sum_d x_d(s) x_d'(s): the product of the two polynomials, per axis
+            P = np.polynomial.polynomial
+            g = P.polyadd(P.polymul(x[:, 0], db[:, 0]), P.polymul(x[:, 1], db[:, 1]))
+            roots = np.polynomial.polynomial.polyroots(g) if np.any(g) else np.array([])
+            s = np.concatenate([[0.0, 1.0], roots[np.abs(roots.imag) < 1e-9].real])
+            s = s[(s >= 0) & (s <= 1)]
+            pts = np.polynomial.polynomial.polyval(s, b)  # (2, m)
+            out[i] = min(out[i], float(np.hypot(*(pts.T - point).T).min()))
+    return out
+
+
+def test_nearest_agrees_with_the_quintic_on_random_segments():
+    rng = np.random.default_rng(7)
+    seg = rng.normal(size=(300, 4, 2))
+    q = rng.normal(size=(300, 2)) * 1.5
+    got, s = distances(seg, q)
+    want = np.array([true_distances(seg[i : i + 1], q[i : i + 1])[0] for i in range(300)])
+    assert (got >= want - 1e-12).all()  # a point of the segment: never nearer than the truth
+    close = np.abs(got - want) <= 1e-9 * (1 + want)
+    assert close.mean() >= 0.99, close.mean()
+    assert ((s >= 0) & (s <= 1)).all()
+
+
+traces = st.builds(
+    lambda n, seed, noise, closed: (
+        np.c_[np.linspace(0, 20, n), 3 * np.sin(np.linspace(0, 6, n))]
+        + noise * np.random.default_rng(seed).normal(size=(n, 2)),
+        closed,
+    ),
+    st.integers(5, 90),
+    st.integers(0, 2**31),
+    st.sampled_from([0.0, 0.05, 0.3, 1.0]),
+    st.booleans(),
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(traces, st.sampled_from([0.02, 0.1, 0.5]), st.sampled_from(["natural", "none"]))
+def test_every_input_point_is_within_the_tolerance(trace, tol, bias):
+    points, closed = trace
+    r = simplify(points, tol, closed=closed, bias=bias)
+    true = true_distances(r.curve.segments, points)
+    assert true.max() <= tol * (1 + 1e-9), (true.max(), tol)
+    assert (r.deviation >= true - 1e-9).all()  # an upper bound of the truth, point by point
+    assert r.max_deviation == pytest.approx(r.deviation.max())
+    assert r.max_deviation <= tol
+    kept = r.kept.tolist()
+    assert kept == sorted(set(kept)) and kept[0] == 0
+    if not closed:
+        assert kept[-1] == len(points) - 1
+    # the curve passes through the kept points, in order
+    np.testing.assert_array_equal(r.curve.points, points[r.kept])
+    np.testing.assert_array_equal(r.curve.index, r.kept)
+
+
+def test_fewer_points_than_douglas_peucker_on_a_gps_like_trace():
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 1, 5000)
+    path = np.c_[2000 * t + 300 * np.sin(7 * t), 800 * np.sin(3 * t) + 200 * np.cos(11 * t)]
+    trace = path + rng.normal(0, 1.0, path.shape)
+    r = simplify(trace, 5.0)
+    dp = len(shapely.get_coordinates(shapely.simplify(shapely.LineString(trace), 5.0)))
+    assert len(r.kept) < dp, (len(r.kept), dp)
+    assert r.max_deviation <= 5.0
+
+
+def test_per_point_tension_and_given_tangents_follow_the_kept_points():
+    p = np.c_[np.arange(30.0), np.sin(np.arange(30.0) / 3)]
+    t = np.linspace(0.5, 2.5, 30)
+    r = simplify(p, 0.05, tension=t)
+    np.testing.assert_array_equal(r.curve.tension, t[r.kept])
+    again = spline.build(p[r.kept], tension=t[r.kept])
+    np.testing.assert_array_equal(again.segments, r.curve.segments)
+    m = np.c_[np.ones(30), np.cos(np.arange(30.0) / 3) / 3]
+    g = simplify(p, 0.05, tangents="given", given_tangents=m, bias="none")
+    assert true_distances(g.curve.segments, p).max() <= 0.05 * (1 + 1e-9)
+
+
+def test_repeated_points_and_a_path_back_to_where_it_was():
+    # a repeat, and the same place visited twice (kept points must not become neighbours)
+    p = np.array([[0, 0], [1, 0], [1, 0], [2, 0], [2, 1], [1, 1], [2, 0], [3, 0], [4, 0]], float)
+    r = simplify(p, 0.01)
+    assert r.curve.dropped == (2,)
+    assert len(r.deviation) == len(p) and r.deviation[2] == r.deviation[1]
+    assert true_distances(r.curve.segments, p).max() <= 0.01 * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("bad", [0, -1, float("nan"), float("inf"), "x"])
+def test_a_bad_tolerance_is_refused(bad):
+    with pytest.raises(spline.SplineError, match="`tolerance` must be"):
+        simplify([[0, 0], [1, 1], [2, 0]], bad)
+
+
+def test_paper_ends_are_refused():
+    with pytest.raises(spline.SplineError, match="parabola"):
+        simplify([[0, 0], [1, 1], [2, 0], [3, 1]], 0.1, ends="paper")
+
+
+def test_keep_simple_keeps_a_simple_polygon_simple():
+    (points, closed), *_ = sample_curves("iceland.geojson")
+    box = np.ptp(points, axis=0).max()
+    tol = 0.01 * box
+    plain = simplify(points, tol, closed=closed)
+    assert not report(plain.curve).simple  # the case that needs it
+    r = simplify(points, tol, closed=closed, keep_simple=True)
+    assert report(r.curve).simple and r.relaxed is not None and r.relaxed.polygon_simple
+    assert r.max_deviation <= tol
+    assert true_distances(r.curve.segments, points[::7]).max() <= tol * (1 + 1e-9)
+
+
+GPS = "x,y\n" + "".join(
+    f"{x:.4f},{y:.4f}\n"
+    for x, y in np.c_[np.linspace(0, 100, 400), 10 * np.sin(np.linspace(0, 4, 400))]
+    + np.random.default_rng(5).normal(0, 0.05, (400, 2))
+)
+
+
+def test_check_reports_kept_and_max_deviation():
+    run = invoke(["check", "--format", "json", "--simplify", "0.2"], GPS)
+    assert run.code == 0, run.err
+    (c,) = json.loads(run.text)["curves"]
+    points = np.loadtxt(GPS.splitlines()[1:], delimiter=",")
+    assert c["kept"][0] == 0 and c["kept"][-1] == 399 and c["points"] == len(c["kept"]) < 60
+    assert 0 < c["max_deviation"] <= 0.2
+    r = simplify(points, 0.2)
+    assert c["kept"] == r.kept.tolist() and c["max_deviation"] == r.max_deviation
+    text = invoke(["check", "--simplify", "0.2"], GPS).text.splitlines()
+    assert f"  kept                {len(c['kept'])} of 400 points, max deviation " in "\n".join(
+        text
+    )
+    plain = json.loads(invoke(["check", "--format", "json"], GPS).text)["curves"][0]
+    assert "kept" not in plain and "max_deviation" not in plain
+
+
+def test_every_command_takes_simplify(tmp_path):
+    path = invoke(["path", "--simplify", "0.2"], GPS)
+    assert path.code == 0 and path.text.count("C") + path.text.count("Q") < 60
+    sample = invoke(["sample", "--simplify", "0.2", "--format", "csv"], GPS)
+    assert sample.code == 0
+    out = tmp_path / "k.svg"
+    assert invoke(["svg", "--simplify", "0.2", "--show", "kept", "-o", str(out)], GPS).code == 0
+    svg = out.read_text()
+    kept = svg[svg.index('class="overlay-kept"') :]
+    inputs = kept[kept.index('class="overlay-kept-input"') :]
+    n_kept = len(
+        json.loads(invoke(["check", "--format", "json", "--simplify", "0.2"], GPS).text)["curves"][
+            0
+        ]["kept"]
+    )
+    marks = kept[: kept.index('class="overlay-kept-input"')]
+    assert inputs.count("a") >= 2 * 400 - 1 and marks.count("M") >= n_kept
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--simplify", "0"], "--simplify: '0' is not a finite number > 0"),
+        (["--simplify", "nan"], "--simplify: 'nan' is not a finite number > 0"),
+        (["--simplify", "1", "--ends", "paper"], "--simplify needs --ends parabola"),
+    ],
+)
+def test_simplify_usage_errors(args, message):
+    run = invoke(["path", *args], GPS)
+    assert run.code == 2 and len(run.err) == 1 and run.err[0].startswith(f"cardinal: {message}"), (
+        run.err
+    )
