@@ -48,8 +48,11 @@ def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[C
     # cycles among them: the cyclic collector would only rescan them
     gc.disable()
     try:
+        from . import progress
+
         for source, built in good:
             for item in built:
+                progress.now(f"{shown(source)}: checking {item.name}")
                 relaxed = None if item.relaxed is None else _relaxed(item)
                 try:
                     checked = report(item.curve)

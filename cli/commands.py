@@ -16,12 +16,12 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
+from . import progress
 from .errors import REQUIRE, USAGE, UsageProblem, say
 from .folder import OutFolder, out_dir_names
 from .inputs import InputError, ReadOptions, quote
 from .output import Destination, OutputError, refuse_overwriting_inputs
 from .pipeline import Built, CurveOptions, each_input, shown
-from .progress import Progress
 
 
 def curve_options(opts: dict[str, Any], quiet: bool = False) -> CurveOptions:
@@ -65,12 +65,11 @@ def _gather(
     """Every good input's curves, and the messages of the bad ones."""
     errors: list[str] = []
     good = []
-    progress = Progress(len(sources), quiet)
+    line = progress.begin(len(sources), quiet)
     for source, built in each_input(sources, curve_options(opts, quiet), errors):
         _warn_dropped(source, built, quiet)
         good.append((source, built))
-        progress.step()
-    progress.done()
+        line.step()
     return good, errors
 
 
@@ -132,6 +131,7 @@ def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
             with about(source):
                 precision = _precision(built, opts)
                 lines.extend(path_bytes(item, precision, opts["y_down"]) + b"\n" for item in built)
+        progress.writing()
         target.write(lines)
     return 0
 
@@ -155,6 +155,7 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
         if errors:
             return _fail(errors)
         ((source, built),) = good
+        progress.writing()
         target.write([_document(source, built, opts, settings)])
     return 0
 
@@ -210,6 +211,7 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
             for item in built
         ]
         # streamed: every polyline (and every refusal) is made before the first piece
+        progress.writing()
         target.write(sample_chunks(named, how, opts))
     return 0
 
@@ -225,6 +227,7 @@ def run_check(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
         reports = reports_of(good, errors)
         if errors:
             return _fail(errors)
+        progress.writing()
         target.write([report_bytes(reports, opts["fmt"])])
     failures = failed_requirements(reports, opts["require"])
     for message in failures:

@@ -49,9 +49,11 @@ def say(message: str) -> None:
     before the line is made one line, so that they stay visible.
     """
     from .names import shown_text
+    from .progress import wiped
 
     try:
-        click.echo(f"cardinal: {' '.join(shown_text(message).split())}", err=True)
+        with wiped():  # the progress line, if drawn, gives way and comes back below
+            click.echo(f"cardinal: {' '.join(shown_text(message).split())}", err=True)
     except OSError:  # stderr closed or full: nowhere left to say it
         pass
 

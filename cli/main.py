@@ -223,6 +223,10 @@ def _finish(
         if debug:
             raise
         code = report_failure(exc)
+    finally:
+        from .progress import finish
+
+        finish()  # before any message: the line is wiped first
     ctx.exit(code)
 
 

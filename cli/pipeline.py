@@ -201,11 +201,23 @@ def curves_of(source: str, options: CurveOptions) -> list[Built]:
     return [build_curve(item, options) for item in items]
 
 
+def _doing(source: str, options: CurveOptions) -> str:
+    steps = ["reading"]
+    if options.simplify is not None:
+        steps.append("simplifying")
+    if options.keep_simple:
+        steps.append("keeping it simple")
+    return f"{shown(source)}: {', '.join(steps)}"
+
+
 def each_input(
     sources: list[str], options: CurveOptions, errors: list[str]
 ) -> Iterator[tuple[str, list[Built]]]:
     """(source, curves) per good input; each bad input's message goes to ``errors``."""
+    from . import progress
+
     for source in sources:
+        progress.now(_doing(source, options))
         try:
             yield source, curves_of(source, options)
         except InputError as exc:

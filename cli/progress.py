@@ -1,29 +1,136 @@
-"""A progress line on stderr: only on a terminal, only once a batch passes a second."""
+"""One progress line on stderr while a run lasts: only on a terminal, only after a second.
+
+A daemon thread redraws ``cardinal: 3/10 inputs, iceland.geojson: checking (4 s)``
+twice a second, from the first second of the run on, when stderr is a
+terminal and ``-q`` is not given; nothing at all otherwise (a pipe, a file, a
+CI log).  The commands say what they are doing (:func:`now`); the line is
+wiped when the run ends (:func:`finish`, called by the one error boundary in
+``cli.main``), so the terminal keeps only the run's own messages.  The
+library's long calls run numpy, which lets the thread draw.
+"""
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+# seconds before the line appears (the tests shorten it through the environment)
+DELAY = float(os.environ.get("CARDINAL_PROGRESS_DELAY", "1.0"))
+PERIOD = 0.5  # seconds between redraws
 
 
 class Progress:
-    """Counts inputs; draws ``n/total`` on stderr after the first second."""
+    """The progress line of one run: inputs done out of ``total``, and the step under way."""
 
     def __init__(self, total: int, quiet: bool) -> None:
         self.total = total
         self.count = 0
+        self.label = ""
         self.start = time.monotonic()
-        self.enabled = not quiet and total > 1 and sys.stderr.isatty()
+        stream = sys.stderr
+        self.enabled = not quiet and stream is not None and stream.isatty()
         self.drawn = False
+        self._stop = threading.Event()
+        self._lock = threading.Lock()
+        self._thread: threading.Thread | None = None
+        if self.enabled:
+            self._thread = threading.Thread(target=self._run, name="cardinal-progress", daemon=True)
+            self._thread.start()
 
     def step(self) -> None:
+        """One more input done."""
         self.count += 1
-        if self.enabled and time.monotonic() - self.start > 1.0:
-            sys.stderr.write(f"\rcardinal: {self.count}/{self.total} inputs")
-            sys.stderr.flush()
-            self.drawn = True
+
+    def line(self) -> str:
+        """The line as drawn now."""
+        parts = [f"{self.count}/{self.total} inputs"] if self.total > 1 else []
+        if self.label:
+            parts.append(self.label)
+        seconds = int(time.monotonic() - self.start)
+        return f"cardinal: {', '.join(parts) or 'working'} ({seconds} s)"
+
+    def _run(self) -> None:
+        if self._stop.wait(DELAY):
+            return
+        while True:
+            width = max(shutil.get_terminal_size().columns - 1, 20)
+            with self._lock:
+                if self._stop.is_set():
+                    return
+                try:
+                    sys.stderr.write("\r" + self.line()[:width] + "\033[K")
+                    sys.stderr.flush()
+                except (OSError, ValueError):  # the terminal went away
+                    return
+                self.drawn = True
+            if self._stop.wait(PERIOD):
+                return
+
+    def wipe(self) -> None:
+        """Wipe the line if it is drawn (the caller holds the lock)."""
+        if self.drawn:
+            try:
+                sys.stderr.write("\r\033[K")
+                sys.stderr.flush()
+            except (OSError, ValueError):
+                pass
+            self.drawn = False
 
     def done(self) -> None:
-        if self.drawn:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+        """Stop drawing and wipe the line."""
+        self._stop.set()
+        with self._lock:
+            self.wipe()
+
+
+_current: Progress | None = None
+
+
+def begin(total: int, quiet: bool) -> Progress:
+    """The run's progress line (one per run; a second call keeps the first)."""
+    global _current
+    if _current is None:
+        _current = Progress(total, quiet)
+    return _current
+
+
+def now(label: str) -> None:
+    """Say what the run is doing now (shown on the line, if there is one)."""
+    if _current is not None:
+        _current.label = label
+
+
+@contextmanager
+def wiped() -> Iterator[None]:
+    """Write to stderr with the line out of the way (it is drawn again on the next tick)."""
+    line = _current
+    if line is None or not line.enabled:
+        yield
+        return
+    with line._lock:
+        line.wipe()
+        yield
+
+
+def writing() -> None:
+    """The output is being written: on a terminal's stdout the line ends first."""
+    now("writing")
+    try:
+        terminal = sys.stdout is not None and sys.stdout.isatty()
+    except (OSError, ValueError):
+        terminal = False
+    if terminal:
+        finish()
+
+
+def finish() -> None:
+    """End the run's line, if any."""
+    global _current
+    if _current is not None:
+        _current.done()
+        _current = None

@@ -1,0 +1,92 @@
+"""The progress line: on a terminal's stderr only, wiped at the end, never with -q or a pipe."""
+
+from __future__ import annotations
+
+import os
+import pty
+import select
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+CARDINAL = str(Path(sys.executable).parent / "cardinal")
+
+
+@pytest.fixture(scope="module")
+def scribble(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    rng = np.random.default_rng(2)
+    a = np.sort(rng.uniform(0, 2 * np.pi, 20_000))
+    r = 1000 * (1 + 0.05 * np.sin(7 * a) + 0.01 * rng.normal(size=a.size))
+    path = tmp_path_factory.mktemp("progress") / "scribble.csv"
+    np.savetxt(
+        path,
+        np.c_[r * np.cos(a), r * np.sin(a)],
+        delimiter=",",
+        header="x,y",
+        comments="",
+        fmt="%.4f",
+    )
+    return path
+
+
+def on_a_terminal(args: list[str], out: Path) -> tuple[int, bytes]:
+    """Run with stderr on a pseudo-terminal; what the terminal received."""
+    master, slave = pty.openpty()
+    env = {**os.environ, "CARDINAL_PROGRESS_DELAY": "0"}
+    with open(out, "wb") as stdout:
+        proc = subprocess.Popen([CARDINAL, *args], stdin=subprocess.DEVNULL, stdout=stdout,
+                                stderr=slave, env=env)  # fmt: skip
+    os.close(slave)
+    seen = b""
+    while True:
+        ready, _, _ = select.select([master], [], [], 60)
+        if not ready:
+            break
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:  # the child closed its end
+            break
+        if not chunk:
+            break
+        seen += chunk
+    os.close(master)
+    return proc.wait(timeout=60), seen
+
+
+def test_a_long_check_shows_one_line_and_wipes_it(scribble, tmp_path):
+    code, seen = on_a_terminal(
+        ["check", "--simplify", "1", "--closed", str(scribble)], tmp_path / "r.txt"
+    )
+    assert code == 0
+    assert b"\rcardinal: " in seen and b" s)" in seen
+    assert b"scribble.csv: " in seen  # what it is doing
+    assert seen.endswith(b"\r\x1b[K")  # wiped: the terminal keeps nothing of it
+    assert b"\n" not in seen  # one line, redrawn in place
+    assert (tmp_path / "r.txt").read_text().startswith("scribble")  # the report is untouched
+
+
+def test_quiet_and_pipes_show_nothing(scribble, tmp_path):
+    code, seen = on_a_terminal(["check", "-q", "--closed", str(scribble)], tmp_path / "r.txt")
+    assert code == 0 and seen == b""
+    env = {**os.environ, "CARDINAL_PROGRESS_DELAY": "0"}
+    run = subprocess.run(
+        [CARDINAL, "check", "--closed", str(scribble)], capture_output=True, env=env
+    )
+    assert run.returncode == 0 and run.stderr == b""
+
+
+def test_a_warning_takes_its_own_line(tmp_path):
+    src = tmp_path / "rep.csv"
+    rows = np.repeat(np.c_[np.arange(30_000.0), np.sin(np.arange(30_000.0))], 2, axis=0)
+    np.savetxt(src, rows, delimiter=",", header="x,y", comments="", fmt="%.3f")
+    code, seen = on_a_terminal(["check", str(src)], tmp_path / "r.txt")
+    assert code == 0
+    text = seen.decode()
+    warning = "cardinal: warning: " + str(src)
+    assert warning in text
+    # the line was wiped before the warning was written: the warning starts a line
+    before = text[: text.index(warning)]
+    assert before == "" or before.endswith("\r\x1b[K")
