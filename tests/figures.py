@@ -43,6 +43,14 @@ INPUTS = {
     "case-ii-reflected.csv": "x,y\n0,0\n3,-3\n4,0\n",
     "case-ii-chord.csv": "x,y\n0,0\n4,0\n",
     "uneven.csv": "x,y\n0,0\n0.5,0.6\n1,0.9\n6,1.4\n6.5,1\n7,0.3\n12,-0.4\n",
+    # a trace with noise of 0.8 and a stop (points 18 to 25 at one place, plus noise)
+    "noisy.csv": "x,y\n0.04,0.41\n2.48,1.47\n5.53,3.47\n7.97,3.44\n9.8,5.81\n13.41,7.54\n"
+    "15.07,9.21\n18.21,9.34\n20.95,11.21\n23.25,13.14\n24.87,14.88\n27.4,15.66\n31.28,15.81\n"
+    "34.31,16.34\n34.81,17.63\n37.71,18.23\n41.24,20.07\n43.41,19.39\n46.68,20.29\n"
+    "46.06,20.38\n45.35,19.23\n45.6,19.4\n46.63,19.67\n46.92,18.57\n45.7,20.25\n46.04,19.36\n"
+    "65.12,18.69\n68.36,17.82\n70.97,16.26\n75.56,14.99\n76.19,14.64\n78.03,13.72\n"
+    "82.07,12.34\n83.94,11.26\n86.64,9.76\n89.08,9.13\n91.97,8.01\n94.18,5.58\n96.87,4.67\n"
+    "100.88,3.41\n",
 }
 
 # figures drawn by ``cardinal svg`` alone (its overlays): name -> arguments (without -o)
@@ -135,6 +143,15 @@ def figures() -> dict[str, tuple[str, list[Layer]]]:
                 Layer("glyph-S.csv", ("--tension", "0"), grey, "points", nodes=True, width=0.6),
                 Layer("glyph-S.csv", convex_none, "#ff7f0e", "bias none, t = 1", "6 4"),
                 Layer("glyph-S.csv", (), "#000000", "natural, t = 2"),
+            ],
+        ),
+        "noisy-trace": (
+            "A noisy trace with a stop: unbounded, bounded, simplified within 1.5",
+            [
+                Layer("noisy.csv", ("--tension", "0"), grey, "points", nodes=True, width=0.6),
+                Layer("noisy.csv", ("--bound", "none"), "#ff7f0e", "natural, unbounded", "6 4"),
+                Layer("noisy.csv", (), "#1f77b4", "natural, bound 2 (the default)", "2 2"),
+                Layer("noisy.csv", ("--simplify", "1.5"), "#000000", "--simplify 1.5"),
             ],
         ),
         "tension": (
