@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from numbers import Real
 from functools import cached_property
+from numbers import Real
 from typing import Any
 
 import numpy as np

@@ -95,7 +95,8 @@ def test_fewer_points_than_douglas_peucker_on_a_gps_like_trace():
     path = np.c_[2000 * t + 300 * np.sin(7 * t), 800 * np.sin(3 * t) + 200 * np.cos(11 * t)]
     trace = path + rng.normal(0, 1.0, path.shape)
     r = simplify(trace, 5.0)
-    dp = len(shapely.get_coordinates(shapely.simplify(shapely.LineString(trace), 5.0)))
+    line = shapely.LineString(trace)
+    dp = len(shapely.get_coordinates(shapely.simplify(line, 5.0, preserve_topology=False)))
     assert len(r.kept) < dp, (len(r.kept), dp)
     assert r.max_deviation <= 5.0
 

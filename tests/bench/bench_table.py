@@ -75,6 +75,8 @@ class Row:
 def _value(x: float, unit: str) -> str:
     if unit == "MB":
         return f"{x:.0f} MB"
+    if unit == "points":
+        return f"{x:.0f} points"
     return f"{x:.3g} s" if x >= 1 else f"{x * 1e3:.3g} ms"
 
 

@@ -53,7 +53,11 @@ memory (MB) of both.  Rows, with the issue's targets:
 - ``check vs svg``: ``cardinal check`` against ``cardinal svg`` on the same
   file; target <= 2;
 - ``peak memory svg``: of ``cardinal svg`` on 1e6 points against d3's;
-  target at most 400 MB and below d3's.
+  target at most 400 MB and below d3's;
+- ``simplify``: points kept against Douglas-Peucker at the same tolerance
+  (fewer on a GPS-like trace, at most 1.25 times on a walk and a coastline),
+  and ``path --simplify`` on 1e5 points against ``path`` (<= 20), see
+  ``bench_simplify``.
 
 Output: the table on stdout, and ``build/bench/results.json`` (every run's
 numbers and the machine) and ``build/bench/results.md`` (for the README).
@@ -72,6 +76,7 @@ import time
 from pathlib import Path
 
 from bench_setup import DEFAULT_FOLDER, ensure_inputs, ensure_peers, folder, machine, use_folder
+from bench_simplify import simplify_rows
 from bench_table import Row, text_table, write_results
 from bench_workloads import (
     batch,
@@ -135,6 +140,8 @@ def main() -> None:
     say(f"sample CSV and check, n = {label(largest)}")
     rows += sample_csv(largest, repeats(largest, quick))
     rows += check_vs_svg(largest, repeats(largest, quick))
+    say("simplify: points kept against Douglas-Peucker, time against path")
+    rows += simplify_rows(3)
     about = machine()
     about["load average"] = f"{load_before} at the start, {about['load average']} at the end"
     mode = "quick" if quick else "full"
