@@ -132,9 +132,27 @@ def _rebuilt(built: list[Built], setting: Any, opts: dict[str, Any]) -> list[Bui
     from .commands import curve_options
     from .pipeline import build_curve
 
-    base = curve_options(opts, quiet=True)  # the main curves already warned
+    # the main curves already warned; a simplified curve is compared on its kept points
+    base = replace(curve_options(opts, quiet=True), simplify=None)
+    sources = [_kept(b) for b in built]
     if setting.bias is not None:
-        return [build_curve(b.source, replace(base, bias=setting.bias)) for b in built]
+        return [build_curve(s, replace(base, bias=setting.bias)) for s in sources]
     # a tension comparison overrides the input's tension column too
     options = replace(base, tension=setting.tension)
-    return [build_curve(replace(b.source, tension=None), options) for b in built]
+    return [build_curve(replace(s, tension=None), options) for s in sources]
+
+
+def _kept(item: Built) -> Any:
+    """The input curve, or its points that ``--simplify`` kept (and their columns)."""
+    from dataclasses import replace
+
+    if item.simplified is None:
+        return item.source
+    kept = item.simplified.kept
+
+    def rows(a: Any) -> Any:
+        return None if a is None else a[kept]
+
+    src = item.source
+    return replace(src, points=src.points[kept], tangents=rows(src.tangents),
+                   tension=rows(src.tension), bias=rows(src.bias))  # fmt: skip

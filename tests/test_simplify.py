@@ -201,3 +201,14 @@ def test_simplify_usage_errors(args, message):
     assert run.code == 2 and len(run.err) == 1 and run.err[0].startswith(f"cardinal: {message}"), (
         run.err
     )
+
+
+def test_a_comparison_is_drawn_through_the_same_kept_points(tmp_path):
+    out = tmp_path / "c.svg"
+    assert invoke(["svg", "--simplify", "0.2", "--compare", "none", "-o", str(out)], GPS).code == 0
+    svg = out.read_text()
+    compare = svg[svg.index('class="compare compare-1"') :]
+    d = compare[compare.index(' d="') + 4 :]
+    d = d[: d.index('"')]
+    kept = json.loads(invoke(["check", "--format", "json", "--simplify", "0.2"], GPS).text)
+    assert d.count("C") + d.count("Q") == len(kept["curves"][0]["kept"]) - 1
