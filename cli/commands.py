@@ -89,9 +89,14 @@ def about(source: str) -> Iterator[None]:
 
 
 def _precision(built: list[Built], opts: dict[str, Any]) -> int:
-    """``--precision``, else the fewest decimals that keep 1e-4 of the extent."""
+    """``--precision``, else the fewest decimals that keep 1e-4 of the extent.
+
+    With ``--simplify TOL`` also a tenth of ``TOL``: rounding the control points
+    moves the written curve by at most ``0.5 sqrt(2) 10^-P``.
+    """
     from .numbers import MAX_PRECISION, default_precision
     from .render import extent
+    from .rounding import rounding_precision
 
     given: int | None = opts.get("precision")
     if given is not None:
@@ -104,7 +109,12 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
             f"the drawing's extent {size:.3g} is too small for fixed-point output with at most "
             f"{MAX_PRECISION} decimals; scale the input",
         )
-    return default_precision(size)
+    precision = default_precision(size)
+    tolerance = opts.get("simplify")
+    if tolerance is not None:
+        needed = rounding_precision(tolerance / 10)
+        precision = max(precision, MAX_PRECISION if needed is None else needed)
+    return precision
 
 
 @contextmanager

@@ -50,42 +50,40 @@ class PathText(click.types.StringParamType):
         return [CompletionItem(incomplete, type=self.kind)]
 
 
-class Bound(click.types.StringParamType):
-    """``--bound``: a finite number > 0, or ``none`` (the paper's unbounded rule)."""
-
-    name = "bound"
-
-    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
-        if isinstance(value, float) or value == "none":
-            return value
-        text = str(value).strip()
-        if text.lower() == "none":
-            return "none"
-        try:
-            number = float(text)
-        except ValueError:
-            number = float("nan")
-        if not 0.0 < number < float("inf"):
-            self.fail(f"{text[:40]!r} is not a number > 0 or none", param, ctx)
-        return number
+def _positive(text: str) -> float | None:
+    """``text`` as a finite number > 0, else None."""
+    try:
+        number = float(text)
+    except ValueError:
+        return None
+    return number if 0.0 < number < float("inf") else None
 
 
 class Positive(click.types.StringParamType):
     """A finite number > 0 (``--simplify``)."""
 
     name = "float"
+    words: tuple[str, ...] = ()  # words taken as they are
+    wanted = "a finite number > 0"
 
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
         if isinstance(value, float):
             return value
         text = str(value).strip()
-        try:
-            number = float(text)
-        except ValueError:
-            number = float("nan")
-        if not 0.0 < number < float("inf"):
-            self.fail(f"{text[:40]!r} is not a finite number > 0", param, ctx)
+        if text.lower() in self.words:
+            return text.lower()
+        number = _positive(text)
+        if number is None:
+            self.fail(f"{text[:40]!r} is not {self.wanted}", param, ctx)
         return number
+
+
+class Bound(Positive):
+    """``--bound``: a finite number > 0, or ``none`` (the paper's unbounded rule)."""
+
+    name = "bound"
+    words = ("none",)
+    wanted = "a number > 0 or none"
 
 
 class OneLineUsage(click.UsageError):
@@ -194,8 +192,10 @@ def refuse_idle_bound(opts: dict[str, Any]) -> None:
     The exception is ``--compare natural``, whose curves it bounds.
     """
     bound, bias = opts.get("bound"), opts.get("bias")
-    if bound is None or bias == "natural" or (opts.get("compare") or "").strip() == "natural":
-        return
+    compare = (opts.get("compare") or "").strip()
+    drawn_by_compare = compare and compare not in ("none", "manual") and "=" not in compare
+    if bound is None or bias == "natural" or drawn_by_compare:
+        return  # (a --compare that is not a setting gets its own message later)
     from .errors import UsageProblem
 
     shown = "none" if bound == "none" else f"{bound:g}"

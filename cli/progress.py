@@ -19,8 +19,16 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+
 # seconds before the line appears (the tests shorten it through the environment)
-DELAY = float(os.environ.get("CARDINAL_PROGRESS_DELAY", "1.0"))
+def _delay() -> float:
+    try:
+        return max(0.0, float(os.environ.get("CARDINAL_PROGRESS_DELAY", "1.0")))
+    except ValueError:
+        return 1.0
+
+
+DELAY = _delay()
 PERIOD = 0.5  # seconds between redraws
 
 
@@ -58,7 +66,7 @@ class Progress:
         if self._stop.wait(DELAY):
             return
         while True:
-            width = max(shutil.get_terminal_size().columns - 1, 20)
+            width = max(_columns() - 1, 20)
             with self._lock:
                 if self._stop.is_set():
                     return
@@ -86,6 +94,15 @@ class Progress:
         self._stop.set()
         with self._lock:
             self.wipe()
+
+
+def _columns() -> int:
+    """The width of stderr's terminal (stdout may be a file), else 80."""
+    try:
+        columns = os.get_terminal_size(sys.stderr.fileno()).columns
+    except (OSError, ValueError, AttributeError):
+        columns = 0
+    return columns or shutil.get_terminal_size().columns  # a terminal of no size: 80
 
 
 _current: Progress | None = None

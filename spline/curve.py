@@ -298,7 +298,9 @@ def build(
         raise SplineError(
             f"`bias_value` must be in (-1, 1), got {float(b[i])!r} at point {int(prep.index[i])}"
         )
-    bound = _bound(bound) if mode == "natural" else None
+    bound = _bound(bound)  # checked whatever the mode, used by natural bias only
+    if mode != "natural":
+        bound = None
     m = None
     if heuristic == "given":
         if given_tangents is None:

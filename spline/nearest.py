@@ -25,6 +25,7 @@ from .points import Array
 
 SAMPLES = 9
 NEWTON = 5
+SAFE = 400  # |coordinates| within 2^+-400: squares neither underflow nor overflow
 
 
 def distances(seg: Array, q: Array) -> tuple[Array, Array]:
@@ -35,6 +36,12 @@ def distances(seg: Array, q: Array) -> tuple[Array, Array]:
     >>> d.round(12).tolist(), s.round(12).tolist()
     ([2.0], [0.5])
     """
+    big = max(float(np.abs(seg).max(initial=0.0)), float(np.abs(q).max(initial=0.0)))
+    exponent = int(np.frexp(big)[1]) if big > 0 else 0
+    if not -SAFE <= exponent <= SAFE:  # squares would underflow or overflow: scale by 2^-e
+        scale = float(np.ldexp(1.0, -exponent))
+        d, s = distances(seg * scale, q * scale)
+        return d / scale, s
     a = power(seg)  # (m, 4, 2), as components: unit strides for numpy's fast loops
     x0, x1, x2, x3 = (np.ascontiguousarray(a[:, j, 0]) for j in range(4))
     y0, y1, y2, y3 = (np.ascontiguousarray(a[:, j, 1]) for j in range(4))

@@ -8,16 +8,19 @@ deviation: its distance to the curve.
 Method:
 
 1. a start: Douglas-Peucker on the polyline, within ``c TOL`` (vectorised,
-   level by level: every span farther than that from its chord is split at
-   its farthest point, all spans of a level at once);
+   level by level: every span farther than that from its chord is split,
+   all spans of a level at once, at the middle of its points beyond the
+   limit rather than at the farthest: on noisy data the farthest point is
+   the worst outlier);
 2. the curve is built through the kept points, with the requested tangents,
    bias, bound and tension (and ``keep_simple`` when asked), and every point
    is measured against the segment of its span and the two next to it, on
    the Bezier segments themselves (:func:`spline.nearest.distances`: the
    distance to a point of the curve, so never less than the true one);
-3. every span with a point farther than ``TOL`` gets its farthest point back,
-   all such spans of a round at once, and 2 repeats; it ends, at the latest
-   when every point is kept (the curve then passes through every point).
+3. every span with a point farther than ``TOL`` gets the middle one of its
+   straying points back, all such spans of a round at once, and 2 repeats;
+   it ends, at the latest when every point is kept (the curve then passes
+   through every point).
 
 4. kept points are taken out again where the curve stays within ``TOL``
    without them (:func:`_pruned`), and a last round measures every point.
@@ -34,6 +37,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from numbers import Real
 from typing import Any
 
 import numpy as np
@@ -79,11 +83,10 @@ class Simplified:
 
 
 def _tolerance(value: object) -> float:
-    try:
-        tol = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}") from None
-    if isinstance(value, bool) or not 0.0 < tol < np.inf:
+    if isinstance(value, bool | np.bool_) or not isinstance(value, Real):
+        raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}")
+    tol = float(value)
+    if not 0.0 < tol < np.inf:
         raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}")
     return tol
 
@@ -121,6 +124,13 @@ def _splits(dev: Array, span: Index, limit: float) -> Index:
     ends = np.append(starts[1:], len(s))
     out: Index = where[(starts + ends - 1) // 2]
     return out
+
+
+def _touching(keep: NDArray[np.bool_], p: Array, closed: bool) -> bool:
+    """Whether two neighbouring kept points are equal."""
+    idx = np.flatnonzero(keep)
+    nxt = np.roll(idx, -1) if closed else idx[1:]
+    return bool((p[idx[: len(nxt)]] == p[nxt]).all(axis=1).any())
 
 
 def _separated(keep: NDArray[np.bool_], p: Array, closed: bool) -> NDArray[np.bool_]:
@@ -247,9 +257,16 @@ def simplify(
     keep, curve, relaxed, dev = _refined(keep, p, closed, tol, curve_of)  # measures it all
     idx = np.flatnonzero(keep)
     kept = prep.index[idx]
-    dropped = _dropped(prep.index, prep.n_input)
+    if not closed:  # an open curve ends at its last input row, even a repeat
+        kept[-1] = prep.n_input - 1
+    dropped = _dropped(prep.index, prep.n_input, closed)
     curve = replace(curve, index=kept[curve.index], dropped=dropped)
-    deviation = _per_input(dev, prep.index, prep.n_input)
+    copies = None
+    if closed:  # the trailing input rows equal to the first point close the ring
+        tail = np.arange(prep.index[-1] + 1, prep.n_input)
+        raw = np.asarray(points, dtype=np.float64)
+        copies = tail[(raw[tail] == p[0]).all(axis=1)]
+    deviation = _per_input(dev, prep.index, prep.n_input, copies)
     if relaxed is not None:
         relaxed = _relaxed_per_input(relaxed, kept, prep.n_input)
     elif keep_simple:  # the input polygon is not simple: nothing relaxed
@@ -332,6 +349,8 @@ def _pruned(
                 continue
             trial = keep.copy()
             trial[idx[tried]] = False
+            if _touching(trial, p, closed):
+                continue  # two kept copies of one place would be neighbours (a loop)
             t_idx, span = _spans(trial)
             curve, relaxed = curve_of(t_idx)
             if relaxed is not None and not relaxed.polygon_simple:
@@ -423,17 +442,25 @@ def deviations(segments: Array, closed: bool, q: Array, span: Index, tol: float 
     return best
 
 
-def _dropped(index: Index, n_input: int) -> tuple[int, ...]:
+def _dropped(index: Index, n_input: int, closed: bool) -> tuple[int, ...]:
+    """The input's repeated points; an open curve's last run is stood for by its last copy."""
     used = np.zeros(n_input, dtype=bool)
     used[index] = True
+    if not closed:
+        used[index[-1]] = False
+        used[n_input - 1] = True
     return tuple(int(i) for i in np.flatnonzero(~used))
 
 
-def _per_input(values: Array, index: Index, n_input: int) -> Array:
+def _per_input(
+    values: Array, index: Index, n_input: int, closed_copies: Index | None = None
+) -> Array:
     """Values of the distinct points spread to every input point (a repeat takes its copy's)."""
     if len(index) == n_input:
         return values
     owner = np.maximum(np.searchsorted(index, np.arange(n_input), side="right") - 1, 0)
+    if closed_copies is not None and len(closed_copies):
+        owner[closed_copies] = 0  # a closed ring's closing copies are its first point
     out: Array = values[owner]
     return out
 

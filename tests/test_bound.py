@@ -197,11 +197,16 @@ def test_bound_usage_errors(args, message):
 
 
 def test_compare_natural_takes_the_bound_with_another_main_bias(tmp_path):
-    out = tmp_path / "c.svg"
-    run = invoke(
-        ["svg", "--bias", "none", "--compare", "natural", "--bound", "none", "-o", str(out)], CSV
-    )
-    assert run.code == 0, run.err
+    def compared(*bound):
+        out = tmp_path / "c.svg"
+        run = invoke(["svg", "--bias", "none", "--compare", "natural", *bound, "-o", str(out)], CSV)
+        assert run.code == 0, run.err
+        text = out.read_text()
+        layer = text[text.index('class="compare compare-1"') :]
+        return layer[layer.index(' d="') + 4 :].split('"')[0]
+
+    assert compared("--bound", "none") != compared()  # the bound reaches the comparison
+    assert compared("--bound", "2") == compared()
 
 
 def test_svg_show_bounded_draws_the_bounded_segments(tmp_path):
@@ -215,7 +220,9 @@ def test_svg_show_bounded_draws_the_bounded_segments(tmp_path):
     start = [float(v) for v in d[1 : d.index("C")].split(",")]
     assert start == pytest.approx([-1.3, -0.63])  # y drawn down
     assert invoke(["svg", "--show", "bounded", "--bound", "none", "-o", str(out)], CSV).code == 0
-    assert 'class="overlay-bounded"' in out.read_text()
+    text = out.read_text()
+    layer = text[text.index('class="overlay-bounded"') :].split("</g>")[0]
+    assert " d=" not in layer.replace(' d="M0,0"', "")  # nothing bounded, nothing drawn
 
 
 def test_the_samples_bound_what_the_reference_says():

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import fcntl
 import os
 import pty
 import select
+import struct
 import subprocess
 import sys
+import termios
 from pathlib import Path
 
 import numpy as np
@@ -32,9 +35,11 @@ def scribble(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
-def on_a_terminal(args: list[str], out: Path) -> tuple[int, bytes]:
-    """Run with stderr on a pseudo-terminal; what the terminal received."""
+def on_a_terminal(args: list[str], out: Path, columns: int = 0) -> tuple[int, bytes]:
+    """Run with stderr on a pseudo-terminal (``columns`` wide); what the terminal received."""
     master, slave = pty.openpty()
+    if columns:
+        fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, columns, 0, 0))
     env = {**os.environ, "CARDINAL_PROGRESS_DELAY": "0"}
     with open(out, "wb") as stdout:
         proc = subprocess.Popen([CARDINAL, *args], stdin=subprocess.DEVNULL, stdout=stdout,
@@ -90,3 +95,12 @@ def test_a_warning_takes_its_own_line(tmp_path):
     # the line was wiped before the warning was written: the warning starts a line
     before = text[: text.index(warning)]
     assert before == "" or before.endswith("\r\x1b[K")
+
+
+def test_the_line_fits_a_narrow_terminal_when_stdout_is_a_file(scribble, tmp_path):
+    code, seen = on_a_terminal(
+        ["check", "--simplify", "1", "--closed", str(scribble)], tmp_path / "r.txt", 40
+    )
+    assert code == 0
+    drawn = [part.split(b"\x1b[K")[0] for part in seen.split(b"\r") if part]
+    assert drawn and max(len(d) for d in drawn) <= 39  # never wraps, so \r redraws it in place

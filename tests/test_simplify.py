@@ -9,6 +9,7 @@ own.  Douglas-Peucker's counts come from shapely.
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -212,3 +213,40 @@ def test_a_comparison_is_drawn_through_the_same_kept_points(tmp_path):
     d = d[: d.index('"')]
     kept = json.loads(invoke(["check", "--format", "json", "--simplify", "0.2"], GPS).text)
     assert d.count("C") + d.count("Q") == len(kept["curves"][0]["kept"]) - 1
+
+
+def test_tiny_and_huge_coordinates_keep_the_guarantee():
+    t = np.linspace(0, 1, 50)
+    p = np.c_[t, 0.2 * np.sin(6 * t)]
+    unit = simplify(p, 1e-3)
+    for k in (1e-170, 1e70):
+        r = simplify(p * k, 1e-3 * k)
+        # squared distances of 1e-170 underflow: the count must not collapse to the ends
+        assert len(r.kept) >= len(unit.kept) - 2 and 0 < r.max_deviation <= 1e-3 * k
+        true = true_distances(r.curve.segments / k, p)
+        assert true.max() <= 1e-3 * (1 + 1e-9)
+
+
+def test_a_loop_back_to_the_start_and_repeats_at_the_end():
+    square = [[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]
+    for tol in (0.01, 1.0, 10.0):  # its two ends never become neighbours
+        r = simplify(square, tol)
+        assert r.kept[0] == 0 and r.kept[-1] == 4
+        assert true_distances(r.curve.segments, np.array(square, float)).max() <= tol * (1 + 1e-9)
+    assert simplify([[0, 0], [1, 0], [0, 0]], 0.1).kept.tolist() == [0, 1, 2]
+    r = simplify([[0, 0], [1, 0], [2, 1], [2, 1]], 0.1)  # the last row repeats
+    assert r.kept.tolist() == [0, 1, 3] and r.curve.dropped == (2,)
+    ring = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], float)  # a closing copy
+    assert simplify(ring, 0.1, closed=True).deviation.tolist() == [0.0] * 5
+
+
+def test_the_written_path_keeps_the_tolerance_too():
+    big = "x,y\n" + "".join(
+        f"{1000 * x:.4f},{100 * np.sin(x):.4f}\n" for x in np.linspace(0, 6, 300)
+    )
+    run = invoke(["path", "--simplify", "0.001"], big)
+    # rounding to P decimals moves a point by 0.5 sqrt(2) 10^-P: at most a tenth of TOL
+    decimals = max(
+        len(v.split(".")[1]) if "." in v else 0 for v in re.findall(r"[0-9.]+", run.text)
+    )
+    assert 0.5 * 2**0.5 * 10.0**-decimals <= 0.0001
