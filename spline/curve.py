@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from numbers import Real
 from typing import Any
 
 import numpy as np
@@ -21,7 +20,7 @@ from . import bias as _bias
 from .errors import SplineError
 from .hermite import bezier_into
 from .parallel import each_block
-from .points import Array, Prepared, per_point, per_point_vectors, prepare_points
+from .points import Array, Prepared, per_point, per_point_vectors, positive, prepare_points
 from .tangents import HEURISTICS, tangent_pairs
 
 ENDS = ("parabola", "paper")
@@ -169,18 +168,6 @@ class Curve:
         return self.drawing.apex
 
 
-def _bound(value: object) -> float | None:
-    """The ``bound`` keyword: None, or a finite number > 0."""
-    if value is None:
-        return None
-    if isinstance(value, bool | np.bool_) or not isinstance(value, Real):
-        raise SplineError(f"`bound` must be a number > 0 or None, got {value!r}")
-    b = float(value)
-    if not 0.0 < b < np.inf:
-        raise SplineError(f"`bound` must be a finite number > 0 or None, got {value!r}")
-    return b
-
-
 _ONE = Prepared(np.zeros((1, 2)), np.zeros(1, dtype=np.intp), 1)  # checks a lone number
 
 
@@ -298,7 +285,8 @@ def build(
         raise SplineError(
             f"`bias_value` must be in (-1, 1), got {float(b[i])!r} at point {int(prep.index[i])}"
         )
-    bound = _bound(bound)  # checked whatever the mode, used by natural bias only
+    # checked whatever the mode, used by natural bias only
+    bound = None if bound is None else positive(bound, "bound")
     if mode != "natural":
         bound = None
     m = None

@@ -16,6 +16,7 @@ Decisions (documented in the README):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from numbers import Real
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -70,6 +71,19 @@ def _check_range(arr: Array, name: str) -> None:
         raise SplineError(
             f"`{name}` must be within +-{MAX_COORDINATE:g}, got {value!r} at point {at}"
         )
+
+
+def positive(value: object, name: str) -> float:
+    """``value`` as a finite float > 0 (a real number, not a bool), else SplineError.
+
+    >>> positive(2, "bound")
+    2.0
+    """
+    ok = isinstance(value, Real) and not isinstance(value, bool | np.bool_)
+    number = float(value) if ok else np.nan  # type: ignore[arg-type]
+    if not 0.0 < number < np.inf:
+        raise SplineError(f"`{name}` must be a finite number > 0, got {value!r}")
+    return number
 
 
 def prepare_points(points: ArrayLike, closed: bool) -> Prepared:

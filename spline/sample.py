@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cached_property
-from numbers import Integral, Real
+from numbers import Integral
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import SplineError
 from .length import HUGE, checked_segments, locate, segments_array, tabulate
 from .parallel import each_block
+from .points import positive
 
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
@@ -119,13 +120,6 @@ def _count(n: int, name: str) -> None:
         raise SplineError(f"`{name}` asks for {n} points, more than the limit {MAX_POINTS}")
 
 
-def _positive(value: object, name: str) -> float:
-    ok = isinstance(value, Real) and not isinstance(value, bool)
-    if not ok or not np.isfinite(float(value)) or float(value) <= 0:  # type: ignore[arg-type]
-        raise SplineError(f"`{name}` must be a finite number > 0, got {value!r}")
-    return float(value)  # type: ignore[arg-type]
-
-
 def per_segment(segments: ArrayLike, n: int) -> Polyline:
     """``n`` samples per segment at ``s = j / n``: ``k n + 1`` points.
 
@@ -213,7 +207,7 @@ def by_spacing(segments: ArrayLike, spacing: float) -> Polyline:
     >>> by_spacing(seg, 1.25).points[:, 0].round(12).tolist()
     [0.0, 1.25, 2.5, 3.0]
     """
-    step = _positive(spacing, "spacing")
+    step = positive(spacing, "spacing")
     p = checked_curve(segments)
     table = tabulate(p)
     total = float(table.cum[-1])
@@ -265,7 +259,7 @@ def flatten(segments: ArrayLike, tolerance: float) -> Polyline:
     >>> flatten(seg, 0.1).points.tolist()
     [[0.0, 0.0], [3.0, 0.0]]
     """
-    tol = _positive(tolerance, "tolerance")
+    tol = positive(tolerance, "tolerance")
     p = checked_curve(segments)
     m = piece_counts(p, tol)
     total = float(np.sum(m))

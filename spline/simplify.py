@@ -37,7 +37,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from numbers import Real
 from typing import Any
 
 import numpy as np
@@ -46,7 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from .curve import Curve, build
 from .errors import SplineError
 from .nearest import distances
-from .points import Array, per_point, per_point_vectors, prepare_points
+from .points import Array, per_point, per_point_vectors, positive, prepare_points
 
 Index = NDArray[np.intp]
 STARTS = (np.inf, 8.0, 1.0)  # the ends alone, and Douglas-Peucker within 8 TOL and TOL
@@ -80,15 +79,6 @@ class Simplified:
     max_deviation: float
     tolerance: float
     relaxed: Any = None
-
-
-def _tolerance(value: object) -> float:
-    if isinstance(value, bool | np.bool_) or not isinstance(value, Real):
-        raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}")
-    tol = float(value)
-    if not 0.0 < tol < np.inf:
-        raise SplineError(f"`tolerance` must be a finite number > 0, got {value!r}")
-    return tol
 
 
 def _segment_distances(a: Array, b: Array, q: Array) -> Array:
@@ -211,7 +201,7 @@ def simplify(
     >>> len(r.kept) < 20, r.max_deviation <= 1e-3, r.kept[[0, -1]].tolist()
     (True, True, [0, 199])
     """
-    tol = _tolerance(tolerance)
+    tol = positive(tolerance, "tolerance")
     if not isinstance(closed, bool | np.bool_):
         raise SplineError(f"`closed` must be a bool, got {closed!r}")
     closed = bool(closed)
