@@ -47,24 +47,27 @@ itself there.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .inflection import reversals
-from .noding import incident, pairs
-from .outline import outline, turns_back
+from .outline import joint_turns_back
+from .pieces import chord_gap, coarse_counts, piece, split
 from .points import Array
-from .refine import NEAR, cross, osculating, refine, trivial
-from .sample import positions
-from .shape import Shape, as_shape
+from .refine import NEAR, osculating, refine, trivial
+from .merge import MERGE, merged
+from .shape import Shape, as_shape, power_basis
+from .subdivide import starts
 
 __all__ = ["Crossings", "loops", "polygon_simple", "refine", "region_covers", "self_intersections"]
 
-MERGE = 1e-9
+_QUERY = 1 << 15  # boxes per query of the tree: bounded memory
 
 Index = NDArray[np.intp]
+Mask = NDArray[np.bool_]
 
 
 class Crossings(NamedTuple):
@@ -108,37 +111,62 @@ def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:
     return at[index], np.clip(s[index], 0.0, 1.0), np.clip(u[index], 0.0, 1.0)
 
 
-def _flat_crossings(
-    segments: Array, closed: bool, v: Array, seg: Index, s: Array, extent: float
-) -> tuple[Index, Array, Index, Array, bool]:
-    """Crossings of the polyline ``v`` refined on the Beziers; and whether pieces overlap."""
+def _duplicates(segments: Array) -> Mask:
+    """Segments equal to an earlier one, either way round (a stretch traced again)."""
+    k = len(segments)
+    flat = segments.reshape(k, 8) + 0.0  # -0.0 is 0.0
+    back = segments[:, ::-1].reshape(k, 8) + 0.0
+    at = np.argmax(flat != back, axis=1)
+    rows = np.arange(k)
+    canon = np.where((flat[rows, at] <= back[rows, at])[:, None], flat, back)
+    _, first = np.unique(canon, axis=0, return_index=True)
+    again = np.ones(k, dtype=bool)
+    again[first] = False
+    point = (flat == np.tile(flat[:, :2], 4)).all(axis=1)  # a segment that is a point
+    out: Mask = again & ~point
+    return out
+
+
+def _piece_pairs(
+    segments: Array, a: Array, use: Mask, tol: float, eps: float
+) -> tuple[Index, Array, Array, Index, Array, Array]:
+    """Pairs of coarse pieces of different segments whose capsules meet (module notes)."""
     import shapely
 
-    line = shapely.LineString(v)
-    try:
-        noded = shapely.node(line)
-    except shapely.errors.GEOSException:  # overlaps can defeat floating noding: snap
-        noded = shapely.union_all(line, grid_size=0.1 * NEAR * extent)
-    parts = shapely.get_parts(noded)
-    ends = np.concatenate([shapely.get_coordinates(shapely.get_point(parts, e)) for e in (0, -1)])
-    x = np.unique(ends, axis=0)
-    node, edge, lam = incident(v, x, NEAR * extent)
-    r, q = pairs(node, edge)
-    e1, e2 = np.minimum(edge[r], edge[q]), np.maximum(edge[r], edge[q])
-    swap = edge[r] > edge[q]
-    l1, l2 = np.where(swap, lam[q], lam[r]), np.where(swap, lam[r], lam[q])
-    n_edges = len(v) - 1
-    apart = (e2 - e1 >= 2) & ~(closed & (e1 == 0) & (e2 == n_edges - 1))
-    e1, e2, l1, l2 = e1[apart], e2[apart], l1[apart], l2[apart]
+    count = np.where(use, coarse_counts(segments, a, tol), 0)
+    i, s0, s1 = split(count)
+    g = piece(a, i, s0, s1, segments)
+    grow = (g.e + 0.5 * eps)[:, None]
+    lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
+    boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+    tree = shapely.STRtree(boxes)
+    found_q, found_r = [], []
+    for first in range(0, len(boxes), _QUERY):
+        q, r = tree.query(boxes[first : first + _QUERY])
+        q = q + first
+        keep = (q < r) & (i[q] != i[r])
+        q, r = q[keep], r[keep]
+        gap = chord_gap(g.p0[q], g.p1[q], g.p0[r], g.p1[r])[0]
+        keep = gap <= g.e[q] + g.e[r] + eps
+        found_q.append(q[keep])
+        found_r.append(r[keep])
+    q, r = np.concatenate(found_q), np.concatenate(found_r)
+    return i[q], s0[q], s1[q], i[r], s0[r], s1[r]
 
-    def start(e: Index, lam: Array) -> tuple[Index, Array]:
-        s_end = np.where(seg[e + 1] == seg[e], s[e + 1], 1.0)
-        return seg[e], s[e] + lam * (s_end - s[e])
 
-    (i, si), (j, uj) = start(e1, l1), start(e2, l2)
+def _flat_crossings(
+    segments: Array, closed: bool, use: Mask, tol: float, extent: float,
+    progress: Callable[[float], None] | None,
+) -> tuple[Index, Array, Index, Array, bool]:
+    """Crossings of pieces of different segments refined on the Beziers; and whether pieces overlap."""
+    a = power_basis(segments)
+    eps = NEAR * extent
+    pairs = _piece_pairs(segments, a, use, tol, eps)
+    if progress is not None:
+        progress(0.3)
+    later = None if progress is None else (lambda f: progress(0.3 + 0.6 * f))
+    i, si, j, uj, parallel = starts(a, segments, closed, pairs, tol, eps, later)
     i, si, j, uj, ok = refine(segments, closed, i, si, j, uj, extent)
-    d1, d2 = v[e1 + 1] - v[e1], v[e2 + 1] - v[e2]
-    parallel = np.abs(cross(d1, d2)) <= 1e-9 * np.hypot(*d1.T) * np.hypot(*d2.T)
     keep = ok & ~trivial(segments, closed, i, si, j, uj, extent)
     same = osculating(segments, i, si, j, uj, extent)
     over = (~ok & parallel) | (keep & same)
@@ -146,60 +174,51 @@ def _flat_crossings(
     return i[keep], si[keep], j[keep], uj[keep], bool(over.any())
 
 
-def _merged(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Crossings:
-    """Crossings sorted by ``(first, s)``, merged when closer than ``MERGE * E``."""
-    swap = (j < i) | ((j == i) & (u < s))
-    i, j = np.where(swap, j, i), np.where(swap, i, j)
-    s, u = np.where(swap, u, s), np.where(swap, s, u)
-    order = np.lexsort((s, i))
-    i, s, j, u = i[order], s[order], j[order], u[order]
-    x = positions(segments, i, s)
-    _, first = np.unique(np.round(x / (MERGE * extent)), axis=0, return_index=True)
-    keep = np.sort(first)
-    return Crossings(x[keep], i[keep], s[keep], j[keep], u[keep], False)
-
-
 def self_intersections(
-    segments: Array, closed: bool, tolerance: float, extent: float, shape: Shape | None = None
+    segments: Array,
+    closed: bool,
+    tolerance: float,
+    extent: float,
+    shape: Shape | None = None,
+    *,
+    progress: Callable[[float], None] | None = None,
 ) -> Crossings:
-    """Self-intersections of the curve, found on a flattening and refined (module notes).
+    """Self-intersections of the curve, found on pieces and refined (module notes).
 
     ``tolerance`` is the flattening's, ``extent`` the curve's size ``E``;
-    ``shape`` the segments' :class:`~spline.shape.Shape` if already known.
+    ``shape`` the segments' :class:`~spline.shape.Shape` if already known;
+    ``progress``, if given, receives the fraction done (0 to 1) a few times.
 
     >>> from spline import build
     >>> eight = build([[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]], closed=True)
     >>> found = self_intersections(eight.segments, True, 1e-3, 4.0)
-    >>> found.point.round(12).tolist(), found.first.tolist(), found.s.round(12).tolist()
+    >>> (found.point.round(12) + 0.0).tolist(), found.first.tolist(), found.s.round(12).tolist()
     ([[0.0, 0.0]], [2], [0.5])
     """
-    import shapely
-
-    sh = as_shape(segments if shape is None else shape)  # translation-invariant parts only
+    sh = as_shape(segments if shape is None else shape)
     origin = segments[0, 0]
-    # relative coordinates: translation changes nothing
-    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance)
+    relative = segments - origin  # translation changes nothing
     k = len(segments)
     li, ls, lu = loops(sh)
     parts = [(li, ls, li, lu)]
-    v = line.points
-    overlap = bool(reversals(sh).any()) or turns_back(v, closed)
-    if not shapely.LineString(v).is_simple:
-        relative = segments - origin
-        i, si, j, uj, over = _flat_crossings(relative, closed, v, line.segment, line.s, extent)
-        parts.append((i, si, j, uj))
-        overlap = overlap or over
+    again = _duplicates(relative)
+    overlap = bool(reversals(sh).any() or again.any()) or joint_turns_back(sh, closed, tolerance)
+    i, si, j, uj, over = _flat_crossings(relative, closed, ~again, tolerance, extent, progress)
+    parts.append((i, si, j, uj))
+    overlap = overlap or over
     if not closed and np.hypot(*(segments[-1, 3] - origin)) <= NEAR * extent:  # back at start
         parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
     i = np.concatenate([p[0] for p in parts]).astype(np.intp)
     si = np.concatenate([p[1] for p in parts]).astype(np.float64)
     j = np.concatenate([p[2] for p in parts]).astype(np.intp)
     uj = np.concatenate([p[3] for p in parts]).astype(np.float64)
+    if progress is not None:
+        progress(1.0)
     if not len(i):
         none = np.zeros(0, dtype=np.intp)
         return Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
-    found = _merged(segments - origin, i, si, j, uj, extent)
-    return found._replace(point=found.point + origin, overlap=overlap)
+    x, i, si, j, uj = merged(relative, i, si, j, uj, extent)
+    return Crossings(x + origin, i, si, j, uj, overlap)
 
 
 def region_covers(outline: Array, polygon: Array, slack: float) -> bool:

@@ -1,0 +1,74 @@
+"""Crossings found more than once, merged: one point per place.
+
+Notation: ``(i, s)`` and ``(j, u)`` the branches of a crossing, ``x`` its
+point, ``E`` the curve's extent, ``a`` the sine of the angle between the
+branches there, ``bar`` how far off Newton's method may have placed it.
+
+A crossing accepted at a residual of ``RESIDUAL * E`` is placed to about
+``RESIDUAL * E / a`` along its branches: ``bar = 10 RESIDUAL E / a``, kept
+between ``MERGE * E`` and ``JOINT * E``.  Crossings closer than ``MERGE * E``
+are one point (a triple point is one point); so are two closer than the
+larger of their bars (a tangential touch that several starts converge to at
+slightly different places).  The first in ``(i, s)`` order stays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .noding import expand
+from .points import Array
+from .refine import JOINT, RESIDUAL, cross
+from .sample import positions
+from .shape import power_basis, speed_vectors
+
+MERGE = 1e-9
+
+Index = NDArray[np.intp]
+
+
+def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Array:
+    """``bar`` per crossing (module notes)."""
+    a = power_basis(segments)
+    di, dj = speed_vectors(a[i], s), speed_vectors(a[j], u)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sine = np.abs(cross(di, dj)) / (np.hypot(*di.T) * np.hypot(*dj.T))
+        bar = np.nan_to_num(10.0 * RESIDUAL / sine, nan=np.inf)
+    out: Array = np.clip(bar, MERGE, JOINT) * extent
+    return out
+
+
+def merged(
+    segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float
+) -> tuple[Array, Index, Array, Index, Array]:
+    """Crossings ``(x, i, s, j, u)`` sorted by ``(i, s)``, ``i <= j``, merged (module notes).
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[1, -1], [1, 0], [1, 0], [1, 1]]], float)
+    >>> x, i, s, j, u = merged(seg, np.array([1, 0]), np.array([0.5, 1 / 3]),
+    ...                        np.array([0, 1]), np.array([1 / 3, 0.5]), 3.0)
+    >>> x.round(12).tolist(), i.tolist(), j.tolist()
+    ([[1.0, 0.0]], [0], [1])
+    """
+    swap = (j < i) | ((j == i) & (u < s))
+    i, j = np.where(swap, j, i), np.where(swap, i, j)
+    s, u = np.where(swap, u, s), np.where(swap, s, u)
+    order = np.lexsort((s, i))
+    i, s, j, u = i[order], s[order], j[order], u[order]
+    x = positions(segments, i, s)
+    _, first = np.unique(np.round(x / (MERGE * extent)), axis=0, return_index=True)
+    keep = np.sort(first)
+    x, i, s, j, u = x[keep], i[keep], s[keep], j[keep], u[keep]
+    bar = _bars(segments, i, s, j, u, extent)
+    wide = np.flatnonzero(bar > MERGE * extent)
+    if len(wide):
+        by_x = np.argsort(x[:, 0], kind="stable")
+        xs = x[by_x, 0]
+        lo = np.searchsorted(xs, x[wide, 0] - bar[wide], "left")
+        owner, rank = expand(np.searchsorted(xs, x[wide, 0] + bar[wide], "right") - lo)
+        q, p = wide[owner], by_x[lo[owner] + rank]
+        close = (p != q) & (np.hypot(*(x[p] - x[q]).T) <= bar[q])
+        drop = np.zeros(len(x), dtype=bool)
+        drop[np.maximum(p, q)[close]] = True  # the later of the two in (i, s) order
+        x, i, s, j, u = x[~drop], i[~drop], s[~drop], j[~drop], u[~drop]
+    return x, i, s, j, u

@@ -1,0 +1,144 @@
+"""Pieces of Bezier segments with a bound on their distance from their chord.
+
+Notation: ``a`` power coefficients ``(k, 4, 2)`` of ``B(s) = sum_j a_j s^j``,
+a piece ``(i, s0, s1)`` the part of segment ``i`` for ``s`` in ``[s0, s1]``,
+``h = s1 - s0``, ``e`` its error bound, ``V0, V1, V2`` its hodograph (the
+control points of ``B'`` on the piece), ``tol`` the flattening tolerance.
+
+``B'' = 2 a2 + 6 a3 s`` is linear, so its largest length on a piece is at an
+end, and linear interpolation between the ends is off by at most
+``e = h^2 / 8 max(|B''(s0)|, |B''(s1)|)``: the piece lies in the capsule of
+radius ``e`` about its chord.  Its tangents lie in the cone of ``V0 = B'(s0)``,
+``V1 = B'(s0) + h/2 B''(s0)``, ``V2 = B'(s1)``, of half-angle ``spread``
+about ``angle`` (``pi`` when the cone is wider than a right angle).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .points import Array
+
+Index = NDArray[np.intp]
+
+FLAT = 0.05  # coarse pieces: error bound at most this fraction of their arc
+
+
+class Piece(NamedTuple):
+    """Ends ``p0``, ``p1`` ``(q, 2)``, error bound ``e``, tangent cone ``angle`` +- ``spread``."""
+
+    p0: Array
+    p1: Array
+    e: Array
+    angle: Array
+    spread: Array
+    v: Array  # the hodograph (q, 3, 2)
+
+
+def _horner(a: Array, s: Array) -> Array:
+    s2 = s[:, None]
+    out: Array = a[:, 0] + s2 * (a[:, 1] + s2 * (a[:, 2] + s2 * a[:, 3]))
+    return out
+
+
+def piece(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> Piece:
+    """The geometry of the pieces ``(i, s0, s1)`` (module notes).
+
+    >>> a = np.array([[[0.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.0, 0.0]]])  # (3s, 3s^2)
+    >>> seg = np.array([[[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [3.0, 3.0]]])
+    >>> g = piece(a, np.array([0]), np.array([0.0]), np.array([1.0]), seg)
+    >>> g.p1.tolist(), g.e.tolist(), g.spread.round(6).tolist()
+    ([[3.0, 3.0]], [0.75], [0.785398])
+    """
+    ai, h = a[i], s1 - s0
+    d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
+    d1 = 2.0 * ai[:, 2] + 6.0 * s1[:, None] * ai[:, 3]
+    top = np.maximum(np.hypot(d0[:, 0], d0[:, 1]), np.hypot(d1[:, 0], d1[:, 1]))
+    s0c = s0[:, None]
+    v0 = ai[:, 1] + s0c * (2.0 * ai[:, 2] + 3.0 * s0c * ai[:, 3])
+    s1c = s1[:, None]
+    v2 = ai[:, 1] + s1c * (2.0 * ai[:, 2] + 3.0 * s1c * ai[:, 3])
+    v = np.stack([v0, v0 + 0.5 * h[:, None] * d0, v2], axis=1)
+    norm = np.hypot(v[..., 0], v[..., 1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        unit = np.nan_to_num(v / norm[..., None])
+    mean = unit.sum(axis=1)
+    angle = np.arctan2(mean[:, 1], mean[:, 0])
+    off = np.arctan2(unit[..., 1], unit[..., 0]) - angle[:, None]
+    off = np.abs((off + np.pi) % (2.0 * np.pi) - np.pi)
+    spread = np.where(norm > 0, off, 0.0).max(axis=1)
+    spread = np.where((spread < 0.5 * np.pi) & (norm.max(axis=1) > 0), spread, np.pi)
+    # the ends of segments are their control points, as in the flattening
+    p0 = np.where((s0 == 0.0)[:, None], segments[i, 0], _horner(ai, s0))
+    p1 = np.where((s1 == 1.0)[:, None], segments[i, 3], _horner(ai, s1))
+    return Piece(p0, p1, h * h / 8.0 * top, angle, spread, v)
+
+
+def coarse_counts(segments: Array, a: Array, tol: float) -> Array:
+    """Pieces per segment: each within ``FLAT`` of its arc, none finer than ``tol`` needs.
+
+    >>> seg = np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float)
+    >>> a = np.array([[[0, 0], [3, 3], [0, -3], [0, 0]]], dtype=float)
+    >>> coarse_counts(seg, a, 1e-6).tolist()
+    [3]
+    """
+    top = np.maximum(np.hypot(*(2.0 * a[:, 2]).T), np.hypot(*(2.0 * a[:, 2] + 6.0 * a[:, 3]).T))
+    legs = np.hypot(*np.diff(segments, axis=1).transpose(2, 0, 1)).sum(axis=1)
+    arc = 0.5 * (legs + np.hypot(*(segments[:, 3] - segments[:, 0]).T))
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        m = np.ceil(top / (8.0 * FLAT * arc))
+        fine = np.ceil(np.sqrt(top / (8.0 * tol)))
+    m = np.minimum(np.nan_to_num(m, nan=1.0, posinf=1.0), np.nan_to_num(fine, nan=1.0))
+    out: Array = np.maximum(m, 1.0).astype(np.intp)
+    return out
+
+
+def split(count: Index) -> tuple[Index, Array, Array]:
+    """``(segment, s0, s1)`` of ``count[i]`` equal pieces of each segment ``i``."""
+    i = np.repeat(np.arange(len(count)), count)
+    rank = np.arange(len(i)) - np.repeat(np.cumsum(count) - count, count)
+    m = count[i].astype(float)
+    s1 = np.where(rank + 1 == count[i], 1.0, (rank + 1) / m)
+    return i, rank / m, s1
+
+
+def chord_gap(
+    p0: Array, p1: Array, q0: Array, q1: Array
+) -> tuple[Array, Array, Array, NDArray[np.bool_]]:
+    """Distance of the chords ``p0 p1`` and ``q0 q1``, parameters of closest points, parallel.
+
+    >>> z = np.zeros((1, 2))
+    >>> d, lam, mu, par = chord_gap(z, z + [2, 0], z + [1, 1], z + [1, -1])
+    >>> d.tolist(), lam.tolist(), mu.tolist(), par.tolist()
+    ([0.0], [0.5], [0.5], [False])
+    """
+    dp, dq, w = p1 - p0, q1 - q0, q0 - p0
+    den = dp[:, 0] * dq[:, 1] - dp[:, 1] * dq[:, 0]
+    np_, nq = np.einsum("qd,qd->q", dp, dp), np.einsum("qd,qd->q", dq, dq)
+    parallel = np.abs(den) <= 1e-9 * np.sqrt(np_ * nq)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lam = (w[:, 0] * dq[:, 1] - w[:, 1] * dq[:, 0]) / den
+        mu = (w[:, 0] * dp[:, 1] - w[:, 1] * dp[:, 0]) / den
+    meet = ~parallel & (lam >= 0) & (lam <= 1) & (mu >= 0) & (mu <= 1)
+    cross_lam, cross_mu = lam, mu
+    best = np.full(len(dp), np.inf)
+    lam, mu = np.zeros(len(dp)), np.zeros(len(dp))
+    # the closest pair has an end point, or the chords cross: end points first, so that
+    # chords meeting at a shared end point name it exactly
+    for ends, base, d, nd, flip in ((p0, q0, dq, nq, 0), (p1, q0, dq, nq, 1),
+                                    (q0, p0, dp, np_, 2), (q1, p0, dp, np_, 3)):  # fmt: skip
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t = np.clip(np.nan_to_num(np.einsum("qd,qd->q", ends - base, d) / nd), 0.0, 1.0)
+        gap = ends - base - t[:, None] * d
+        dist = np.hypot(gap[:, 0], gap[:, 1])
+        better = dist < best
+        best = np.where(better, dist, best)
+        own = float(flip in (1, 3))
+        lam = np.where(better, t if flip >= 2 else own, lam)
+        mu = np.where(better, own if flip >= 2 else t, mu)
+    inside = meet & (best > 0)
+    lam, mu = np.where(inside, cross_lam, lam), np.where(inside, cross_mu, mu)
+    return np.where(meet, 0.0, best), lam, mu, parallel

@@ -1,0 +1,158 @@
+"""Candidate crossings of pairs of pieces, by subdivision: starts for Newton's method.
+
+Notation: a pair of pieces ``(i, a0, a1)`` and ``(j, b0, b1)`` with ``i < j``
+(:mod:`spline.pieces`), ``e`` their error bounds, ``tol`` the flattening
+tolerance, ``eps`` the slack of the distance tests (``1e-9 E``).
+
+Each round every pair is judged:
+
+- apart: its chords are farther apart than ``e_A + e_B + eps`` (the capsules
+  do not meet): dropped;
+- adjacent (they share a joint of the curve) and monotone along the chord of
+  their union (every hodograph vector has a positive component along it):
+  the two pieces are one monotone arc, they meet at the joint only: dropped;
+- transversal: both tangent cones narrower than ``SPREAD`` and apart as lines
+  by more than the sum of their half-angles plus ``MARGIN``: they cross at most
+  once (a second crossing would put the chord between the two crossings in
+  both cones), and Newton starts from the chords' closest points;
+- fine: both pieces within ``tol`` of their chords (what the flattening
+  would see): a start where the chords meet (within ``eps``) and the pieces
+  are not adjacent, as the former search started one where two non-adjacent
+  edges of the flattening crossed;
+- otherwise the piece with the larger bound is halved.
+
+Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
+candidates there are.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .pieces import chord_gap, piece
+from .points import Array
+
+Index = NDArray[np.intp]
+Mask = NDArray[np.bool_]
+
+SPREAD = 0.35
+MARGIN = 0.02
+BLOCK = 1 << 17
+ROUNDS = 64
+
+
+class Starts(NamedTuple):
+    """Newton starts ``(i, s)``, ``(j, u)`` and whether the pieces' chords were parallel."""
+
+    i: Index
+    s: Array
+    j: Index
+    u: Array
+    parallel: Mask
+
+
+class _Pairs(NamedTuple):
+    i: Index
+    a0: Array
+    a1: Array
+    j: Index
+    b0: Array
+    b1: Array
+
+
+def _take(p: _Pairs, at: Index | Mask) -> _Pairs:
+    return _Pairs(*(x[at] for x in p))
+
+
+def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: Array) -> Mask:
+    """Adjacent pairs whose union is monotone along its chord (``A`` then ``B``, or wrapped)."""
+    d = np.where(wrap[:, None], pa[1] - pb[0], pb[1] - pa[0])
+    dots = np.concatenate([np.einsum("qkd,qd->qk", v, d) for v in (va, vb)], axis=1)
+    out: Mask = adjacent & (dots > 0).all(axis=1)
+    return out
+
+
+def _round(
+    a: Array, seg: Array, closed: bool, k: int, p: _Pairs, tol: float, eps: float, last: bool
+) -> tuple[_Pairs, Starts]:
+    """One round of judgement (module notes): the pairs to halve again, and the starts."""
+    ga, gb = piece(a, p.i, p.a0, p.a1, seg), piece(a, p.j, p.b0, p.b1, seg)
+    gap, lam, mu, parallel = chord_gap(ga.p0, ga.p1, gb.p0, gb.p1)
+    near = gap <= ga.e + gb.e + eps
+    next_to = (p.j == p.i + 1) & (p.a1 == 1.0) & (p.b0 == 0.0)
+    wrap = closed & (p.i == 0) & (p.j == k - 1) & (p.a0 == 0.0) & (p.b1 == 1.0)
+    adjacent = next_to ^ wrap  # both: two segments making the whole closed curve
+    ends = (np.stack([ga.p0, ga.p1]), np.stack([gb.p0, gb.p1]))
+    near &= ~_monotone(adjacent, wrap & ~next_to, ga.v, gb.v, *ends)
+    turn = np.abs((ga.angle - gb.angle + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
+    narrow = (ga.spread < SPREAD) & (gb.spread < SPREAD)
+    across = near & ~(next_to | wrap) & narrow & (turn > ga.spread + gb.spread + MARGIN)
+    fine = near & ~across & (((ga.e <= tol) & (gb.e <= tol)) | last)
+    meet = gap <= eps
+    start = (across & meet) | (fine & ~(next_to | wrap) & meet)
+    across &= meet
+    found = Starts(
+        p.i[start],
+        p.a0[start] + lam[start] * (p.a1[start] - p.a0[start]),
+        p.j[start],
+        p.b0[start] + mu[start] * (p.b1[start] - p.b0[start]),
+        parallel[start] & ~across[start],
+    )
+    more = near & ~across & ~fine
+    halve_a = ga.e >= gb.e
+    q = _take(p, more)
+    ha = halve_a[more]
+    ma, mb = 0.5 * (q.a0 + q.a1), 0.5 * (q.b0 + q.b1)
+    left = _Pairs(q.i, q.a0, np.where(ha, ma, q.a1), q.j, q.b0, np.where(ha, q.b1, mb))
+    right = _Pairs(q.i, np.where(ha, ma, q.a0), q.a1, q.j, np.where(ha, q.b0, mb), q.b1)
+    both = _Pairs(*(np.concatenate([x, y]) for x, y in zip(left, right, strict=True)))
+    return both, found
+
+
+def starts(
+    a: Array,
+    seg: Array,
+    closed: bool,
+    pairs: tuple[Index, Array, Array, Index, Array, Array],
+    tol: float,
+    eps: float,
+    progress: Callable[[float], None] | None = None,
+) -> Starts:
+    """Newton starts for the piece pairs ``(i, a0, a1, j, b0, b1)``, ``i < j`` (module notes).
+
+    ``a`` are the power coefficients ``(k, 4, 2)`` of all ``seg``.
+
+    >>> from spline.shape import power_basis
+
+    >>> seg = np.array([[[-1, 0], [0, 0], [0, 0], [1, 0]], [[0, -1], [0, 0], [0, 0], [0, 1]]], float)
+    >>> a = power_basis(seg)
+    >>> one, zero = np.ones(1), np.zeros(1)
+    >>> i0, i1 = np.zeros(1, np.intp), np.ones(1, np.intp)
+    >>> found = starts(a, seg, False, (i0, zero, one, i1, zero, one), 1e-6, 1e-9)
+    >>> found.s.tolist(), found.u.tolist(), found.parallel.tolist()
+    ([0.5], [0.5], [False])
+    """
+    k = len(a)
+    total = len(pairs[0])
+    out: list[Starts] = []
+    for first in range(0, total, BLOCK):
+        p = _Pairs(*(x[first : first + BLOCK] for x in pairs))
+        for rounds in range(ROUNDS):
+            while len(p.i) > BLOCK:  # a crowd of pairs: finish a block of it first
+                head = _Pairs(*(x[:BLOCK] for x in p))
+                out.append(starts(a, seg, closed, head, tol, eps))
+                p = _Pairs(*(x[BLOCK:] for x in p))
+            p, found = _round(a, seg, closed, k, p, tol, eps, rounds == ROUNDS - 1)
+            out.append(found)
+            if not len(p.i):
+                break
+        if progress is not None:
+            progress(min(first + BLOCK, total) / max(total, 1))
+    if not out:
+        none = np.zeros(0, dtype=np.intp)
+        return Starts(none, np.zeros(0), none, np.zeros(0), np.zeros(0, dtype=bool))
+    return Starts(*(np.concatenate(x) for x in zip(*out, strict=True)))
