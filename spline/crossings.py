@@ -54,20 +54,26 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .inflection import reversals
+from .loops import loops
+from .merge import merged
 from .outline import joint_turns_back
-from .pieces import chord_gap, coarse_counts, piece, split
+from .pieces import Piece, chord_gap, coarse_counts, piece, split
 from .points import Array
 from .refine import NEAR, osculating, refine, trivial
-from .merge import MERGE, merged
+from .retrace import duplicates
 from .shape import Shape, as_shape, power_basis
-from .subdivide import starts
+from .subdivide import Starts, joined, starts
 
-__all__ = ["Crossings", "loops", "polygon_simple", "refine", "region_covers", "self_intersections"]
+__all__ = [
+    "Crossings", "Search", "loops", "polygon_simple", "refine", "region_covers", "search",
+    "search_again", "self_intersections",
+]  # fmt: skip
 
 _QUERY = 1 << 15  # boxes per query of the tree: bounded memory
 
 Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
+Progress = Callable[[float], None] | None
 
 
 class Crossings(NamedTuple):
@@ -81,97 +87,135 @@ class Crossings(NamedTuple):
     overlap: bool
 
 
-def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:
-    """Self-intersections inside single segments: ``(segment, s, u)`` with ``u < s``.
+class Search(NamedTuple):
+    """A finished search and what :func:`search_again` reuses: the segments and Newton starts."""
 
-    ``S = cross(a1, a3) / cross(a3, a2)``, ``P = S^2 + (a3.a1 + S a3.a2) / |a3|^2``,
-    and ``s, u`` the roots of ``z^2 - S z + P``, both in [0, 1].
-
-    >>> seg = np.array([[[0, 0], [2, 2], [-1, 2], [1, 0]]], dtype=float)
-    >>> index, s, u = loops(seg)
-    >>> index.tolist(), (s + u).round(12).tolist(), positions(seg, index, s).round(12).tolist()
-    ([0], [1.0], [[0.5, 0.6]])
-    """
-    sh = as_shape(segments)
-    (x1, x2, x3), (y1, y2, y3) = sh.ax[1:], sh.ay[1:]
-    c = x3 * y2 - y3 * x2
-    with np.errstate(invalid="ignore", divide="ignore"):
-        big = -(x3 * y1 - y3 * x1) / c
-    # u >= -1e-12 and s <= 1 + 1e-12 with u <= s need S = s + u in that range:
-    # only those segments go on (the same arithmetic, on fewer columns)
-    at = np.flatnonzero((big >= -3e-12) & (big <= 2.0 + 3e-12))
-    (x1, x2, x3), (y1, y2, y3), c, big = sh.ax[1:, at], sh.ay[1:, at], c[at], big[at]
-    n2, n3 = np.hypot(x2, y2), np.hypot(x3, y3)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        prod = big**2 + (x3 * x1 + y3 * y1 + big * (x3 * x2 + y3 * y2)) / n3**2
-        root = np.sqrt(big**2 - 4.0 * prod)
-        s, u = 0.5 * (big + root), 0.5 * (big - root)
-    ok = (np.abs(c) > 1e-12 * n2 * n3) & (u >= -1e-12) & (s <= 1.0 + 1e-12) & (root > NEAR)
-    index = np.flatnonzero(ok)
-    return at[index], np.clip(s[index], 0.0, 1.0), np.clip(u[index], 0.0, 1.0)
+    crossings: Crossings
+    segments: Array
+    closed: bool
+    tolerance: float
+    extent: float
+    used: Mask
+    starts: Starts
 
 
-def _duplicates(segments: Array) -> Mask:
-    """Segments equal to an earlier one, either way round (a stretch traced again)."""
-    k = len(segments)
-    flat = segments.reshape(k, 8) + 0.0  # -0.0 is 0.0
-    back = segments[:, ::-1].reshape(k, 8) + 0.0
-    at = np.argmax(flat != back, axis=1)
-    rows = np.arange(k)
-    canon = np.where((flat[rows, at] <= back[rows, at])[:, None], flat, back)
-    _, first = np.unique(canon, axis=0, return_index=True)
-    again = np.ones(k, dtype=bool)
-    again[first] = False
-    point = (flat == np.tile(flat[:, :2], 4)).all(axis=1)  # a segment that is a point
-    out: Mask = again & ~point
-    return out
-
-
-def _piece_pairs(
-    segments: Array, a: Array, use: Mask, tol: float, eps: float
-) -> tuple[Index, Array, Array, Index, Array, Array]:
-    """Pairs of coarse pieces of different segments whose capsules meet (module notes)."""
+def _tree_pairs(g: Piece, i: Index, ask: Index | None, eps: float) -> tuple[Index, Index]:
+    """Pieces of different segments whose capsules meet; only pairs with a piece in ``ask``."""
     import shapely
 
-    count = np.where(use, coarse_counts(segments, a, tol), 0)
-    i, s0, s1 = split(count)
-    g = piece(a, i, s0, s1, segments)
     grow = (g.e + 0.5 * eps)[:, None]
     lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
     boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
     tree = shapely.STRtree(boxes)
+    asked = np.ones(len(i), dtype=bool) if ask is None else np.isin(np.arange(len(i)), ask)
+    queries = np.arange(len(i)) if ask is None else ask
     found_q, found_r = [], []
-    for first in range(0, len(boxes), _QUERY):
-        q, r = tree.query(boxes[first : first + _QUERY])
-        q = q + first
-        keep = (q < r) & (i[q] != i[r])
+    for first in range(0, len(queries), _QUERY):
+        chunk = queries[first : first + _QUERY]
+        at, r = tree.query(boxes[chunk])
+        q = chunk[at]
+        keep = ((q < r) | ~asked[r]) & (i[q] != i[r])  # a pair asked from both ends once
         q, r = q[keep], r[keep]
         gap = chord_gap(g.p0[q], g.p1[q], g.p0[r], g.p1[r])[0]
         keep = gap <= g.e[q] + g.e[r] + eps
         found_q.append(q[keep])
         found_r.append(r[keep])
     q, r = np.concatenate(found_q), np.concatenate(found_r)
-    return i[q], s0[q], s1[q], i[r], s0[r], s1[r]
+    return np.minimum(q, r), np.maximum(q, r)  # pieces are in segment order: i[q] < i[r]
 
 
-def _flat_crossings(
-    segments: Array, closed: bool, use: Mask, tol: float, extent: float,
-    progress: Callable[[float], None] | None,
-) -> tuple[Index, Array, Index, Array, bool]:
-    """Crossings of pieces of different segments refined on the Beziers; and whether pieces overlap."""
-    a = power_basis(segments)
-    eps = NEAR * extent
-    pairs = _piece_pairs(segments, a, use, tol, eps)
+def _starts(
+    relative: Array, closed: bool, tol: float, eps: float, used: Mask, dirty: Mask | None,
+    progress: Progress,
+) -> Starts:  # fmt: skip
+    """Newton starts of piece pairs of different segments (of a ``dirty`` one, if given)."""
+    a = power_basis(relative)
+    i, s0, s1 = split(np.where(used, coarse_counts(relative, a, tol), 0))
+    g = piece(a, i, s0, s1, relative)
+    q, r = _tree_pairs(g, i, None if dirty is None else np.flatnonzero(dirty[i]), eps)
     if progress is not None:
         progress(0.3)
     later = None if progress is None else (lambda f: progress(0.3 + 0.6 * f))
-    i, si, j, uj, parallel = starts(a, segments, closed, pairs, tol, eps, later)
-    i, si, j, uj, ok = refine(segments, closed, i, si, j, uj, extent)
-    keep = ok & ~trivial(segments, closed, i, si, j, uj, extent)
-    same = osculating(segments, i, si, j, uj, extent)
-    over = (~ok & parallel) | (keep & same)
+    return starts(a, relative, closed, (i[q], s0[q], s1[q], i[r], s0[r], s1[r]), tol, eps, later)
+
+
+def _finish(
+    relative: Array, closed: bool, tol: float, extent: float, sh: Shape, used: Mask, st: Starts
+) -> Crossings:
+    """Crossings from the Newton starts, the loops and the overlaps seen without pairs."""
+    order = np.lexsort((st.u, st.j, st.s, st.i))  # the same order however the starts came
+    i, si, j, uj, ok = refine(relative, closed, st.i[order], st.s[order], st.j[order],
+                              st.u[order], extent)  # fmt: skip
+    # a branch that Newton moved onto the other's segment: loops() has that segment's own
+    keep = ok & (i != j) & ~trivial(relative, closed, i, si, j, uj, extent)
+    same = osculating(relative, i, si, j, uj, extent)
+    overlap = bool(((~ok & st.parallel[order]) | (keep & same)).any())
     keep &= ~same
-    return i[keep], si[keep], j[keep], uj[keep], bool(over.any())
+    overlap |= bool(reversals(sh).any()) or not used.all() or joint_turns_back(sh, closed, tol)
+    li, ls, lu = loops(sh)
+    parts = [(li, ls, li, lu), (i[keep], si[keep], j[keep], uj[keep])]
+    k = len(relative)
+    if not closed and np.hypot(*relative[-1, 3]) <= NEAR * extent:  # back at its start
+        parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
+    cat = joined([Starts(p[0], p[1], p[2], p[3], np.zeros(len(p[0]), dtype=bool)) for p in parts])
+    x, i, si, j, uj = merged(relative, cat.i, cat.s, cat.j, cat.u, extent)
+    return Crossings(x, i, si, j, uj, overlap)
+
+
+def search(
+    segments: Array,
+    closed: bool,
+    tolerance: float,
+    extent: float,
+    shape: Shape | None = None,
+    *,
+    progress: Progress = None,
+) -> Search:
+    """:func:`self_intersections`, with what :func:`search_again` needs to check again."""
+    sh = as_shape(segments if shape is None else shape)
+    origin = segments[0, 0]
+    relative = segments - origin  # translation changes nothing
+    used = ~duplicates(relative)
+    st = _starts(relative, closed, tolerance, NEAR * extent, used, None, progress)
+    found = _finish(relative, closed, tolerance, extent, sh, used, st)
+    if progress is not None:
+        progress(1.0)
+    crossings = found._replace(point=found.point + origin)
+    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st)
+
+
+def search_again(
+    previous: Search, segments: Array, tolerance: float, extent: float, shape: Shape | None = None
+) -> Search:
+    """The :func:`search` of ``segments``, reusing ``previous`` where segments did not change.
+
+    Starts of pairs of unchanged segments are kept (they depend on those two
+    segments, ``tolerance`` and ``extent`` only); pairs with a changed segment
+    are searched again; Newton's method and the rest run on everything.  The
+    result is the full search's.  A change of ``tolerance``, ``extent``, the
+    first point or the number of segments searches everything again.
+    """
+    same = (previous.tolerance, previous.extent) == (tolerance, extent)
+    if (
+        not same
+        or previous.segments.shape != segments.shape
+        or not np.array_equal(previous.segments[0, 0], segments[0, 0])
+    ):
+        return search(segments, previous.closed, tolerance, extent, shape)
+    closed = previous.closed
+    sh = as_shape(segments if shape is None else shape)
+    origin = segments[0, 0]
+    relative = segments - origin
+    used = ~duplicates(relative)
+    dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
+    old = previous.starts
+    clean = ~dirty[old.i] & ~dirty[old.j]
+    fresh = _starts(relative, closed, tolerance, NEAR * extent, used, dirty, None)
+    kept = Starts(old.i[clean], old.s[clean], old.j[clean], old.u[clean], old.parallel[clean])
+    st = joined([kept, fresh])
+    found = _finish(relative, closed, tolerance, extent, sh, used, st)
+    crossings = found._replace(point=found.point + origin)
+    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st)
 
 
 def self_intersections(
@@ -181,7 +225,7 @@ def self_intersections(
     extent: float,
     shape: Shape | None = None,
     *,
-    progress: Callable[[float], None] | None = None,
+    progress: Progress = None,
 ) -> Crossings:
     """Self-intersections of the curve, found on pieces and refined (module notes).
 
@@ -195,30 +239,7 @@ def self_intersections(
     >>> (found.point.round(12) + 0.0).tolist(), found.first.tolist(), found.s.round(12).tolist()
     ([[0.0, 0.0]], [2], [0.5])
     """
-    sh = as_shape(segments if shape is None else shape)
-    origin = segments[0, 0]
-    relative = segments - origin  # translation changes nothing
-    k = len(segments)
-    li, ls, lu = loops(sh)
-    parts = [(li, ls, li, lu)]
-    again = _duplicates(relative)
-    overlap = bool(reversals(sh).any() or again.any()) or joint_turns_back(sh, closed, tolerance)
-    i, si, j, uj, over = _flat_crossings(relative, closed, ~again, tolerance, extent, progress)
-    parts.append((i, si, j, uj))
-    overlap = overlap or over
-    if not closed and np.hypot(*(segments[-1, 3] - origin)) <= NEAR * extent:  # back at start
-        parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
-    i = np.concatenate([p[0] for p in parts]).astype(np.intp)
-    si = np.concatenate([p[1] for p in parts]).astype(np.float64)
-    j = np.concatenate([p[2] for p in parts]).astype(np.intp)
-    uj = np.concatenate([p[3] for p in parts]).astype(np.float64)
-    if progress is not None:
-        progress(1.0)
-    if not len(i):
-        none = np.zeros(0, dtype=np.intp)
-        return Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
-    x, i, si, j, uj = merged(relative, i, si, j, uj, extent)
-    return Crossings(x + origin, i, si, j, uj, overlap)
+    return search(segments, closed, tolerance, extent, shape, progress=progress).crossings
 
 
 def region_covers(outline: Array, polygon: Array, slack: float) -> bool:

@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .noding import expand
 from .points import Array
 from .refine import JOINT, RESIDUAL, cross
 from .sample import positions
@@ -26,6 +25,12 @@ from .shape import power_basis, speed_vectors
 MERGE = 1e-9
 
 Index = NDArray[np.intp]
+
+
+def expand(count: Index) -> tuple[Index, Index]:
+    """``(owner, rank)`` for ``count[i]`` items per owner ``i``: ``rank`` 0, 1, ... within."""
+    owner = np.repeat(np.arange(len(count)), count)
+    return owner, np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
 
 
 def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Array:

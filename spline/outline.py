@@ -22,8 +22,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .points import Array
-from .shape import Shape
 from .sample import MAX_POINTS, bernstein, flatten
+from .shape import Shape
 
 Index = NDArray[np.intp]
 

@@ -50,8 +50,8 @@ def piece(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> Piece:
     >>> a = np.array([[[0.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.0, 0.0]]])  # (3s, 3s^2)
     >>> seg = np.array([[[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [3.0, 3.0]]])
     >>> g = piece(a, np.array([0]), np.array([0.0]), np.array([1.0]), seg)
-    >>> g.p1.tolist(), g.e.tolist(), g.spread.round(6).tolist()
-    ([[3.0, 3.0]], [0.75], [0.785398])
+    >>> g.p1.tolist(), g.e.tolist(), g.spread.round(6).tolist()  # V0 at atan2(1.6, 2.15)
+    ([[3.0, 3.0]], [0.75], [0.639267])
     """
     ai, h = a[i], s1 - s0
     d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
@@ -80,10 +80,14 @@ def piece(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> Piece:
 def coarse_counts(segments: Array, a: Array, tol: float) -> Array:
     """Pieces per segment: each within ``FLAT`` of its arc, none finer than ``tol`` needs.
 
+    ``m = ceil(max|B''| / (8 FLAT L))``, ``L`` the mean of the chord and the
+    control polygon's length, at most the ``ceil(sqrt(max|B''| / (8 tol)))``
+    pieces of the flattening.
+
     >>> seg = np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float)
     >>> a = np.array([[[0, 0], [3, 3], [0, -3], [0, 0]]], dtype=float)
-    >>> coarse_counts(seg, a, 1e-6).tolist()
-    [3]
+    >>> coarse_counts(seg, a, 1e-6).tolist()  # ceil(6 / (8 FLAT (3 + 2 sqrt 2 + 1) / 2))
+    [5]
     """
     top = np.maximum(np.hypot(*(2.0 * a[:, 2]).T), np.hypot(*(2.0 * a[:, 2] + 6.0 * a[:, 3]).T))
     legs = np.hypot(*np.diff(segments, axis=1).transpose(2, 0, 1)).sum(axis=1)

@@ -7,12 +7,16 @@ relief factor.
 Tension ``t_i`` scales both tangents at point ``i`` and nothing else, so it
 moves only the two segments meeting there, and at ``t = 0`` every segment is
 its chord: the curve is the control polygon.  A round finds the crossings of
-the whole curve (:func:`spline.crossings.self_intersections`, on the exact
+the curve (:func:`spline.crossings.self_intersections`, on the exact
 segments, with :func:`spline.report.report`'s flattening tolerance, so that
 "simple" means what the report says) and multiplies the tension at both end
 points of every segment through a crossing by ``f``, all crossings of the
 round together (the result depends on the geometry, not on the order of the
-crossings).  After ``max_rounds`` such rounds, each further round sets the
+crossings).  Only the first round searches the whole curve: later rounds
+search again only the pairs with a segment that the round changed
+(:func:`spline.crossings.search_again`, which gives the whole search's
+answer), and when a round finds the curve simple a whole search confirms it.
+After ``max_rounds`` such rounds, each further round sets the
 points involved to 0: every round then adds a point at tension 0 or stops
 (a crossing between chords alone, which a simple polygon does not have), so
 the loop ends after at most ``n`` more rounds.  Points never involved keep
@@ -27,7 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .crossings import polygon_simple, self_intersections
+from .crossings import Search, polygon_simple, search, search_again
 from .curve import Curve, build
 from .errors import SplineError
 from .inflection import reversals, shape_of
@@ -70,21 +74,28 @@ class Relaxed:
     simple: bool
 
 
-def _involved(curve: Curve, tolerance: float | None) -> tuple[bool, Index]:
-    """Whether the curve is simple, and the points of the segments through its crossings."""
+def _involved(
+    curve: Curve, tolerance: float | None, last: Search | None
+) -> tuple[bool, Index, Search]:
+    """Whether the curve is simple, the points of the segments through its crossings, and
+    the search (``last``, if given, is the previous round's: only what changed is searched)."""
     seg = curve.segments
     sh = shape_of(seg)
     box = bbox(sh)
     size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
     tol = DEFAULT_TOLERANCE * size if tolerance is None else tolerance
-    found = self_intersections(seg, curve.closed, tol, size, shape=sh)
+    if last is None:
+        done = search(seg, curve.closed, tol, size, shape=sh)
+    else:
+        done = search_again(last, seg, tol, size, shape=sh)
+    found = done.crossings
     if len(found.point) == 0 and not found.overlap:
-        return True, np.zeros(0, dtype=np.intp)
+        return True, np.zeros(0, dtype=np.intp), done
     segments = np.concatenate([found.first, found.second, np.flatnonzero(reversals(sh))])
     if len(segments) == 0:  # an overlap nothing locates: relieve everything
-        return False, np.arange(len(curve.points))
+        return False, np.arange(len(curve.points)), done
     ends = np.concatenate([curve.start[segments], curve.end[segments]])
-    return False, np.unique(ends)
+    return False, np.unique(ends), done
 
 
 def _per_input(curve: Curve, t: Array, n_input: int) -> Array:
@@ -159,7 +170,7 @@ def keep_simple(
         return Relaxed(curve, requested, requested, np.zeros(0, np.intp), 0, False, False)
     kwargs = {key: value for key, value in build_kwargs.items() if key != "tension"}
     t = curve.tension.copy()
-    simple, hit = _involved(curve, tolerance)
+    simple, hit, last = _involved(curve, tolerance, None)
     rounds = 0
     while not simple:
         scale = factor if rounds < max_rounds else 0.0
@@ -168,7 +179,9 @@ def keep_simple(
         t[hit] *= scale
         rounds += 1
         curve = build(points, closed=closed, tension=_per_input(curve, t, n_input), **kwargs)
-        simple, hit = _involved(curve, tolerance)
+        simple, hit, last = _involved(curve, tolerance, last)
+        if simple:  # confirmed by a whole search (the local one gives the same answer)
+            simple, hit, last = _involved(curve, tolerance, None)
     tension = _per_input(curve, curve.tension, n_input)
     lowered = curve.index[curve.tension < requested[curve.index]]
     return Relaxed(curve, tension, requested, lowered, rounds, True, simple)

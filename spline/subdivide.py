@@ -64,8 +64,29 @@ class _Pairs(NamedTuple):
     b1: Array
 
 
-def _take(p: _Pairs, at: Index | Mask) -> _Pairs:
-    return _Pairs(*(x[at] for x in p))
+def _take(p: _Pairs, at: Index | Mask | slice) -> _Pairs:
+    return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at])
+
+
+def _joined(parts: list[_Pairs]) -> _Pairs:
+    def cat(n: int) -> Array:
+        out: Array = np.concatenate([q[n] for q in parts])
+        return out
+
+    i, j = cat(0).astype(np.intp), cat(3).astype(np.intp)
+    return _Pairs(i, cat(1), cat(2), j, cat(4), cat(5))
+
+
+def joined(parts: list[Starts]) -> Starts:
+    """The starts of ``parts`` one after the other."""
+    if not parts:
+        none = np.zeros(0, dtype=np.intp)
+        return Starts(none, np.zeros(0), none, np.zeros(0), np.zeros(0, dtype=bool))
+    i = np.concatenate([q.i for q in parts]).astype(np.intp)
+    j = np.concatenate([q.j for q in parts]).astype(np.intp)
+    s = np.concatenate([q.s for q in parts]).astype(np.float64)
+    u = np.concatenate([q.u for q in parts]).astype(np.float64)
+    return Starts(i, s, j, u, np.concatenate([q.parallel for q in parts]).astype(bool))
 
 
 def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: Array) -> Mask:
@@ -109,8 +130,7 @@ def _round(
     ma, mb = 0.5 * (q.a0 + q.a1), 0.5 * (q.b0 + q.b1)
     left = _Pairs(q.i, q.a0, np.where(ha, ma, q.a1), q.j, q.b0, np.where(ha, q.b1, mb))
     right = _Pairs(q.i, np.where(ha, ma, q.a0), q.a1, q.j, np.where(ha, q.b0, mb), q.b1)
-    both = _Pairs(*(np.concatenate([x, y]) for x, y in zip(left, right, strict=True)))
-    return both, found
+    return _joined([left, right]), found
 
 
 def starts(
@@ -127,12 +147,12 @@ def starts(
     ``a`` are the power coefficients ``(k, 4, 2)`` of all ``seg``.
 
     >>> from spline.shape import power_basis
-
-    >>> seg = np.array([[[-1, 0], [0, 0], [0, 0], [1, 0]], [[0, -1], [0, 0], [0, 0], [0, 1]]], float)
-    >>> a = power_basis(seg)
-    >>> one, zero = np.ones(1), np.zeros(1)
-    >>> i0, i1 = np.zeros(1, np.intp), np.ones(1, np.intp)
-    >>> found = starts(a, seg, False, (i0, zero, one, i1, zero, one), 1e-6, 1e-9)
+    >>> seg = np.array([[[-1, 0], [-1 / 3, 0], [1 / 3, 0], [1, 0]],  # a straight Z
+    ...                 [[1, 0], [2 / 3, -1 / 3], [1 / 3, -2 / 3], [0, -1]],
+    ...                 [[0, -1], [0, -1 / 3], [0, 1 / 3], [0, 1]]])
+    >>> a, one, zero = power_basis(seg), np.ones(1), np.zeros(1)
+    >>> found = starts(a, seg, False, (np.array([0]), zero, one, np.array([2]), zero, one),
+    ...                1e-6, 1e-9)
     >>> found.s.tolist(), found.u.tolist(), found.parallel.tolist()
     ([0.5], [0.5], [False])
     """
@@ -140,19 +160,16 @@ def starts(
     total = len(pairs[0])
     out: list[Starts] = []
     for first in range(0, total, BLOCK):
-        p = _Pairs(*(x[first : first + BLOCK] for x in pairs))
+        p = _take(_Pairs(*pairs), slice(first, first + BLOCK))
         for rounds in range(ROUNDS):
             while len(p.i) > BLOCK:  # a crowd of pairs: finish a block of it first
-                head = _Pairs(*(x[:BLOCK] for x in p))
+                head = _take(p, slice(0, BLOCK))
                 out.append(starts(a, seg, closed, head, tol, eps))
-                p = _Pairs(*(x[BLOCK:] for x in p))
+                p = _take(p, slice(BLOCK, None))
             p, found = _round(a, seg, closed, k, p, tol, eps, rounds == ROUNDS - 1)
             out.append(found)
             if not len(p.i):
                 break
         if progress is not None:
             progress(min(first + BLOCK, total) / max(total, 1))
-    if not out:
-        none = np.zeros(0, dtype=np.intp)
-        return Starts(none, np.zeros(0), none, np.zeros(0), np.zeros(0, dtype=bool))
-    return Starts(*(np.concatenate(x) for x in zip(*out, strict=True)))
+    return joined(out)

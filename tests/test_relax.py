@@ -254,3 +254,56 @@ def test_property_stars_simple_in_simple_out(p, bias, t):
     steps = np.log(r.tension[r.relaxed] / t) / np.log(0.7)  # 2 * 0.7^k or 0
     whole = np.isclose(steps, np.round(steps)) | (r.tension[r.relaxed] == 0)
     assert whole.all() and np.all(r.tension[r.relaxed] < t)
+
+
+class _Whole:
+    """A stand-in for ``spline.crossings.Search`` holding the former search's crossings."""
+
+    def __init__(self, crossings):
+        self.crossings = crossings
+
+
+def _former(segments, closed, tol, size, shape=None):
+    from crossings_reference import self_intersections as reference
+
+    return _Whole(reference(segments, closed, tol, size))
+
+
+def _relaxed_both_ways(monkeypatch, points, **kw):
+    import spline.relax
+
+    now = keep_simple(points, **kw)
+    with monkeypatch.context() as m:
+        m.setattr(spline.relax, "search", _former)
+        m.setattr(spline.relax, "search_again", lambda last, seg, tol, size, shape=None:
+                  _former(seg, kw.get("closed", False), tol, size))  # fmt: skip
+        before = keep_simple(points, **kw)
+    return now, before
+
+
+def _assert_same(now, before):
+    np.testing.assert_array_equal(now.tension, before.tension)
+    np.testing.assert_array_equal(now.relaxed, before.relaxed)
+    np.testing.assert_array_equal(now.curve.segments, before.curve.segments)
+    assert (now.rounds, now.simple, now.polygon_simple) == (
+        before.rounds, before.simple, before.polygon_simple)  # fmt: skip
+
+
+@pytest.mark.parametrize("bias, b", BIASES[:3])
+def test_same_relief_as_whole_former_searches_on_samples(monkeypatch, bias, b):
+    relieved = 0
+    for item in outlines():
+        for t in TENSIONS:
+            kw = {"closed": True, "tension": t, "bias": bias, "bias_value": b}
+            now, before = _relaxed_both_ways(monkeypatch, item.points, **kw)
+            _assert_same(now, before)
+            relieved += now.rounds > 0
+    assert relieved >= 3  # some of them needed rounds of relief
+
+
+@pytest.mark.parametrize("name", sorted(SHAPES))
+def test_same_relief_as_whole_former_searches_on_hard_shapes(monkeypatch, name):
+    for bias, b in BIASES:
+        now, before = _relaxed_both_ways(monkeypatch, SHAPES[name], closed=True, tension=2.9,
+                                         bias=bias, bias_value=b)  # fmt: skip
+        _assert_same(now, before)
