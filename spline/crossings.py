@@ -5,44 +5,58 @@ the parameters of the two branches through a crossing, ``g = i + s`` a point's
 global parameter on segment ``i``, ``E`` the curve's extent (its bounding
 box diagonal), ``tol`` the flattening tolerance.
 
-Method:
+Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 
-1. loops inside one segment are solved in closed form: ``B(s) = B(u)`` with
-   ``s != u`` divided by ``s - u`` is ``a1 + a2 S + a3 (S^2 - P) = 0`` in
-   ``S = s + u``, ``P = s u``: linear in ``P`` (:func:`loops`);
-2. the curve is flattened within ``tol`` (:func:`spline.outline.outline`: the
-   points of :func:`spline.sample.flatten`, computed from the coordinate rows),
-   consecutive duplicate points dropped, and one ``shapely.LineString`` asks
-   ``is_simple`` (a closed curve's closing vertex is a legitimate self-touch
-   of the ring);
-3. only when it is not simple, ``shapely.node`` gives the crossing points of
-   the polyline (if floating noding fails, as it can on overlaps, a union
-   snap-rounded to a grid of ``1e-10 E`` does); the polyline edges through
-   each (within ``1e-9 E``) pair up (:mod:`spline.noding`), and every pair of
-   non-adjacent edges starts Newton's method on ``B_i(s) - B_j(u) = 0``
+1. loops inside one segment are solved in closed form (:mod:`spline.loops`);
+2. segments equal to an earlier one, either way round, are an overlap and
+   are left out of the pairs (:mod:`spline.retrace`): a stretch traced ``r``
+   times costs what it costs once; a straight segment turning back, and two
+   edges of the flattening running back over each other at a joint, are
+   overlaps too (as before);
+3. every other segment is cut into coarse pieces, each within ``FLAT`` of its
+   arc and no finer than the flattening (:func:`spline.pieces.coarse_counts`),
+   each with the exact bound ``e`` of its distance from its chord: the piece
+   lies in the capsule of radius ``e`` about its chord;
+4. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
+   the pairs of pieces of different segments whose capsules meet (boxes, then
+   a side test, then the exact distance of the chords);
+5. those pairs are halved until they are apart, one monotone arc through a
+   joint, transversal with meeting chords (at most one crossing, one Newton
+   start), or within ``tol`` with meeting chords (as the flattening sees them)
+   (:mod:`spline.subdivide`);
+6. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
    (:mod:`spline.refine`: vectorised; a branch leaving its segment moves to
    the next one), accepted at a residual below ``RESIDUAL * E``.
 
+:func:`search_again` reuses the starts of pairs of unchanged segments and
+searches the pairs with a changed one: the same answer as a whole search.
+
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
-not a crossing.  Nor is a meeting of two neighbouring segments within
+not a crossing, and so is a branch that Newton moves onto the other's segment
+(a loop there is step 1's).  Nor is a meeting of two neighbouring segments within
 ``JOINT * E`` of their joint and ``1e-3`` of it in both parameters: at a kink
 turning back (a zero tangent between opposite chords) the branches leave the
 joint tangent to each other, closer than rounding can separate.  Crossings
-closer than ``MERGE * E`` merge (a triple point is one point).
+closer than ``MERGE * E`` merge (a triple point is one point), and so do two
+closer than how well they are placed (:mod:`spline.merge`).
 
-Limits: a loop through a joint is found when the flattening crosses itself
-too: measured on a cusp loop cut in two, loops wider than ``2.2 tol`` were
-found, those of ``1.1`` to ``1.6 tol`` missed or found by where the cut fell.
-Loops inside a segment are found at any size.  A tangential touch is found
-when the flattening touches or crosses there (Newton then converges
-linearly); a near miss closer than ``tol`` whose flattening crosses is
-rejected by Newton.  A crossing at a grazing angle ``a`` is placed only to
-about ``RESIDUAL * E / a`` along the branches.  An overlap (a stretch traced
-twice: a straight segment turning back, collinear pieces, branches meeting
-with the same tangent and curvature) gives ``overlap=True`` and no points.
-An open curve whose end returns to its start (within ``1e-9 E``) touches
-itself there.
+Limits: a loop through a joint is found when the pieces, halved to ``tol``
+(``tol / 16`` for neighbouring segments), cross there; loops inside a segment
+are found at any size.  A tangential touch is found when the pieces within
+``tol`` touch or cross there (Newton then converges linearly); a near miss
+closer than ``tol`` whose pieces cross is rejected by Newton.  A crossing at
+a grazing angle ``a`` is placed only to about ``RESIDUAL * E / a`` along the
+branches.  An overlap (a stretch traced twice: a segment repeated, a straight
+segment turning back, collinear pieces, branches meeting with the same
+tangent and curvature) gives ``overlap=True`` and no points for it; when two
+stretches overlap without being equal segments their pieces are halved to
+``tol`` all along, which costs their length over ``tol``.  The pairs are
+found by boxes: where many long pieces run nearly parallel closer than their
+length (a dense hatch), the boxes meet far more often than the curve crosses
+(the count is about the hatch's length over its spacing), and so does the
+work.  An open curve whose end returns to its start (within ``1e-9 E``)
+touches itself there.
 """
 
 from __future__ import annotations
@@ -57,7 +71,7 @@ from .inflection import reversals
 from .loops import loops
 from .merge import merged
 from .outline import joint_turns_back
-from .pieces import Piece, chord_gap, coarse_counts, piece, split
+from .pieces import bounds, chord_gap, coarse_counts, split
 from .points import Array
 from .refine import NEAR, osculating, refine, trivial
 from .retrace import duplicates
@@ -99,12 +113,25 @@ class Search(NamedTuple):
     starts: Starts
 
 
-def _tree_pairs(g: Piece, i: Index, ask: Index | None, eps: float) -> tuple[Index, Index]:
+def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
+    """Chords ``b0 b1`` with both ends farther than ``reach`` on one side of line ``a0 a1``."""
+    d = a1 - a0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n = np.hypot(d[:, 0], d[:, 1])
+        c0 = (d[:, 0] * (b0[:, 1] - a0[:, 1]) - d[:, 1] * (b0[:, 0] - a0[:, 0])) / n
+        c1 = (d[:, 0] * (b1[:, 1] - a0[:, 1]) - d[:, 1] * (b1[:, 0] - a0[:, 0])) / n
+    out: Mask = ((c0 > reach) & (c1 > reach)) | ((c0 < -reach) & (c1 < -reach))
+    return out
+
+
+def _tree_pairs(
+    p0: Array, p1: Array, e: Array, i: Index, ask: Index | None, eps: float
+) -> tuple[Index, Index]:
     """Pieces of different segments whose capsules meet; only pairs with a piece in ``ask``."""
     import shapely
 
-    grow = (g.e + 0.5 * eps)[:, None]
-    lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
+    grow = (e + 0.5 * eps)[:, None]
+    lo, hi = np.minimum(p0, p1) - grow, np.maximum(p0, p1) + grow
     boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
     tree = shapely.STRtree(boxes)
     asked = np.ones(len(i), dtype=bool) if ask is None else np.isin(np.arange(len(i)), ask)
@@ -116,8 +143,13 @@ def _tree_pairs(g: Piece, i: Index, ask: Index | None, eps: float) -> tuple[Inde
         q = chunk[at]
         keep = ((q < r) | ~asked[r]) & (i[q] != i[r])  # a pair asked from both ends once
         q, r = q[keep], r[keep]
-        gap = chord_gap(g.p0[q], g.p1[q], g.p0[r], g.p1[r])[0]
-        keep = gap <= g.e[q] + g.e[r] + eps
+        # cheap first: one chord wholly to one side of the other's line, beyond reach
+        keep = ~_beside(p0[q], p1[q], p0[r], p1[r], e[q] + e[r] + eps)
+        q, r = q[keep], r[keep]
+        keep = ~_beside(p0[r], p1[r], p0[q], p1[q], e[q] + e[r] + eps)
+        q, r = q[keep], r[keep]
+        gap = chord_gap(p0[q], p1[q], p0[r], p1[r])[0]
+        keep = gap <= e[q] + e[r] + eps
         found_q.append(q[keep])
         found_r.append(r[keep])
     q, r = np.concatenate(found_q), np.concatenate(found_r)
@@ -131,8 +163,8 @@ def _starts(
     """Newton starts of piece pairs of different segments (of a ``dirty`` one, if given)."""
     a = power_basis(relative)
     i, s0, s1 = split(np.where(used, coarse_counts(relative, a, tol), 0))
-    g = piece(a, i, s0, s1, relative)
-    q, r = _tree_pairs(g, i, None if dirty is None else np.flatnonzero(dirty[i]), eps)
+    p0, p1, e = bounds(a, i, s0, s1, relative)
+    q, r = _tree_pairs(p0, p1, e, i, None if dirty is None else np.flatnonzero(dirty[i]), eps)
     if progress is not None:
         progress(0.3)
     later = None if progress is None else (lambda f: progress(0.3 + 0.6 * f))

@@ -15,8 +15,6 @@ about ``angle`` (``pi`` when the cone is wider than a right angle).
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -24,18 +22,7 @@ from .points import Array
 
 Index = NDArray[np.intp]
 
-FLAT = 0.05  # coarse pieces: error bound at most this fraction of their arc
-
-
-class Piece(NamedTuple):
-    """Ends ``p0``, ``p1`` ``(q, 2)``, error bound ``e``, tangent cone ``angle`` +- ``spread``."""
-
-    p0: Array
-    p1: Array
-    e: Array
-    angle: Array
-    spread: Array
-    v: Array  # the hodograph (q, 3, 2)
+FLAT = 0.01  # coarse pieces: error bound at most this fraction of their arc
 
 
 def _horner(a: Array, s: Array) -> Array:
@@ -44,22 +31,37 @@ def _horner(a: Array, s: Array) -> Array:
     return out
 
 
-def piece(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> Piece:
-    """The geometry of the pieces ``(i, s0, s1)`` (module notes).
+def bounds(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> tuple[Array, Array, Array]:
+    """Ends ``p0``, ``p1`` ``(q, 2)`` and error bound ``e`` of the pieces ``(i, s0, s1)``.
 
     >>> a = np.array([[[0.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.0, 0.0]]])  # (3s, 3s^2)
     >>> seg = np.array([[[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [3.0, 3.0]]])
-    >>> g = piece(a, np.array([0]), np.array([0.0]), np.array([1.0]), seg)
-    >>> g.p1.tolist(), g.e.tolist(), g.spread.round(6).tolist()  # V0 at atan2(1.6, 2.15)
-    ([[3.0, 3.0]], [0.75], [0.639267])
+    >>> p0, p1, e = bounds(a, np.array([0]), np.array([0.0]), np.array([1.0]), seg)
+    >>> p1.tolist(), e.tolist()
+    ([[3.0, 3.0]], [0.75])
     """
     ai, h = a[i], s1 - s0
     d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
-    d1 = 2.0 * ai[:, 2] + 6.0 * s1[:, None] * ai[:, 3]
-    top = np.maximum(np.hypot(d0[:, 0], d0[:, 1]), np.hypot(d1[:, 0], d1[:, 1]))
-    s0c = s0[:, None]
+    d1 = d0 + 6.0 * h[:, None] * ai[:, 3]
+    top = np.sqrt(np.maximum(np.einsum("qd,qd->q", d0, d0), np.einsum("qd,qd->q", d1, d1)))
+    # the ends of segments are their control points, as in the flattening
+    p0 = np.where((s0 == 0.0)[:, None], segments[i, 0], _horner(ai, s0))
+    p1 = np.where((s1 == 1.0)[:, None], segments[i, 3], _horner(ai, s1))
+    return p0, p1, h * h / 8.0 * top
+
+
+def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]:
+    """Hodograph ``v`` ``(q, 3, 2)`` and tangent cone ``angle`` +- ``spread`` of the pieces.
+
+    >>> a = np.array([[[0.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.0, 0.0]]])  # (3s, 3s^2)
+    >>> v, angle, spread = cone(a, np.array([0]), np.array([0.0]), np.array([1.0]))
+    >>> v[0].tolist(), spread.round(6).tolist()  # V0 at atan2(1.6, 2.15) from the mean
+    ([[3.0, 0.0], [3.0, 3.0], [3.0, 6.0]], [0.639267])
+    """
+    ai, h = a[i], s1 - s0
+    d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
+    s0c, s1c = s0[:, None], s1[:, None]
     v0 = ai[:, 1] + s0c * (2.0 * ai[:, 2] + 3.0 * s0c * ai[:, 3])
-    s1c = s1[:, None]
     v2 = ai[:, 1] + s1c * (2.0 * ai[:, 2] + 3.0 * s1c * ai[:, 3])
     v = np.stack([v0, v0 + 0.5 * h[:, None] * d0, v2], axis=1)
     norm = np.hypot(v[..., 0], v[..., 1])
@@ -71,10 +73,7 @@ def piece(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> Piece:
     off = np.abs((off + np.pi) % (2.0 * np.pi) - np.pi)
     spread = np.where(norm > 0, off, 0.0).max(axis=1)
     spread = np.where((spread < 0.5 * np.pi) & (norm.max(axis=1) > 0), spread, np.pi)
-    # the ends of segments are their control points, as in the flattening
-    p0 = np.where((s0 == 0.0)[:, None], segments[i, 0], _horner(ai, s0))
-    p1 = np.where((s1 == 1.0)[:, None], segments[i, 3], _horner(ai, s1))
-    return Piece(p0, p1, h * h / 8.0 * top, angle, spread, v)
+    return v, angle, spread
 
 
 def coarse_counts(segments: Array, a: Array, tol: float) -> Array:
@@ -87,7 +86,7 @@ def coarse_counts(segments: Array, a: Array, tol: float) -> Array:
     >>> seg = np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float)
     >>> a = np.array([[[0, 0], [3, 3], [0, -3], [0, 0]]], dtype=float)
     >>> coarse_counts(seg, a, 1e-6).tolist()  # ceil(6 / (8 FLAT (3 + 2 sqrt 2 + 1) / 2))
-    [5]
+    [22]
     """
     top = np.maximum(np.hypot(*(2.0 * a[:, 2]).T), np.hypot(*(2.0 * a[:, 2] + 6.0 * a[:, 3]).T))
     legs = np.hypot(*np.diff(segments, axis=1).transpose(2, 0, 1)).sum(axis=1)

@@ -16,9 +16,10 @@ Each round every pair is judged:
   once (a second crossing would put the chord between the two crossings in
   both cones), and Newton starts from the chords' closest points;
 - fine: both pieces within ``tol`` of their chords (what the flattening
-  would see): a start where the chords meet (within ``eps``) and the pieces
-  are not adjacent, as the former search started one where two non-adjacent
-  edges of the flattening crossed;
+  would see; ``FINE tol`` for pieces of neighbouring segments, whose small
+  loops through their joint come in pairs): a start where the chords meet
+  (within ``eps``) and the pieces are not adjacent, as the former search
+  started one where two non-adjacent edges of the flattening crossed;
 - otherwise the piece with the larger bound is halved.
 
 Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
@@ -33,14 +34,15 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .pieces import chord_gap, piece
+from .pieces import bounds, chord_gap, cone
 from .points import Array
 
 Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
 
-SPREAD = 0.35
+SPREAD = 1.0
 MARGIN = 0.02
+FINE = 1.0 / 16.0
 BLOCK = 1 << 17
 ROUNDS = 64
 
@@ -101,30 +103,45 @@ def _round(
     a: Array, seg: Array, closed: bool, k: int, p: _Pairs, tol: float, eps: float, last: bool
 ) -> tuple[_Pairs, Starts]:
     """One round of judgement (module notes): the pairs to halve again, and the starts."""
-    ga, gb = piece(a, p.i, p.a0, p.a1, seg), piece(a, p.j, p.b0, p.b1, seg)
-    gap, lam, mu, parallel = chord_gap(ga.p0, ga.p1, gb.p0, gb.p1)
-    near = gap <= ga.e + gb.e + eps
+    (pa0, pa1, ea), (pb0, pb1, eb) = (
+        bounds(a, p.i, p.a0, p.a1, seg),
+        bounds(a, p.j, p.b0, p.b1, seg),
+    )
+    grow = (ea + eb + eps)[:, None]  # boxes first: cheap, and most halves are far apart
+    box = np.all((np.minimum(pa0, pa1) <= np.maximum(pb0, pb1) + grow)
+                 & (np.minimum(pb0, pb1) <= np.maximum(pa0, pa1) + grow), axis=1)  # fmt: skip
+    at = np.flatnonzero(box)
+    p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
+    gap, lam, mu, parallel = chord_gap(pa0, pa1, pb0, pb1)
+    at = np.flatnonzero(gap <= ea + eb + eps)
+    p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
+    gap, lam, mu, parallel = gap[at], lam[at], mu[at], parallel[at]
+    (va, angle_a, spread_a), (vb, angle_b, spread_b) = (
+        cone(a, p.i, p.a0, p.a1),
+        cone(a, p.j, p.b0, p.b1),
+    )
     next_to = (p.j == p.i + 1) & (p.a1 == 1.0) & (p.b0 == 0.0)
     wrap = closed & (p.i == 0) & (p.j == k - 1) & (p.a0 == 0.0) & (p.b1 == 1.0)
     adjacent = next_to ^ wrap  # both: two segments making the whole closed curve
-    ends = (np.stack([ga.p0, ga.p1]), np.stack([gb.p0, gb.p1]))
-    near &= ~_monotone(adjacent, wrap & ~next_to, ga.v, gb.v, *ends)
-    turn = np.abs((ga.angle - gb.angle + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
-    narrow = (ga.spread < SPREAD) & (gb.spread < SPREAD)
-    across = near & ~(next_to | wrap) & narrow & (turn > ga.spread + gb.spread + MARGIN)
-    fine = near & ~across & (((ga.e <= tol) & (gb.e <= tol)) | last)
+    ends = (np.stack([pa0, pa1]), np.stack([pb0, pb1]))
+    near = ~_monotone(adjacent, wrap & ~next_to, va, vb, *ends)
+    turn = np.abs((angle_a - angle_b + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
+    narrow = (spread_a < SPREAD) & (spread_b < SPREAD)
+    across = near & ~(next_to | wrap) & narrow & (turn > spread_a + spread_b + MARGIN)
     meet = gap <= eps
+    # neighbouring segments go on below the tolerance: two small loops through a joint
+    bar = np.where((p.j - p.i == 1) | (closed & (p.j - p.i == k - 1)), FINE * tol, tol)
+    fine = near & ~(across & meet) & (((ea <= bar) & (eb <= bar)) | last)
     start = (across & meet) | (fine & ~(next_to | wrap) & meet)
-    across &= meet
     found = Starts(
         p.i[start],
         p.a0[start] + lam[start] * (p.a1[start] - p.a0[start]),
         p.j[start],
         p.b0[start] + mu[start] * (p.b1[start] - p.b0[start]),
-        parallel[start] & ~across[start],
+        parallel[start] & ~(across & meet)[start],
     )
-    more = near & ~across & ~fine
-    halve_a = ga.e >= gb.e
+    more = near & ~(across & meet) & ~fine
+    halve_a = ea >= eb
     q = _take(p, more)
     ha = halve_a[more]
     ma, mb = 0.5 * (q.a0 + q.a1), 0.5 * (q.b0 + q.b1)
