@@ -62,7 +62,7 @@ touches itself there.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -111,6 +111,7 @@ class Search(NamedTuple):
     extent: float
     used: Mask
     starts: Starts
+    tree: tuple[Any, Any, Mask]  # the tree of pieces, its pieces, segments changed since
 
 
 def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
@@ -124,51 +125,71 @@ def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
     return out
 
 
-def _tree_pairs(
-    p0: Array, p1: Array, e: Array, i: Index, ask: Index | None, eps: float
-) -> tuple[Index, Index]:
-    """Pieces of different segments whose capsules meet; only pairs with a piece in ``ask``."""
+class _Pieces(NamedTuple):
+    """Coarse pieces ``(i, s0, s1)`` with chord ends and error bounds."""
+
+    i: Index
+    s0: Array
+    s1: Array
+    p0: Array
+    p1: Array
+    e: Array
+
+
+def _pieces(relative: Array, a: Array, tol: float, want: Mask) -> _Pieces:
+    """The coarse pieces of the segments in ``want``."""
+    i, s0, s1 = split(np.where(want, coarse_counts(relative, a, tol), 0))
+    return _Pieces(i, s0, s1, *bounds(a, i, s0, s1, relative))
+
+
+def _boxes(g: _Pieces, eps: float) -> Any:
+    """The boxes of the pieces' capsules, grown by ``eps / 2``, as shapely geometries."""
     import shapely
 
-    grow = (e + 0.5 * eps)[:, None]
-    lo, hi = np.minimum(p0, p1) - grow, np.maximum(p0, p1) + grow
-    boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
-    tree = shapely.STRtree(boxes)
-    asked = np.ones(len(i), dtype=bool) if ask is None else np.isin(np.arange(len(i)), ask)
-    queries = np.arange(len(i)) if ask is None else ask
+    grow = (g.e + 0.5 * eps)[:, None]
+    lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
+    return shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+
+
+def _tree(boxes: Any) -> Any:
+    import shapely
+
+    return shapely.STRtree(boxes)
+
+
+def _query(
+    tree: Any, g: _Pieces, boxes: Any, ask: Index, h: _Pieces, skip: Mask, eps: float
+) -> tuple[Index, Index]:
+    """Pairs ``(q, r)``: pieces ``ask`` of ``h`` (boxes ``boxes``) and pieces of ``g`` (in
+    ``tree``) whose capsules meet, of different segments, ``r`` not in ``skip``."""
     found_q, found_r = [], []
-    for first in range(0, len(queries), _QUERY):
-        chunk = queries[first : first + _QUERY]
+    for first in range(0, len(ask), _QUERY):
+        chunk = ask[first : first + _QUERY]
         at, r = tree.query(boxes[chunk])
         q = chunk[at]
-        keep = ((q < r) | ~asked[r]) & (i[q] != i[r])  # a pair asked from both ends once
+        keep = (h.i[q] != g.i[r]) & ~skip[r]
         q, r = q[keep], r[keep]
+        reach = h.e[q] + g.e[r] + eps
         # cheap first: one chord wholly to one side of the other's line, beyond reach
-        keep = ~_beside(p0[q], p1[q], p0[r], p1[r], e[q] + e[r] + eps)
-        q, r = q[keep], r[keep]
-        keep = ~_beside(p0[r], p1[r], p0[q], p1[q], e[q] + e[r] + eps)
-        q, r = q[keep], r[keep]
-        gap = chord_gap(p0[q], p1[q], p0[r], p1[r])[0]
-        keep = gap <= e[q] + e[r] + eps
+        keep = ~_beside(h.p0[q], h.p1[q], g.p0[r], g.p1[r], reach)
+        keep &= ~_beside(g.p0[r], g.p1[r], h.p0[q], h.p1[q], reach)
+        q, r, reach = q[keep], r[keep], reach[keep]
+        keep = chord_gap(h.p0[q], h.p1[q], g.p0[r], g.p1[r])[0] <= reach
         found_q.append(q[keep])
         found_r.append(r[keep])
-    q, r = np.concatenate(found_q), np.concatenate(found_r)
-    return np.minimum(q, r), np.maximum(q, r)  # pieces are in segment order: i[q] < i[r]
+    none = [np.zeros(0, dtype=np.intp)]
+    return np.concatenate(found_q + none), np.concatenate(found_r + none)
 
 
-def _starts(
-    relative: Array, closed: bool, tol: float, eps: float, used: Mask, dirty: Mask | None,
-    progress: Progress,
-) -> Starts:  # fmt: skip
-    """Newton starts of piece pairs of different segments (of a ``dirty`` one, if given)."""
-    a = power_basis(relative)
-    i, s0, s1 = split(np.where(used, coarse_counts(relative, a, tol), 0))
-    p0, p1, e = bounds(a, i, s0, s1, relative)
-    q, r = _tree_pairs(p0, p1, e, i, None if dirty is None else np.flatnonzero(dirty[i]), eps)
-    if progress is not None:
-        progress(0.3)
-    later = None if progress is None else (lambda f: progress(0.3 + 0.6 * f))
-    return starts(a, relative, closed, (i[q], s0[q], s1[q], i[r], s0[r], s1[r]), tol, eps, later)
+def _ordered(
+    h: _Pieces, q: Index, g: _Pieces, r: Index
+) -> tuple[Index, Array, Array, Index, Array, Array]:
+    """Piece pairs ``(i, a0, a1, j, b0, b1)`` with the lower segment first."""
+    swap = h.i[q] > g.i[r]
+    i, j = np.where(swap, g.i[r], h.i[q]), np.where(swap, h.i[q], g.i[r])
+    a0, b0 = np.where(swap, g.s0[r], h.s0[q]), np.where(swap, h.s0[q], g.s0[r])
+    a1, b1 = np.where(swap, g.s1[r], h.s1[q]), np.where(swap, h.s1[q], g.s1[r])
+    return i, a0, a1, j, b0, b1
 
 
 def _finish(
@@ -208,12 +229,25 @@ def search(
     origin = segments[0, 0]
     relative = segments - origin  # translation changes nothing
     used = ~duplicates(relative)
-    st = _starts(relative, closed, tolerance, NEAR * extent, used, None, progress)
+    eps = NEAR * extent
+    a = power_basis(relative)
+    g = _pieces(relative, a, tolerance, used)
+    boxes = _boxes(g, eps)
+    tree = _tree(boxes)
+    q, r = _query(tree, g, boxes, np.arange(len(g.i)), g, np.zeros(len(g.i), dtype=bool), eps)
+    keep = q < r  # each pair asked from both ends
+    q, r = q[keep], r[keep]
+    if progress is not None:
+        progress(0.3)
+    later = None if progress is None else (lambda f: progress(0.3 + 0.6 * f))
+    st = starts(a, relative, closed, _ordered(g, q, g, r), tolerance, eps, later)
     found = _finish(relative, closed, tolerance, extent, sh, used, st)
     if progress is not None:
         progress(1.0)
     crossings = found._replace(point=found.point + origin)
-    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st)
+    fresh = np.zeros(len(segments), dtype=bool)
+    index = (tree, g, fresh)
+    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, index)
 
 
 def search_again(
@@ -221,17 +255,18 @@ def search_again(
 ) -> Search:
     """The :func:`search` of ``segments``, reusing ``previous`` where segments did not change.
 
-    Starts of pairs of unchanged segments are kept (they depend on those two
-    segments, ``tolerance`` and ``extent`` only); pairs with a changed segment
-    are searched again; Newton's method and the rest run on everything.  The
-    result is the full search's.  A change of ``tolerance``, ``extent``, the
-    first point or the number of segments searches everything again.
+    Starts of pairs of unchanged segments are kept; pairs with a changed
+    segment (or one whose coarse pieces change with ``tolerance``) are
+    searched again; Newton's method and the rest run on everything.  At the
+    same ``tolerance`` and ``extent`` the result is the whole search's (the
+    starts of two segments depend on those two, ``tolerance`` and ``extent``
+    only); when they changed, the kept starts are those of the former ones,
+    which differs from a whole search only where a crossing of two unchanged
+    segments comes and goes with the tolerance (a touch within it).  Another
+    first point or number of segments searches everything again.
     """
-    same = (previous.tolerance, previous.extent) == (tolerance, extent)
-    if (
-        not same
-        or previous.segments.shape != segments.shape
-        or not np.array_equal(previous.segments[0, 0], segments[0, 0])
+    if previous.segments.shape != segments.shape or not np.array_equal(
+        previous.segments[0, 0], segments[0, 0]
     ):
         return search(segments, previous.closed, tolerance, extent, shape)
     closed = previous.closed
@@ -240,14 +275,31 @@ def search_again(
     relative = segments - origin
     used = ~duplicates(relative)
     dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
+    if tolerance != previous.tolerance:
+        a = power_basis(relative)
+        was = coarse_counts(relative, a, previous.tolerance)
+        dirty |= coarse_counts(relative, a, tolerance) != was
+    tree, g, stale = previous.tree
+    stale = stale | dirty  # segments whose pieces in the tree are out of date
+    if np.count_nonzero(stale) > len(stale) // 4:
+        return search(segments, closed, tolerance, extent, shape)
+    eps = NEAR * extent
+    a = power_basis(relative)
+    h = _pieces(relative, a, tolerance, stale & used)  # the current pieces of those
+    ask = np.flatnonzero(dirty[h.i])
+    boxes = _boxes(h, 3.0 * eps)  # the tree's boxes grew by the former extent's slack
+    q, r = _query(tree, g, boxes, ask, h, stale[g.i], eps)
+    q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), eps)
+    keep = (q2 < r2) | ~dirty[h.i[r2]]  # a pair of two changed segments asked once
+    pairs = [_ordered(h, q, g, r), _ordered(h, q2[keep], h, r2[keep])]
     old = previous.starts
     clean = ~dirty[old.i] & ~dirty[old.j]
-    fresh = _starts(relative, closed, tolerance, NEAR * extent, used, dirty, None)
     kept = Starts(old.i[clean], old.s[clean], old.j[clean], old.u[clean], old.parallel[clean])
-    st = joined([kept, fresh])
+    st = joined([kept, *(starts(a, relative, closed, p, tolerance, eps) for p in pairs)])
     found = _finish(relative, closed, tolerance, extent, sh, used, st)
     crossings = found._replace(point=found.point + origin)
-    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st)
+    index = (tree, g, stale)
+    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, index)
 
 
 def self_intersections(
