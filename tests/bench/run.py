@@ -53,7 +53,12 @@ memory (MB) of both.  Rows, with the issue's targets:
 - ``check vs svg``: ``cardinal check`` against ``cardinal svg`` on the same
   file; target <= 2;
 - ``peak memory svg``: of ``cardinal svg`` on 1e6 points against d3's;
-  target at most 400 MB and below d3's.
+  target at most 400 MB and below d3's;
+- the crossing search (``bench_crossings``): ``check`` against ``svg`` on a
+  noisy circle of 1e5 and 1e6 points (target <= 4, at most 300 MB and
+  1.5 GB) and on a line traced back and forth 10,000 times (<= 10, 300 MB),
+  and ``check --keep-simple`` on a 20,000-point coastline against one
+  ``check`` (<= 5).
 
 Output: the table on stdout, and ``build/bench/results.json`` (every run's
 numbers and the machine) and ``build/bench/results.md`` (for the README).
@@ -71,6 +76,7 @@ import sys
 import time
 from pathlib import Path
 
+from bench_crossings import check_rows
 from bench_setup import DEFAULT_FOLDER, ensure_inputs, ensure_peers, folder, machine, use_folder
 from bench_table import Row, text_table, write_results
 from bench_workloads import (
@@ -135,6 +141,8 @@ def main() -> None:
     say(f"sample CSV and check, n = {label(largest)}")
     rows += sample_csv(largest, repeats(largest, quick))
     rows += check_vs_svg(largest, repeats(largest, quick))
+    say("crossing search: check vs svg, keep-simple vs check")
+    rows += check_rows([10**5] if quick else [10**5, 10**6], 3)
     about = machine()
     about["load average"] = f"{load_before} at the start, {about['load average']} at the end"
     mode = "quick" if quick else "full"
