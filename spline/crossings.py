@@ -76,14 +76,15 @@ from .points import Array
 from .refine import NEAR, osculating, refine, trivial
 from .retrace import duplicates
 from .shape import Shape, as_shape, power_basis
-from .subdivide import Starts, joined, starts
+from .subdivide import FINE, Starts, joined, starts
 
 __all__ = [
     "Crossings", "Search", "loops", "polygon_simple", "refine", "region_covers", "search",
     "search_again", "self_intersections",
 ]  # fmt: skip
 
-_QUERY = 1 << 15  # boxes per query of the tree: bounded memory
+_QUERY = 1 << 12  # boxes per query of the tree: bounded memory
+_ASK = 1 << 15  # pieces whose pairs are found and halved together
 
 Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
@@ -125,6 +126,15 @@ def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
     return out
 
 
+class _Near(NamedTuple):
+    """What decides whether two pieces are near: the flattening tolerance and ``1e-9 E``."""
+
+    tol: float
+    eps: float
+    closed: bool
+    k: int
+
+
 class _Pieces(NamedTuple):
     """Coarse pieces ``(i, s0, s1)`` with chord ends and error bounds."""
 
@@ -143,12 +153,13 @@ def _pieces(relative: Array, a: Array, tol: float, want: Mask) -> _Pieces:
 
 
 def _boxes(g: _Pieces, eps: float) -> Any:
-    """The boxes of the pieces' capsules, grown by ``eps / 2``, as shapely geometries."""
+    """The boxes of the pieces' capsules, grown by ``eps / 2``: as the diagonals from
+    ``lo`` to ``hi`` (the tree sees envelopes only; two points weigh less than a polygon)."""
     import shapely
 
     grow = (g.e + 0.5 * eps)[:, None]
     lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
-    return shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+    return shapely.linestrings(np.stack([lo, hi], axis=1))
 
 
 def _tree(boxes: Any) -> Any:
@@ -158,23 +169,33 @@ def _tree(boxes: Any) -> Any:
 
 
 def _query(
-    tree: Any, g: _Pieces, boxes: Any, ask: Index, h: _Pieces, skip: Mask, eps: float
+    tree: Any, g: _Pieces, boxes: Any, ask: Index, h: _Pieces, skip: Mask, near: _Near
 ) -> tuple[Index, Index]:
     """Pairs ``(q, r)``: pieces ``ask`` of ``h`` (boxes ``boxes``) and pieces of ``g`` (in
-    ``tree``) whose capsules meet, of different segments, ``r`` not in ``skip``."""
+    ``tree``) whose capsules meet, of different segments, ``r`` not in ``skip``; two pieces
+    already as fine as :mod:`spline.subdivide` halves them only if their chords meet."""
     found_q, found_r = [], []
+    k, eps, tol = near.k, near.eps, near.tol
+    # one gather per side and chunk: rows p0, p1, e, segment
+    rows_h = np.column_stack([h.p0, h.p1, h.e, h.i.astype(float)])
+    rows_g = rows_h if g is h else np.column_stack([g.p0, g.p1, g.e, g.i.astype(float)])
     for first in range(0, len(ask), _QUERY):
         chunk = ask[first : first + _QUERY]
         at, r = tree.query(boxes[chunk])
         q = chunk[at]
-        keep = (h.i[q] != g.i[r]) & ~skip[r]
+        keep = h.i[q] != g.i[r]
+        keep &= ~skip[r]
         q, r = q[keep], r[keep]
-        reach = h.e[q] + g.e[r] + eps
+        a, b = rows_h[q], rows_g[r]
+        apart = np.abs(a[:, 5] - b[:, 5])
+        bar = np.where((apart == 1) | (near.closed & (apart == k - 1)), FINE * tol, tol)
+        fine = (a[:, 4] <= bar) & (b[:, 4] <= bar)
+        reach = np.where(fine, eps, a[:, 4] + b[:, 4] + eps)
         # cheap first: one chord wholly to one side of the other's line, beyond reach
-        keep = ~_beside(h.p0[q], h.p1[q], g.p0[r], g.p1[r], reach)
-        keep &= ~_beside(g.p0[r], g.p1[r], h.p0[q], h.p1[q], reach)
-        q, r, reach = q[keep], r[keep], reach[keep]
-        keep = chord_gap(h.p0[q], h.p1[q], g.p0[r], g.p1[r])[0] <= reach
+        keep = ~_beside(a[:, 0:2], a[:, 2:4], b[:, 0:2], b[:, 2:4], reach)
+        keep &= ~_beside(b[:, 0:2], b[:, 2:4], a[:, 0:2], a[:, 2:4], reach)
+        q, r, reach, a, b = q[keep], r[keep], reach[keep], a[keep], b[keep]
+        keep = chord_gap(a[:, 0:2], a[:, 2:4], b[:, 0:2], b[:, 2:4])[0] <= reach
         found_q.append(q[keep])
         found_r.append(r[keep])
     none = [np.zeros(0, dtype=np.intp)]
@@ -234,13 +255,17 @@ def search(
     g = _pieces(relative, a, tolerance, used)
     boxes = _boxes(g, eps)
     tree = _tree(boxes)
-    q, r = _query(tree, g, boxes, np.arange(len(g.i)), g, np.zeros(len(g.i), dtype=bool), eps)
-    keep = q < r  # each pair asked from both ends
-    q, r = q[keep], r[keep]
-    if progress is not None:
-        progress(0.3)
-    later = None if progress is None else (lambda f: progress(0.3 + 0.6 * f))
-    st = starts(a, relative, closed, _ordered(g, q, g, r), tolerance, eps, later)
+    near = _Near(tolerance, eps, closed, len(segments))
+    every, none = np.arange(len(g.i)), np.zeros(len(g.i), dtype=bool)
+    found_starts = []
+    for first in range(0, len(every), _ASK):  # a slice of the pieces at a time: bounded memory
+        q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, near)
+        keep = q < r  # each pair asked from both ends
+        pairs = _ordered(g, q[keep], g, r[keep])
+        found_starts.append(starts(a, relative, closed, pairs, tolerance, eps))
+        if progress is not None:
+            progress(0.9 * min(first + _ASK, len(every)) / len(every))
+    st = joined(found_starts)
     found = _finish(relative, closed, tolerance, extent, sh, used, st)
     if progress is not None:
         progress(1.0)
@@ -288,8 +313,9 @@ def search_again(
     h = _pieces(relative, a, tolerance, stale & used)  # the current pieces of those
     ask = np.flatnonzero(dirty[h.i])
     boxes = _boxes(h, 3.0 * eps)  # the tree's boxes grew by the former extent's slack
-    q, r = _query(tree, g, boxes, ask, h, stale[g.i], eps)
-    q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), eps)
+    near = _Near(tolerance, eps, closed, len(segments))
+    q, r = _query(tree, g, boxes, ask, h, stale[g.i], near)
+    q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), near)
     keep = (q2 < r2) | ~dirty[h.i[r2]]  # a pair of two changed segments asked once
     pairs = [_ordered(h, q, g, r), _ordered(h, q2[keep], h, r2[keep])]
     old = previous.starts

@@ -42,7 +42,7 @@ Mask = NDArray[np.bool_]
 
 SPREAD = 1.0
 MARGIN = 0.02
-FINE = 1.0 / 16.0
+FINE = 1.0 / 4.0
 BLOCK = 1 << 17
 ROUNDS = 64
 
