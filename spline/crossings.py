@@ -8,23 +8,27 @@ box diagonal), ``tol`` the flattening tolerance.
 Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 
 1. loops inside one segment are solved in closed form (:mod:`spline.loops`);
-2. segments equal to an earlier one, either way round, are an overlap and
+2. the curve is flattened within ``tol`` (:func:`spline.outline.outline`)
+   and one ``shapely.LineString`` asks ``is_simple``: when it is, no pairs
+   are looked at (the former search's test, and its cost: a simple curve of a
+   million segments takes a fraction of a second);
+3. segments equal to an earlier one, either way round, are an overlap and
    are left out of the pairs (:mod:`spline.retrace`): a stretch traced ``r``
    times costs what it costs once; a straight segment turning back, and two
    edges of the flattening running back over each other at a joint, are
    overlaps too (as before);
-3. every other segment is cut into coarse pieces, each within ``FLAT`` of its
+4. every other segment is cut into coarse pieces, each within ``FLAT`` of its
    arc and no finer than the flattening (:func:`spline.pieces.coarse_counts`),
    each with the exact bound ``e`` of its distance from its chord: the piece
    lies in the capsule of radius ``e`` about its chord;
-4. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
+5. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
    the pairs of pieces of different segments whose capsules meet (boxes, then
    a side test, then the exact distance of the chords);
-5. those pairs are halved until they are apart, one monotone arc through a
+6. those pairs are halved until they are apart, one monotone arc through a
    joint, transversal with meeting chords (at most one crossing, one Newton
    start), or within ``tol`` with meeting chords (as the flattening sees them)
    (:mod:`spline.subdivide`);
-6. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
+7. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
    (:mod:`spline.refine`: vectorised; a branch leaving its segment moves to
    the next one), accepted at a residual below ``RESIDUAL * E``.
 
@@ -70,7 +74,7 @@ from numpy.typing import NDArray
 from .inflection import reversals
 from .loops import loops
 from .merge import merged
-from .outline import joint_turns_back
+from .outline import joint_turns_back, outline
 from .pieces import bounds, chord_gap, coarse_counts, split
 from .points import Array
 from .refine import NEAR, osculating, refine, trivial
@@ -112,7 +116,7 @@ class Search(NamedTuple):
     extent: float
     used: Mask
     starts: Starts
-    tree: tuple[Any, Any, Mask]  # the tree of pieces, its pieces, segments changed since
+    tree: tuple[Any, Any, Mask] | None  # the pieces' tree, its pieces, segments changed since
 
 
 def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
@@ -246,11 +250,19 @@ def search(
     progress: Progress = None,
 ) -> Search:
     """:func:`self_intersections`, with what :func:`search_again` needs to check again."""
+    import shapely
+
     sh = as_shape(segments if shape is None else shape)
     origin = segments[0, 0]
     relative = segments - origin  # translation changes nothing
     used = ~duplicates(relative)
     eps = NEAR * extent
+    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
+    if shapely.LineString(line).is_simple:  # the flattening does not cross: no pairs to look at
+        st = joined([])
+        found = _finish(relative, closed, tolerance, extent, sh, used, st)
+        crossings = found._replace(point=found.point + origin)
+        return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, None)
     a = power_basis(relative)
     g = _pieces(relative, a, tolerance, used)
     boxes = _boxes(g, eps)
@@ -304,7 +316,17 @@ def search_again(
         a = power_basis(relative)
         was = coarse_counts(relative, a, previous.tolerance)
         dirty |= coarse_counts(relative, a, tolerance) != was
+    if previous.tree is None:  # the former curve was simple: nothing to reuse
+        return search(segments, closed, tolerance, extent, shape)
+    import shapely
+
     tree, g, stale = previous.tree
+    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
+    if shapely.LineString(line).is_simple:  # as in search: no pairs to look at
+        st = joined([])
+        found = _finish(relative, closed, tolerance, extent, sh, used, st)
+        crossings = found._replace(point=found.point + origin)
+        return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, None)
     stale = stale | dirty  # segments whose pieces in the tree are out of date
     if np.count_nonzero(stale) > len(stale) // 4:
         return search(segments, closed, tolerance, extent, shape)
