@@ -75,12 +75,13 @@ from .inflection import reversals
 from .loops import loops
 from .merge import merged
 from .outline import joint_turns_back, outline
-from .pieces import bounds, chord_gap, coarse_counts, split
+from .pairs import Near, Pieces, near_pairs, ordered, pieces_of
+from .pieces import coarse_counts
 from .points import Array
 from .refine import NEAR, osculating, refine, trivial
 from .retrace import duplicates
 from .shape import Shape, as_shape, power_basis
-from .subdivide import FINE, Starts, joined, starts
+from .subdivide import Starts, joined, starts
 
 __all__ = [
     "Crossings", "Search", "loops", "polygon_simple", "refine", "region_covers", "search",
@@ -119,44 +120,7 @@ class Search(NamedTuple):
     tree: tuple[Any, Any, Mask] | None  # the pieces' tree, its pieces, segments changed since
 
 
-def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
-    """Chords ``b0 b1`` with both ends farther than ``reach`` on one side of line ``a0 a1``."""
-    d = a1 - a0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        n = np.hypot(d[:, 0], d[:, 1])
-        c0 = (d[:, 0] * (b0[:, 1] - a0[:, 1]) - d[:, 1] * (b0[:, 0] - a0[:, 0])) / n
-        c1 = (d[:, 0] * (b1[:, 1] - a0[:, 1]) - d[:, 1] * (b1[:, 0] - a0[:, 0])) / n
-    out: Mask = ((c0 > reach) & (c1 > reach)) | ((c0 < -reach) & (c1 < -reach))
-    return out
-
-
-class _Near(NamedTuple):
-    """What decides whether two pieces are near: the flattening tolerance and ``1e-9 E``."""
-
-    tol: float
-    eps: float
-    closed: bool
-    k: int
-
-
-class _Pieces(NamedTuple):
-    """Coarse pieces ``(i, s0, s1)`` with chord ends and error bounds."""
-
-    i: Index
-    s0: Array
-    s1: Array
-    p0: Array
-    p1: Array
-    e: Array
-
-
-def _pieces(relative: Array, a: Array, tol: float, want: Mask) -> _Pieces:
-    """The coarse pieces of the segments in ``want``."""
-    i, s0, s1 = split(np.where(want, coarse_counts(relative, a, tol), 0))
-    return _Pieces(i, s0, s1, *bounds(a, i, s0, s1, relative))
-
-
-def _boxes(g: _Pieces, eps: float) -> Any:
+def _boxes(g: Pieces, eps: float) -> Any:
     """The boxes of the pieces' capsules, grown by ``eps / 2``: as the diagonals from
     ``lo`` to ``hi`` (the tree sees envelopes only; two points weigh less than a polygon)."""
     import shapely
@@ -173,48 +137,16 @@ def _tree(boxes: Any) -> Any:
 
 
 def _query(
-    tree: Any, g: _Pieces, boxes: Any, ask: Index, h: _Pieces, skip: Mask, near: _Near
+    tree: Any, g: Pieces, boxes: Any, ask: Index, h: Pieces, skip: Mask, near: Near
 ) -> tuple[Index, Index]:
-    """Pairs ``(q, r)``: pieces ``ask`` of ``h`` (boxes ``boxes``) and pieces of ``g`` (in
-    ``tree``) whose capsules meet, of different segments, ``r`` not in ``skip``; two pieces
-    already as fine as :mod:`spline.subdivide` halves them only if their chords meet."""
-    found_q, found_r = [], []
-    k, eps, tol = near.k, near.eps, near.tol
-    # one gather per side and chunk: rows p0, p1, e, segment
-    rows_h = np.column_stack([h.p0, h.p1, h.e, h.i.astype(float)])
-    rows_g = rows_h if g is h else np.column_stack([g.p0, g.p1, g.e, g.i.astype(float)])
+    """:func:`spline.pairs.near_pairs` of the pieces ``ask`` of ``h`` and those of ``g`` in
+    ``tree``, asked ``_QUERY`` boxes at a time."""
+    found = [(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))]
     for first in range(0, len(ask), _QUERY):
         chunk = ask[first : first + _QUERY]
         at, r = tree.query(boxes[chunk])
-        q = chunk[at]
-        keep = h.i[q] != g.i[r]
-        keep &= ~skip[r]
-        q, r = q[keep], r[keep]
-        a, b = rows_h[q], rows_g[r]
-        apart = np.abs(a[:, 5] - b[:, 5])
-        bar = np.where((apart == 1) | (near.closed & (apart == k - 1)), FINE * tol, tol)
-        fine = (a[:, 4] <= bar) & (b[:, 4] <= bar)
-        reach = np.where(fine, eps, a[:, 4] + b[:, 4] + eps)
-        # cheap first: one chord wholly to one side of the other's line, beyond reach
-        keep = ~_beside(a[:, 0:2], a[:, 2:4], b[:, 0:2], b[:, 2:4], reach)
-        keep &= ~_beside(b[:, 0:2], b[:, 2:4], a[:, 0:2], a[:, 2:4], reach)
-        q, r, reach, a, b = q[keep], r[keep], reach[keep], a[keep], b[keep]
-        keep = chord_gap(a[:, 0:2], a[:, 2:4], b[:, 0:2], b[:, 2:4])[0] <= reach
-        found_q.append(q[keep])
-        found_r.append(r[keep])
-    none = [np.zeros(0, dtype=np.intp)]
-    return np.concatenate(found_q + none), np.concatenate(found_r + none)
-
-
-def _ordered(
-    h: _Pieces, q: Index, g: _Pieces, r: Index
-) -> tuple[Index, Array, Array, Index, Array, Array]:
-    """Piece pairs ``(i, a0, a1, j, b0, b1)`` with the lower segment first."""
-    swap = h.i[q] > g.i[r]
-    i, j = np.where(swap, g.i[r], h.i[q]), np.where(swap, h.i[q], g.i[r])
-    a0, b0 = np.where(swap, g.s0[r], h.s0[q]), np.where(swap, h.s0[q], g.s0[r])
-    a1, b1 = np.where(swap, g.s1[r], h.s1[q]), np.where(swap, h.s1[q], g.s1[r])
-    return i, a0, a1, j, b0, b1
+        found.append(near_pairs(h, chunk[at], g, r, skip, near))
+    return np.concatenate([f[0] for f in found]), np.concatenate([f[1] for f in found])
 
 
 def _finish(
@@ -264,16 +196,16 @@ def search(
         crossings = found._replace(point=found.point + origin)
         return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, None)
     a = power_basis(relative)
-    g = _pieces(relative, a, tolerance, used)
+    g = pieces_of(relative, a, coarse_counts(relative, a, tolerance), used)
     boxes = _boxes(g, eps)
     tree = _tree(boxes)
-    near = _Near(tolerance, eps, closed, len(segments))
+    near = Near(tolerance, eps, closed, len(segments))
     every, none = np.arange(len(g.i)), np.zeros(len(g.i), dtype=bool)
     found_starts = []
     for first in range(0, len(every), _ASK):  # a slice of the pieces at a time: bounded memory
         q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, near)
         keep = q < r  # each pair asked from both ends
-        pairs = _ordered(g, q[keep], g, r[keep])
+        pairs = ordered(g, q[keep], g, r[keep])
         found_starts.append(starts(a, relative, closed, pairs, tolerance, eps))
         if progress is not None:
             progress(0.9 * min(first + _ASK, len(every)) / len(every))
@@ -332,14 +264,14 @@ def search_again(
         return search(segments, closed, tolerance, extent, shape)
     eps = NEAR * extent
     a = power_basis(relative)
-    h = _pieces(relative, a, tolerance, stale & used)  # the current pieces of those
+    h = pieces_of(relative, a, coarse_counts(relative, a, tolerance), stale & used)
     ask = np.flatnonzero(dirty[h.i])
     boxes = _boxes(h, 3.0 * eps)  # the tree's boxes grew by the former extent's slack
-    near = _Near(tolerance, eps, closed, len(segments))
+    near = Near(tolerance, eps, closed, len(segments))
     q, r = _query(tree, g, boxes, ask, h, stale[g.i], near)
     q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), near)
     keep = (q2 < r2) | ~dirty[h.i[r2]]  # a pair of two changed segments asked once
-    pairs = [_ordered(h, q, g, r), _ordered(h, q2[keep], h, r2[keep])]
+    pairs = [ordered(h, q, g, r), ordered(h, q2[keep], h, r2[keep])]
     old = previous.starts
     clean = ~dirty[old.i] & ~dirty[old.j]
     kept = Starts(old.i[clean], old.s[clean], old.j[clean], old.u[clean], old.parallel[clean])

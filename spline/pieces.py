@@ -76,7 +76,7 @@ def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]
     return v, angle, spread
 
 
-def coarse_counts(segments: Array, a: Array, tol: float) -> Array:
+def coarse_counts(segments: Array, a: Array, tol: float) -> Index:
     """Pieces per segment: each within ``FLAT`` of its arc, none finer than ``tol`` needs.
 
     ``m = ceil(max|B''| / (8 FLAT L))``, ``L`` the mean of the chord and the
@@ -95,7 +95,7 @@ def coarse_counts(segments: Array, a: Array, tol: float) -> Array:
         m = np.ceil(top / (8.0 * FLAT * arc))
         fine = np.ceil(np.sqrt(top / (8.0 * tol)))
     m = np.minimum(np.nan_to_num(m, nan=1.0, posinf=1.0), np.nan_to_num(fine, nan=1.0))
-    out: Array = np.maximum(m, 1.0).astype(np.intp)
+    out: Index = np.maximum(m, 1.0).astype(np.intp)
     return out
 
 

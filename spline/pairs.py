@@ -1,0 +1,102 @@
+"""Pairs of coarse pieces near enough to cross, from a box tree's candidates.
+
+Notation: pieces ``(i, s0, s1)`` of segments with chord ends ``p0``, ``p1``
+and error bounds ``e`` (:mod:`spline.pieces`), ``q``, ``r`` piece indices of
+a candidate pair, ``reach`` how close their chords must come, ``tol`` the
+flattening tolerance, ``eps`` the slack ``1e-9 E``.
+
+Two pieces can cross only if their capsules meet: chords within
+``e_q + e_r + eps``.  Two pieces already as fine as :mod:`spline.subdivide`
+halves them (``e <= tol``, ``FINE tol`` for neighbouring segments) start
+Newton's method only where their chords meet, so for them ``reach`` is
+``eps``.  The cheap test goes first: a chord wholly on one side of the other's
+line, farther than ``reach``; then the exact distance of the chords.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .pieces import bounds, chord_gap, split
+from .points import Array
+from .subdivide import FINE
+
+Index = NDArray[np.intp]
+Mask = NDArray[np.bool_]
+
+
+class Near(NamedTuple):
+    """What decides whether two pieces are near: the flattening tolerance and ``1e-9 E``."""
+
+    tol: float
+    eps: float
+    closed: bool
+    k: int
+
+
+class Pieces(NamedTuple):
+    """Coarse pieces ``(i, s0, s1)`` with chord ends and error bounds."""
+
+    i: Index
+    s0: Array
+    s1: Array
+    p0: Array
+    p1: Array
+    e: Array
+
+
+def pieces_of(segments: Array, a: Array, count: Index, want: Mask) -> Pieces:
+    """``count`` equal pieces of each segment in ``want`` (``a`` its power coefficients)."""
+    i, s0, s1 = split(np.where(want, count, 0))
+    return Pieces(i, s0, s1, *bounds(a, i, s0, s1, segments))
+
+
+def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
+    """Chords ``b0 b1`` with both ends farther than ``reach`` on one side of line ``a0 a1``."""
+    d = a1 - a0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n = np.hypot(d[:, 0], d[:, 1])
+        c0 = (d[:, 0] * (b0[:, 1] - a0[:, 1]) - d[:, 1] * (b0[:, 0] - a0[:, 0])) / n
+        c1 = (d[:, 0] * (b1[:, 1] - a0[:, 1]) - d[:, 1] * (b1[:, 0] - a0[:, 0])) / n
+    out: Mask = ((c0 > reach) & (c1 > reach)) | ((c0 < -reach) & (c1 < -reach))
+    return out
+
+
+def near_pairs(
+    h: Pieces, q: Index, g: Pieces, r: Index, skip: Mask, near: Near
+) -> tuple[Index, Index]:
+    """The candidates ``(q, r)`` (pieces of ``h`` and ``g``) that may cross (module notes):
+    of different segments, ``r`` not in ``skip``.
+
+    >>> z = np.zeros(2)
+    >>> g = Pieces(np.array([0, 2]), z, z + 1, np.array([[0.0, 0], [1, -1]]),
+    ...            np.array([[2.0, 0], [1, 1]]), np.array([0.0, 0.0]))
+    >>> near_pairs(g, np.array([0, 0]), g, np.array([1, 0]), np.zeros(2, bool),
+    ...            Near(1e-6, 1e-9, False, 3))
+    (array([0]), array([1]))
+    """
+    keep = (h.i[q] != g.i[r]) & ~skip[r]
+    q, r = q[keep], r[keep]
+    ap0, ap1, ae, bp0, bp1, be = h.p0[q], h.p1[q], h.e[q], g.p0[r], g.p1[r], g.e[r]
+    apart = np.abs(h.i[q] - g.i[r])
+    bar = np.where((apart == 1) | (near.closed & (apart == near.k - 1)), FINE, 1.0) * near.tol
+    fine = (ae <= bar) & (be <= bar)
+    reach = np.where(fine, near.eps, ae + be + near.eps)
+    keep = ~_beside(ap0, ap1, bp0, bp1, reach) & ~_beside(bp0, bp1, ap0, ap1, reach)
+    q, r, reach = q[keep], r[keep], reach[keep]
+    keep = chord_gap(ap0[keep], ap1[keep], bp0[keep], bp1[keep])[0] <= reach
+    return q[keep], r[keep]
+
+
+def ordered(
+    h: Pieces, q: Index, g: Pieces, r: Index
+) -> tuple[Index, Array, Array, Index, Array, Array]:
+    """Piece pairs ``(i, a0, a1, j, b0, b1)`` with the lower segment first."""
+    swap = h.i[q] > g.i[r]
+    i, j = np.where(swap, g.i[r], h.i[q]), np.where(swap, h.i[q], g.i[r])
+    a0, b0 = np.where(swap, g.s0[r], h.s0[q]), np.where(swap, h.s0[q], g.s0[r])
+    a1, b1 = np.where(swap, g.s1[r], h.s1[q]), np.where(swap, h.s1[q], g.s1[r])
+    return i, a0, a1, j, b0, b1
