@@ -88,7 +88,7 @@ __all__ = [
     "search_again", "self_intersections",
 ]  # fmt: skip
 
-_QUERY = 1 << 12  # boxes per query of the tree: bounded memory
+_QUERY = 1 << 10  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
 
 Index = NDArray[np.intp]
