@@ -15,8 +15,8 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 3. segments equal to an earlier one, either way round, are an overlap and
    are left out of the pairs (:mod:`spline.retrace`): a stretch traced ``r``
    times costs what it costs once; a straight segment turning back, and two
-   edges of the flattening running back over each other at a joint, are
-   overlaps too (as before);
+   edges of the flattening running back over each other, are overlaps too
+   (as before);
 4. every other segment is cut into coarse pieces, each within ``FLAT`` of its
    arc and no finer than the flattening (:func:`spline.pieces.coarse_counts`),
    each with the exact bound ``e`` of its distance from its chord: the piece
@@ -74,7 +74,7 @@ from numpy.typing import NDArray
 from .inflection import reversals
 from .loops import loops
 from .merge import merged
-from .outline import joint_turns_back, outline
+from .outline import outline, turns_back
 from .pairs import Near, Pieces, near_pairs, ordered, pieces_of
 from .pieces import coarse_counts
 from .points import Array
@@ -108,7 +108,8 @@ class Crossings(NamedTuple):
 
 
 class Search(NamedTuple):
-    """A finished search and what :func:`search_again` reuses: the segments and Newton starts."""
+    """A finished search and what :func:`search_again` reuses: the segments (not copied:
+    do not change them) and Newton starts."""
 
     crossings: Crossings
     segments: Array
@@ -150,7 +151,7 @@ def _query(
 
 
 def _finish(
-    relative: Array, closed: bool, tol: float, extent: float, sh: Shape, used: Mask, st: Starts
+    relative: Array, closed: bool, line: Array, extent: float, sh: Shape, used: Mask, st: Starts
 ) -> Crossings:
     """Crossings from the Newton starts, the loops and the overlaps seen without pairs."""
     order = np.lexsort((st.u, st.j, st.s, st.i))  # the same order however the starts came
@@ -161,7 +162,7 @@ def _finish(
     same = osculating(relative, i, si, j, uj, extent)
     overlap = bool(((~ok & st.parallel[order]) | (keep & same)).any())
     keep &= ~same
-    overlap |= bool(reversals(sh).any()) or not used.all() or joint_turns_back(sh, closed, tol)
+    overlap |= bool(reversals(sh).any()) or not used.all() or turns_back(line, closed)
     li, ls, lu = loops(sh)
     parts = [(li, ls, li, lu), (i[keep], si[keep], j[keep], uj[keep])]
     k = len(relative)
@@ -170,6 +171,27 @@ def _finish(
     cat = joined([Starts(p[0], p[1], p[2], p[3], np.zeros(len(p[0]), dtype=bool)) for p in parts])
     x, i, si, j, uj = merged(relative, cat.i, cat.s, cat.j, cat.u, extent)
     return Crossings(x, i, si, j, uj, overlap)
+
+
+def _simple(
+    segments: Array, closed: bool, tol: float, extent: float, sh: Shape, line: Array
+) -> Search:
+    """The search of a curve whose flattening is simple: loops, end at start, overlaps.
+
+    (A segment traced twice would make the flattening overlap itself: all are used.)
+    """
+    used = np.ones(len(segments), dtype=bool)
+    st = joined([])
+    back = not closed and np.hypot(*(segments[-1, 3] - segments[0, 0])) <= NEAR * extent
+    if len(loops(sh)[0]) or back:
+        origin = segments[0, 0]
+        found = _finish(segments - origin, closed, line, extent, sh, used, st)
+        crossings = found._replace(point=found.point + origin)
+    else:
+        overlap = bool(reversals(sh).any()) or turns_back(line, closed)
+        none = np.zeros(0, dtype=np.intp)
+        crossings = Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
+    return Search(crossings, segments, closed, tol, extent, used, st, None)
 
 
 def search(
@@ -186,15 +208,12 @@ def search(
 
     sh = as_shape(segments if shape is None else shape)
     origin = segments[0, 0]
-    relative = segments - origin  # translation changes nothing
-    used = ~duplicates(relative)
     eps = NEAR * extent
     line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
     if shapely.LineString(line).is_simple:  # the flattening does not cross: no pairs to look at
-        st = joined([])
-        found = _finish(relative, closed, tolerance, extent, sh, used, st)
-        crossings = found._replace(point=found.point + origin)
-        return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, None)
+        return _simple(segments, closed, tolerance, extent, sh, line)
+    relative = segments - origin  # translation changes nothing
+    used = ~duplicates(relative)
     a = power_basis(relative)
     g = pieces_of(relative, a, coarse_counts(relative, a, tolerance), used)
     boxes = _boxes(g, eps)
@@ -210,13 +229,13 @@ def search(
         if progress is not None:
             progress(0.9 * min(first + _ASK, len(every)) / len(every))
     st = joined(found_starts)
-    found = _finish(relative, closed, tolerance, extent, sh, used, st)
+    found = _finish(relative, closed, line, extent, sh, used, st)
     if progress is not None:
         progress(1.0)
     crossings = found._replace(point=found.point + origin)
     fresh = np.zeros(len(segments), dtype=bool)
     index = (tree, g, fresh)
-    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, index)
+    return Search(crossings, segments, closed, tolerance, extent, used, st, index)
 
 
 def search_again(
@@ -256,9 +275,9 @@ def search_again(
     line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
     if shapely.LineString(line).is_simple:  # as in search: no pairs to look at
         st = joined([])
-        found = _finish(relative, closed, tolerance, extent, sh, used, st)
+        found = _finish(relative, closed, line, extent, sh, used, st)
         crossings = found._replace(point=found.point + origin)
-        return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, None)
+        return Search(crossings, segments, closed, tolerance, extent, used, st, None)
     stale = stale | dirty  # segments whose pieces in the tree are out of date
     if np.count_nonzero(stale) > len(stale) // 4:
         return search(segments, closed, tolerance, extent, shape)
@@ -276,10 +295,10 @@ def search_again(
     clean = ~dirty[old.i] & ~dirty[old.j]
     kept = Starts(old.i[clean], old.s[clean], old.j[clean], old.u[clean], old.parallel[clean])
     st = joined([kept, *(starts(a, relative, closed, p, tolerance, eps) for p in pairs)])
-    found = _finish(relative, closed, tolerance, extent, sh, used, st)
+    found = _finish(relative, closed, line, extent, sh, used, st)
     crossings = found._replace(point=found.point + origin)
     index = (tree, g, stale)
-    return Search(crossings, segments.copy(), closed, tolerance, extent, used, st, index)
+    return Search(crossings, segments, closed, tolerance, extent, used, st, index)
 
 
 def self_intersections(

@@ -35,8 +35,8 @@ def expand(count: Index) -> tuple[Index, Index]:
 
 def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Array:
     """``bar`` per crossing (module notes)."""
-    a = power_basis(segments)
-    di, dj = speed_vectors(a[i], s), speed_vectors(a[j], u)
+    di = speed_vectors(power_basis(segments[i]), s)  # only the segments named
+    dj = speed_vectors(power_basis(segments[j]), u)
     with np.errstate(invalid="ignore", divide="ignore"):
         sine = np.abs(cross(di, dj)) / (np.hypot(*di.T) * np.hypot(*dj.T))
         bar = np.nan_to_num(10.0 * RESIDUAL / sine, nan=np.inf)

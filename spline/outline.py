@@ -23,7 +23,6 @@ from numpy.typing import NDArray
 
 from .points import Array
 from .sample import MAX_POINTS, bernstein, flatten
-from .shape import Shape
 
 Index = NDArray[np.intp]
 
@@ -109,35 +108,5 @@ def turns_back(v: Array, closed: bool) -> bool:
         nx, ny, nn = np.roll(dx, -1), np.roll(dy, -1), np.roll(n, -1)
     else:
         dx, dy, n, nx, ny, nn = dx[:-1], dy[:-1], n[:-1], dx[1:], dy[1:], n[1:]
-    back = (np.abs(dx * ny - dy * nx) <= 1e-12 * (n * nn)) & (dx * nx + dy * ny < 0)
-    return bool(back.any())
-
-
-def joint_turns_back(sh: Shape, closed: bool, tol: float) -> bool:
-    """:func:`turns_back` of the flattening within ``tol``, at the joints only.
-
-    The last edge of each segment (from ``B((m - 1) / m)``) against the first
-    of the next (to ``B(1 / m)``), ``m`` its pieces; inside a segment only a
-    straight segment turning back has edges running back over each other.
-
-    >>> from spline.shape import shape_of
-    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [2.5, 0], [2, 0], [1, 0]]])
-    >>> joint_turns_back(shape_of(seg.astype(float)), False, 1e-3)
-    True
-    """
-    m = piece_counts(sh.x, sh.y, tol)
-    ends = []
-    for s in ((m - 1.0) / m, 1.0 / m):
-        b = bernstein(s)
-        ends.append([b[:, 0] * row[0] + b[:, 1] * row[1] + b[:, 2] * row[2] + b[:, 3] * row[3]
-                     for row in (sh.x, sh.y)])  # fmt: skip
-    (lx, ly), (fx, fy) = ends
-    dx, dy = sh.x[3] - lx, sh.y[3] - ly  # arriving at each segment's end
-    nx, ny = fx - sh.x[0], fy - sh.y[0]  # leaving each segment's start
-    if closed:
-        nx, ny = np.roll(nx, -1), np.roll(ny, -1)
-    else:
-        dx, dy, nx, ny = dx[:-1], dy[:-1], nx[1:], ny[1:]
-    n, nn = np.hypot(dx, dy), np.hypot(nx, ny)
     back = (np.abs(dx * ny - dy * nx) <= 1e-12 * (n * nn)) & (dx * nx + dy * ny < 0)
     return bool(back.any())
