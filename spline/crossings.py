@@ -46,7 +46,7 @@ closer than ``MERGE * E`` merge (a triple point is one point), and so do two
 closer than how well they are placed (:mod:`spline.merge`).
 
 Limits: a loop through a joint is found when the pieces, halved to ``tol``
-(``tol / 16`` for neighbouring segments), cross there; loops inside a segment
+(``tol / 4`` for neighbouring segments), cross there; loops inside a segment
 are found at any size.  A tangential touch is found when the pieces within
 ``tol`` touch or cross there (Newton then converges linearly); a near miss
 closer than ``tol`` whose pieces cross is rejected by Newton.  A crossing at

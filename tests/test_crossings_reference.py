@@ -150,3 +150,15 @@ def test_search_again_is_the_whole_search(seed):
     assert again.overlap == whole.overlap and len(whole.point) >= 1
     for x, y in zip(again[:5], whole[:5], strict=True):
         np.testing.assert_array_equal(x, y)
+
+
+def test_progress_rises_to_one_and_changes_nothing():
+    c = next(x for x in scribbles(40) if not report_simple(x))
+    size = extent(c.segments)
+    seen = []
+    with_hook = self_intersections(c.segments, c.closed, 1e-6 * size, size, progress=seen.append)
+    without = self_intersections(c.segments, c.closed, 1e-6 * size, size)
+    assert seen[-1] == 1.0 and seen == sorted(seen) and all(0 <= f <= 1 for f in seen)
+    assert len(seen) >= 2
+    for x, y in zip(with_hook[:5], without[:5], strict=True):
+        np.testing.assert_array_equal(x, y)
