@@ -68,7 +68,8 @@ def check_rows(sizes: list[int], repeats: int) -> list[Row]:
         check = cardinal("check", "--closed", "-q", src, "-o", out / "noisy.txt")
         svg = cardinal("svg", "--closed", "-q", src, "-o", out / "noisy.svg")
         jobs = [process(check), process(svg)]
-        ours, peer = alternate(jobs, repeats if n < 10**6 else 1)
+        big = n >= 10**6  # one untimed warm-up is not worth its minutes there
+        ours, peer = alternate(jobs, 1 if big else repeats, warm=not big)
         mb = 300.0 if n < 10**6 else 1500.0
         rows.append(_row("check noisy circle", f"1e{round(np.log10(n))}", ours, "cardinal svg",
                          peer, 4.0, mb))  # fmt: skip
