@@ -5,66 +5,95 @@ the parameters of the two branches through a crossing, ``g = i + s`` a point's
 global parameter on segment ``i``, ``E`` the curve's extent (its bounding
 box diagonal), ``tol`` the flattening tolerance.
 
-Method:
+Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 
-1. loops inside one segment are solved in closed form: ``B(s) = B(u)`` with
-   ``s != u`` divided by ``s - u`` is ``a1 + a2 S + a3 (S^2 - P) = 0`` in
-   ``S = s + u``, ``P = s u``: linear in ``P`` (:func:`loops`);
-2. the curve is flattened within ``tol`` (:func:`spline.outline.outline`: the
-   points of :func:`spline.sample.flatten`, computed from the coordinate rows),
-   consecutive duplicate points dropped, and one ``shapely.LineString`` asks
-   ``is_simple`` (a closed curve's closing vertex is a legitimate self-touch
-   of the ring);
-3. only when it is not simple, ``shapely.node`` gives the crossing points of
-   the polyline (if floating noding fails, as it can on overlaps, a union
-   snap-rounded to a grid of ``1e-10 E`` does); the polyline edges through
-   each (within ``1e-9 E``) pair up (:mod:`spline.noding`), and every pair of
-   non-adjacent edges starts Newton's method on ``B_i(s) - B_j(u) = 0``
+1. loops inside one segment are solved in closed form (:mod:`spline.loops`);
+2. the curve is flattened within ``tol`` (:func:`spline.outline.outline`)
+   and one ``shapely.LineString`` asks ``is_simple``: when it is, no pairs
+   are looked at (the former search's test, and its cost: a simple curve of a
+   million segments takes a fraction of a second);
+3. segments equal to an earlier one, either way round, are an overlap and
+   are left out of the pairs (:mod:`spline.retrace`): a stretch traced ``r``
+   times costs what it costs once; a straight segment turning back, and two
+   edges of the flattening running back over each other, are overlaps too
+   (as before);
+4. every other segment is cut into coarse pieces, each within ``FLAT`` of its
+   arc and no finer than the flattening (:func:`spline.pieces.coarse_counts`),
+   each with the exact bound ``e`` of its distance from its chord: the piece
+   lies in the capsule of radius ``e`` about its chord;
+5. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
+   the pairs of pieces of different segments whose capsules meet (boxes, then
+   a side test, then the exact distance of the chords);
+6. those pairs are halved until they are apart, one monotone arc through a
+   joint, transversal with meeting chords (at most one crossing, one Newton
+   start), or within ``tol`` with meeting chords (as the flattening sees them)
+   (:mod:`spline.subdivide`);
+7. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
    (:mod:`spline.refine`: vectorised; a branch leaving its segment moves to
    the next one), accepted at a residual below ``RESIDUAL * E``.
 
+:func:`search_again` reuses the starts of pairs of unchanged segments and
+searches the pairs with a changed one: the same answer as a whole search.
+
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
-not a crossing.  Nor is a meeting of two neighbouring segments within
+not a crossing, and so is a branch that Newton moves onto the other's segment
+(a loop there is step 1's).  Nor is a meeting of two neighbouring segments within
 ``JOINT * E`` of their joint and ``1e-3`` of it in both parameters: at a kink
 turning back (a zero tangent between opposite chords) the branches leave the
 joint tangent to each other, closer than rounding can separate.  Crossings
-closer than ``MERGE * E`` merge (a triple point is one point).
+closer than ``MERGE * E`` merge (a triple point is one point), and so do two
+closer than how well they are placed (:mod:`spline.merge`).
 
-Limits: a loop through a joint is found when the flattening crosses itself
-too: measured on a cusp loop cut in two, loops wider than ``2.2 tol`` were
-found, those of ``1.1`` to ``1.6 tol`` missed or found by where the cut fell.
-Loops inside a segment are found at any size.  A tangential touch is found
-when the flattening touches or crosses there (Newton then converges
-linearly); a near miss closer than ``tol`` whose flattening crosses is
-rejected by Newton.  A crossing at a grazing angle ``a`` is placed only to
-about ``RESIDUAL * E / a`` along the branches.  An overlap (a stretch traced
-twice: a straight segment turning back, collinear pieces, branches meeting
-with the same tangent and curvature) gives ``overlap=True`` and no points.
-An open curve whose end returns to its start (within ``1e-9 E``) touches
-itself there.
+Limits: a loop through a joint is found when the pieces, halved to ``tol``
+(``tol / 4`` for neighbouring segments), cross there; loops inside a segment
+are found at any size.  A tangential touch is found when the pieces within
+``tol`` touch or cross there (Newton then converges linearly); a near miss
+closer than ``tol`` whose pieces cross is rejected by Newton.  A crossing at
+a grazing angle ``a`` is placed only to about ``RESIDUAL * E / a`` along the
+branches.  An overlap (a stretch traced twice: a segment repeated, a straight
+segment turning back, collinear pieces, branches meeting with the same
+tangent and curvature) gives ``overlap=True`` and no points for it; when two
+stretches overlap without being equal segments their pieces are halved to
+``tol`` all along, which costs their length over ``tol``.  The pairs are
+found by boxes: where many long pieces run nearly parallel closer than their
+length (a dense hatch), the boxes meet far more often than the curve crosses
+(the count is about the hatch's length over its spacing), and so does the
+work.  An open curve whose end returns to its start (within ``1e-9 E``)
+touches itself there.
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .inflection import reversals
-from .noding import incident, pairs
+from .loops import loops
+from .merge import merged
 from .outline import outline, turns_back
+from .pairs import Near, Pieces, near_pairs, ordered, pieces_of
+from .pieces import coarse_counts
 from .points import Array
-from .refine import NEAR, cross, osculating, refine, trivial
-from .sample import positions
-from .shape import Shape, as_shape
+from .refine import NEAR, osculating, refine, trivial
+from .retrace import duplicates
+from .shape import Shape, as_shape, power_basis
+from .subdivide import Starts, joined, starts
 
-__all__ = ["Crossings", "loops", "polygon_simple", "refine", "region_covers", "self_intersections"]
+__all__ = [
+    "Crossings", "Search", "loops", "polygon_simple", "refine", "region_covers", "search",
+    "search_again", "self_intersections",
+]  # fmt: skip
 
-MERGE = 1e-9
+_QUERY = 1 << 10  # boxes per query of the tree: bounded memory
+_ASK = 1 << 15  # pieces whose pairs are found and halved together
 
 Index = NDArray[np.intp]
+Mask = NDArray[np.bool_]
+Progress = Callable[[float], None] | None
 
 
 class Crossings(NamedTuple):
@@ -78,128 +107,222 @@ class Crossings(NamedTuple):
     overlap: bool
 
 
-def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:
-    """Self-intersections inside single segments: ``(segment, s, u)`` with ``u < s``.
+class Search(NamedTuple):
+    """A finished search and what :func:`search_again` reuses: the segments (not copied:
+    do not change them) and Newton starts."""
 
-    ``S = cross(a1, a3) / cross(a3, a2)``, ``P = S^2 + (a3.a1 + S a3.a2) / |a3|^2``,
-    and ``s, u`` the roots of ``z^2 - S z + P``, both in [0, 1].
-
-    >>> seg = np.array([[[0, 0], [2, 2], [-1, 2], [1, 0]]], dtype=float)
-    >>> index, s, u = loops(seg)
-    >>> index.tolist(), (s + u).round(12).tolist(), positions(seg, index, s).round(12).tolist()
-    ([0], [1.0], [[0.5, 0.6]])
-    """
-    sh = as_shape(segments)
-    (x1, x2, x3), (y1, y2, y3) = sh.ax[1:], sh.ay[1:]
-    c = x3 * y2 - y3 * x2
-    with np.errstate(invalid="ignore", divide="ignore"):
-        big = -(x3 * y1 - y3 * x1) / c
-    # u >= -1e-12 and s <= 1 + 1e-12 with u <= s need S = s + u in that range:
-    # only those segments go on (the same arithmetic, on fewer columns)
-    at = np.flatnonzero((big >= -3e-12) & (big <= 2.0 + 3e-12))
-    (x1, x2, x3), (y1, y2, y3), c, big = sh.ax[1:, at], sh.ay[1:, at], c[at], big[at]
-    n2, n3 = np.hypot(x2, y2), np.hypot(x3, y3)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        prod = big**2 + (x3 * x1 + y3 * y1 + big * (x3 * x2 + y3 * y2)) / n3**2
-        root = np.sqrt(big**2 - 4.0 * prod)
-        s, u = 0.5 * (big + root), 0.5 * (big - root)
-    ok = (np.abs(c) > 1e-12 * n2 * n3) & (u >= -1e-12) & (s <= 1.0 + 1e-12) & (root > NEAR)
-    index = np.flatnonzero(ok)
-    return at[index], np.clip(s[index], 0.0, 1.0), np.clip(u[index], 0.0, 1.0)
+    crossings: Crossings
+    segments: Array
+    closed: bool
+    tolerance: float
+    extent: float
+    used: Mask
+    starts: Starts
+    tree: tuple[Any, Any, Mask] | None  # the pieces' tree, its pieces, segments changed since
 
 
-def _flat_crossings(
-    segments: Array, closed: bool, v: Array, seg: Index, s: Array, extent: float
-) -> tuple[Index, Array, Index, Array, bool]:
-    """Crossings of the polyline ``v`` refined on the Beziers; and whether pieces overlap."""
+def _boxes(g: Pieces, eps: float) -> Any:
+    """The boxes of the pieces' capsules, grown by ``eps / 2``: as the diagonals from
+    ``lo`` to ``hi`` (the tree sees envelopes only; two points weigh less than a polygon)."""
     import shapely
 
-    line = shapely.LineString(v)
-    try:
-        noded = shapely.node(line)
-    except shapely.errors.GEOSException:  # overlaps can defeat floating noding: snap
-        noded = shapely.union_all(line, grid_size=0.1 * NEAR * extent)
-    parts = shapely.get_parts(noded)
-    ends = np.concatenate([shapely.get_coordinates(shapely.get_point(parts, e)) for e in (0, -1)])
-    x = np.unique(ends, axis=0)
-    node, edge, lam = incident(v, x, NEAR * extent)
-    r, q = pairs(node, edge)
-    e1, e2 = np.minimum(edge[r], edge[q]), np.maximum(edge[r], edge[q])
-    swap = edge[r] > edge[q]
-    l1, l2 = np.where(swap, lam[q], lam[r]), np.where(swap, lam[r], lam[q])
-    n_edges = len(v) - 1
-    apart = (e2 - e1 >= 2) & ~(closed & (e1 == 0) & (e2 == n_edges - 1))
-    e1, e2, l1, l2 = e1[apart], e2[apart], l1[apart], l2[apart]
+    grow = (g.e + 0.5 * eps)[:, None]
+    lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
+    return shapely.linestrings(np.stack([lo, hi], axis=1))
 
-    def start(e: Index, lam: Array) -> tuple[Index, Array]:
-        s_end = np.where(seg[e + 1] == seg[e], s[e + 1], 1.0)
-        return seg[e], s[e] + lam * (s_end - s[e])
 
-    (i, si), (j, uj) = start(e1, l1), start(e2, l2)
-    i, si, j, uj, ok = refine(segments, closed, i, si, j, uj, extent)
-    d1, d2 = v[e1 + 1] - v[e1], v[e2 + 1] - v[e2]
-    parallel = np.abs(cross(d1, d2)) <= 1e-9 * np.hypot(*d1.T) * np.hypot(*d2.T)
-    keep = ok & ~trivial(segments, closed, i, si, j, uj, extent)
-    same = osculating(segments, i, si, j, uj, extent)
-    over = (~ok & parallel) | (keep & same)
+def _tree(boxes: Any) -> Any:
+    import shapely
+
+    return shapely.STRtree(boxes)
+
+
+def _query(
+    tree: Any, g: Pieces, boxes: Any, ask: Index, h: Pieces, skip: Mask, near: Near
+) -> tuple[Index, Index]:
+    """:func:`spline.pairs.near_pairs` of the pieces ``ask`` of ``h`` and those of ``g`` in
+    ``tree``, asked ``_QUERY`` boxes at a time."""
+    found = [(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))]
+    for first in range(0, len(ask), _QUERY):
+        chunk = ask[first : first + _QUERY]
+        at, r = tree.query(boxes[chunk])
+        found.append(near_pairs(h, chunk[at], g, r, skip, near))
+    return np.concatenate([f[0] for f in found]), np.concatenate([f[1] for f in found])
+
+
+def _finish(
+    relative: Array, closed: bool, line: Array, extent: float, sh: Shape, used: Mask, st: Starts
+) -> Crossings:
+    """Crossings from the Newton starts, the loops and the overlaps seen without pairs."""
+    order = np.lexsort((st.u, st.j, st.s, st.i))  # the same order however the starts came
+    i, si, j, uj, ok = refine(relative, closed, st.i[order], st.s[order], st.j[order],
+                              st.u[order], extent)  # fmt: skip
+    # a branch that Newton moved onto the other's segment: loops() has that segment's own
+    keep = ok & (i != j) & ~trivial(relative, closed, i, si, j, uj, extent)
+    same = osculating(relative, i, si, j, uj, extent)
+    overlap = bool(((~ok & st.parallel[order]) | (keep & same)).any())
     keep &= ~same
-    return i[keep], si[keep], j[keep], uj[keep], bool(over.any())
+    overlap |= bool(reversals(sh).any()) or not used.all() or turns_back(line, closed)
+    li, ls, lu = loops(sh)
+    parts = [(li, ls, li, lu), (i[keep], si[keep], j[keep], uj[keep])]
+    k = len(relative)
+    if not closed and np.hypot(*relative[-1, 3]) <= NEAR * extent:  # back at its start
+        parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
+    cat = joined([Starts(p[0], p[1], p[2], p[3], np.zeros(len(p[0]), dtype=bool)) for p in parts])
+    x, i, si, j, uj = merged(relative, cat.i, cat.s, cat.j, cat.u, extent)
+    return Crossings(x, i, si, j, uj, overlap)
 
 
-def _merged(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Crossings:
-    """Crossings sorted by ``(first, s)``, merged when closer than ``MERGE * E``."""
-    swap = (j < i) | ((j == i) & (u < s))
-    i, j = np.where(swap, j, i), np.where(swap, i, j)
-    s, u = np.where(swap, u, s), np.where(swap, s, u)
-    order = np.lexsort((s, i))
-    i, s, j, u = i[order], s[order], j[order], u[order]
-    x = positions(segments, i, s)
-    _, first = np.unique(np.round(x / (MERGE * extent)), axis=0, return_index=True)
-    keep = np.sort(first)
-    return Crossings(x[keep], i[keep], s[keep], j[keep], u[keep], False)
+def _simple(
+    segments: Array, closed: bool, tol: float, extent: float, sh: Shape, line: Array
+) -> Search:
+    """The search of a curve whose flattening is simple: loops, end at start, overlaps.
+
+    (A segment traced twice would make the flattening overlap itself: all are used.)
+    """
+    used = np.ones(len(segments), dtype=bool)
+    st = joined([])
+    back = not closed and np.hypot(*(segments[-1, 3] - segments[0, 0])) <= NEAR * extent
+    if len(loops(sh)[0]) or back:
+        origin = segments[0, 0]
+        found = _finish(segments - origin, closed, line, extent, sh, used, st)
+        crossings = found._replace(point=found.point + origin)
+    else:
+        overlap = bool(reversals(sh).any()) or turns_back(line, closed)
+        none = np.zeros(0, dtype=np.intp)
+        crossings = Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
+    return Search(crossings, segments, closed, tol, extent, used, st, None)
+
+
+def search(
+    segments: Array,
+    closed: bool,
+    tolerance: float,
+    extent: float,
+    shape: Shape | None = None,
+    *,
+    progress: Progress = None,
+) -> Search:
+    """:func:`self_intersections`, with what :func:`search_again` needs to check again."""
+    import shapely
+
+    sh = as_shape(segments if shape is None else shape)
+    origin = segments[0, 0]
+    eps = NEAR * extent
+    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
+    if shapely.LineString(line).is_simple:  # the flattening does not cross: no pairs to look at
+        return _simple(segments, closed, tolerance, extent, sh, line)
+    relative = segments - origin  # translation changes nothing
+    used = ~duplicates(relative)
+    a = power_basis(relative)
+    g = pieces_of(relative, a, coarse_counts(relative, a, tolerance), used)
+    boxes = _boxes(g, eps)
+    tree = _tree(boxes)
+    near = Near(tolerance, eps, closed, len(segments))
+    every, none = np.arange(len(g.i)), np.zeros(len(g.i), dtype=bool)
+    found_starts = []
+    for first in range(0, len(every), _ASK):  # a slice of the pieces at a time: bounded memory
+        q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, near)
+        keep = q < r  # each pair asked from both ends
+        pairs = ordered(g, q[keep], g, r[keep])
+        found_starts.append(starts(a, relative, closed, pairs, tolerance, eps))
+        if progress is not None:
+            progress(0.9 * min(first + _ASK, len(every)) / len(every))
+    st = joined(found_starts)
+    found = _finish(relative, closed, line, extent, sh, used, st)
+    if progress is not None:
+        progress(1.0)
+    crossings = found._replace(point=found.point + origin)
+    fresh = np.zeros(len(segments), dtype=bool)
+    index = (tree, g, fresh)
+    return Search(crossings, segments, closed, tolerance, extent, used, st, index)
+
+
+def search_again(
+    previous: Search, segments: Array, tolerance: float, extent: float, shape: Shape | None = None
+) -> Search:
+    """The :func:`search` of ``segments``, reusing ``previous`` where segments did not change.
+
+    Starts of pairs of unchanged segments are kept; pairs with a changed
+    segment (or one whose coarse pieces change with ``tolerance``) are
+    searched again; Newton's method and the rest run on everything.  At the
+    same ``tolerance`` and ``extent`` the result is the whole search's (the
+    starts of two segments depend on those two, ``tolerance`` and ``extent``
+    only); when they changed, the kept starts are those of the former ones,
+    which differs from a whole search only where a crossing of two unchanged
+    segments comes and goes with the tolerance (a touch within it).  Another
+    first point or number of segments searches everything again.
+    """
+    if previous.segments.shape != segments.shape or not np.array_equal(
+        previous.segments[0, 0], segments[0, 0]
+    ):
+        return search(segments, previous.closed, tolerance, extent, shape)
+    closed = previous.closed
+    sh = as_shape(segments if shape is None else shape)
+    origin = segments[0, 0]
+    relative = segments - origin
+    used = ~duplicates(relative)
+    dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
+    if tolerance != previous.tolerance:
+        a = power_basis(relative)
+        was = coarse_counts(relative, a, previous.tolerance)
+        dirty |= coarse_counts(relative, a, tolerance) != was
+    if previous.tree is None:  # the former curve was simple: nothing to reuse
+        return search(segments, closed, tolerance, extent, shape)
+    import shapely
+
+    tree, g, stale = previous.tree
+    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
+    if shapely.LineString(line).is_simple:  # as in search: no pairs to look at
+        st = joined([])
+        found = _finish(relative, closed, line, extent, sh, used, st)
+        crossings = found._replace(point=found.point + origin)
+        return Search(crossings, segments, closed, tolerance, extent, used, st, None)
+    stale = stale | dirty  # segments whose pieces in the tree are out of date
+    if np.count_nonzero(stale) > len(stale) // 4:
+        return search(segments, closed, tolerance, extent, shape)
+    eps = NEAR * extent
+    a = power_basis(relative)
+    h = pieces_of(relative, a, coarse_counts(relative, a, tolerance), stale & used)
+    ask = np.flatnonzero(dirty[h.i])
+    boxes = _boxes(h, 3.0 * eps)  # the tree's boxes grew by the former extent's slack
+    near = Near(tolerance, eps, closed, len(segments))
+    q, r = _query(tree, g, boxes, ask, h, stale[g.i], near)
+    q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), near)
+    keep = (q2 < r2) | ~dirty[h.i[r2]]  # a pair of two changed segments asked once
+    pairs = [ordered(h, q, g, r), ordered(h, q2[keep], h, r2[keep])]
+    old = previous.starts
+    clean = ~dirty[old.i] & ~dirty[old.j]
+    kept = Starts(old.i[clean], old.s[clean], old.j[clean], old.u[clean], old.parallel[clean])
+    st = joined([kept, *(starts(a, relative, closed, p, tolerance, eps) for p in pairs)])
+    found = _finish(relative, closed, line, extent, sh, used, st)
+    crossings = found._replace(point=found.point + origin)
+    index = (tree, g, stale)
+    return Search(crossings, segments, closed, tolerance, extent, used, st, index)
 
 
 def self_intersections(
-    segments: Array, closed: bool, tolerance: float, extent: float, shape: Shape | None = None
+    segments: Array,
+    closed: bool,
+    tolerance: float,
+    extent: float,
+    shape: Shape | None = None,
+    *,
+    progress: Progress = None,
 ) -> Crossings:
-    """Self-intersections of the curve, found on a flattening and refined (module notes).
+    """Self-intersections of the curve, found on pieces and refined (module notes).
 
     ``tolerance`` is the flattening's, ``extent`` the curve's size ``E``;
-    ``shape`` the segments' :class:`~spline.shape.Shape` if already known.
+    ``shape`` the segments' :class:`~spline.shape.Shape` if already known;
+    ``progress``, if given, receives the fraction done (0 to 1) a few times.
 
     >>> from spline import build
     >>> eight = build([[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]], closed=True)
     >>> found = self_intersections(eight.segments, True, 1e-3, 4.0)
-    >>> found.point.round(12).tolist(), found.first.tolist(), found.s.round(12).tolist()
+    >>> (found.point.round(12) + 0.0).tolist(), found.first.tolist(), found.s.round(12).tolist()
     ([[0.0, 0.0]], [2], [0.5])
     """
-    import shapely
-
-    sh = as_shape(segments if shape is None else shape)  # translation-invariant parts only
-    origin = segments[0, 0]
-    # relative coordinates: translation changes nothing
-    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance)
-    k = len(segments)
-    li, ls, lu = loops(sh)
-    parts = [(li, ls, li, lu)]
-    v = line.points
-    overlap = bool(reversals(sh).any()) or turns_back(v, closed)
-    if not shapely.LineString(v).is_simple:
-        relative = segments - origin
-        i, si, j, uj, over = _flat_crossings(relative, closed, v, line.segment, line.s, extent)
-        parts.append((i, si, j, uj))
-        overlap = overlap or over
-    if not closed and np.hypot(*(segments[-1, 3] - origin)) <= NEAR * extent:  # back at start
-        parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
-    i = np.concatenate([p[0] for p in parts]).astype(np.intp)
-    si = np.concatenate([p[1] for p in parts]).astype(np.float64)
-    j = np.concatenate([p[2] for p in parts]).astype(np.intp)
-    uj = np.concatenate([p[3] for p in parts]).astype(np.float64)
-    if not len(i):
-        none = np.zeros(0, dtype=np.intp)
-        return Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
-    found = _merged(segments - origin, i, si, j, uj, extent)
-    return found._replace(point=found.point + origin, overlap=overlap)
+    return search(segments, closed, tolerance, extent, shape, progress=progress).crossings
 
 
 def region_covers(outline: Array, polygon: Array, slack: float) -> bool:

@@ -57,7 +57,12 @@ memory (MB) of both.  Rows, with the issue's targets:
 - ``simplify``: points kept against Douglas-Peucker at the same tolerance
   (fewer on a GPS-like trace, at most 1.25 times on a walk and a coastline),
   and ``path --simplify`` on 1e5 points against ``path`` (<= 20), see
-  ``bench_simplify``.
+  ``bench_simplify``;
+- the crossing search (``bench_crossings``): ``check`` against ``svg`` on a
+  noisy circle of 1e5 and 1e6 points (target <= 4, at most 300 MB and
+  1.5 GB) and on a line traced back and forth 10,000 times (<= 10, 300 MB),
+  and ``check --keep-simple`` on a 20,000-point coastline against one
+  ``check`` (<= 5).
 
 Output: the table on stdout, and ``build/bench/results.json`` (every run's
 numbers and the machine) and ``build/bench/results.md`` (for the README).
@@ -75,6 +80,7 @@ import sys
 import time
 from pathlib import Path
 
+from bench_crossings import check_rows
 from bench_setup import DEFAULT_FOLDER, ensure_inputs, ensure_peers, folder, machine, use_folder
 from bench_simplify import simplify_rows
 from bench_table import Row, text_table, write_results
@@ -142,6 +148,8 @@ def main() -> None:
     rows += check_vs_svg(largest, repeats(largest, quick))
     say("simplify: points kept against Douglas-Peucker, time against path")
     rows += simplify_rows(3)
+    say("crossing search: check vs svg, keep-simple vs check")
+    rows += check_rows([10**5] if quick else [10**5, 10**6], 3)
     about = machine()
     about["load average"] = f"{load_before} at the start, {about['load average']} at the end"
     mode = "quick" if quick else "full"

@@ -1,0 +1,192 @@
+"""Candidate crossings of pairs of pieces, by subdivision: starts for Newton's method.
+
+Notation: a pair of pieces ``(i, a0, a1)`` and ``(j, b0, b1)`` with ``i < j``
+(:mod:`spline.pieces`), ``e`` their error bounds, ``tol`` the flattening
+tolerance, ``eps`` the slack of the distance tests (``1e-9 E``).
+
+Each round every pair is judged:
+
+- apart: its chords are farther apart than ``e_A + e_B + eps`` (the capsules
+  do not meet): dropped;
+- adjacent (they share a joint of the curve) and monotone along the chord of
+  their union (every hodograph vector has a positive component along it):
+  the two pieces are one monotone arc, they meet at the joint only: dropped;
+- transversal: both tangent cones narrower than ``SPREAD`` and apart as lines
+  by more than the sum of their half-angles plus ``MARGIN``: they cross at most
+  once (a second crossing would put the chord between the two crossings in
+  both cones), and Newton starts from the chords' closest points;
+- fine: both pieces within ``tol`` of their chords (what the flattening
+  would see; ``FINE tol`` for pieces of neighbouring segments, whose small
+  loops through their joint come in pairs): a start where the chords meet
+  (within ``eps``) and the pieces are not adjacent, as the former search
+  started one where two non-adjacent edges of the flattening crossed;
+- otherwise the piece with the larger bound is halved.
+
+Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
+candidates there are.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .pieces import bounds, chord_gap, cone
+from .points import Array
+
+Index = NDArray[np.intp]
+Mask = NDArray[np.bool_]
+
+SPREAD = 1.0
+MARGIN = 0.02
+FINE = 1.0 / 4.0
+BLOCK = 1 << 17
+ROUNDS = 64
+
+
+class Starts(NamedTuple):
+    """Newton starts ``(i, s)``, ``(j, u)`` and whether the pieces' chords were parallel."""
+
+    i: Index
+    s: Array
+    j: Index
+    u: Array
+    parallel: Mask
+
+
+class _Pairs(NamedTuple):
+    i: Index
+    a0: Array
+    a1: Array
+    j: Index
+    b0: Array
+    b1: Array
+
+
+def _take(p: _Pairs, at: Index | Mask | slice) -> _Pairs:
+    return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at])
+
+
+def _joined(parts: list[_Pairs]) -> _Pairs:
+    def cat(n: int) -> Array:
+        out: Array = np.concatenate([q[n] for q in parts])
+        return out
+
+    i, j = cat(0).astype(np.intp), cat(3).astype(np.intp)
+    return _Pairs(i, cat(1), cat(2), j, cat(4), cat(5))
+
+
+def joined(parts: list[Starts]) -> Starts:
+    """The starts of ``parts`` one after the other."""
+    if not parts:
+        none = np.zeros(0, dtype=np.intp)
+        return Starts(none, np.zeros(0), none, np.zeros(0), np.zeros(0, dtype=bool))
+    i = np.concatenate([q.i for q in parts]).astype(np.intp)
+    j = np.concatenate([q.j for q in parts]).astype(np.intp)
+    s = np.concatenate([q.s for q in parts]).astype(np.float64)
+    u = np.concatenate([q.u for q in parts]).astype(np.float64)
+    return Starts(i, s, j, u, np.concatenate([q.parallel for q in parts]).astype(bool))
+
+
+def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: Array) -> Mask:
+    """Adjacent pairs whose union is monotone along its chord (``A`` then ``B``, or wrapped)."""
+    d = np.where(wrap[:, None], pa[1] - pb[0], pb[1] - pa[0])
+    dots = np.concatenate([np.einsum("qkd,qd->qk", v, d) for v in (va, vb)], axis=1)
+    out: Mask = adjacent & (dots > 0).all(axis=1)
+    return out
+
+
+def _round(
+    a: Array, seg: Array, closed: bool, k: int, p: _Pairs, tol: float, eps: float, last: bool
+) -> tuple[_Pairs, Starts]:
+    """One round of judgement (module notes): the pairs to halve again, and the starts."""
+    (pa0, pa1, ea), (pb0, pb1, eb) = (
+        bounds(a, p.i, p.a0, p.a1, seg),
+        bounds(a, p.j, p.b0, p.b1, seg),
+    )
+    grow = (ea + eb + eps)[:, None]  # boxes first: cheap, and most halves are far apart
+    box = np.all((np.minimum(pa0, pa1) <= np.maximum(pb0, pb1) + grow)
+                 & (np.minimum(pb0, pb1) <= np.maximum(pa0, pa1) + grow), axis=1)  # fmt: skip
+    at = np.flatnonzero(box)
+    p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
+    gap, lam, mu, parallel = chord_gap(pa0, pa1, pb0, pb1)
+    at = np.flatnonzero(gap <= ea + eb + eps)
+    p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
+    gap, lam, mu, parallel = gap[at], lam[at], mu[at], parallel[at]
+    (va, angle_a, spread_a), (vb, angle_b, spread_b) = (
+        cone(a, p.i, p.a0, p.a1),
+        cone(a, p.j, p.b0, p.b1),
+    )
+    next_to = (p.j == p.i + 1) & (p.a1 == 1.0) & (p.b0 == 0.0)
+    wrap = closed & (p.i == 0) & (p.j == k - 1) & (p.a0 == 0.0) & (p.b1 == 1.0)
+    adjacent = next_to ^ wrap  # both: two segments making the whole closed curve
+    ends = (np.stack([pa0, pa1]), np.stack([pb0, pb1]))
+    near = ~_monotone(adjacent, wrap & ~next_to, va, vb, *ends)
+    turn = np.abs((angle_a - angle_b + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
+    narrow = (spread_a < SPREAD) & (spread_b < SPREAD)
+    across = near & ~(next_to | wrap) & narrow & (turn > spread_a + spread_b + MARGIN)
+    meet = gap <= eps
+    # neighbouring segments go on below the tolerance: two small loops through a joint
+    bar = np.where((p.j - p.i == 1) | (closed & (p.j - p.i == k - 1)), FINE * tol, tol)
+    fine = near & ~(across & meet) & (((ea <= bar) & (eb <= bar)) | last)
+    start = (across & meet) | (fine & ~(next_to | wrap) & meet)
+    found = Starts(
+        p.i[start],
+        p.a0[start] + lam[start] * (p.a1[start] - p.a0[start]),
+        p.j[start],
+        p.b0[start] + mu[start] * (p.b1[start] - p.b0[start]),
+        parallel[start] & ~(across & meet)[start],
+    )
+    more = near & ~(across & meet) & ~fine
+    halve_a = ea >= eb
+    q = _take(p, more)
+    ha = halve_a[more]
+    ma, mb = 0.5 * (q.a0 + q.a1), 0.5 * (q.b0 + q.b1)
+    left = _Pairs(q.i, q.a0, np.where(ha, ma, q.a1), q.j, q.b0, np.where(ha, q.b1, mb))
+    right = _Pairs(q.i, np.where(ha, ma, q.a0), q.a1, q.j, np.where(ha, q.b0, mb), q.b1)
+    return _joined([left, right]), found
+
+
+def starts(
+    a: Array,
+    seg: Array,
+    closed: bool,
+    pairs: tuple[Index, Array, Array, Index, Array, Array],
+    tol: float,
+    eps: float,
+    progress: Callable[[float], None] | None = None,
+) -> Starts:
+    """Newton starts for the piece pairs ``(i, a0, a1, j, b0, b1)``, ``i < j`` (module notes).
+
+    ``a`` are the power coefficients ``(k, 4, 2)`` of all ``seg``.
+
+    >>> from spline.shape import power_basis
+    >>> seg = np.array([[[-1, 0], [-1 / 3, 0], [1 / 3, 0], [1, 0]],  # a straight Z
+    ...                 [[1, 0], [2 / 3, -1 / 3], [1 / 3, -2 / 3], [0, -1]],
+    ...                 [[0, -1], [0, -1 / 3], [0, 1 / 3], [0, 1]]])
+    >>> a, one, zero = power_basis(seg), np.ones(1), np.zeros(1)
+    >>> found = starts(a, seg, False, (np.array([0]), zero, one, np.array([2]), zero, one),
+    ...                1e-6, 1e-9)
+    >>> found.s.tolist(), found.u.tolist(), found.parallel.tolist()
+    ([0.5], [0.5], [False])
+    """
+    k = len(a)
+    total = len(pairs[0])
+    out: list[Starts] = []
+    for first in range(0, total, BLOCK):
+        p = _take(_Pairs(*pairs), slice(first, first + BLOCK))
+        for rounds in range(ROUNDS):
+            while len(p.i) > BLOCK:  # a crowd of pairs: finish a block of it first
+                head = _take(p, slice(0, BLOCK))
+                out.append(starts(a, seg, closed, head, tol, eps))
+                p = _take(p, slice(BLOCK, None))
+            p, found = _round(a, seg, closed, k, p, tol, eps, rounds == ROUNDS - 1)
+            out.append(found)
+            if not len(p.i):
+                break
+        if progress is not None:
+            progress(min(first + BLOCK, total) / max(total, 1))
+    return joined(out)
