@@ -362,3 +362,30 @@ def polygon_simple(points: Array, closed: bool) -> bool:
     if len(ring) < (4 if closed else 2) or (not closed and np.all(ring[0] == ring[-1])):
         return False
     return bool(shapely.LineString(ring).is_simple)
+
+
+def crossing_edges(points: Array, closed: bool) -> NDArray[np.intp]:
+    """The edges of the polygon (``closed``) or polyline through ``points`` that cross another.
+
+    Edge ``j`` runs from point ``j`` to the next; neighbouring edges meet at
+    their shared point only, unless one folds back over the other.
+
+    >>> bowtie = np.array([[0, 0], [1, 1], [1, 0], [0, 1]], dtype=float)
+    >>> crossing_edges(bowtie, True).tolist()
+    [0, 2]
+    """
+    import shapely
+
+    ring = np.concatenate([points, points[:1]]) if closed else points
+    edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
+    a, b = shapely.STRtree(edges).query(edges, predicate="intersects")
+    m = len(edges)
+    gap = np.abs(a - b)
+    apart = (gap > 1) & ~(closed & (gap == m - 1))
+    near = (gap == 1) | (closed & (gap == m - 1))
+    if near.any():  # neighbours meet at their shared point only, unless they fold back
+        meet = shapely.intersection(edges[a[near]], edges[b[near]])
+        folded = shapely.get_type_id(meet) != 0  # not a point
+        apart[np.flatnonzero(near)[folded]] = True
+    out: NDArray[np.intp] = np.unique(np.concatenate([a[apart], b[apart]])).astype(np.intp)
+    return out

@@ -368,22 +368,10 @@ def _uncrossed(keep: NDArray[np.bool_], p: Array, closed: bool) -> NDArray[np.bo
     Spans without a point inside them cannot be split; the others get theirs,
     so that at the latest every point is kept (the input polygon is simple).
     """
-    import shapely
+    from .crossings import crossing_edges
 
     idx = np.flatnonzero(keep)
-    q = p[idx]
-    ring = np.concatenate([q, q[:1]]) if closed else q
-    edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
-    a, b = shapely.STRtree(edges).query(edges, predicate="intersects")
-    m = len(edges)
-    gap = np.abs(a - b)
-    apart = (gap > 1) & ~(closed & (gap == m - 1))
-    near = (gap == 1) | (closed & (gap == m - 1))
-    if near.any():  # neighbours meet at their shared point only, unless they fold back
-        meet = shapely.intersection(edges[a[near]], edges[b[near]])
-        folded = shapely.get_type_id(meet) != 0  # not a point
-        apart[np.flatnonzero(near)[folded]] = True
-    spans = np.unique(np.concatenate([a[apart], b[apart]]))
+    spans = crossing_edges(p[idx], closed)
     ends = np.append(idx[1:], len(p)) if closed else np.append(idx[1:], idx[-1])
     middle = (idx[spans] + ends[spans]) // 2
     inside = middle > idx[spans]
