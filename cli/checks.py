@@ -142,7 +142,7 @@ def _text(c: Checked) -> str:
         f"  cases               {case_text}",
     ]
     if r.curve.bound is not None:  # natural bias with a bound: what it did
-        lines.append(f"  bounded             {int(r.table.bounded.sum())} segments")
+        lines.append(f"  bounded             {int(r.curve.bounded.sum())} segments")
     if c.relaxed is not None:
         lines.append(f"  relaxed             {len(c.relaxed)} points")
     if c.simplified is not None:
