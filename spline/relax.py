@@ -37,7 +37,7 @@ from .errors import SplineError
 from .inflection import reversals, shape_of
 from .points import Array
 from .region import bbox
-from .report import DEFAULT_TOLERANCE
+from .report import crossing_tolerance
 
 Index = NDArray[np.intp]
 
@@ -83,7 +83,7 @@ def _involved(
     sh = shape_of(seg)
     box = bbox(sh)
     size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
-    tol = DEFAULT_TOLERANCE * size if tolerance is None else tolerance
+    tol = crossing_tolerance(seg, size) if tolerance is None else tolerance
     if last is None:
         done = search(seg, curve.closed, tol, size, shape=sh)
     else:

@@ -130,9 +130,31 @@ def _points(found: Located) -> list[PointInfo]:
 _THREADED = 1 << 15  # segments from which the report's parts run in threads
 
 
-def _tolerance(tolerance: object, size: float) -> float:
+FLAT_BUDGET = 8_000_000  # vertices of the crossing search's flattening, at the most
+
+
+def crossing_tolerance(segments: Array, size: float) -> float:
+    """The default flattening tolerance of the crossing search: ``1e-6 E``, coarser if need be.
+
+    A curve whose flattening within ``1e-6 E`` would take more than
+    :data:`FLAT_BUDGET` vertices (a dense scribble of a million points needs
+    30 million) is flattened within the tolerance that fits the budget: piece
+    counts go as ``1 / sqrt(tol)``.  The report says which (``tolerance``).
+    """
+    from .sample import piece_counts
+
+    tol = DEFAULT_TOLERANCE * size
+    for _ in range(8):
+        total = float(piece_counts(segments, tol).sum()) + 1.0
+        if total <= FLAT_BUDGET:
+            break
+        tol *= 1.05 * (total / FLAT_BUDGET) ** 2
+    return tol
+
+
+def _tolerance(tolerance: object, size: float, segments: Array) -> float:
     if tolerance is None:
-        return DEFAULT_TOLERANCE * size
+        return crossing_tolerance(segments, size)
     ok = isinstance(tolerance, Real) and not isinstance(tolerance, bool)
     if not ok or not np.isfinite(float(tolerance)) or float(tolerance) <= 0:  # type: ignore[arg-type]
         raise SplineError(f"`tolerance` must be a finite number > 0, got {tolerance!r}")
@@ -198,7 +220,7 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
     if size > 0 and not _UNIT_RANGE[0] <= size <= _UNIT_RANGE[1]:
         return _rescaled(curve, tolerance, size)
-    tol = _tolerance(tolerance, size)
+    tol = _tolerance(tolerance, size, seg)
 
     def crossing() -> tuple[Crossings, float | None, bool | None]:
         found = self_intersections(seg, closed, tol, size, shape=sh)

@@ -219,3 +219,23 @@ KEYS_IN_ORDER = (
     "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
     "tolerance", "segment_info",
 )  # fmt: skip
+
+
+def test_a_flattening_over_the_budget_is_made_coarser_and_said(monkeypatch):
+    import spline.report as rep
+    from spline.sample import piece_counts
+
+    rng = np.random.default_rng(5)
+    a = np.sort(rng.uniform(0, 2 * np.pi, 3000))
+    r = 1000 * (1 + 0.05 * np.sin(7 * a) + 0.01 * rng.normal(size=a.size))
+    c = spline.build(np.c_[r * np.cos(a), r * np.sin(a)], closed=True)
+    fine = rep.report(c)
+    box = fine.bbox
+    size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
+    assert fine.tolerance == pytest.approx(1e-6 * size)
+    need = float(piece_counts(c.segments, fine.tolerance).sum())
+    monkeypatch.setattr(rep, "FLAT_BUDGET", int(need / 4))
+    coarse = rep.report(c)
+    assert coarse.tolerance > 4 * fine.tolerance  # counts go as 1 / sqrt(tol)
+    assert float(piece_counts(c.segments, coarse.tolerance).sum()) + 1 <= need / 4
+    assert coarse.simple is False and len(coarse.self_intersections) > 0
