@@ -2,9 +2,9 @@
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
-# every install takes the exact versions of constraints.txt, the build backend
+# every install takes the exact versions of .ci/constraints.txt, the build backend
 # included (no build isolation: setuptools comes from the same file)
-PIP := $(PY) -m pip install -q -c constraints.txt
+PIP := $(PY) -m pip install -q -c .ci/constraints.txt
 RUNTIME := $(VENV)/.runtime
 STAMP := $(VENV)/.installed
 CARDINAL := $(VENV)/bin/cardinal
@@ -16,7 +16,7 @@ help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-11s %s\n", $$1, $$2}'
 
 # the command and its runtime dependencies only (what `make demo` needs)
-$(RUNTIME): pyproject.toml constraints.txt
+$(RUNTIME): pyproject.toml .ci/constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) pip setuptools
 	$(PIP) --no-build-isolation -e .
@@ -35,7 +35,7 @@ $(PYC): $(RUNTIME) $(wildcard spline/*.py cli/*.py)
 	$(PY) -m compileall -q spline cli
 	touch $@
 
-setup: $(STAMP) $(PYC) ## create .venv with the pinned toolchain (constraints.txt), compile it
+setup: $(STAMP) $(PYC) ## create .venv with the pinned toolchain (.ci/constraints.txt), compile it
 
 # Debian packages the tests use: rsvg-convert (rendering), jq and ogr2ogr (the README's recipes)
 TOOLS := rsvg-convert:librsvg2-bin jq:jq ogr2ogr:gdal-bin
