@@ -19,9 +19,10 @@ from typing import Any
 from . import progress
 from .errors import REQUIRE, USAGE, UsageProblem, say
 from .folder import OutFolder, out_dir_names
-from .inputs import InputError, ReadOptions, quote
+from .names import quote
 from .output import Destination, OutputError, refuse_overwriting_inputs
 from .pipeline import Built, CurveOptions, each_input, shown
+from .read.model import InputError, ReadOptions
 
 
 def curve_options(opts: dict[str, Any], quiet: bool = False) -> CurveOptions:
@@ -94,9 +95,9 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
     With ``--simplify TOL`` also a tenth of ``TOL``: rounding the control points
     moves the written curve by at most ``0.5 sqrt(2) 10^-P``.
     """
-    from .numbers import MAX_PRECISION, default_precision
-    from .render import extent
-    from .rounding import rounding_precision
+    from .numtext.formatter import MAX_PRECISION, default_precision
+    from .write.render import extent
+    from .write.rounding import rounding_precision
 
     given: int | None = opts.get("precision")
     if given is not None:
@@ -130,7 +131,7 @@ def _destination(opts: dict[str, Any], sources: list[str]) -> Iterator[Destinati
 
 def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal path``: one line of path data per curve."""
-    from .render import path_bytes
+    from .write.render import path_bytes
 
     with _destination(opts, sources) as target:
         good, errors = _gather(sources, opts, quiet)
@@ -148,7 +149,7 @@ def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
 
 def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal svg``: an SVG document per input."""
-    from .render import svg_options
+    from .write.render import svg_options
 
     out_dir = opts["out_dir"]
     if out_dir is not None and not out_dir.strip():
@@ -171,7 +172,7 @@ def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
 
 
 def _document(source: str, built: list[Built], opts: dict[str, Any], settings: Any) -> bytes:
-    from .render import svg_bytes
+    from .write.render import svg_bytes
 
     with about(source):
         return svg_bytes(built, _precision(built, opts), opts, settings)
@@ -204,8 +205,8 @@ def _svg_files(sources: list[str], opts: dict[str, Any], quiet: bool, settings: 
 
 def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal sample``: sampled polylines."""
-    from .rounding import coarse_rounding, sample_precision
-    from .samples import sample_chunks, sampling_of
+    from .write.polylines import sample_chunks, sampling_of
+    from .write.rounding import coarse_rounding, sample_precision
 
     with _destination(opts, sources) as target:
         how = sampling_of(opts)
@@ -228,7 +229,7 @@ def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
 
 def run_check(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
     """``cardinal check``: the geometry report, and ``--require``."""
-    from .checks import failed_requirements, report_bytes, reports_of
+    from .write.report_text import failed_requirements, report_bytes, reports_of
 
     with _destination(opts, sources) as target:
         good, errors = _gather(sources, opts, quiet)

@@ -6,8 +6,8 @@ import re
 
 import click
 
-from .inputs import InputError
 from .output import OutputError
+from .read.model import InputError
 
 USAGE, REQUIRE = 2, 1
 

@@ -19,7 +19,7 @@ import re
 import stat
 from collections.abc import Iterable
 
-from .inputs import quote
+from .names import quote
 from .output import OutputError
 
 PARTIAL = ".cardinal-partial"

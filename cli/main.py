@@ -35,7 +35,7 @@ EXAMPLES = {
     "sample": f"{SQUARE} | cardinal sample --closed --tolerance 0.01 --format geojson",
     "check": f"{SQUARE} | cardinal check --closed --require convex",
 }
-# cli.overlays.OVERLAYS, written out: the help does not import numpy
+# cli.write.overlays.OVERLAYS, written out: the help does not import numpy
 SHOW = (
     "points, polygon, tangents, handles, apex, inflections, intersections, comb, relaxed, "
     "bounded, kept"

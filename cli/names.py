@@ -56,3 +56,8 @@ def unique(base: str, used: set[str]) -> str:
         name = f"{base}-{k}"
     used.add(name)
     return name
+
+
+def quote(text: str) -> str:
+    """``repr`` of ``text`` cut to 40 characters, safe to put in a message."""
+    return repr(text[:40]) + ("..." if len(text) > 40 else "")

@@ -16,7 +16,9 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, cast
 
-from .inputs import InputCurve, InputError, ReadOptions, check_size, quote, read_input
+from .names import quote
+from .read import read_input
+from .read.model import InputCurve, InputError, ReadOptions, check_size
 
 if TYPE_CHECKING:
     import spline
@@ -104,7 +106,7 @@ def read_bytes(source: str, hint: bool = False) -> bytes:
 
 def _bounded(stream: io.BufferedIOBase, where: str, head: bytes = b"") -> bytes:
     """Read ``stream`` to its end after ``head``, refusing it (one line) past the limit."""
-    import cli.inputs as limits  # the limit is read here, when reading: tests lower it
+    import cli.read.model as limits  # the limit is read here, when reading: tests lower it
 
     limit = limits.MAX_INPUT_BYTES
     chunks: list[bytes] = [head] if head else []

@@ -5,7 +5,7 @@ the closed override and ``--tangents given`` are chosen from a checksum of the
 bytes, so a crash replays from its file alone.  The bytes are also read back
 through a kind of file chosen the same way (a regular file, a symlink, a FIFO,
 a pipe named ``/dev/fd/N``).  Signals need a process of their own: they are
-in the hypothesis suite (``tests/test_fuzz_inputs.py``), not here.  ``cli.inputs.InputError`` is
+in the hypothesis suite (``tests/test_fuzz_inputs.py``), not here.  ``cli.read.model.InputError`` is
 the only failure allowed: any other exception is a crash.
 
 Run it (``atheris==3.0.0``, the last release with a wheel for Python 3.11)::
@@ -31,7 +31,7 @@ CLOSED = (None, True, False)
 
 def options_for(data: bytes) -> list[Any]:
     """The ReadOptions to try on ``data``: each format, one closed/tangents choice."""
-    from cli.inputs import ReadOptions
+    from cli.read.model import ReadOptions
 
     key = zlib.crc32(data)
     closed, tangents = CLOSED[key % 3], bool(key // 3 % 2)
@@ -43,7 +43,8 @@ def read_every_way(data: bytes, source: str = "fuzz.csv") -> list[str]:
 
     Raises whatever the readers raise other than ``InputError`` (a crash).
     """
-    from cli.inputs import InputError, read_input
+    from cli.read import read_input
+    from cli.read.model import InputError
 
     outcomes = []
     for options in options_for(data):
@@ -110,10 +111,9 @@ def main() -> None:
     import numpy  # noqa: F401 - loaded before instrumenting: only cli/ is instrumented
 
     with atheris.instrument_imports(include=["cli"]):
-        import cli.inputs
-        import cli.read_csv
-        import cli.read_geojson
-        import cli.read_json  # noqa: F401
+        import cli.read.csv
+        import cli.read.geojson
+        import cli.read.json  # noqa: F401
 
     atheris.Setup(sys.argv, _one_input)
     atheris.Fuzz()

@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import spline
-from cli.check_json import segment_json
+from cli.write.report_json import segment_json
 from spline.records import records
 from spline.report import report
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import spline
-from cli.check_json import report_parts, segment_json
+from cli.write.report_json import report_parts, segment_json
 from spline.report import SegmentTable, records, report, segment_info
 
 CURVES = [

@@ -503,7 +503,7 @@ def test_help_states_every_default(cli, command):
 
 
 def test_help_of_svg_lists_every_overlay(cli):
-    from cli.overlays import OVERLAYS
+    from cli.write.overlays import OVERLAYS
 
     text = " ".join(cli("svg", "--help").text.split())
     for name in OVERLAYS:

@@ -2,7 +2,7 @@
 
 Expected values come from ``float`` on each cell (the peer parser) and from the
 row-by-row reader with both fast paths switched off; tricky cells must make
-:func:`cli.fast_table.parse` give None, so the messages stay the row-by-row ones.
+:func:`cli.numtext.parser.parse` give None, so the messages stay the row-by-row ones.
 """
 
 from __future__ import annotations
@@ -15,13 +15,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli import fast_scale, fast_table, read_csv
-from cli.inputs import InputError, ReadOptions, read_input
+from cli.numtext import parser, powers
+from cli.read import csv as read_csv
+from cli.read import read_input
+from cli.read.model import InputError, ReadOptions
 
 
 def parsed(text: str, delim: str | None = ",", ncols: int = 2) -> np.ndarray | None:
     data = ("x,y\n" + text).encode()
-    return fast_table.parse(data, 4, delim, ncols)
+    return parser.parse(data, 4, delim, ncols)
 
 
 def floats(text: str, delim: str | None = ",") -> np.ndarray:
@@ -79,7 +81,7 @@ def tables(draw: st.DrawFn) -> tuple[str, str, int]:
 def test_plain_tables_parse_to_pythons_floats(table: tuple[str, str, int], block: int) -> None:
     text, delim, ncols = table
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(fast_table, "_BLOCK", block)  # many blocks, or one
+        mp.setattr(parser, "_BLOCK", block)  # many blocks, or one
         got = parsed(text, None if delim == " " else delim, ncols)
     assert got is not None
     assert same_bits(got, floats(text, None if delim == " " else delim))
@@ -275,7 +277,7 @@ def test_formatted_floats_parse_to_pythons_floats_bit_for_bit(
     rows = [delim.join(tokens[i : i + ncols]) for i in range(0, len(tokens), ncols)]
     text = newline.join(rows) + newline
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(fast_table, "_BLOCK", block)
+        mp.setattr(parser, "_BLOCK", block)
         got = parsed(text, None if delim == " " else delim, ncols)
     assert got is not None, text
     assert np.array_equal(got.ravel().view(np.uint64), bits_of(tokens))
@@ -307,7 +309,7 @@ def test_savetxt_and_repr_files_parse_exactly(tmp_path: Path) -> None:
         path = tmp_path / "p.csv"
         np.savetxt(path, p, delimiter=",", fmt=fmt, header="x,y", comments="")
         data = path.read_bytes()
-        got = fast_table.parse(data, 4, ",", 2)
+        got = parser.parse(data, 4, ",", 2)
         tokens = data.decode().split()[1:]
         assert got is not None
         assert np.array_equal(got.ravel().view(np.uint64), bits_of(",".join(tokens).split(",")))
@@ -321,7 +323,7 @@ def test_savetxt_and_repr_files_parse_exactly(tmp_path: Path) -> None:
 def test_scale_is_exact_where_sure(cases: list[tuple[int, int]]) -> None:
     m = np.array([c[0] for c in cases], np.uint64)
     e = np.array([c[1] for c in cases], np.int64)
-    x, unsure = fast_scale.scale(m, e)
+    x, unsure = powers.scale(m, e)
     want = bits_of([f"{a}e{b}" for a, b in cases])
     assert np.array_equal(x.view(np.uint64)[~unsure], want[~unsure])
 
@@ -332,6 +334,6 @@ def test_scale_is_sure_of_nearly_every_common_value() -> None:
     tokens = [f"{v:.18e}" for v in np.abs(x).tolist()]
     m = np.array([int(t[0] + t[2:20]) for t in tokens], np.uint64)
     e = np.array([int(t[21:]) - 18 for t in tokens], np.int64)
-    got, unsure = fast_scale.scale(m, e)
+    got, unsure = powers.scale(m, e)
     assert np.count_nonzero(unsure) <= 2  # only a power of two or a true near-tie
     assert np.array_equal(got[~unsure].view(np.uint64), np.abs(x)[~unsure].view(np.uint64))

@@ -287,8 +287,8 @@ HARNESS = """
 import resource, sys
 cap = int(sys.argv[1]) << 20
 resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
-import cli.inputs
-cli.inputs.MAX_INPUT_BYTES = int(sys.argv[2])
+import cli.read.model
+cli.read.model.MAX_INPUT_BYTES = int(sys.argv[2])
 from cli.main import main
 sys.argv = ["cardinal", *sys.argv[3:]]
 main()

@@ -1,4 +1,4 @@
-"""cli.numbers: vectorised fixed-point text against Python's format and exact decimals."""
+"""cli.numtext.formatter: fixed-point text against Python's format and exact decimals."""
 
 from contextlib import contextmanager, nullcontext
 from decimal import ROUND_HALF_EVEN, Decimal, localcontext
@@ -9,8 +9,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli import numbers, slots
-from cli.numbers import Formatter, default_precision, format_number, format_rows, row_chunks
+from cli.numtext import fields, formatter
+from cli.numtext.formatter import (
+    Formatter,
+    default_precision,
+    format_number,
+    format_rows,
+    row_chunks,
+)
 
 
 def trimmed(text: str) -> str:
@@ -162,12 +168,12 @@ def test_blocks_and_splicing_do_not_change_the_text(rows, block, digits):
         "".join(python_text(x, p) + s.decode() for x, p, s in zip(r, digits, seps, strict=True))
         for r in rows
     )
-    old = numbers._BLOCK
-    numbers._BLOCK = block  # blocks of a few numbers: many block boundaries
+    old = formatter._BLOCK
+    formatter._BLOCK = block  # blocks of a few numbers: many block boundaries
     try:
         assert format_rows(v, digits, seps).decode() == expected
     finally:
-        numbers._BLOCK = old
+        formatter._BLOCK = old
 
 
 def test_large_array_matches_python_and_is_deterministic():
@@ -208,21 +214,21 @@ def test_default_precision_refuses(extent):
 
 @contextmanager
 def whole_field_tables():
-    """Every eligible layout takes :mod:`cli.slots`, however small the call; counts its blocks."""
+    """Every eligible layout takes :mod:`cli.numtext.fields`, however small the call (counted)."""
     calls = []
-    indices, worth = slots.indices, slots._WORTH
+    indices, worth = fields.indices, fields._WORTH
 
     def spy(*args):
         calls.append(1)
         return indices(*args)
 
-    slots._WORTH, slots.indices = 0, spy
-    slots._cache.clear()
+    fields._WORTH, fields.indices = 0, spy
+    fields._cache.clear()
     try:
         yield calls
     finally:
-        slots._WORTH, slots.indices = worth, indices
-        slots._cache.clear()
+        fields._WORTH, fields.indices = worth, indices
+        fields._cache.clear()
 
 
 def near_halves(p: int) -> st.SearchStrategy[float]:
@@ -278,7 +284,7 @@ def test_every_short_number_and_its_half(tables, p):
 )
 def test_row_prefixes_and_dropped_fields_in_either_path(rows, p, drops, tables):
     # per-row prefixes with an empty last separator: each prefix is written at the end of the
-    # row before (cli.textblock); dropped fields lose their separator
+    # row before (cli.numtext.blocks); dropped fields lose their separator
     v = np.array(rows, dtype=float)
     if tables:
         v = np.clip(v, -99.0, 99.0)
@@ -308,15 +314,15 @@ def test_pieces_and_blocks_give_the_text_of_one_call(rows, block, piece, tables)
     v = np.array(rows, dtype=float)
     seps = [b",", b"\n"]
     whole = "".join(f"{python_text(x, 3)},{python_text(y, 3)}\n" for x, y in rows).encode()
-    old = numbers._BLOCK
-    numbers._BLOCK = block  # a few numbers per block: many block boundaries
+    old = formatter._BLOCK
+    formatter._BLOCK = block  # a few numbers per block: many block boundaries
     try:
         with whole_field_tables() if tables else nullcontext():
             chunks = [bytes(c) for c in row_chunks(v, 3, seps)]
-            formatter = Formatter(3, seps, rows=len(v))
-            pieces = b"".join(formatter.text(v[i : i + piece]) for i in range(0, len(v), piece))
+            made = Formatter(3, seps, rows=len(v))
+            pieces = b"".join(made.text(v[i : i + piece]) for i in range(0, len(v), piece))
     finally:
-        numbers._BLOCK = old
+        formatter._BLOCK = old
     assert b"".join(chunks) == pieces == format_rows(v, 3, seps) == whole
     assert len(chunks) == -(-len(v) // max(1, block // 2))  # one chunk per block
 
@@ -344,20 +350,22 @@ near_values = st.builds(
 @given(near_values)
 def test_equal_text_is_decided_as_the_decimal_text_is(case):
     a, b, p = case
-    got = numbers.equal_text([a, a + 0.0], [b, a], p).tolist()
+    got = formatter.equal_text([a, a + 0.0], [b, a], p).tolist()
     assert got == [decimal_text(a, p) == decimal_text(b, p), True]
 
 
 def test_equal_text_at_ties_and_signs():
     # 0.125 -> 0.12 (half to even), 0.135 is above its tie in binary -> 0.14; -0.004 -> 0
-    assert numbers.equal_text([0.125, 0.135, -0.004, 0.5], [0.12, 0.13, 0.0, -0.5], 2).tolist() == [
+    assert formatter.equal_text(
+        [0.125, 0.135, -0.004, 0.5], [0.12, 0.13, 0.0, -0.5], 2
+    ).tolist() == [
         True,
         False,
         True,
         False,
     ]
-    assert numbers.equal_text([0.5], [-0.5], 0).tolist() == [True]  # "0" and "-0" -> "0"
-    assert numbers.equal_text([2.0**60], [2.0**60 + 2.0**8], 3).tolist() == [False]
+    assert formatter.equal_text([0.5], [-0.5], 0).tolist() == [True]  # "0" and "-0" -> "0"
+    assert formatter.equal_text([2.0**60], [2.0**60 + 2.0**8], 3).tolist() == [False]
 
 
 @settings(max_examples=200, deadline=None)
@@ -369,4 +377,4 @@ def test_repeated_rows_are_the_rows_whose_text_repeats(steps, p):
     xy = np.cumsum(np.array(steps, dtype=float) * 10.0**-p / 7, axis=0) + 0.123
     text = [(decimal_text(x, p), decimal_text(y, p)) for x, y in xy]
     want = [j > 0 and text[j] == text[j - 1] for j in range(len(text))]
-    assert numbers.repeated_rows(xy, p).tolist() == want
+    assert formatter.repeated_rows(xy, p).tolist() == want

@@ -316,7 +316,7 @@ def test_figures_render(tmp_path: Path, source: str) -> None:
 
 
 def test_layers_widen_the_view_but_keep_the_curves_style() -> None:
-    from cli.svgdoc import DrawnCurve, Layer, SvgOptions, svg_document
+    from cli.write.svgdoc import DrawnCurve, Layer, SvgOptions, svg_document
 
     curve = DrawnCurve("c", [b"M0,0L10,5"], (0.0, 0.0, 10.0, 5.0))
     plain = ElementTree.fromstring(svg_document([curve], SvgOptions()))
@@ -339,7 +339,7 @@ def test_layers_widen_the_view_but_keep_the_curves_style() -> None:
     ],
 )
 def test_layers_are_checked(layer: dict, message: str) -> None:
-    from cli.svgdoc import DrawnCurve, Layer, SvgOptions, svg_document
+    from cli.write.svgdoc import DrawnCurve, Layer, SvgOptions, svg_document
 
     curve = DrawnCurve("c", [b"M0,0L10,5"], (0.0, 0.0, 10.0, 5.0))
     with pytest.raises(ValueError, match=re.escape(message)):
@@ -359,7 +359,7 @@ def test_a_tiny_drawing_scales_its_overlays_with_its_curves() -> None:
 
 
 def test_long_overlay_path_data_is_cut_before_a_move() -> None:
-    from cli.overlays import _chunked
+    from cli.write.overlays import _chunked
 
     d = b"M0,0L1,1M2,2L3,3M4,4L5,5"
     assert _chunked(d, 16) == [b"M0,0L1,1M2,2L3,3", b"M4,4L5,5"]

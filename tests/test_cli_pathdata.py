@@ -1,4 +1,4 @@
-"""cli.pathdata: goldens for a hand-made curve, a Python reference, and split chunks."""
+"""cli.write.pathdata: goldens for a hand-made curve, a Python reference, and split chunks."""
 
 import re
 
@@ -7,8 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli import pathdata, slots
-from cli.pathdata import drawn_bbox, path_data, split_path
+from cli.numtext import fields
+from cli.write import pathdata
+from cli.write.pathdata import drawn_bbox, path_data, split_path
 
 # a cubic, then a quadratic with apex (5, -1.5), then (closed only) back to the start
 SEG = np.array(
@@ -232,10 +233,10 @@ def test_a_long_mixed_curve_in_pieces(monkeypatch, tables):
     quad = rng.random(k) < 0.9
     apex = rng.uniform(-30, 30, size=(k, 2))
     calls = []
-    indices = slots.indices
-    monkeypatch.setattr(slots, "_WORTH", 0 if tables else 10**9)
-    monkeypatch.setattr(slots, "_cache", {})
-    monkeypatch.setattr(slots, "indices", lambda *args: calls.append(1) or indices(*args))
+    indices = fields.indices
+    monkeypatch.setattr(fields, "_WORTH", 0 if tables else 10**9)
+    monkeypatch.setattr(fields, "_cache", {})
+    monkeypatch.setattr(fields, "indices", lambda *args: calls.append(1) or indices(*args))
     text = path_data(seg, quad, apex, True, 3)
     assert text == reference(seg, quad, apex, True, 3, False)
     chunks = split_path(seg, quad, apex, True, 3, limit=100_000)

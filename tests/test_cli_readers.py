@@ -14,14 +14,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli import inputs, read_csv, read_json
-from cli.inputs import (
+from cli.read import csv as read_csv
+from cli.read import json as read_json
+from cli.read import model as inputs
+from cli.read import read_input
+from cli.read.model import (
     MAX_INPUT_BYTES,
     InputCurve,
     InputError,
     ReadOptions,
     check_size,
-    read_input,
 )
 
 

@@ -1,4 +1,4 @@
-"""cli.rounding: the precision and flattening of ``sample``, from the bound by hand."""
+"""cli.write.rounding: the precision and flattening of ``sample``, from the bound by hand."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from cli import rounding
+from cli.write import rounding
 
 
 def test_rounding_is_half_a_unit_of_the_last_decimal_on_both_axes():

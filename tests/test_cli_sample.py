@@ -547,13 +547,13 @@ def built(*names: str):
     ],
 )
 def test_streamed_pieces_are_the_whole_output(cli, monkeypatch, fmt, columns):
-    from cli import numbers
-    from cli.samples import sample_bytes, sample_chunks
+    from cli.numtext import formatter
+    from cli.write.polylines import sample_bytes, sample_chunks
 
     named = built("hexagon.csv", "wave.txt")
     opts = {"columns": columns, "fmt": fmt}
     whole = sample_bytes(named, ("per_segment", 5), opts)
-    monkeypatch.setattr(numbers, "_BLOCK", 12)  # a few rows per block: many pieces
+    monkeypatch.setattr(formatter, "_BLOCK", 12)  # a few rows per block: many pieces
     pieces = list(sample_chunks(named, ("per_segment", 5), opts))
     assert len(pieces) > 10
     assert b"".join(pieces) == whole
@@ -565,7 +565,7 @@ def test_streamed_pieces_are_the_whole_output(cli, monkeypatch, fmt, columns):
 
 def test_a_stream_failing_midway_leaves_the_old_file(tmp_path):
     from cli.output import write_output
-    from cli.samples import sample_bytes, sample_chunks
+    from cli.write.polylines import sample_bytes, sample_chunks
 
     named = built("hexagon.csv")
     opts = {"columns": "s", "fmt": "csv"}
@@ -589,8 +589,8 @@ def test_a_stream_failing_midway_leaves_the_old_file(tmp_path):
 def test_refusals_come_before_the_first_piece(monkeypatch):
     # every polyline is made when the pieces are asked for, before any is formatted
     import spline.sample
-    from cli.inputs import InputError
-    from cli.samples import sample_chunks
+    from cli.read.model import InputError
+    from cli.write.polylines import sample_chunks
     from spline import SplineError
 
     named = built("hexagon.csv", "wave.txt")

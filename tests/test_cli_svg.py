@@ -19,8 +19,8 @@ import paper_reference as R
 import pytest
 from conftest import SAMPLE_NAMES, SAMPLES, bezier_points, files_in, parse_path, sample_curves
 
-from cli import render as cli_render
-from cli.pathdata import split_path
+from cli.write import render as cli_render
+from cli.write.pathdata import split_path
 
 SVG = "{http://www.w3.org/2000/svg}"
 NCNAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.-]*")

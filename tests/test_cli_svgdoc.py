@@ -1,4 +1,4 @@
-"""cli.svgdoc: the document parsed back with ElementTree; ids, viewBox, escaping, options."""
+"""cli.write.svgdoc: the document parsed back with ElementTree; ids, viewBox, escaping, options."""
 
 import re
 import subprocess
@@ -11,8 +11,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli.pathdata import drawn_bbox, path_data, split_path
-from cli.svgdoc import (
+from cli.write.pathdata import drawn_bbox, path_data, split_path
+from cli.write.svgdoc import (
     COLOURS,
     DrawnCurve,
     SvgOptions,
@@ -178,7 +178,7 @@ def test_determinism_in_and_across_processes():
     assert doc == svg_document(curves, opts)
     code = (
         "import sys\n"
-        "from cli.svgdoc import DrawnCurve, SvgOptions, svg_document\n"
+        "from cli.write.svgdoc import DrawnCurve, SvgOptions, svg_document\n"
         f"curves = {[(c.name, list(c.chunks), c.bbox) for c in curves]!r}\n"
         "curves = [DrawnCurve(*c) for c in curves]\n"
         "opts = SvgOptions(stroke='#336699', width='100mm')\n"

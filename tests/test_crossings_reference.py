@@ -28,7 +28,8 @@ def bezier(seg, s):
 
 
 def sample_curves():
-    from cli.inputs import ReadOptions, read_input
+    from cli.read import read_input
+    from cli.read.model import ReadOptions
 
     found = []
     for path in sorted(SAMPLES.iterdir()):

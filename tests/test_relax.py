@@ -80,7 +80,8 @@ OUTLINE_SAMPLES = ["greece.json", "iceland.geojson", "italy.geojson", "glyph-B.c
 
 def outlines():
     """Closed simple outlines of ``samples/`` (countries, glyphs); a missing one fails."""
-    from cli.inputs import ReadOptions, read_input
+    from cli.read import read_input
+    from cli.read.model import ReadOptions
 
     found = []
     for name in OUTLINE_SAMPLES:

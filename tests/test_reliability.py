@@ -27,7 +27,7 @@ from conftest import run_with_warnings
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import cli.inputs
+import cli.read.model
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 COMMANDS = ("svg", "path", "sample", "check")
@@ -205,7 +205,7 @@ def test_bad_option_values_are_usage_errors(
 
 def test_input_size_limit_is_a_clean_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(cli.inputs, "MAX_INPUT_BYTES", 100)
+    monkeypatch.setattr(cli.read.model, "MAX_INPUT_BYTES", 100)
     Path("ok.csv").write_bytes(b"0,0\n1,1\n")
     Path("big.csv").write_bytes(b"0,0\n" * 25 + b"1,1\n")  # 104 bytes
     for source, args, stdin in (

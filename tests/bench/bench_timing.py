@@ -22,8 +22,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 CARDINAL = Path(sys.executable).with_name("cardinal")
-# modules `path` should not need (svgwrite and cli.svgdoc are for `svg` only)
-HEAVY = ("shapely", "svgwrite", "scipy", "cli.svgdoc", "spline.crossings", "spline.report")
+# modules `path` should not need (svgwrite and cli.write.svgdoc are for `svg` only)
+HEAVY = ("shapely", "svgwrite", "scipy", "cli.write.svgdoc", "spline.crossings", "spline.report")
 
 
 @dataclass

@@ -1,6 +1,6 @@
 """Fields with an exponent or more than 15 digits: what repr, ``%.18e`` and ``%g`` write.
 
-:func:`fields` finishes a block for :mod:`.fast_table` once the field ends,
+:func:`fields` finishes a block for :mod:`cli.numtext.parser` once the field ends,
 starts and leading signs are known and checked: it accepts the block when every
 byte left over is explained, else gives None, and never raises.
 
@@ -9,12 +9,12 @@ Decisions:
 * A field is ``[+-]`` mantissa, then optionally ``[eE][+-]`` and 1 to 4
   exponent digits; the mantissa is digits with at most one ``.`` and at least
   one digit (``.5``, ``5.``, leading zeros).  Validation counts as in
-  :mod:`.fast_table`: the bytes that are not digits, separators, dots or
+  :mod:`cli.numtext.parser`: the bytes that are not digits, separators, dots or
   leading signs must be exactly one ``e`` or ``E`` per field that has one, and
   the sign just after it.
 * Value: the mantissa's digits as ``M`` (up to 24 of them when the first ones
-  are zeros, from one 24-byte window, :func:`.fast_digits.wide_mantissas`) and
-  ``e`` = exponent minus decimals, rounded by :func:`.fast_scale.scale`.
+  are zeros, from one 24-byte window, :func:`cli.numtext.mantissas.wide_mantissas`) and
+  ``e`` = exponent minus decimals, rounded by :func:`cli.numtext.powers.scale`.
 * Whatever that cannot vouch for (a mantissa of more than 24 bytes, ``M`` of
   2^64 or more, near a halfway point, near overflow or underflow) is Python's
   ``float()`` of the field's bytes, one by one, spliced in.  If that is
@@ -30,8 +30,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from .fast_digits import TOP_MAX, Buffer, wide_mantissas
-from .fast_scale import scale
+from .mantissas import TOP_MAX, Buffer, wide_mantissas
+from .powers import scale
 
 U8, U64 = np.uint8, np.uint64
 _WINDOW = 24  # bytes of a mantissa read at once

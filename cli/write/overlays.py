@@ -3,7 +3,7 @@
 Notation: ``p`` points, ``E`` the drawing's extent, ``P`` the precision
 (decimals); the geometry comes from :mod:`spline.overlay` in curve
 coordinates (y up) and is only formatted here: y negated unless ``y_down``,
-numbers by :func:`cli.numbers.format_rows`.
+numbers by :func:`cli.numtext.formatter.format_rows`.
 
 Each overlay is one ``<g class="overlay-NAME">`` (with a ``<path>`` per
 curve and kind of mark) after the curves, styled by presentation attributes
@@ -21,8 +21,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .inputs import quote
-from .numbers import format_number, format_rows
+from ..names import quote
+from ..numtext.formatter import format_number, format_rows
 from .pathdata import MAX_ATTRIBUTE_BYTES
 from .svgdoc import Layer
 
@@ -40,7 +40,7 @@ OVERLAYS = (
     "kept",
 )
 BIASES = ("none", "natural", "manual")
-LEGEND_FONT = 10  # the legend's font size before its scale (see cli.svgdoc.Layer)
+LEGEND_FONT = 10  # the legend's font size before its scale (see cli.write.svgdoc.Layer)
 STYLES = {  # stroke, fill of each overlay
     "points": ("none", "#222222"),
     "polygon": ("#888888", "none"),

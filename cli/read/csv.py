@@ -5,13 +5,13 @@ from ``tx``, ``ty``, ``t`` tension per point; ``bias`` is per segment (row
 ``i`` sets the segment leaving point ``i``).
 
 Decisions (the delimiter, header, columns, comments and number grammar are
-:mod:`.read_table`'s):
+:mod:`cli.read.table`'s):
 
 * ``curve``: rows with one value form one curve, in order of first appearance;
   they need not be contiguous and keep file order; an empty value is unnamed.
 * tx, ty are read only with ``need_tangents``; other columns are ignored, not
   validated.  NaN, inf and overflow are errors.
-* Speed: all-numeric bodies are parsed at once, by :mod:`.fast_table` (decimal
+* Speed: all-numeric bodies are parsed at once, by :mod:`cli.numtext.parser` (decimal
   fields of up to 19 digits with an optional exponent of up to 4 digits) or
   else ``np.loadtxt``; anything else, or any failure, takes the row-by-row
   path, which finds the first error in file order.
@@ -27,9 +27,11 @@ from itertools import chain
 
 import numpy as np
 
-from . import fast_table
-from .inputs import MAX_LINES, Array, InputError, Raw, ReadOptions, finish, quote
-from .read_table import NONFINITE, NUMBER, Layout, Row, content, find_layout, offset, ragged, split
+from ..names import quote
+from ..numtext import parser
+from .finish import finish
+from .model import MAX_LINES, Array, InputError, Raw, ReadOptions
+from .table import NONFINITE, NUMBER, Layout, Row, content, find_layout, offset, ragged, split
 
 _NUMERIC = b"0123456789.eE+-"
 
@@ -67,11 +69,11 @@ def _repeated(data: bytes) -> bytes | None:
 
 
 def _fast(data: bytes, layout: Layout) -> dict[str, Array] | None:
-    """The all-numeric body at once: :mod:`.fast_table`, else ``np.loadtxt``; None when off."""
+    """The all-numeric body at once (:mod:`cli.numtext.parser`, else ``np.loadtxt``), or None."""
     start = offset(data, layout.first)
-    if fast_table.giant(data, start):
+    if parser.giant(data, start):
         return None
-    arr = fast_table.parse(data, start, layout.delim, layout.ncols)
+    arr = parser.parse(data, start, layout.delim, layout.ncols)
     if arr is None:
         if data.find(b"\r", start) >= 0:
             data = data.replace(b"\r\n", b"\n")  # same lines: a lone CR is no line end
@@ -88,7 +90,7 @@ def _fast(data: bytes, layout: Layout) -> dict[str, Array] | None:
 
 
 def _loadtxt(body: bytes, layout: Layout) -> Array | None:
-    """What :mod:`.fast_table` leaves (long exponents, spaces around fields): ``np.loadtxt``."""
+    """What :mod:`cli.numtext.parser` leaves (long exponents, spaces around fields)."""
     if body.translate(None, _NUMERIC + b" \t\n" + (layout.delim or "").encode()):
         return None
     try:

@@ -2,7 +2,7 @@
 
 The text needs counts only: it reads the report's arrays (case counts, the
 first inflections) and never builds the per-segment records; JSON writes them
-(:mod:`cli.check_json`).
+(:mod:`cli.write.report_json`).
 """
 
 from __future__ import annotations
@@ -10,9 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from .inputs import InputError, quote
-from .names import shown_text
-from .pipeline import Built, shown
+from ..names import quote, shown_text
+from ..pipeline import Built, shown
+from ..read.model import InputError
 
 if TYPE_CHECKING:
     from spline.report import Report
@@ -41,14 +41,14 @@ def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[C
     from spline import SplineError
     from spline.report import report
 
-    from .errors import user_terms
+    from ..errors import user_terms
 
     out = []
     # records built from the reports (JSON) are many small objects with no
     # cycles among them: the cyclic collector would only rescan them
     gc.disable()
     try:
-        from . import progress
+        from .. import progress
 
         for source, built in good:
             for item in built:
@@ -87,7 +87,7 @@ def report_bytes(reports: list[Checked], fmt: str) -> bytes:
     if fmt == "json":
         import gc
 
-        from .check_json import report_parts
+        from .report_json import report_parts
 
         # one compact line per curve; written in pieces, encoded piece by
         # piece: the document exists once, as the bytes returned

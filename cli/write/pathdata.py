@@ -8,7 +8,7 @@ The form is compact and valid SVG path syntax: ``M x,y`` once, then per segment
 ``C x,y x,y x,y`` (or ``Q ax,ay x,y`` where the library marks the segment
 quadratic) with no space before a command letter, then ``Z`` for a closed
 curve: ``M1,2C3,4 5,6 7,8Q9,10 11,12Z``.  Numbers come from
-:func:`cli.numbers.format_rows` (fixed point, trailing zeros trimmed).  Input y
+:func:`cli.numtext.formatter.format_rows` (fixed point, trailing zeros trimmed).  Input y
 points up (mathematical axes); the SVG y axis points down, so y is negated
 unless ``y_down``.
 
@@ -20,7 +20,7 @@ starts with ``M`` at its first point.  Split chunks carry no ``Z``: a ``Z`` in
 the last chunk would close to that chunk's start, not the curve's.
 
 The commands are formatted ``_PIECE`` segments at a time (a
-:class:`cli.numbers.Formatter` per command shape), so neither a table of the
+:class:`cli.numtext.formatter.Formatter` per command shape), so neither a table of the
 whole curve nor a second copy of its text is made: chunks are joined from
 the pieces directly.
 """
@@ -32,7 +32,7 @@ from collections.abc import Iterator
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .numbers import Formatter, format_rows
+from ..numtext.formatter import Formatter, format_rows
 
 MAX_ATTRIBUTE_BYTES = 8_000_000
 _M_SEPS = [b",", b""]

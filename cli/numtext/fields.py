@@ -1,6 +1,6 @@
 """Whole-field tables: the text of a short field in one lookup, for large outputs.
 
-Notation as in :mod:`cli.digits`; ``s`` the number scaled by ``10^P`` and
+Notation as in :mod:`cli.numtext.quads`; ``s`` the number scaled by ``10^P`` and
 rounded (a signed integer), ``M = 10^(w+P)`` the bound of ``|s|`` in the block.
 
 Decision: when a field's slot is at most two quads (``-12.345,`` fits eight
@@ -8,7 +8,7 @@ bytes) and ``2M`` is small, a table of every slot for ``-M < s < M`` replaces
 the digit arithmetic: ``s`` is rounded from ``x 10^P`` shifted by the entry of
 0 (one table per separator, end to end), so one lookup writes the whole slot
 and the sign, the '.', blank zeros and the separator need no flags.  The
-table is built from :mod:`cli.digits` itself (so the two paths agree by
+table is built from :mod:`cli.numtext.quads` itself (so the two paths agree by
 construction) and costs about as much as formatting a few of its entries,
 so it is made only for calls with several times more numbers than entries,
 and kept for the next.
@@ -17,7 +17,7 @@ Exactness: ``y = x 10^P`` is rounded (error <= ``|y| 2^-53``) and so is ``y +
 shift`` (error <= 2^-32 below 2^21); where ``|y + shift - rint(y + shift)| <
 1/2 - 2^-30`` the exact ``x 10^P`` is within 1/2 of the same integer, which is
 then its correct rounding.  The others (about 2^-29 of the fields) fall back
-to the exact formatter, as in :mod:`cli.numbers`.
+to the exact formatter, as in :mod:`cli.numtext.formatter`.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from . import digits
+from . import quads
 
 MAX_ENTRIES = 1 << 20  # 8 MB of uint64 at most
 _MARGIN = 0.5 - 2.0**-30
@@ -46,7 +46,7 @@ class Slots(NamedTuple):
 
 def entries(w: int, precision: int, seps: tuple[bytes, ...]) -> int:
     """Table entries of a layout (0 when the slot is too long for one lookup)."""
-    if digits.plan(w, precision, seps).size > 2 or w + precision > 6:
+    if quads.plan(w, precision, seps).size > 2 or w + precision > 6:
         return 0
     return int((2 * 10 ** (w + precision) - 1) * len(set(seps)))
 
@@ -77,7 +77,7 @@ def get(w: int, precision: int, seps: tuple[bytes, ...], numbers: int) -> Slots 
 
 
 def _build(w: int, p: int, seps: tuple[bytes, ...]) -> Slots:
-    pl = digits.plan(w, p, seps)
+    pl = quads.plan(w, p, seps)
     span = 10 ** (w + p)
     s = np.arange(1 - span, span, dtype=np.float64)
     a = np.abs(s)
@@ -86,7 +86,7 @@ def _build(w: int, p: int, seps: tuple[bytes, ...]) -> Slots:
     n, negative = n[:, None], (s < 0)[:, None]
     distinct = list(dict.fromkeys(seps))
     base = np.zeros(len(s), dtype=np.uint64)  # the first column's slots
-    for q, idx in digits.indices(pl, n, r, negative, digits.Work()):
+    for q, idx in quads.indices(pl, n, r, negative, quads.Work()):
         quad = pl.tables[q][0]
         base |= np.left_shift((quad[idx[:, 0]] if idx is not None else quad[:1]).astype(np.uint64),
                               np.uint64(32 * q))  # fmt: skip
@@ -102,8 +102,8 @@ def _build(w: int, p: int, seps: tuple[bytes, ...]) -> Slots:
 
 
 def indices(
-    x: NDArray[np.float64], scale: float, slots: Slots, work: digits.Work, name: object
-) -> tuple[digits.Index, digits.Mask | None]:
+    x: NDArray[np.float64], scale: float, slots: Slots, work: quads.Work, name: object
+) -> tuple[quads.Index, quads.Mask | None]:
     """Table indices of ``x`` (every ``|x 10^P| < M``), and the fields that fall back."""
     y = np.multiply(x, scale, out=work.get((name, "y"), x.shape, np.float64))
     shifts = set(slots.shifts)

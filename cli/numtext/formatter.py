@@ -17,9 +17,9 @@ and spliced in.  Non-finite values come out as Python spells them (``nan``,
 Technique: rows go in blocks of ``_BLOCK`` numbers (large enough to hide
 numpy's cost per call, small enough for the cache); a block is a matrix of
 fixed-size slots of text with NUL bytes where a number has no character
-(:mod:`cli.textblock`: one lookup per field from :mod:`cli.slots` when the
+(:mod:`cli.numtext.blocks`: one lookup per field from :mod:`cli.numtext.fields` when the
 field is short and the call large, else one lookup per four bytes from
-:mod:`cli.digits`), and ``bytes.translate`` deletes the NULs, so separators
+:mod:`cli.numtext.quads`), and ``bytes.translate`` deletes the NULs, so separators
 and prefixes must not hold NUL bytes.  The rare cases are found with one
 reduction per block (a maximum), so a block without them pays no mask.
 :func:`row_chunks` gives the text block by block, and :class:`Formatter`
@@ -36,7 +36,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import digits, textblock
+from . import blocks, quads
 
 MAX_PRECISION = 17
 _BLOCK = 1 << 16  # numbers per block: measured best of 2^12..2^17 (2 MB of temporaries)
@@ -181,7 +181,7 @@ class Formatter:
 
     For callers that make their rows in pieces, to hold no large table of
     values: ``rows`` is how many rows all the pieces will have, which decides
-    whether whole-field tables pay for themselves (:mod:`cli.slots`).  The text
+    whether whole-field tables pay for themselves (:mod:`cli.numtext.fields`).  The text
     equals :func:`format_rows` of each piece.
 
     >>> f = Formatter(1, [b",", b"\\n"], rows=2)
@@ -199,7 +199,7 @@ class Formatter:
             for p in sorted(set(self.places))
         )
         self.rows = rows
-        self._work = digits.Work()
+        self._work = quads.Work()
 
     def text(
         self, values: ArrayLike, prefix: bytes | Bytes = b"", keep: ArrayLike | None = None
@@ -215,11 +215,11 @@ class Formatter:
         step = max(1, _BLOCK // max(1, v.shape[1]))
         for lo in range(0, len(v), step):
             hi = lo + step
-            block = textblock.Block(v[lo:hi], self.places, self.groups, self.seps,
+            block = blocks.Block(v[lo:hi], self.places, self.groups, self.seps,
                                     max(self.rows, len(v)))  # fmt: skip
             block_keep = None if keep is None else keep[lo:hi]
             block_prefix = prefix if prefix.shape[0] == 1 else prefix[lo:hi]
-            head, raw, text, odd = textblock.quad_matrix(block, block_prefix, block_keep,
+            head, raw, text, odd = blocks.quad_matrix(block, block_prefix, block_keep,
                                                          self._work)  # fmt: skip
             if odd is None:
                 if head:
@@ -274,7 +274,7 @@ def _precisions(precision: int | Sequence[int], columns: int) -> tuple[int, ...]
 
 
 def _spliced(
-    raw: bytearray, text: Quads, fallback: Mask, b: textblock.Block, prefix: Bytes,
+    raw: bytearray, text: Quads, fallback: Mask, b: blocks.Block, prefix: Bytes,
     keep: Mask | None,
 ) -> bytes:  # fmt: skip
     """The block's text with its rare fallback rows formatted exactly.

@@ -1,4 +1,4 @@
-"""The lines, fields and layout of a text table: what :mod:`.read_csv` reads rows through.
+"""The lines, fields and layout of a text table: what :mod:`cli.read.csv` reads rows through.
 
 Decisions:
 
@@ -29,7 +29,8 @@ from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from typing import NoReturn
 
-from .inputs import MAX_COLUMNS, InputError, ReadOptions, quote
+from ..names import quote
+from .model import MAX_COLUMNS, InputError, ReadOptions
 
 # possessive: a field of a million digits and a letter fails at once, with no backtracking
 NUMBER = re.compile(r"[+-]?(?:[0-9]++(?:\.[0-9]*+)?|\.[0-9]++)(?:[eE][+-]?[0-9]++)?")

@@ -14,7 +14,7 @@ Decisions:
   fields; whitespace after the last row is ignored.  A field is ``[+-]``
   digits with an optional ``.`` (``.5`` and ``5.`` too), here no exponent and
   at most 15 digits in all; a block with longer fields or exponents (repr,
-  ``%.18e``, ``%g``) is :mod:`.fast_wide`'s, once its separators and signs check.
+  ``%.18e``, ``%g``) is :mod:`cli.numtext.exponents`'s, once its separators and signs check.
 * Any mix of decimal counts and integers is exact; the common case is the
   fast one: per block of rows (:data:`_BLOCK` bytes, cut at a line end) every
   field with the decimals of the first (fixed-point output), or no dots.
@@ -27,7 +27,7 @@ Decisions:
 
 Technique: a block's arrays stay in the cache.  In a fixed-point block the
 dots give the field ends (each ``F + 1`` bytes on), else the separators do,
-and the dots are matched to fields; :mod:`.fast_digits` turns each field's
+and the dots are matched to fields; :mod:`cli.numtext.mantissas` turns each field's
 last 16 bytes into the integer of its digits.
 """
 
@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .fast_digits import Buffer, mantissas
+from .mantissas import Buffer, mantissas
 
 _BLOCK = 1 << 19  # bytes per block
 _LONGEST = 4 * _BLOCK  # bytes of a block at most: past that (one line that long), not plain
@@ -145,9 +145,9 @@ def _fields(
     if others and frac is not None:
         return None  # another non-digit: a second dot, a sign inside, an exponent, ...
     if others:
-        from . import fast_wide  # exponents and long mantissas only
+        from . import exponents  # exponents and long mantissas only
 
-        x = fast_wide.fields(buf, lo, ends, starts, sign, neg, dots, others)
+        x = exponents.fields(buf, lo, ends, starts, sign, neg, dots, others)
         return None if x is None else x.reshape(-1, ncols)
     # L, the digits of each field, and where its dot is in the window of its last 16 bytes
     length = ends - starts
@@ -177,9 +177,9 @@ def _fields(
     if int(length.max()) > _DIGITS:
         if frac is not None:
             return None
-        from . import fast_wide
+        from . import exponents
 
-        x = fast_wide.fields(buf, lo, ends, starts, sign, neg, dots, 0)
+        x = exponents.fields(buf, lo, ends, starts, sign, neg, dots, 0)
         return None if x is None else x.reshape(-1, ncols)
     x = mantissas(buf, ends + (lo - 16), length, dot)
     if frac:

@@ -4,7 +4,7 @@ A closed curve's polyline ends at its first point, and is a Polygon in GeoJSON
 and WKT.  No polyline has two consecutive points with the same text: rounding
 can make neighbours equal, and the repeat is left out (GIS readers reject
 rings with repeated vertices).  ``--tolerance E`` is kept by the written
-polyline, rounding included (:mod:`cli.rounding`).  Numbers use the fixed-point
+polyline, rounding included (:mod:`cli.write.rounding`).  Numbers use the fixed-point
 formatter; ``s`` always has 9 decimals, ``segment`` none, ``curvature`` the
 precision of the coordinates plus the digits needed for 1/extent.
 """
@@ -17,11 +17,12 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import UsageProblem
+from ..names import quote
+from ..numtext.formatter import MAX_PRECISION, row_chunks
+from ..pipeline import Built
+from ..read.model import InputError
 from . import rounding
-from .errors import UsageProblem
-from .inputs import InputError, quote
-from .numbers import MAX_PRECISION, row_chunks
-from .pipeline import Built
 
 COLUMNS = ("segment", "s", "curvature")
 
@@ -58,7 +59,7 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
             return sample.by_spacing(seg, value)
         return sample.flatten(seg, flat)
     except SplineError as exc:
-        from .errors import user_terms
+        from ..errors import user_terms
 
         # the library saw the flattening's tolerance: the user gave another
         text = str(exc).replace(f"`tolerance` {flat!r}", f"`tolerance` {value!r}")
@@ -98,7 +99,7 @@ def _distinct(
     open, 3 and the closing one closed: an islet beside a continent) gets more
     decimals; with an explicit ``--precision`` (``fixed``) it is refused.
     """
-    from .numbers import repeated_rows
+    from ..numtext.formatter import repeated_rows
 
     least = 4 if item.curve.closed else 2
     while True:

@@ -17,7 +17,7 @@ Decisions:
 
 from __future__ import annotations
 
-from .numbers import MAX_PRECISION
+from ..numtext.formatter import MAX_PRECISION
 
 SHARE = {"tolerance": 10, "spacing": 1000}  # the sampling's bound over the rounding's
 

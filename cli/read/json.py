@@ -26,7 +26,8 @@ from typing import NoReturn
 
 import numpy as np
 
-from .inputs import MAX_DEPTH, MAX_LINES, Array, InputError, Raw, ReadOptions, quote
+from ..names import quote
+from .model import MAX_DEPTH, MAX_LINES, Array, InputError, Raw, ReadOptions
 
 _WS = b" \t\n\r"
 _NUMERIC = b"0123456789.eE+-"

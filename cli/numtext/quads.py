@@ -1,4 +1,4 @@
-"""The digit kernel of :mod:`cli.numbers`: fields of fixed-point text as quads, by table lookup.
+"""Fields of fixed-point text as quads (four bytes), by table lookup: the formatter's kernel.
 
 Notation: a field is one number's text followed by its separator; ``n`` its
 integer part and ``r`` its fraction digits as an integer (``0 <= r < 10^P``),
@@ -10,7 +10,7 @@ Every field of a column is a fixed run of quads, the *slot*: byte 0 the sign,
 bytes ``1..w`` the integer digits, then the '.' and the ``P`` fraction digits,
 then NUL padding and the separator in the slot's last bytes.  Bytes a number
 does not use (leading and trailing zeros, the '.' of an integer, a '+' sign)
-are NUL; :mod:`cli.numbers` deletes them with ``bytes.translate``.
+are NUL; :mod:`cli.numtext.formatter` deletes them with ``bytes.translate``.
 
 Decision: each quad of the slot is one lookup in a table made for its place
 in the layout, indexed by ``g + G c``: ``g`` the (at most four) digits the quad

@@ -2,7 +2,7 @@
 
 Notation: ``bbox`` ``(xmin, ymin, xmax, ymax)`` in drawn coordinates (y down),
 ``sw`` the stroke width, ``P`` the decimals of the viewBox; path data ``d``
-comes ready made from :mod:`cli.pathdata`.
+comes ready made from :mod:`cli.write.pathdata`.
 
 svgwrite builds the structure with its validator off (``debug=False``: it costs
 seconds on large paths) and without automatic ids (a process-wide counter):
@@ -40,9 +40,8 @@ from xml.etree import ElementTree
 import svgwrite
 from svgwrite.data.colors import colornames
 
-from .inputs import quote
-from .names import unique
-from .numbers import MAX_PRECISION, default_precision
+from ..names import quote, unique
+from ..numtext.formatter import MAX_PRECISION, default_precision
 
 COLOURS = frozenset(colornames) | {"rebeccapurple"}  # CSS Color 4 named colours
 UNITS = ("px", "mm", "cm", "in", "pt", "pc", "%")
@@ -79,7 +78,7 @@ class DrawnCurve:
     """One curve to draw: its name, its path data chunks and its box as drawn."""
 
     name: str
-    chunks: Sequence[bytes]  # from cli.pathdata.split_path: one, or several subpaths
+    chunks: Sequence[bytes]  # from cli.write.pathdata.split_path: one, or several subpaths
     bbox: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax, y down
 
 

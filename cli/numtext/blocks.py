@@ -1,9 +1,9 @@
 """One block of rows as a matrix of quads, NUL where a number has no character.
 
-Notation as in :mod:`cli.numbers` and :mod:`cli.digits`.  Columns sharing a
+Notation as in :mod:`cli.numtext.formatter` and :mod:`cli.numtext.quads`.  Columns sharing a
 precision form a *group*, formatted together.  A group's fields come from a
-whole-field table (:mod:`cli.slots`) when its layout is short and the call
-large, else quad by quad (:mod:`cli.digits`).  :mod:`cli.numbers` squeezes
+whole-field table (:mod:`cli.numtext.fields`) when its layout is short and the call
+large, else quad by quad (:mod:`cli.numtext.quads`).  :mod:`cli.numtext.formatter` squeezes
 the NULs out and splices in the rows with a field that needs the exact
 formatter.
 """
@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from . import digits, slots
+from . import fields, quads
 
 _FAST_LIMIT = 2.0**52  # below it float division by 10^e and floor are exact on integers
 _NEAR_HALF = 2.0**-51  # 4x the product's rounding error bound, 2^-53 relative
@@ -35,7 +35,7 @@ class Block(NamedTuple):
 
 
 def split(
-    x: Floats, precision: int, work: digits.Work, name: object
+    x: Floats, precision: int, work: quads.Work, name: object
 ) -> tuple[Floats, Floats, Mask, Mask | None]:
     """Integer part ``n`` and fraction digits ``r`` (integral floats), sign, fallback.
 
@@ -77,34 +77,34 @@ class _Group(NamedTuple):
     cols: tuple[int, ...]
     size: int  # quads per slot
     text: int  # bytes of a slot before padding and separator
-    slots: slots.Slots | None  # whole-field tables, with `lookup`
-    lookup: digits.Index | None
-    plan: digits.Plan | None  # else digit quads, from `n`, `r`, `negative`
+    slots: fields.Slots | None  # whole-field tables, with `lookup`
+    lookup: quads.Index | None
+    plan: quads.Plan | None  # else digit quads, from `n`, `r`, `negative`
     n: Floats | None
     r: Floats | None
     negative: Mask | None
     fallback: Mask | None
 
 
-def _group(b: Block, k: int, work: digits.Work) -> _Group:
+def _group(b: Block, k: int, work: quads.Work) -> _Group:
     p, cols = b.groups[k]
     x = b.v if len(cols) == b.v.shape[1] else b.v[:, cols]
     seps = tuple(b.seps[j] for j in cols)
     scale = 10.0**p
     dot = p + 1 if p else 0
-    if x.size and slots.possible(p, seps, b.numbers * len(cols)):
+    if x.size and fields.possible(p, seps, b.numbers * len(cols)):
         top = max(float(x.max()), -float(x.min()))  # NaN: the digit path
         if top * scale < 2.0**21:
             w = len(str(int((float(np.rint(top * scale)) + 1.0) // scale)))  # + 1: a margin
-            table = slots.get(w, p, seps, b.numbers * len(cols))
+            table = fields.get(w, p, seps, b.numbers * len(cols))
             if table is not None:
-                index, fallback = slots.indices(x, scale, table, work, k)
-                text = 1 + digits.plan(w, p, seps).w + dot
+                index, fallback = fields.indices(x, scale, table, work, k)
+                text = 1 + quads.plan(w, p, seps).w + dot
                 return _Group(
                     cols, table.size, text, table, index, None, None, None, None, fallback
                 )
     n, r, negative, fallback = split(x, p, work, k)
-    plan = digits.plan(len(str(int(n.max(initial=0.0)))), p, seps)
+    plan = quads.plan(len(str(int(n.max(initial=0.0)))), p, seps)
     return _Group(cols, plan.size, 1 + plan.w + dot, None, None, plan, n, r, negative, fallback)
 
 
@@ -122,12 +122,12 @@ def _fill_slots(text: Quads, start: list[int], g: _Group) -> None:
         text[:, start[j] : start[j] + size] = column.view(np.uint32).reshape(len(text), size)
 
 
-def _fill_quads(text: Quads, start: list[int], g: _Group, work: digits.Work) -> None:
+def _fill_quads(text: Quads, start: list[int], g: _Group, work: quads.Work) -> None:
     """One lookup per quad."""
     assert g.plan is not None and g.n is not None and g.r is not None and g.negative is not None
     size = g.size
     together = len(g.cols) * size == text.shape[1] - start[g.cols[0]]  # the row's only group
-    for q, idx in digits.indices(g.plan, g.n, g.r, g.negative, work):
+    for q, idx in quads.indices(g.plan, g.n, g.r, g.negative, work):
         tables, seps = g.plan.tables[q], g.plan.seps[q]
         if together and len(tables) == 1:  # one strided slice for every column
             out = text[:, start[g.cols[0]] + q :: size]
@@ -145,7 +145,7 @@ def _fill_quads(text: Quads, start: list[int], g: _Group, work: digits.Work) -> 
 
 
 def quad_matrix(
-    b: Block, prefix: Bytes, keep: Mask | None, work: digits.Work, shift: bool = True
+    b: Block, prefix: Bytes, keep: Mask | None, work: quads.Work, shift: bool = True
 ) -> tuple[bytes, bytearray, Quads, Mask | None]:
     """The block's text with NULs: ``head`` (bytes), the NUL text and its quad view
     ``(N, width)``, and the rows that need the exact formatter (None: none).

@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import json
 
-from .inputs import Raw, ReadOptions, quote
-from .read_json import Doc, describe, fail, positions
+from ..names import quote
+from .json import Doc, describe, fail, positions
+from .model import Raw, ReadOptions
 
 _CURVES = ("LineString", "MultiLineString", "Polygon", "MultiPolygon")
 TYPES = (*_CURVES, "GeometryCollection", "Point", "MultiPoint", "Feature", "FeatureCollection")

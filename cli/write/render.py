@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..pipeline import Built
 from .pathdata import drawn_bbox, path_data, split_path
-from .pipeline import Built
 
 DEFAULT_SIZE = "800"  # pixels, the larger side, when neither --width nor --height is given
 
@@ -38,7 +38,7 @@ def svg_options(opts: dict[str, Any]) -> Any:
         try:
             return None if value is None else parse(value)
         except ValueError as exc:
-            from .errors import UsageProblem
+            from ..errors import UsageProblem
 
             raise UsageProblem(f"{flag}: {exc}") from None
 
@@ -80,7 +80,7 @@ def svg_bytes(built: list[Built], precision: int, opts: dict[str, Any], settings
 
 def _layers(built: list[Built], drawn: list[Any], precision: int, opts: dict[str, Any],
             settings: Any) -> list[Any]:  # fmt: skip
-    """Comparisons, overlays, then the legend (cli/overlays.py)."""
+    """Comparisons, overlays, then the legend (cli/write/overlays.py)."""
     if not opts.get("show") and not opts.get("compare"):
         return []
     from .overlays import compare_layers, legend_layer, overlay_layers, parse_compare, parse_show
@@ -129,8 +129,8 @@ def _rebuilt(built: list[Built], setting: Any, opts: dict[str, Any]) -> list[Bui
     """The same input curves built again with a comparison's bias or tension."""
     from dataclasses import replace
 
-    from .commands import curve_options
-    from .pipeline import build_curve
+    from ..commands import curve_options
+    from ..pipeline import build_curve
 
     # the main curves already warned; a simplified curve is compared on its kept points
     base = replace(curve_options(opts, quiet=True), simplify=None)

@@ -1,0 +1,82 @@
+"""The readers' curves made :class:`~cli.read.model.InputCurve`: names, closing, point counts.
+
+Rules in :mod:`cli.read`.
+"""
+
+from __future__ import annotations
+
+from pathlib import PurePath
+
+import numpy as np
+
+from ..names import clean_name, quote, unique
+from . import model
+from .model import Array, InputCurve, InputError, Raw, ReadOptions
+
+
+def _stem(source: str) -> str:
+    if source == "<stdin>":
+        return "stdin"
+    return PurePath(source).stem or "curve"
+
+
+def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurve]:
+    """Names, closing and point counts: the readers' curves made :class:`InputCurve`."""
+    total = sum(len(r.points) for r in raws)
+    limit = model.MAX_POINTS  # read now: tests lower it
+    if total > limit:
+        raise InputError(source, None, f"{total} points, more than the limit of {limit}")
+    stem = clean_name(_stem(source))
+    unnamed = sum(r.name is None and r.hole is None for r in raws)
+    used: set[str] = set()
+    names: list[str] = []
+    curves = []
+    k = 0
+    for raw in raws:
+        if raw.hole is not None:
+            base = f"{names[raw.hole[0]]}-hole-{raw.hole[1]}"
+        elif raw.name is None:
+            k += 1
+            base = stem if unnamed == 1 else f"{stem}-{k}"
+        else:
+            base = clean_name(raw.name)
+        names.append(unique(base, used))
+        curves.append(_curve(source, raw, names[-1], options))
+    return curves
+
+
+def _distinct(p: Array, closed: bool) -> int:
+    """Distinct points as :func:`spline.build` keeps them."""
+    if len(p) == 0:
+        return 0
+    step = (p[1:, 0] != p[:-1, 0]) | (p[1:, 1] != p[:-1, 1])
+    if not closed:
+        return 1 + int(np.count_nonzero(step))
+    kept = p[np.concatenate([[True], step])]
+    return 1 + int(np.count_nonzero((kept[1:, 0] != kept[0, 0]) | (kept[1:, 1] != kept[0, 1])))
+
+
+def _drop_last(a: Array | None) -> Array | None:
+    return None if a is None else a[:-1]
+
+
+def _curve(source: str, raw: Raw, name: str, options: ReadOptions) -> InputCurve:
+    p, m, t, b = raw.points, raw.tangents, raw.tension, raw.bias
+    loops = len(p) >= 2 and bool(np.all(p[-1] == p[0]))
+    closed = options.closed if options.closed is not None else raw.closed
+    closed = loops if closed is None else closed
+    if closed and loops:
+        p, m, t, b = p[:-1], _drop_last(m), _drop_last(t), _drop_last(b)
+    need = 3 if closed else 2
+    k = _distinct(p, closed)
+    if k < need:
+        kind = "a closed" if closed else "an open"
+        plural = "" if k == 1 else "s"
+        raise InputError(
+            source,
+            raw.where,
+            f"curve {quote(name)} has {k} distinct point{plural}; "
+            f"{kind} curve needs at least {need}",
+        )
+    place = raw.where if raw.where.startswith("$") else f"line {raw.where}"
+    return InputCurve(name, p, closed, m, t, b, source, place)
