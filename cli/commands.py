@@ -18,9 +18,9 @@ from typing import Any
 
 from . import progress
 from .errors import REQUIRE, USAGE, UsageProblem, say
-from .folder import OutFolder, out_dir_names
+from .files import OutFolder, OutputError, out_dir_names
 from .names import quote
-from .output import Destination, OutputError, refuse_overwriting_inputs
+from .output import Destination, refuse_overwriting_inputs
 from .pipeline import Built, CurveOptions, each_input, shown
 from .read.model import InputError, ReadOptions
 

@@ -6,7 +6,7 @@ import re
 
 import click
 
-from .output import OutputError
+from .files import OutputError
 from .read.model import InputError
 
 USAGE, REQUIRE = 2, 1

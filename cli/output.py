@@ -5,7 +5,7 @@ symlink there is followed then (its target is what gets written); ``-``,
 ``/dev/stdout`` and ``/dev/fd/N`` write to that descriptor (so a shell's
 redirection keeps what others wrote there); a FIFO or a device is opened for
 writing as it is, and must still be one at write time (``O_NOFOLLOW``); a file
-is replaced atomically in its folder, opened now (:mod:`cli.folder`).
+is replaced atomically in its folder, opened now (:mod:`cli.files`).
 """
 
 from __future__ import annotations
@@ -16,12 +16,10 @@ import stat
 import sys
 from collections.abc import Iterable
 
+from .files import OutputError
+
 Chunks = Iterable[bytes | bytearray]
 _FD = re.compile(r"/dev/fd/([0-9]+)|/proc/self/fd/([0-9]+)|/dev/std(out|err)")
-
-
-class OutputError(Exception):
-    """A refused or failed output; the message is one line for people."""
 
 
 def descriptor_of(path: str) -> int | None:
@@ -57,7 +55,7 @@ class Destination:
         if mode is not None and not stat.S_ISREG(mode):
             self.special = real
             return
-        from .folder import open_folder
+        from .files import open_folder
 
         self.folder = open_folder(os.path.dirname(real) or ".", path)
         self.name = os.path.basename(real)
@@ -71,7 +69,7 @@ class Destination:
         elif self.special is not None:
             _to_special(self.special, self.path, chunks)
         else:
-            from .folder import replace_in
+            from .files import replace_in
 
             assert self.folder is not None
             replace_in(self.folder, self.name, self.path, chunks)

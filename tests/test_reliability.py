@@ -271,7 +271,7 @@ def test_a_killed_write_leaves_the_old_file_and_a_recognisable_partial(
     killed = subprocess.run(
         [sys.executable, "-c", _SELF_KILL, moment, *args], cwd=tmp_path, capture_output=True
     )
-    # the hooks are os.fdopen and os.replace, which cli/folder.py's replace_in uses
+    # the hooks are os.fdopen and os.replace, which cli/files.py's replace_in uses
     assert killed.returncode == -signal.SIGKILL, "the kill hook did not fire"
     folder = (tmp_path / target).parent
     assert (tmp_path / target).read_bytes() == b"old bytes\n"

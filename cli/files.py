@@ -1,4 +1,5 @@
-"""Files replaced atomically inside an open folder, and the names of ``--out-dir`` files.
+"""Files replaced atomically inside an open folder, the names of ``--out-dir`` files, and
+:class:`OutputError` (a refused or failed output).
 
 A file is written to a temporary sibling ``.<name>.<random>.cardinal-partial``
 and renamed over its name with ``os.replace`` once complete, so a killed or
@@ -20,13 +21,16 @@ import stat
 from collections.abc import Iterable
 
 from .names import quote
-from .output import OutputError
 
 PARTIAL = ".cardinal-partial"
 NAME_BYTES = 255  # the longest file name (one path component) of common file systems
 MAX_NAME = 120
 # what a stem may keep: letters and digits of any script, "_", ".", "-"
 _UNSAFE = re.compile(r"[^\w.-]+")
+
+
+class OutputError(Exception):
+    """A refused or failed output; the message is one line for people."""
 
 
 def _umask() -> int:
