@@ -21,31 +21,9 @@ from .errors import REQUIRE, USAGE, UsageProblem, say
 from .files import OutFolder, OutputError, out_dir_names
 from .names import quote
 from .output import Destination, refuse_overwriting_inputs
-from .pipeline import Built, CurveOptions, each_input, shown
-from .read.model import InputError, ReadOptions
-
-
-def curve_options(opts: dict[str, Any], quiet: bool = False) -> CurveOptions:
-    """The library's keywords from the command line's options."""
-    read = ReadOptions(
-        input_format=opts["input_format"],
-        x=opts["x_column"],
-        y=opts["y_column"],
-        closed=opts["closed"],
-        need_tangents=opts["tangents"] == "given",
-    )
-    return CurveOptions(
-        tangents=opts["tangents"],
-        bias=opts["bias"],
-        tension=opts["tension"],
-        bias_value=opts["bias_value"],
-        ends=opts["ends"],
-        bound=opts.get("bound"),
-        simplify=opts.get("simplify"),
-        read=read,
-        keep_simple=opts.get("keep_simple", False),
-        warn=not quiet,
-    )
+from .pipeline import Built, build_curve, each_input, shown
+from .read.model import InputCurve, InputError
+from .requests import CheckRequest, PathRequest, Request, SampleRequest, SvgRequest
 
 
 def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
@@ -61,14 +39,14 @@ def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
 
 
 def _gather(
-    sources: list[str], opts: dict[str, Any], quiet: bool
+    sources: list[str], request: Request
 ) -> tuple[list[tuple[str, list[Built]]], list[str]]:
     """Every good input's curves, and the messages of the bad ones."""
     errors: list[str] = []
     good = []
-    line = progress.begin(len(sources), quiet)
-    for source, built in each_input(sources, curve_options(opts, quiet), errors):
-        _warn_dropped(source, built, quiet)
+    line = progress.begin(len(sources), request.quiet)
+    for source, built in each_input(sources, request.curve, errors):
+        _warn_dropped(source, built, request.quiet)
         good.append((source, built))
         line.step()
     return good, errors
@@ -89,7 +67,7 @@ def about(source: str) -> Iterator[None]:
         raise InputError(shown(source), None, str(exc)) from None
 
 
-def _precision(built: list[Built], opts: dict[str, Any]) -> int:
+def _precision(built: list[Built], request: Request) -> int:
     """``--precision``, else the fewest decimals that keep 1e-4 of the extent.
 
     With ``--simplify TOL`` also a tenth of ``TOL``: rounding the control points
@@ -99,7 +77,7 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
     from .write.render import extent
     from .write.rounding import rounding_precision
 
-    given: int | None = opts.get("precision")
+    given = request.precision
     if given is not None:
         return given
     size = extent(built)
@@ -111,7 +89,7 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
             f"{MAX_PRECISION} decimals; scale the input",
         )
     precision = default_precision(size)
-    tolerance = opts.get("simplify")
+    tolerance = request.curve.simplify
     if tolerance is not None:
         needed = rounding_precision(tolerance / 10)
         precision = max(precision, MAX_PRECISION if needed is None else needed)
@@ -119,68 +97,113 @@ def _precision(built: list[Built], opts: dict[str, Any]) -> int:
 
 
 @contextmanager
-def _destination(opts: dict[str, Any], sources: list[str]) -> Iterator[Destination]:
+def _destination(output: str, sources: list[str]) -> Iterator[Destination]:
     """``-o``, looked at before any input is read (:class:`Destination`), closed at the end."""
-    refuse_overwriting_inputs(opts["output"], sources)
-    target = Destination(opts["output"])
+    refuse_overwriting_inputs(output, sources)
+    target = Destination(output)
     try:
         yield target
     finally:
         target.close()
 
 
-def run_path(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+def run_path(sources: list[str], request: PathRequest) -> int:
     """``cardinal path``: one line of path data per curve."""
     from .write.render import path_bytes
 
-    with _destination(opts, sources) as target:
-        good, errors = _gather(sources, opts, quiet)
+    with _destination(request.output, sources) as target:
+        good, errors = _gather(sources, request)
         if errors:
             return _fail(errors)
         lines: list[bytes] = []
         for source, built in good:
             with about(source):
-                precision = _precision(built, opts)
-                lines.extend(path_bytes(item, precision, opts["y_down"]) + b"\n" for item in built)
+                precision = _precision(built, request)
+                lines.extend(path_bytes(item, precision, request.y_down) + b"\n" for item in built)
         progress.writing()
         target.write(lines)
     return 0
 
 
-def run_svg(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+def run_svg(sources: list[str], request: SvgRequest) -> int:
     """``cardinal svg``: an SVG document per input."""
     from .write.render import svg_options
 
-    out_dir = opts["out_dir"]
+    out_dir = request.out_dir
     if out_dir is not None and not out_dir.strip():
         raise UsageProblem("--out-dir: an empty folder name (use . for this folder)")
     if out_dir is None and len(sources) > 1:
         raise UsageProblem("several inputs need --out-dir DIR (one SVG per input)")
-    if out_dir is not None and opts["output"] != "-":
+    if out_dir is not None and request.output != "-":
         raise UsageProblem("use either -o/--output or --out-dir, not both")
-    settings = svg_options(opts)
+    settings = svg_options(request)
     if out_dir is not None:
-        return _svg_files(sources, opts, quiet, settings)
-    with _destination(opts, sources) as target:
-        good, errors = _gather(sources, opts, quiet)
+        return _svg_files(sources, request, settings)
+    with _destination(request.output, sources) as target:
+        good, errors = _gather(sources, request)
         if errors:
             return _fail(errors)
         ((source, built),) = good
         progress.writing()
-        target.write([_document(source, built, opts, settings)])
+        target.write([_document(source, built, request, settings)])
     return 0
 
 
-def _document(source: str, built: list[Built], opts: dict[str, Any], settings: Any) -> bytes:
+def _document(source: str, built: list[Built], request: SvgRequest, settings: Any) -> bytes:
     from .write.render import svg_bytes
 
     with about(source):
-        return svg_bytes(built, _precision(built, opts), opts, settings)
+        precision = _precision(built, request)
+        return svg_bytes(built, precision, request, settings, _compared(built, request))
 
 
-def _svg_files(sources: list[str], opts: dict[str, Any], quiet: bool, settings: Any) -> int:
+def _compared(built: list[Built], request: SvgRequest) -> list[tuple[Any, list[Built]]]:
+    """``--compare``: each setting, and the same input curves built again with it.
+
+    The main curves already warned; a simplified curve is compared on the
+    points it kept (and their columns); a tension comparison overrides the
+    input's tension column too.
+    """
+    if not request.compare:
+        return []
+    from dataclasses import replace
+
+    from .write.overlays import parse_compare
+
+    base = replace(request.curve, simplify=None, warn=False)
+    sources = [_kept(b) for b in built]
+    compared = []
+    for setting in parse_compare(request.compare):
+        if setting.bias is not None:
+            options = replace(base, bias=setting.bias)
+            again = [build_curve(s, options) for s in sources]
+        else:
+            options = replace(base, tension=setting.tension)
+            again = [build_curve(replace(s, tension=None), options) for s in sources]
+        compared.append((setting, again))
+    return compared
+
+
+def _kept(item: Built) -> InputCurve:
+    """The input curve, or its points that ``--simplify`` kept (and their columns)."""
+    from dataclasses import replace
+
+    if item.simplified is None:
+        return item.source
+    kept = item.simplified.kept
+
+    def rows(a: Any) -> Any:
+        return None if a is None else a[kept]
+
+    src = item.source
+    return replace(src, points=src.points[kept], tangents=rows(src.tangents),
+                   tension=rows(src.tension), bias=rows(src.bias))  # fmt: skip
+
+
+def _svg_files(sources: list[str], request: SvgRequest, settings: Any) -> int:
     """``svg --out-dir``: every input is tried, each failure is a line, the good files written."""
-    out_dir = opts["out_dir"]
+    out_dir = request.out_dir
+    assert out_dir is not None
     names, errors = out_dir_names(sources, ".svg")
     for name in names:
         if name is not None:
@@ -189,13 +212,13 @@ def _svg_files(sources: list[str], opts: dict[str, Any], quiet: bool, settings: 
     folder = OutFolder(out_dir)  # opened now: nothing swapped in while reading matters
     try:
         todo = [s for s in sources if where[s] is not None]
-        good, bad = _gather(todo, opts, quiet)
+        good, bad = _gather(todo, request)
         errors += bad
         for source, built in good:
             name = where[source]
             assert name is not None
             try:
-                folder.write(name, [_document(source, built, opts, settings)])
+                folder.write(name, [_document(source, built, request, settings)])
             except (InputError, OutputError) as exc:
                 errors.append(str(exc))
     finally:
@@ -203,44 +226,44 @@ def _svg_files(sources: list[str], opts: dict[str, Any], quiet: bool, settings: 
     return _fail(errors) if errors else 0
 
 
-def run_sample(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+def run_sample(sources: list[str], request: SampleRequest) -> int:
     """``cardinal sample``: sampled polylines."""
     from .write.polylines import sample_chunks, sampling_of
     from .write.rounding import coarse_rounding, sample_precision
 
-    with _destination(opts, sources) as target:
-        how = sampling_of(opts)
-        warning = coarse_rounding(opts["precision"], how)
-        if warning and not quiet:
+    with _destination(request.output, sources) as target:
+        how = sampling_of(request)
+        warning = coarse_rounding(request.precision, how)
+        if warning and not request.quiet:
             say(warning)
-        good, errors = _gather(sources, opts, quiet)
+        good, errors = _gather(sources, request)
         if errors:
             return _fail(errors)
         named = [
-            (item, sample_precision(_precision(built, opts), opts["precision"], how))
+            (item, sample_precision(_precision(built, request), request.precision, how))
             for _, built in good
             for item in built
         ]
         # streamed: every polyline (and every refusal) is made before the first piece
         progress.writing()
-        target.write(sample_chunks(named, how, opts))
+        target.write(sample_chunks(named, how, request))
     return 0
 
 
-def run_check(sources: list[str], opts: dict[str, Any], quiet: bool) -> int:
+def run_check(sources: list[str], request: CheckRequest) -> int:
     """``cardinal check``: the geometry report, and ``--require``."""
     from .write.report_text import failed_requirements, report_bytes, reports_of
 
-    with _destination(opts, sources) as target:
-        good, errors = _gather(sources, opts, quiet)
+    with _destination(request.output, sources) as target:
+        good, errors = _gather(sources, request)
         if errors:
             return _fail(errors)
         reports = reports_of(good, errors)
         if errors:
             return _fail(errors)
         progress.writing()
-        target.write([report_bytes(reports, opts["fmt"])])
-    failures = failed_requirements(reports, opts["require"])
+        target.write([report_bytes(reports, request.fmt)])
+    failures = failed_requirements(reports, request.require)
     for message in failures:
         say(message)
     return REQUIRE if failures else 0

@@ -13,7 +13,7 @@ import signal
 import sys
 import warnings
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -26,6 +26,9 @@ from .options import (
     output_options,
     sample_output_options,
 )
+
+if TYPE_CHECKING:
+    from .requests import Request
 
 # every example runs from any folder: its points come from stdin
 SQUARE = "printf 'x,y\\n0,0\\n4,0\\n4,3\\n0,3\\n'"
@@ -121,8 +124,9 @@ def _command(name: str, short: str) -> Callable[[Callable[..., Any]], click.Comm
 @click.pass_context
 def svg(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
     from .commands import run_svg
+    from .requests import SvgRequest
 
-    _finish(ctx, run_svg, inputs, opts)
+    _finish(ctx, run_svg, SvgRequest, inputs, opts)
 
 
 @_command("path", "Print path data (the d attribute), one line per curve.")
@@ -132,8 +136,9 @@ def svg(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 @click.pass_context
 def path(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
     from .commands import run_path
+    from .requests import PathRequest
 
-    _finish(ctx, run_path, inputs, opts)
+    _finish(ctx, run_path, PathRequest, inputs, opts)
 
 
 @_command("sample", "Write sampled polylines.")
@@ -176,8 +181,9 @@ def path(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 @click.pass_context
 def sample(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
     from .commands import run_sample
+    from .requests import SampleRequest
 
-    _finish(ctx, run_sample, inputs, opts)
+    _finish(ctx, run_sample, SampleRequest, inputs, opts)
 
 
 @_command("check", "Report convexity, crossings, inflections, area, length.")
@@ -197,16 +203,25 @@ def sample(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 @click.pass_context
 def check(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
     from .commands import run_check
+    from .requests import CheckRequest
 
-    _finish(ctx, run_check, inputs, opts)
+    _finish(ctx, run_check, CheckRequest, inputs, opts)
 
 
 def _finish(
-    ctx: click.Context, run: Callable[..., int], inputs: tuple[str, ...], opts: Any
+    ctx: click.Context,
+    run: Callable[..., int],
+    kind: type[Request],
+    inputs: tuple[str, ...],
+    opts: Any,
 ) -> None:
-    """The one boundary where failures become messages and exit codes."""
+    """The one boundary where failures become messages and exit codes.
+
+    Click's values become the typed request ``kind`` here, after the refusals
+    that look at several options at once; ``run`` sees only the request.
+    """
     from .errors import UsageProblem, closed_pipe, report_failure
-    from .options import refuse_idle_bound, refuse_idle_ends, resolve_bias
+    from .options import refuse_idle_bound, refuse_idle_ends, request_of, resolve_bias
 
     sources = list(inputs) or ["-"]
     debug = opts.pop("debug")
@@ -216,7 +231,8 @@ def _finish(
         refuse_idle_ends(opts)
         if sources.count("-") > 1:
             raise UsageProblem("stdin (-) can be read only once; name it once")
-        code = run(sources, opts, quiet=opts.pop("quiet"))
+        request = request_of(kind, opts, quiet=opts.pop("quiet"))
+        code = run(sources, request)
     except BrokenPipeError:
         code = closed_pipe()
     except Exception as exc:  # noqa: BLE001 - the boundary: every failure is one line

@@ -8,14 +8,19 @@ unreadable files get the one-line messages of the readers and writers.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 from click.shell_completion import CompletionItem
 
+if TYPE_CHECKING:
+    from .requests import Request
+
 F = TypeVar("F", bound=Callable[..., Any])
+R = TypeVar("R", bound="Request")
 
 TANGENTS = ["catmull-rom", "centripetal", "chordal", "bisector", "given"]
 BIASES = ["natural", "none", "manual"]
@@ -215,6 +220,38 @@ def refuse_idle_ends(opts: dict[str, Any]) -> None:
         raise UsageProblem(
             "--simplify needs --ends parabola (with paper ends the curve misses the end points)"
         )
+
+
+def request_of(kind: type[R], opts: dict[str, Any], quiet: bool) -> R:
+    """The typed request ``kind`` from click's values, once the refusals above have run.
+
+    Every field of ``kind`` is the option of the same name; the curve's part
+    (the library's keywords and the reading options) is :class:`CurveOptions`.
+    """
+    from .read.model import ReadOptions
+    from .requests import CurveOptions
+
+    read = ReadOptions(
+        input_format=opts["input_format"],
+        x=opts["x_column"],
+        y=opts["y_column"],
+        closed=opts["closed"],
+        need_tangents=opts["tangents"] == "given",
+    )
+    curve = CurveOptions(
+        tangents=opts["tangents"],
+        bias=opts["bias"],
+        tension=opts["tension"],
+        bias_value=opts["bias_value"],
+        ends=opts["ends"],
+        bound=opts.get("bound"),
+        simplify=opts.get("simplify"),
+        read=read,
+        keep_simple=opts.get("keep_simple", False),
+        warn=not quiet,
+    )
+    given = {f.name for f in dataclasses.fields(kind)} - {"curve", "quiet"}
+    return kind(curve=curve, quiet=quiet, **{name: opts[name] for name in given if name in opts})
 
 
 def inputs_argument(func: F) -> F:

@@ -12,35 +12,18 @@ import os
 import stat
 import sys
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, cast
 
 from .names import quote
 from .read import read_input
-from .read.model import InputCurve, InputError, ReadOptions, check_size
+from .read.model import InputCurve, InputError, check_size
+from .requests import CurveOptions
 
 if TYPE_CHECKING:
     import spline
     import spline.relax
-
-
-@dataclass(eq=False)
-class CurveOptions:
-    """The library's keywords, as given on the command line."""
-
-    tangents: str = "catmull-rom"
-    bias: str = "natural"
-    tension: float | None = None
-    bias_value: float = 0.0
-    ends: str = "parabola"
-    bound: float | str | None = None
-    """A number, ``"none"`` (unbounded), or None: the library's default."""
-    simplify: float | None = None
-    """``--simplify``'s tolerance (None: every point is kept)."""
-    read: ReadOptions = field(default_factory=ReadOptions)
-    keep_simple: bool = False
-    warn: bool = True
 
 
 @dataclass(eq=False)

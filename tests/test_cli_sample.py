@@ -523,8 +523,17 @@ def test_every_point_is_interpolated_and_a_closed_polyline_returns(coords, close
 # ----------------------------------------------------------------------------- streaming
 
 
+def request(columns: str, fmt: str):
+    """What ``sample --format FMT --columns COLUMNS`` asks (the rest as by default)."""
+    from cli.requests import CurveOptions, SampleRequest
+
+    return SampleRequest(curve=CurveOptions(), output="-", quiet=True, per_segment=None,
+                         spacing=None, tolerance=None, fmt=fmt, columns=columns)  # fmt: skip
+
+
 def built(*names: str):
-    from cli.pipeline import CurveOptions, each_input
+    from cli.pipeline import each_input
+    from cli.requests import CurveOptions
 
     errors: list[str] = []
     good = [
@@ -551,7 +560,7 @@ def test_streamed_pieces_are_the_whole_output(cli, monkeypatch, fmt, columns):
     from cli.write.polylines import sample_bytes, sample_chunks
 
     named = built("hexagon.csv", "wave.txt")
-    opts = {"columns": columns, "fmt": fmt}
+    opts = request(columns, fmt)
     whole = sample_bytes(named, ("per_segment", 5), opts)
     monkeypatch.setattr(formatter, "_BLOCK", 12)  # a few rows per block: many pieces
     pieces = list(sample_chunks(named, ("per_segment", 5), opts))
@@ -568,7 +577,7 @@ def test_a_stream_failing_midway_leaves_the_old_file(tmp_path):
     from cli.write.polylines import sample_bytes, sample_chunks
 
     named = built("hexagon.csv")
-    opts = {"columns": "s", "fmt": "csv"}
+    opts = request("s", "csv")
     target = tmp_path / "out.csv"
     target.write_bytes(b"old\n")
 
@@ -605,4 +614,4 @@ def test_refusals_come_before_the_first_piece(monkeypatch):
     per_segment = spline.sample.per_segment
     monkeypatch.setattr(spline.sample, "per_segment", second_refuses)
     with pytest.raises(InputError, match="wave.*too many points"):
-        sample_chunks(named, ("per_segment", 5), {"columns": "", "fmt": "csv"})
+        sample_chunks(named, ("per_segment", 5), request("", "csv"))

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterator
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -24,15 +24,20 @@ from ..pipeline import Built
 from ..read.model import InputError
 from . import rounding
 
+if TYPE_CHECKING:
+    from ..requests import SampleRequest
+
 COLUMNS = ("segment", "s", "curvature")
 
 
-def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
+def sampling_of(request: SampleRequest) -> tuple[str, float]:
     """Which sampling: exactly one of --per-segment, --spacing, --tolerance (default 16)."""
-    chosen = [(k, opts[k]) for k in ("per_segment", "spacing", "tolerance") if opts[k] is not None]
+    given = (("per_segment", request.per_segment), ("spacing", request.spacing),
+             ("tolerance", request.tolerance))  # fmt: skip
+    chosen = [(k, v) for k, v in given if v is not None]
     if len(chosen) > 1:
         raise UsageProblem("choose one of --per-segment, --spacing and --tolerance")
-    extra = [c for c in opts["columns"].split(",") if c]
+    extra = [c for c in request.columns.split(",") if c]
     for column in extra:
         if column not in COLUMNS:
             raise UsageProblem(
@@ -40,7 +45,7 @@ def sampling_of(opts: dict[str, Any]) -> tuple[str, float]:
             )
         if extra.count(column) > 1:
             raise UsageProblem(f"--columns: {quote(column)} given twice")
-    if extra and opts["fmt"] == "wkt":
+    if extra and request.fmt == "wkt":
         raise UsageProblem("--columns cannot be used with --format wkt")
     return chosen[0] if chosen else ("per_segment", 16)
 
@@ -139,24 +144,24 @@ def _compacted(table: Any, drop: Any) -> Any:
 
 
 def sample_bytes(
-    named: list[tuple[Built, int]], how: tuple[str, float], opts: dict[str, Any]
+    named: list[tuple[Built, int]], how: tuple[str, float], request: SampleRequest
 ) -> bytes:
     """Every curve's polyline in the chosen format."""
-    return b"".join(sample_chunks(named, how, opts))
+    return b"".join(sample_chunks(named, how, request))
 
 
 def sample_chunks(
-    named: list[tuple[Built, int]], how: tuple[str, float], opts: dict[str, Any]
+    named: list[tuple[Built, int]], how: tuple[str, float], request: SampleRequest
 ) -> Iterator[bytes | bytearray]:
     """:func:`sample_bytes` in consecutive pieces, to write without holding the text whole.
 
     Every polyline is made (and every refusal raised) now, before the first
     piece; the text is formatted as the pieces are taken.
     """
-    extra = [c for c in opts["columns"].split(",") if c]
-    fmt = opts["fmt"]
+    extra = [c for c in request.columns.split(",") if c]
+    fmt = request.fmt
     blocks = []
-    fixed = opts.get("precision") is not None
+    fixed = request.precision is not None
     for item, precision in named:
         line = _polyline(item, how, precision)
         blocks.append((item, *_distinct(item, line, extra, precision, fixed)))
