@@ -44,7 +44,7 @@ class Built:
     @cached_property
     def bbox(self) -> Any:
         """The library's exact bounding box, computed once per curve."""
-        from spline.bounds import bbox
+        from spline.analysis.bounds import bbox
 
         return bbox(self.curve.segments)
 

@@ -4,7 +4,7 @@
 array is the one currency of the program.  Pure numpy: no files, no printing.
 """
 
-from .curve import DEFAULT_BOUND, DEFAULT_TENSION, Curve, build
+from .builder.curve import DEFAULT_BOUND, DEFAULT_TENSION, Curve, build
 from .errors import SplineError
 
 __all__ = ["DEFAULT_BOUND", "DEFAULT_TENSION", "Curve", "SplineError", "build"]

@@ -21,7 +21,7 @@ from .errors import SplineError
 from .quadrature import blossoms, cuts, hodograph, integrals, whole_integrals
 
 if TYPE_CHECKING:
-    from .shape import Shape
+    from .analysis.shape import Shape
 
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
@@ -94,9 +94,9 @@ def tabulate(p: Array) -> ArcTable:
 
 
 def shape_length(sh: Shape) -> float:
-    """:func:`length` of segments already analysed (:class:`~spline.shape.Shape`).
+    """:func:`length` of segments already analysed (:class:`~spline.analysis.shape.Shape`).
 
-    >>> from spline.shape import shape_of
+    >>> from spline.analysis.shape import shape_of
     >>> round(shape_length(shape_of(np.array([[[0, 0], [1, 1], [0, 1], [1, 0]]], float))), 12)
     1.828427124746
     """

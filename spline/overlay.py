@@ -18,7 +18,7 @@ The curvature comb samples each segment at ``COMB_SAMPLES`` evenly spaced
 ``N`` the unit left normal (positive ``k`` turns left), so teeth point away
 from the centre of curvature; the scale makes the longest finite tooth
 ``E / 10``.  Samples at a cusp (infinite ``k``) and on straight segments
-(:func:`spline.inflection.straight`) get no tooth.
+(:func:`spline.analysis.inflection.straight`) get no tooth.
 """
 
 from __future__ import annotations
@@ -29,10 +29,11 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .analysis.inflection import straight
 from .bezier import curvature, derivative, point
-from .curve import Curve
+from .builder.curve import Curve
+from .builder.natural import natural_records
 from .errors import SplineError
-from .inflection import straight
 from .points import Array
 
 COMB_SAMPLES = 17
@@ -108,7 +109,8 @@ def tangent_lines(curve: Curve, extent: float) -> Array:
     c = _checked(curve)
     half = sizes(extent)["tangent"]
     index = np.concatenate([c.start, c.end])
-    direction = np.concatenate([c.directions[:, 0], c.directions[:, 1]])
+    e = natural_records(c).directions
+    direction = np.concatenate([e[:, 0], e[:, 1]])
     used, first = np.unique(index, return_index=True)
     p, e = c.points[used], direction[first]
     return np.stack([p - half * e, p + half * e], axis=1)
@@ -163,9 +165,10 @@ def reflections(curve: Curve) -> Reflection:
     seg = c.segments[idx]
     p0, d = seg[:, 0], seg[:, 3] - seg[:, 0]
     u = d / np.hypot(d[:, 0], d[:, 1])[:, None]
-    e0 = c.directions[idx, 0]
+    nat = natural_records(c)
+    e0 = nat.directions[idx, 0]
     mirrored = 2.0 * np.einsum("ij,ij->i", e0, u)[:, None] * u - e0
-    line = np.stack([p0, p0 + c.natural[idx, :1] * mirrored], axis=1)
+    line = np.stack([p0, p0 + nat.natural[idx, :1] * mirrored], axis=1)
     f1, f2 = (_cross(u, seg[:, j] - p0) for j in (1, 2))
     with np.errstate(invalid="ignore", divide="ignore"):
         s = np.where(f1 * f2 < 0, f1 / (f1 - f2), np.nan)

@@ -36,13 +36,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .bounds import bbox as bbox  # re-exported: the report and callers use region.bbox
-from .convexity import angles, angles_xy, direction_rows
-from .crossings import region_covers
+from .analysis.bounds import bbox as bbox  # re-exported: the report and callers use region.bbox
+from .analysis.convexity import angles, angles_xy, direction_rows
+from .analysis.crossings import region_covers
+from .analysis.roots import quadratic_roots
+from .analysis.shape import Shape, as_shape, shape_of
 from .points import Array
-from .roots import quadratic_roots
 from .sample import flatten
-from .shape import Shape, as_shape, shape_of
 
 CONTAIN = 1e-9
 _W = ((0, 1, 6.0), (0, 2, 3.0), (0, 3, 1.0), (1, 2, 3.0), (1, 3, 3.0), (2, 3, 6.0))

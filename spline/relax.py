@@ -7,14 +7,14 @@ relief factor.
 Tension ``t_i`` scales both tangents at point ``i`` and nothing else, so it
 moves only the two segments meeting there, and at ``t = 0`` every segment is
 its chord: the curve is the control polygon.  A round finds the crossings of
-the curve (:func:`spline.crossings.self_intersections`, on the exact
+the curve (:func:`spline.analysis.crossings.self_intersections`, on the exact
 segments, with :func:`spline.report.report`'s flattening tolerance, so that
 "simple" means what the report says) and multiplies the tension at both end
 points of every segment through a crossing by ``f``, all crossings of the
 round together (the result depends on the geometry, not on the order of the
 crossings).  Only the first round searches the whole curve: later rounds
 search again only the pairs with a segment that the round changed
-(:func:`spline.crossings.search_again`, which gives the whole search's
+(:func:`spline.analysis.crossings.search_again`, which gives the whole search's
 answer), and when a round finds the curve simple a whole search confirms it.
 After ``max_rounds`` such rounds, each further round sets the
 points involved to 0: every round then adds a point at tension 0 or stops
@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .crossings import Search, polygon_simple, search, search_again
-from .curve import Curve, build
+from .analysis.crossings import Search, polygon_simple, search, search_again
+from .analysis.inflection import reversals, shape_of
+from .builder.curve import Curve, build
 from .errors import SplineError
-from .inflection import reversals, shape_of
 from .points import Array
 from .region import bbox
 from .report import crossing_tolerance

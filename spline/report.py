@@ -16,7 +16,7 @@ Decision: the per-point and per-segment records (``inflections``, ``cusps``,
 ``segment_info``) are built from arrays on first use, not by :func:`report`:
 on a million segments the records cost more than the geometry, and a caller
 that only counts them (``check``'s text) never needs them.  The arrays stay
-available as ``Report.located`` and ``Report.table`` (:mod:`spline.records`,
+available as ``Report.located`` and ``Report.table`` (:mod:`spline.analysis.records`,
 itself built on first use from ``Report.curve``).
 """
 
@@ -30,17 +30,24 @@ from typing import TypedDict
 
 import numpy as np
 
-from .convexity import convex
-from .crossings import Crossings, self_intersections
-from .curve import Curve
+from .analysis.convexity import convex
+from .analysis.crossings import Crossings, self_intersections
+from .analysis.inflection import Located, special_points
+from .analysis.records import (
+    SegmentInfo,
+    SegmentTable,
+    case_counts,
+    records,
+    segment_info,
+    segment_table,
+)
+from .analysis.shape import shape_of
+from .builder.curve import Curve
 from .errors import SplineError
-from .inflection import Located, special_points
 from .length import shape_length
 from .parallel import concurrently
 from .points import Array
-from .records import SegmentInfo, SegmentTable, case_counts, records, segment_info, segment_table
 from .region import bbox, contains_polygon, signed_area
-from .shape import shape_of
 
 __all__ = [
     "DEFAULT_TOLERANCE", "KEYS", "PointInfo", "Report", "SegmentInfo", "SegmentTable",

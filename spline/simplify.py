@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .curve import Curve, build
+from .builder.curve import Curve, build
 from .errors import SplineError
 from .nearest import distances
 from .points import Array, per_point, per_point_vectors, positive, prepare_points
@@ -220,7 +220,7 @@ def simplify(
     relax_of: Callable[..., Any] | None = None
     simple_input = True
     if keep_simple:
-        from .crossings import polygon_simple
+        from .analysis.crossings import polygon_simple
         from .relax import keep_simple as relax_of
 
         simple_input = polygon_simple(p, closed)
@@ -368,7 +368,7 @@ def _uncrossed(keep: NDArray[np.bool_], p: Array, closed: bool) -> NDArray[np.bo
     Spans without a point inside them cannot be split; the others get theirs,
     so that at the latest every point is kept (the input polygon is simple).
     """
-    from .crossings import crossing_edges
+    from .analysis.crossings import crossing_edges
 
     idx = np.flatnonzero(keep)
     spans = crossing_edges(p[idx], closed)

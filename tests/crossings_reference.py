@@ -1,9 +1,9 @@
 """The crossing search as it was before the coarse-to-fine search: a reference for tests only.
 
-A verbatim copy of the former ``spline.crossings.self_intersections`` (fine
+A verbatim copy of the former ``spline.analysis.crossings.self_intersections`` (fine
 flattening, ``shapely.node``, noded points paired back to edges, Newton on the
-Beziers) with the helpers of ``spline.noding``, ``spline.outline`` and
-``spline.refine`` it used, so that later changes to those modules cannot move
+Beziers) with the helpers of ``spline.noding``, ``spline.analysis.crossings.outline`` and
+``spline.analysis.crossings.refine`` it used, so that later changes to those modules cannot move
 the reference.  Quadratic in the crossings and memory-hungry: small inputs only.
 """
 
@@ -14,10 +14,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from spline.inflection import reversals
+from spline.analysis.inflection import reversals
+from spline.analysis.shape import Shape, as_shape, power_basis, speed_vectors
 from spline.points import Array
 from spline.sample import MAX_POINTS, bernstein, flatten, positions
-from spline.shape import Shape, as_shape, power_basis, speed_vectors
 
 MERGE = 1e-9
 RESIDUAL = 1e-12
@@ -361,7 +361,7 @@ def self_intersections(
     """Self-intersections of the curve, found on a flattening and refined (module notes).
 
     ``tolerance`` is the flattening's, ``extent`` the curve's size ``E``;
-    ``shape`` the segments' :class:`~spline.shape.Shape` if already known.
+    ``shape`` the segments' :class:`~spline.analysis.shape.Shape` if already known.
 
     >>> from spline import build
     >>> eight = build([[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]], closed=True)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import spline
-from spline.bias import (
+from spline.builder.bias import (
     ALONG,
     ANTI,
     BEHIND,

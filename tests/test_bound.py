@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 import spline
 from cli.write.report_json import segment_json
-from spline.records import records
+from spline.analysis.records import records
 from spline.report import report
 
 # the example: tangents nearly parallel and perpendicular to the middle chord

@@ -7,7 +7,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.convexity import convex, curvature_signs, joint_turning, segment_turning
+from spline.analysis.convexity import convex, curvature_signs, joint_turning, segment_turning
 from spline.sample import flatten
 
 

@@ -7,7 +7,7 @@ from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.crossings import loops, refine, region_covers, self_intersections
+from spline.analysis.crossings import loops, refine, region_covers, self_intersections
 from spline.region import extent
 from spline.sample import flatten
 

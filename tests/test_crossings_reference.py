@@ -14,7 +14,7 @@ import pytest
 from crossings_reference import self_intersections as reference
 
 import spline
-from spline.crossings import search, search_again, self_intersections
+from spline.analysis.crossings import search, search_again, self_intersections
 from spline.region import extent
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"

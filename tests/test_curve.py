@@ -14,7 +14,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.bias import COLLINEAR
+from spline.builder.bias import COLLINEAR
 
 HEURISTICS = ["catmull-rom", "centripetal", "chordal", "bisector"]
 MODES = ["natural", "none", "manual"]

@@ -6,7 +6,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.inflection import cusps, inflections, numerator, reversals, straight
+from spline.analysis.inflection import cusps, inflections, numerator, reversals, straight
 
 
 def bernstein_derivatives(seg, s):

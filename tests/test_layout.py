@@ -5,6 +5,8 @@ inside functions too) is an edge; an edge to a package is an edge to its
 ``__init__``, and ``from package import name`` is an edge to the module
 ``package.name`` when there is one.  The graph is read from the source
 (``ast``), not by importing, so a lazy import counts as much as one at the top.
+Imports under ``if TYPE_CHECKING:`` are left out: they never run (an
+annotation may name a type of a module that imports this one).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ def _imports(name: str, path: Path) -> set[str]:
     """Every module ``name`` imports: ours by module name, others by their top package."""
     package = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
     found: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in _running(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             for alias in node.names:
                 found.add(alias.name if alias.name in MODULES else alias.name.split(".")[0])
@@ -51,6 +53,24 @@ def _imports(name: str, path: Path) -> set[str]:
                 found.add(inner if inner in MODULES else target)
     found.discard(name)
     return {m if m in MODULES else m.split(".")[0] for m in found}
+
+
+def _running(tree: ast.AST) -> list[ast.AST]:
+    """Every node of ``tree`` but those under ``if TYPE_CHECKING:``."""
+    out: list[ast.AST] = []
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        out.append(node)
+        for child in ast.iter_child_nodes(node):
+            typing_only = isinstance(child, ast.If) and ast.unparse(child.test) in (
+                "TYPE_CHECKING", "typing.TYPE_CHECKING"
+            )  # fmt: skip
+            if typing_only:
+                todo.extend(child.orelse)
+            else:
+                todo.append(child)
+    return out
 
 
 GRAPH = {name: _imports(name, path) for name, path in MODULES.items()}
@@ -100,8 +120,11 @@ def test_the_graph_is_read():
     assert "cli.read.model" in GRAPH["cli.read.csv"]
     assert "cli.numtext.parser" in GRAPH["cli.read.csv"]  # `from ..numtext import parser`
     assert "click" in GRAPH["cli.main"]
-    assert "shapely" in GRAPH["spline.crossings"]  # imported lazily, inside functions
+    assert "shapely" in GRAPH["spline.analysis.crossings"]  # imported lazily, inside functions
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    typed = ast.parse("if TYPE_CHECKING:\n    import a\nelse:\n    import b\nimport c\n")
+    names = {a.name for n in _running(typed) if isinstance(n, ast.Import) for a in n.names}
+    assert names == {"b", "c"}
 
 
 def test_no_import_cycles():
@@ -114,7 +137,7 @@ def test_the_library_never_imports_the_front_end(banned):
 
 
 def test_shapely_only_in_the_crossings_adapter():
-    assert _users("shapely", "spline") == {"spline.crossings"}
+    assert _users("shapely", "spline") == {"spline.analysis.crossings"}
 
 
 def test_svgwrite_only_in_the_svg_document():

@@ -295,7 +295,7 @@ def test_far_outside_the_unscaled_range_the_lengths_still_scale_exactly(seg, e):
 
 
 def test_shape_length_is_length():
-    from spline.inflection import shape_of
+    from spline.analysis.inflection import shape_of
 
     c = spline.build(np.random.default_rng(2).normal(size=(500, 2)), closed=True)
     assert L.shape_length(shape_of(c.segments)) == L.length(c.segments)

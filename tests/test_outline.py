@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.inflection import shape_of
-from spline.outline import outline, turns_back
+from spline.analysis.crossings.outline import outline, turns_back
+from spline.analysis.inflection import shape_of
 from spline.sample import flatten
 
 

@@ -321,7 +321,7 @@ def test_reflected_solve_can_put_the_apex_behind() -> None:
     nat = R.natural_pair(R.sub(p1, p0), m0, m1)
     assert (nat.case, nat.note) == (R.DEGENERATE, "behind")
     c = engine_segment(p0, p1, m0, m1, 1)
-    assert c.case.tolist() == [0] and c.kind.tolist() == [spline.bias.BEHIND]
+    assert c.case.tolist() == [0] and c.kind.tolist() == [spline.builder.bias.BEHIND]
     np.testing.assert_allclose(c.natural, [[0.5, 0.5]])
 
 
@@ -519,7 +519,7 @@ def test_chordal_tangents_can_be_anti_parallel_on_a_convex_polygon() -> None:
     # (0,0), (1,0), (0,1): chordal g at (1,0) = (1,0) - (0,1)/(1 + sqrt 2) + (-1,1)/sqrt 2,
     # along (1,1); at (0,1) along (-1,-1) by symmetry: anti-parallel over the hypotenuse
     c = paper_build([[0, 0], [1, 0], [0, 1]], closed=True, tangents="chordal")
-    assert c.case.tolist() == [1, 0, 1] and c.kind[1] == spline.bias.ANTI
+    assert c.case.tolist() == [1, 0, 1] and c.kind[1] == spline.builder.bias.ANTI
     np.testing.assert_allclose(c.directions[1], [[R2 / 2, R2 / 2], [-R2 / 2, -R2 / 2]])
     assert is_convex_curve(c.segments)
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import spline
-from spline import curve, parallel, sample
-from spline import tangents as tangent_module
+from spline import parallel, sample
+from spline.builder import blocks
+from spline.builder import tangents as tangent_module
 from spline.sample import per_segment
 
 
@@ -20,7 +21,7 @@ def _curve_arrays(c: spline.Curve) -> list[np.ndarray]:
 def test_threads_give_the_serial_bits(monkeypatch, closed, tangents):
     rng = np.random.default_rng(3)
     # 40 small blocks: enough for the pool, with a short last block
-    monkeypatch.setattr(curve, "BLOCK", 97)
+    monkeypatch.setattr(blocks, "BLOCK", 97)
     monkeypatch.setattr(sample, "_ROWS", 31)
     monkeypatch.setattr(sample, "_TASK", 93)
     monkeypatch.setattr(tangent_module, "_PART", 50)

@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.crossings import polygon_simple
+from spline.analysis.crossings import polygon_simple
 from spline.relax import keep_simple
 from spline.report import report
 
@@ -258,7 +258,7 @@ def test_property_stars_simple_in_simple_out(p, bias, t):
 
 
 class _Whole:
-    """A stand-in for ``spline.crossings.Search`` holding the former search's crossings."""
+    """A stand-in for ``spline.analysis.crossings.Search`` holding the former search's crossings."""
 
     def __init__(self, crossings):
         self.crossings = crossings

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import spline
-from spline.bias import ZERO
-from spline.tangents import HEURISTICS, base_pairs
+from spline.builder.bias import ZERO
+from spline.builder.tangents import HEURISTICS, base_pairs
 
 
 def pairs(points: list, closed: bool, heuristic: str) -> np.ndarray:

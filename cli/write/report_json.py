@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from spline.bias import CASES, KINDS
-from spline.records import SegmentTable, records
+from spline.analysis.records import SegmentTable, records
+from spline.builder.bias import CASES, KINDS
 from spline.report import KEYS, Report
 
 _BLOCK = 1 << 16  # rows per block: the strings of one block stay small

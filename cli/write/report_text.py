@@ -120,7 +120,7 @@ def _points(items: list[Any], count: int) -> str:
 
 
 def _text(c: Checked) -> str:
-    from spline.records import case_counts
+    from spline.analysis.records import case_counts
 
     r = c.report
     cases = case_counts(r.curve)

@@ -23,7 +23,8 @@ from pathlib import Path
 
 CARDINAL = Path(sys.executable).with_name("cardinal")
 # modules `path` should not need (svgwrite and cli.write.svgdoc are for `svg` only)
-HEAVY = ("shapely", "svgwrite", "scipy", "cli.write.svgdoc", "spline.crossings", "spline.report")
+HEAVY = ("shapely", "svgwrite", "scipy", "cli.write.svgdoc", "spline.analysis.crossings",
+         "spline.report")  # fmt: skip
 
 
 @dataclass

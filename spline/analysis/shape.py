@@ -7,7 +7,7 @@ parameter, ``a0..a3`` the power-basis coefficients of ``B(s)``,
 A :class:`Shape` holds, coordinate-major (rows ``(4, k)``, each contiguous),
 the control points, the power basis, the curvature numerator
 ``cross(B', B'') = 2 c12 + 6 c13 s + 6 c23 s^2`` and the straight segments
-(:mod:`spline.inflection` states the decisions).  It is computed once per
+(:mod:`spline.analysis.inflection` states the decisions).  It is computed once per
 report; the geometry functions take the segments or their ``Shape``.
 """
 
@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
+from ..points import Array
 
 STRAIGHT = 1e-12
 

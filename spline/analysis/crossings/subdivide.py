@@ -1,7 +1,7 @@
 """Candidate crossings of pairs of pieces, by subdivision: starts for Newton's method.
 
 Notation: a pair of pieces ``(i, a0, a1)`` and ``(j, b0, b1)`` with ``i < j``
-(:mod:`spline.pieces`), ``e`` their error bounds, ``tol`` the flattening
+(:mod:`spline.analysis.crossings.pieces`), ``e`` their error bounds, ``tol`` the flattening
 tolerance, ``eps`` the slack of the distance tests (``1e-9 E``).
 
 Each round every pair is judged:
@@ -34,8 +34,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ...points import Array
 from .pieces import bounds, chord_gap, cone
-from .points import Array
 
 Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
@@ -163,7 +163,7 @@ def starts(
 
     ``a`` are the power coefficients ``(k, 4, 2)`` of all ``seg``.
 
-    >>> from spline.shape import power_basis
+    >>> from spline.analysis.shape import power_basis
     >>> seg = np.array([[[-1, 0], [-1 / 3, 0], [1 / 3, 0], [1, 0]],  # a straight Z
     ...                 [[1, 0], [2 / 3, -1 / 3], [1 / 3, -2 / 3], [0, -1]],
     ...                 [[0, -1], [0, -1 / 3], [0, 1 / 3], [0, 1]]])

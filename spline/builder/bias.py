@@ -17,7 +17,7 @@ their unit directions, ``a0``/``a1`` the magnitudes before tension.
 Sines below ``EPS`` (relative) count as zero: parallel, or along the chord.
 
 Speed: the kernel (:func:`solve`, :func:`records`) works on 1-D component
-arrays, so that :mod:`spline.curve` can run it on blocks that stay in cache;
+arrays, so that :mod:`spline.builder.curve` can run it on blocks that stay in cache;
 lengths are ``sqrt(x^2 + y^2)`` (a quarter of ``hypot``'s cost), with
 ``hypot`` for any block where the squares could underflow.
 """
@@ -29,7 +29,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
+from ..points import Array
 
 EPS = 1e-10
 MODES = ("natural", "none", "manual")

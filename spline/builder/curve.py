@@ -2,26 +2,24 @@
 
 Notation: ``p`` points ``(n, 2)``, ``d`` chords, ``h`` chord lengths, ``m``
 tangents, ``t`` tension.  Data flows one way: points -> base tangent pairs
-(:mod:`spline.tangents`) -> magnitudes (:mod:`spline.bias`) -> tension ->
-segments (:mod:`spline.hermite`).
+(:mod:`spline.builder.tangents`) -> magnitudes (:mod:`spline.builder.bias`) -> tension ->
+segments (:mod:`spline.builder.hermite`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from functools import cached_property
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import SplineError
+from ..points import Array, Prepared, per_point, per_point_vectors, positive, prepare_points
 from . import bias as _bias
-from .errors import SplineError
+from .blocks import ends_of, solved_blocks
 from .hermite import bezier_into
-from .parallel import each_block
-from .points import Array, Prepared, per_point, per_point_vectors, positive, prepare_points
-from .tangents import HEURISTICS, tangent_pairs
+from .natural import natural_records
+from .tangents import HEURISTICS
 
 ENDS = ("parabola", "paper")
 DEFAULT_TENSION = {"natural": 2.0, "none": 1.0, "manual": 1.0}
@@ -87,14 +85,15 @@ class Curve:
         the bound's ``scale`` (also as :attr:`case`, :attr:`quadratic`,
         :attr:`apex`, :attr:`bounded`).
 
-    The natural-bias records below are computed on first use (the drawing
+    The natural-bias records below are :func:`spline.builder.natural.natural_records`
+    of the curve, a second solve made on first use and kept (the drawing
     commands never need them, and they would double the build's time and
     memory), from the points and the tangents, whatever the bias mode:
 
     directions : (k, 2, 2) array
         Unit directions of the tangents leaving and arriving.
     kind : (k,) int8 array
-        Degenerate kind (codes of :data:`spline.bias.KINDS`).
+        Degenerate kind (codes of :data:`spline.builder.bias.KINDS`).
     natural : (k, 2) array
         Natural magnitudes ``a0``, ``a1`` before tension.
     xy : (k, 2) array
@@ -115,14 +114,10 @@ class Curve:
     given: Array | None = field(default=None, repr=False)
     bound: float | None = None
 
-    @cached_property
-    def _records(self) -> _Records:
-        return _records(self)
-
     @property
     def directions(self) -> Array:
         """Unit directions ``(k, 2, 2)`` of the tangents leaving and arriving."""
-        return self._records.directions
+        return natural_records(self).directions
 
     @property
     def case(self) -> NDArray[np.int8]:
@@ -131,18 +126,18 @@ class Curve:
 
     @property
     def kind(self) -> NDArray[np.int8]:
-        """Degenerate kind per segment (codes of :data:`spline.bias.KINDS`)."""
-        return self._records.kind
+        """Degenerate kind per segment (codes of :data:`spline.builder.bias.KINDS`)."""
+        return natural_records(self).kind
 
     @property
     def natural(self) -> Array:
         """Natural magnitudes ``(k, 2)``, ``a0`` and ``a1``, before tension."""
-        return self._records.natural
+        return natural_records(self).natural
 
     @property
     def xy(self) -> Array:
         """The natural ``x``, ``y`` ``(k, 2)`` (``a = x |m|``); NaN where ``m`` is zero."""
-        return self._records.xy
+        return natural_records(self).xy
 
     @property
     def end(self) -> NDArray[np.intp]:
@@ -185,25 +180,6 @@ def _segment_starts(n: int, closed: bool, ends: str) -> NDArray[np.intp]:
             raise SplineError(f"`ends='paper'` needs at least 4 distinct points, got {n}")
         return np.arange(1, n - 2)
     return np.arange(n - 1)
-
-
-Window = Callable[[Any, int, int], Any]
-
-
-def _ends(n: int, closed: bool, ends: str) -> tuple[Window, Window]:
-    """Per-point values at the first and last points of segments ``lo:hi``.
-
-    Slices, no copies; a closed curve's last block wraps around (the only
-    small copy).
-    """
-    if closed:
-
-        def ahead(a: Any, lo: int, hi: int) -> Any:
-            return a[lo + 1 : hi + 1] if hi < n else np.concatenate([a[lo + 1 :], a[: hi + 1 - n]])
-
-        return (lambda a, lo, hi: a[lo:hi]), ahead
-    s = 1 if ends == "paper" else 0
-    return (lambda a, lo, hi: a[s + lo : s + hi]), (lambda a, lo, hi: a[s + lo + 1 : s + hi + 1])
 
 
 def build(
@@ -323,7 +299,7 @@ def _assemble(
     drawing = Drawing(
         np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)), np.ones(k)
     )
-    first, last = _ends(len(p), closed, ends)
+    first, last = ends_of(len(p), closed, ends)
     # per point: a quadratic needs natural bias and tension 2 at both ends
     two = t == 2.0 if mode == "natural" else None
 
@@ -353,7 +329,7 @@ def _assemble(
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
         bezier_into(segments[lo:hi], q0, q1, m0, m1)
 
-    _blocks(p, closed, heuristic, ends, m, fill)
+    solved_blocks(p, closed, heuristic, ends, m, fill)
     return Curve(
         points=p,
         index=index,
@@ -368,68 +344,3 @@ def _assemble(
         given=m,
         bound=bound,
     )
-
-
-BLOCK = 32768  # segments per block: temporaries of 256 KB, which stay in the L3 cache
-
-
-def _blocks(
-    p: Array,
-    closed: bool,
-    heuristic: str,
-    ends: str,
-    m: Array | None,
-    fill: Callable[[int, int, Array, Array, _bias.Solved], None],
-) -> None:
-    """Solve the natural bias block by block and hand each block to ``fill``.
-
-    Whole-array passes over a million segments run from memory; blocks keep
-    their temporaries in cache, which makes the build several times faster.
-    """
-    leaving, arriving = tangent_pairs(p, closed, heuristic, m)
-    if not closed and ends == "paper":
-        leaving, arriving = leaving[1:-1], arriving[1:-1]
-    first, last = _ends(len(p), closed, ends)
-    k = len(leaving)
-
-    def one(lo: int) -> None:
-        hi = min(lo + BLOCK, k)
-        q0, q1, m0, m1 = first(p, lo, hi), last(p, lo, hi), leaving[lo:hi], arriving[lo:hi]
-        dx, dy = q1[:, 0] - q0[:, 0], q1[:, 1] - q0[:, 1]
-        # contiguous components: numpy's fast loops need unit strides
-        m0x, m0y = np.ascontiguousarray(m0[:, 0]), np.ascontiguousarray(m0[:, 1])
-        m1x, m1y = np.ascontiguousarray(m1[:, 0]), np.ascontiguousarray(m1[:, 1])
-        fill(lo, hi, q0, q1, _bias.solve(dx, dy, m0x, m0y, m1x, m1y))
-
-    each_block(one, range(0, k, BLOCK))
-
-
-@dataclass(eq=False)
-class _Records:
-    directions: Array
-    kind: NDArray[np.int8]
-    natural: Array
-    xy: Array
-
-
-def _records(c: Curve) -> _Records:
-    """The natural-bias records of a built curve (the same solve as the build's)."""
-    k = len(c.segments)
-    out = _Records(
-        np.empty((k, 2, 2)),
-        np.empty(k, dtype=np.int8),
-        np.empty((k, 2)),
-        np.empty((k, 2)),
-    )
-
-    def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
-        a0, a1 = _bias.natural_magnitudes(r)
-        rec = _bias.records(r, a0, a1)
-        e = out.directions[lo:hi]
-        e[:, 0, 0], e[:, 0, 1], e[:, 1, 0], e[:, 1, 1] = r.e0x, r.e0y, r.e1x, r.e1y
-        out.natural[lo:hi, 0], out.natural[lo:hi, 1] = a0, a1
-        out.xy[lo:hi, 0], out.xy[lo:hi, 1] = rec.xs, rec.ys
-        out.kind[lo:hi] = rec.kind
-
-    _blocks(c.points, c.closed, c.heuristic, c.ends, c.given, fill)
-    return out

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .points import Array
+from ..points import Array
 from .roots import quadratic_roots
 
 if TYPE_CHECKING:
@@ -45,7 +45,7 @@ def _extremes(x: Array) -> tuple[Array, Array]:
 def bbox(segments: Array | Shape) -> Array:
     """Exact bounding box ``[xmin, ymin, xmax, ymax]`` ``(4,)``.
 
-    ``segments`` is ``(k, 4, 2)`` (trusted), or a :class:`spline.shape.Shape`.
+    ``segments`` is ``(k, 4, 2)`` (trusted), or a :class:`spline.analysis.shape.Shape`.
 
     >>> bbox(np.array([[[0, 0], [0, 1], [1, 1], [1, 0]]], dtype=float)).tolist()
     [0.0, 0.0, 1.0, 0.75]

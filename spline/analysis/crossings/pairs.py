@@ -1,12 +1,12 @@
 """Pairs of coarse pieces near enough to cross, from a box tree's candidates.
 
 Notation: pieces ``(i, s0, s1)`` of segments with chord ends ``p0``, ``p1``
-and error bounds ``e`` (:mod:`spline.pieces`), ``q``, ``r`` piece indices of
+and error bounds ``e`` (:mod:`spline.analysis.crossings.pieces`), ``q``, ``r`` piece indices of
 a candidate pair, ``reach`` how close their chords must come, ``tol`` the
 flattening tolerance, ``eps`` the slack ``1e-9 E``.
 
 Two pieces can cross only if their capsules meet: chords within
-``e_q + e_r + eps``.  Two pieces already as fine as :mod:`spline.subdivide`
+``e_q + e_r + eps``.  Two pieces already as fine as :mod:`spline.analysis.crossings.subdivide`
 halves them (``e <= tol``, ``FINE tol`` for neighbouring segments) start
 Newton's method only where their chords meet, so for them ``reach`` is
 ``eps``.  The cheap test goes first: a chord wholly on one side of the other's
@@ -20,8 +20,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ...points import Array
 from .pieces import bounds, chord_gap, split
-from .points import Array
 from .subdivide import FINE
 
 Index = NDArray[np.intp]

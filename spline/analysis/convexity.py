@@ -10,7 +10,7 @@ loop whose tangent direction turns one way only, by exactly one full turn
 (a locally convex closed curve of total turning ``+-2 pi`` is simple and
 convex).  So the curve is convex when:
 
-* no segment has a cusp or an inflection (:mod:`spline.inflection`);
+* no segment has a cusp or an inflection (:mod:`spline.analysis.inflection`);
 * the curvature signs of the curved segments agree, and so do the kinks at
   the joints (a joint may turn, as at a point of tension 0, but the same way,
   by less than ``pi``); straight segments and joints within ``ANGLE`` of no
@@ -31,8 +31,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..points import Array
 from .inflection import Located, special_points
-from .points import Array
 from .shape import Shape, as_shape
 
 ANGLE = 1e-9
@@ -191,7 +191,7 @@ def convex(
 ) -> bool:
     """Whether the curve (with its chord if open) bounds a convex set (module notes).
 
-    ``special``: the inflections and cusps (:func:`spline.inflection.special_points`)
+    ``special``: the inflections and cusps (:func:`spline.analysis.inflection.special_points`)
     if already known.
 
     >>> square = [[0, 0], [1, 0], [1, 1], [0, 1]]

@@ -1,7 +1,7 @@
 """Self-intersections inside one Bezier segment, in closed form.
 
 Notation: ``a0..a3`` the power coefficients of ``B(s)`` (rows of
-:class:`~spline.shape.Shape`), ``s`` and ``u`` the two parameters of a
+:class:`~spline.analysis.shape.Shape`), ``s`` and ``u`` the two parameters of a
 crossing, ``S = s + u``, ``P = s u``.
 
 ``B(s) = B(u)`` with ``s != u`` divided by ``s - u`` is
@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
+from ...points import Array
+from ..shape import Shape, as_shape
 from .refine import NEAR
-from .shape import Shape, as_shape
 
 Index = NDArray[np.intp]
 

@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .parallel import each_block
-from .points import Array
+from ..parallel import each_block
+from ..points import Array
 
 HEURISTICS = ("catmull-rom", "centripetal", "chordal", "bisector", "given")
 ALPHA = {"centripetal": 0.5, "chordal": 1.0}

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .points import Array
+from ..points import Array
 
 
 def quadratic_roots(c: Array, b: Array, a: Array) -> Array:

@@ -17,9 +17,10 @@ from typing import NamedTuple, TypedDict
 import numpy as np
 from numpy.typing import NDArray
 
-from .bias import CASES, KINDS
-from .curve import Curve
-from .points import Array
+from ..builder.bias import CASES, KINDS
+from ..builder.curve import Curve
+from ..builder.natural import natural_records
+from ..points import Array
 
 
 class SegmentInfo(TypedDict):
@@ -36,7 +37,7 @@ class SegmentInfo(TypedDict):
 
 class SegmentTable(NamedTuple):
     """:func:`segment_info` as arrays ``(k,)``: ``case`` and ``kind`` index
-    ``spline.bias.CASES`` and ``KINDS``; ``x``, ``y`` NaN where undefined."""
+    ``spline.builder.bias.CASES`` and ``KINDS``; ``x``, ``y`` NaN where undefined."""
 
     case: NDArray[np.int8]
     kind: NDArray[np.int8]
@@ -57,7 +58,8 @@ def _maybe(values: Array) -> list[float | None]:
 
 def segment_table(curve: Curve) -> SegmentTable:
     """:func:`segment_info` as arrays (:class:`SegmentTable`)."""
-    a0, a1 = curve.natural[:, 0], curve.natural[:, 1]
+    nat = natural_records(curve)
+    a0, a1 = nat.natural[:, 0], nat.natural[:, 1]
     t0, t1 = curve.tension[curve.start], curve.tension[curve.end]
     chord = curve.points[curve.end] - curve.points[curve.start]
     h = np.hypot(chord[:, 0], chord[:, 1])
@@ -67,7 +69,7 @@ def segment_table(curve: Curve) -> SegmentTable:
     scale = curve.drawing.scale
     tension = (t0 * a0 + t1 * a1) * scale / (2.0 * h)
     return SegmentTable(
-        curve.case, curve.kind, curve.xy[:, 0], curve.xy[:, 1], b, tension, curve.bounded
+        curve.case, nat.kind, nat.xy[:, 0], nat.xy[:, 1], b, tension, curve.bounded
     )
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .points import Array
+from ..points import Array
 
 
 def hermite_to_bezier(p0: Array, p1: Array, m0: Array, m1: Array) -> Array:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
+from ...points import Array
 
 Index = NDArray[np.intp]
 

@@ -1,7 +1,7 @@
 """The polyline that the crossing search hands to shapely: a flattening, from coordinate rows.
 
 Notation: ``x``, ``y`` the control points' rows ``(4, k)`` (``p0, c1, c2,
-p1``, as in :class:`~spline.shape.Shape`), ``m`` pieces per segment,
+p1``, as in :class:`~spline.analysis.shape.Shape`), ``m`` pieces per segment,
 ``tol`` the flattening tolerance, ``N`` the polyline's vertex count.
 
 :func:`outline` gives exactly the points of :func:`spline.sample.flatten`
@@ -21,8 +21,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
-from .sample import MAX_POINTS, bernstein, flatten
+from ...points import Array
+from ...sample import MAX_POINTS, bernstein, flatten
 
 Index = NDArray[np.intp]
 

@@ -7,18 +7,18 @@ box diagonal), ``tol`` the flattening tolerance.
 
 Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 
-1. loops inside one segment are solved in closed form (:mod:`spline.loops`);
-2. the curve is flattened within ``tol`` (:func:`spline.outline.outline`)
+1. loops inside one segment are solved in closed form (:mod:`spline.analysis.crossings.loops`);
+2. the curve is flattened within ``tol`` (:func:`spline.analysis.crossings.outline.outline`)
    and one ``shapely.LineString`` asks ``is_simple``: when it is, no pairs
    are looked at (the former search's test, and its cost: a simple curve of a
    million segments takes a fraction of a second);
 3. segments equal to an earlier one, either way round, are an overlap and
-   are left out of the pairs (:mod:`spline.retrace`): a stretch traced ``r``
+   are left out of the pairs (:mod:`spline.analysis.crossings.retrace`): a stretch traced ``r``
    times costs what it costs once; a straight segment turning back, and two
    edges of the flattening running back over each other, are overlaps too
    (as before);
 4. every other segment is cut into coarse pieces, each within ``FLAT`` of its
-   arc and no finer than the flattening (:func:`spline.pieces.coarse_counts`),
+   arc and no finer than the flattening (:func:`spline.analysis.crossings.pieces.coarse_counts`),
    each with the exact bound ``e`` of its distance from its chord: the piece
    lies in the capsule of radius ``e`` about its chord;
 5. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
@@ -27,9 +27,9 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 6. those pairs are halved until they are apart, one monotone arc through a
    joint, transversal with meeting chords (at most one crossing, one Newton
    start), or within ``tol`` with meeting chords (as the flattening sees them)
-   (:mod:`spline.subdivide`);
+   (:mod:`spline.analysis.crossings.subdivide`);
 7. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
-   (:mod:`spline.refine`: vectorised; a branch leaving its segment moves to
+   (:mod:`spline.analysis.crossings.refine`: vectorised; a branch leaving its segment moves to
    the next one), accepted at a residual below ``RESIDUAL * E``.
 
 :func:`search_again` reuses the starts of pairs of unchanged segments and
@@ -43,7 +43,7 @@ not a crossing, and so is a branch that Newton moves onto the other's segment
 turning back (a zero tangent between opposite chords) the branches leave the
 joint tangent to each other, closer than rounding can separate.  Crossings
 closer than ``MERGE * E`` merge (a triple point is one point), and so do two
-closer than how well they are placed (:mod:`spline.merge`).
+closer than how well they are placed (:mod:`spline.analysis.crossings.merge`).
 
 Limits: a loop through a joint is found when the pieces, halved to ``tol``
 (``tol / 4`` for neighbouring segments), cross there; loops inside a segment
@@ -71,16 +71,16 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .inflection import reversals
+from ...points import Array
+from ..inflection import reversals
+from ..shape import Shape, as_shape, power_basis
 from .loops import loops
 from .merge import merged
 from .outline import outline, turns_back
 from .pairs import Near, Pieces, near_pairs, ordered, pieces_of
 from .pieces import coarse_counts
-from .points import Array
 from .refine import NEAR, osculating, refine, trivial
 from .retrace import duplicates
-from .shape import Shape, as_shape, power_basis
 from .subdivide import Starts, joined, starts
 
 __all__ = [
@@ -140,7 +140,7 @@ def _tree(boxes: Any) -> Any:
 def _query(
     tree: Any, g: Pieces, boxes: Any, ask: Index, h: Pieces, skip: Mask, near: Near
 ) -> tuple[Index, Index]:
-    """:func:`spline.pairs.near_pairs` of the pieces ``ask`` of ``h`` and those of ``g`` in
+    """:func:`.pairs.near_pairs` of the pieces ``ask`` of ``h`` and those of ``g`` in
     ``tree``, asked ``_QUERY`` boxes at a time."""
     found = [(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))]
     for first in range(0, len(ask), _QUERY):
@@ -313,7 +313,7 @@ def self_intersections(
     """Self-intersections of the curve, found on pieces and refined (module notes).
 
     ``tolerance`` is the flattening's, ``extent`` the curve's size ``E``;
-    ``shape`` the segments' :class:`~spline.shape.Shape` if already known;
+    ``shape`` the segments' :class:`~spline.analysis.shape.Shape` if already known;
     ``progress``, if given, receives the fraction done (0 to 1) a few times.
 
     >>> from spline import build

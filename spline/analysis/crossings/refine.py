@@ -9,7 +9,7 @@ at once (a branch leaving its segment moves to the next one) and accepts a
 pair at a residual below ``RESIDUAL * E``.  :func:`trivial` and
 :func:`osculating` then sort out what a converged pair means: the same point
 named twice (a joint), or a stretch traced twice (an overlap); the module
-notes of :mod:`spline.crossings` give the rules.
+notes of :mod:`spline.analysis.crossings` give the rules.
 """
 
 from __future__ import annotations
@@ -17,9 +17,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
-from .sample import positions
-from .shape import power_basis, speed_vectors
+from ...points import Array
+from ...sample import positions
+from ..shape import power_basis, speed_vectors
 
 RESIDUAL = 1e-12
 NEAR = 1e-9

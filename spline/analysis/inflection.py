@@ -23,7 +23,7 @@ Decisions about near-zero coefficients:
   (the speed's scale).  A cubic with a cusp has no inflection (the double
   root uses up the quadratic), so a cusp's segment reports none.
 
-:class:`~spline.shape.Shape` (:mod:`spline.shape`) holds this analysis once,
+:class:`~spline.analysis.shape.Shape` (:mod:`spline.analysis.shape`) holds this analysis once,
 coordinate-major, for the other geometry modules; their functions take the
 segments or their ``Shape``.
 """
@@ -35,7 +35,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
+from ..points import Array
 from .roots import quadratic_roots as quadratic_roots
 from .shape import STRAIGHT as STRAIGHT
 from .shape import Shape as Shape

@@ -17,10 +17,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .points import Array
+from ...points import Array
+from ...sample import positions
+from ..shape import power_basis, speed_vectors
 from .refine import JOINT, RESIDUAL, cross
-from .sample import positions
-from .shape import power_basis, speed_vectors
 
 MERGE = 1e-9
 

@@ -1,0 +1,71 @@
+"""The build's loop: the natural solve of every segment, block by block, handed to a filler.
+
+Notation as in :mod:`spline.builder.curve`.  Whole-array passes over a
+million segments run from memory; blocks of :data:`BLOCK` segments keep their
+temporaries in cache.  Blocks are independent (each writes its own slice), so
+they may run in threads (:func:`spline.parallel.each_block`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..parallel import each_block
+from ..points import Array
+from . import bias as _bias
+from .tangents import tangent_pairs
+
+Window = Callable[[Any, int, int], Any]
+
+
+def ends_of(n: int, closed: bool, ends: str) -> tuple[Window, Window]:
+    """Per-point values at the first and last points of segments ``lo:hi``.
+
+    Slices, no copies; a closed curve's last block wraps around (the only
+    small copy).
+    """
+    if closed:
+
+        def ahead(a: Any, lo: int, hi: int) -> Any:
+            return a[lo + 1 : hi + 1] if hi < n else np.concatenate([a[lo + 1 :], a[: hi + 1 - n]])
+
+        return (lambda a, lo, hi: a[lo:hi]), ahead
+    s = 1 if ends == "paper" else 0
+    return (lambda a, lo, hi: a[s + lo : s + hi]), (lambda a, lo, hi: a[s + lo + 1 : s + hi + 1])
+
+
+BLOCK = 32768  # segments per block: temporaries of 256 KB, which stay in the L3 cache
+
+
+def solved_blocks(
+    p: Array,
+    closed: bool,
+    heuristic: str,
+    ends: str,
+    m: Array | None,
+    fill: Callable[[int, int, Array, Array, _bias.Solved], None],
+) -> None:
+    """Solve the natural bias block by block and hand each block to ``fill``.
+
+    Whole-array passes over a million segments run from memory; blocks keep
+    their temporaries in cache, which makes the build several times faster.
+    """
+    leaving, arriving = tangent_pairs(p, closed, heuristic, m)
+    if not closed and ends == "paper":
+        leaving, arriving = leaving[1:-1], arriving[1:-1]
+    first, last = ends_of(len(p), closed, ends)
+    k = len(leaving)
+
+    def one(lo: int) -> None:
+        hi = min(lo + BLOCK, k)
+        q0, q1, m0, m1 = first(p, lo, hi), last(p, lo, hi), leaving[lo:hi], arriving[lo:hi]
+        dx, dy = q1[:, 0] - q0[:, 0], q1[:, 1] - q0[:, 1]
+        # contiguous components: numpy's fast loops need unit strides
+        m0x, m0y = np.ascontiguousarray(m0[:, 0]), np.ascontiguousarray(m0[:, 1])
+        m1x, m1y = np.ascontiguousarray(m1[:, 0]), np.ascontiguousarray(m1[:, 1])
+        fill(lo, hi, q0, q1, _bias.solve(dx, dy, m0x, m0y, m1x, m1y))
+
+    each_block(one, range(0, k, BLOCK))

@@ -1,0 +1,79 @@
+"""The natural-bias records of a built curve: :func:`natural_records`.
+
+Whatever the bias mode, the report shows what natural bias makes of each
+segment's tangents: their directions, the degenerate kind, the natural
+magnitudes and ``x``, ``y``.  The build keeps only its cheap by-products
+(:class:`spline.builder.curve.Drawing`), so these come from a second solve
+of the same blocks, made when first asked for and kept for that curve.
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..points import Array
+from . import bias as _bias
+from .blocks import solved_blocks
+
+if TYPE_CHECKING:
+    from .curve import Curve
+
+
+class NaturalRecords(NamedTuple):
+    """Per segment: unit ``directions`` ``(k, 2, 2)`` (leaving, arriving), degenerate
+    ``kind`` ``(k,)`` (codes of :data:`spline.builder.bias.KINDS`), ``natural``
+    magnitudes ``(k, 2)`` before tension, and ``xy`` ``(k, 2)`` (NaN where the
+    tangent is zero)."""
+
+    directions: Array
+    kind: NDArray[np.int8]
+    natural: Array
+    xy: Array
+
+
+_KEPT: weakref.WeakKeyDictionary[Curve, NaturalRecords] = weakref.WeakKeyDictionary()
+_LOCK = threading.Lock()
+
+
+def natural_records(curve: Curve) -> NaturalRecords:
+    """The natural-bias records of ``curve``: solved once per curve, then kept.
+
+    >>> from spline import build
+    >>> natural_records(build([[0, 0], [1, 1], [2, 0]])).natural[0].round(6).tolist()
+    [1.118034, 0.5]
+    """
+    with _LOCK:
+        kept = _KEPT.get(curve)
+    if kept is None:
+        kept = _solved(curve)
+        with _LOCK:
+            kept = _KEPT.setdefault(curve, kept)
+    return kept
+
+
+def _solved(c: Curve) -> NaturalRecords:
+    """The same solve as the build's, every block's records written in place."""
+    k = len(c.segments)
+    out = NaturalRecords(
+        np.empty((k, 2, 2)),
+        np.empty(k, dtype=np.int8),
+        np.empty((k, 2)),
+        np.empty((k, 2)),
+    )
+
+    def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
+        a0, a1 = _bias.natural_magnitudes(r)
+        rec = _bias.records(r, a0, a1)
+        e = out.directions[lo:hi]
+        e[:, 0, 0], e[:, 0, 1], e[:, 1, 0], e[:, 1, 1] = r.e0x, r.e0y, r.e1x, r.e1y
+        out.natural[lo:hi, 0], out.natural[lo:hi, 1] = a0, a1
+        out.xy[lo:hi, 0], out.xy[lo:hi, 1] = rec.xs, rec.ys
+        out.kind[lo:hi] = rec.kind
+
+    solved_blocks(c.points, c.closed, c.heuristic, c.ends, c.given, fill)
+    return out
