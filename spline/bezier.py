@@ -1,4 +1,7 @@
-"""Evaluation of cubic Bezier segments: positions, derivatives, curvature.
+"""Evaluation of cubic Bezier segments: the one home of the formulas every module uses.
+
+Bernstein weights, the power basis and its Horner evaluation, derivatives,
+curvature, and the 2-D cross product.
 
 Notation: ``seg`` ``(k, 4, 2)`` control points ``[p0, c1, c2, p1]``, ``s`` the
 segment parameter in [0, 1].  Two calling forms, both vectorised:
@@ -7,7 +10,8 @@ segment parameter in [0, 1].  Two calling forms, both vectorised:
 * ``index`` ``(q,)`` and ``s`` ``(q,)`` pairs: results ``(q, 2)``.
 
 The power basis ``B(s) = a0 + a1 s + a2 s^2 + a3 s^3`` is given by
-:func:`power` as ``(k, 4, 2)``.
+:func:`power` as ``(k, 4, 2)``; :func:`horner` and :func:`speed` evaluate it
+at one ``s`` per row.
 """
 
 from __future__ import annotations
@@ -18,11 +22,60 @@ from numpy.typing import ArrayLike, NDArray
 from .points import Array
 
 
+def cross(a: Array, b: Array) -> Array:
+    """``a_x b_y - a_y b_x`` over the last axis.
+
+    >>> cross(np.array([1.0, 0.0]), np.array([0.0, 2.0])).item()
+    2.0
+    """
+    out: Array = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
+def bernstein(s: Array) -> Array:
+    """Cubic Bernstein weights ``(m, 4)``: ``(1-s)^3, 3(1-s)^2 s, 3(1-s) s^2, s^3``.
+
+    >>> bernstein(np.array([0.5])).tolist()
+    [[0.125, 0.375, 0.375, 0.125]]
+    """
+    u = 1.0 - s
+    b: Array = np.stack([u * u * u, 3.0 * u * u * s, 3.0 * u * s * s, s * s * s], axis=-1)
+    return b
+
+
 def power(seg: Array) -> Array:
-    """Power-basis coefficients ``(k, 4, 2)``: ``B(s) = sum_j a_j s^j``."""
+    """Power-basis coefficients ``(k, 4, 2)``: ``B(s) = sum_j a_j s^j``.
+
+    ``a1 = 3 (c1 - p0)``, ``a2 = 3 (p0 - 2 c1 + c2)``, ``a3 = p1 - p0 + 3 (c1 - c2)``.
+
+    >>> power(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], dtype=float))[0].tolist()
+    [[0.0, 0.0], [3.0, 0.0], [0.0, 0.0], [0.0, 3.0]]
+    """
     p0, c1, c2, p1 = seg[:, 0], seg[:, 1], seg[:, 2], seg[:, 3]
     # plain arithmetic: einsum over (k, 4, 2) is several times slower
     return np.stack([p0, 3.0 * (c1 - p0), 3.0 * (p0 - 2.0 * c1 + c2), p1 - p0 + 3.0 * (c1 - c2)], 1)
+
+
+def horner(a: Array, s: Array) -> Array:
+    """``B(s)`` ``(q, 2)`` from power coefficients ``a`` ``(q, 4, 2)``, one ``s`` per row.
+
+    >>> horner(power(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], float)), np.ones(1)).tolist()
+    [[3.0, 3.0]]
+    """
+    s2 = s[:, None]
+    out: Array = a[:, 0] + s2 * (a[:, 1] + s2 * (a[:, 2] + s2 * a[:, 3]))
+    return out
+
+
+def speed(a: Array, s: Array) -> Array:
+    """``B'(s) = a1 + 2 a2 s + 3 a3 s^2`` ``(q, 2)`` from power coefficients ``a`` ``(q, 4, 2)``.
+
+    >>> speed(power(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], float)), np.ones(1))
+    array([[3., 9.]])
+    """
+    s2 = s[:, None]
+    out: Array = a[:, 1] + s2 * (2.0 * a[:, 2] + 3.0 * s2 * a[:, 3])
+    return out
 
 
 def _basis(s: Array, order: int) -> Array:
@@ -75,8 +128,8 @@ def curvature(seg: Array, s: ArrayLike, index: ArrayLike | None = None) -> Array
     """Signed curvature ``cross(B', B'') / |B'|^3`` (positive turns left); inf at a cusp."""
     d1 = derivative(seg, s, index)
     d2 = second_derivative(seg, s, index)
-    cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
-    speed = np.hypot(d1[..., 0], d1[..., 1])
+    turn = cross(d1, d2)
+    size = np.hypot(d1[..., 0], d1[..., 1])
     with np.errstate(divide="ignore", invalid="ignore"):
-        k: Array = cross / speed**3
+        k: Array = turn / size**3
     return k

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .analysis.inflection import straight
-from .bezier import curvature, derivative, point
+from .bezier import cross, curvature, derivative, point
 from .builder.curve import Curve
 from .builder.natural import natural_records
 from .errors import SplineError
@@ -169,7 +169,7 @@ def reflections(curve: Curve) -> Reflection:
     e0 = nat.directions[idx, 0]
     mirrored = 2.0 * np.einsum("ij,ij->i", e0, u)[:, None] * u - e0
     line = np.stack([p0, p0 + nat.natural[idx, :1] * mirrored], axis=1)
-    f1, f2 = (_cross(u, seg[:, j] - p0) for j in (1, 2))
+    f1, f2 = (cross(u, seg[:, j] - p0) for j in (1, 2))
     with np.errstate(invalid="ignore", divide="ignore"):
         s = np.where(f1 * f2 < 0, f1 / (f1 - f2), np.nan)
     crossing = point(seg, s, np.arange(len(idx))) if len(idx) else np.zeros((0, 2))
@@ -236,11 +236,6 @@ def legend_rows(box: ArrayLike, rows: int, longest: int, extent: float) -> Legen
     anchors = np.stack([np.full(rows, x0 + 3.5 * f), base], 1)
     right = x0 + 3.5 * f + 0.6 * f * longest
     return Legend(keys, anchors, (x0, y1, right, float(base[-1]) + 0.5 * f), f)
-
-
-def _cross(a: Array, b: Array) -> Array:
-    out: Array = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
 
 
 def comb(curve: Curve, extent: float, samples: int = COMB_SAMPLES) -> Comb:

@@ -41,16 +41,12 @@ from .analysis.convexity import angles, angles_xy, direction_rows
 from .analysis.crossings import region_covers
 from .analysis.roots import quadratic_roots
 from .analysis.shape import Shape, as_shape, shape_of
+from .bezier import cross
 from .points import Array
 from .sample import flatten
 
 CONTAIN = 1e-9
 _W = ((0, 1, 6.0), (0, 2, 3.0), (0, 3, 1.0), (1, 2, 3.0), (1, 3, 3.0), (2, 3, 6.0))
-
-
-def _cross(a: Array, b: Array) -> Array:
-    out: Array = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
 
 
 def signed_area(segments: Array | Shape) -> float:
@@ -169,7 +165,7 @@ def contains_polygon(
     sh = shape_of(segments) if shape is None else shape
     size = float(np.hypot(np.ptp(sh.x), np.ptp(sh.y)))  # the control points' box: cheap
     q = points - points[0]
-    area = float(np.sum(_cross(q, np.roll(q, -1, axis=0)))) / 2.0
+    area = float(np.sum(cross(q, np.roll(q, -1, axis=0)))) / 2.0
     curve_sign = 1.0 if (signed_area(sh) if area is None else area) >= 0 else -1.0
     sign = curve_sign if area == 0 else float(np.sign(area))
     if _inward(sh, sign, CONTAIN * size):

@@ -17,6 +17,7 @@ from numbers import Integral
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .bezier import bernstein
 from .errors import SplineError
 from .length import HUGE, checked_segments, locate, segments_array, tabulate
 from .parallel import each_block
@@ -65,17 +66,6 @@ class Polyline:
     def s(self) -> Array:
         """Parameter ``s`` in [0, 1] of every point in its segment."""
         return self._located[1]
-
-
-def bernstein(s: Array) -> Array:
-    """Cubic Bernstein weights ``(m, 4)``: ``(1-s)^3, 3(1-s)^2 s, 3(1-s) s^2, s^3``.
-
-    >>> bernstein(np.array([0.5])).tolist()
-    [[0.125, 0.375, 0.375, 0.125]]
-    """
-    u = 1.0 - s
-    b: Array = np.stack([u * u * u, 3.0 * u * u * s, 3.0 * u * s * s, s * s * s], axis=-1)
-    return b
 
 
 def positions(segments: Array, index: Index, s: Array) -> Array:

@@ -15,9 +15,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from spline.analysis.inflection import reversals
-from spline.analysis.shape import Shape, as_shape, power_basis, speed_vectors
+from spline.analysis.shape import Shape, as_shape
+from spline.bezier import bernstein
+from spline.bezier import power as power_basis
+from spline.bezier import speed as speed_vectors
 from spline.points import Array
-from spline.sample import MAX_POINTS, bernstein, flatten, positions
+from spline.sample import MAX_POINTS, flatten, positions
 
 MERGE = 1e-9
 RESIDUAL = 1e-12

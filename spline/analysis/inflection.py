@@ -40,9 +40,7 @@ from .roots import quadratic_roots as quadratic_roots
 from .shape import STRAIGHT as STRAIGHT
 from .shape import Shape as Shape
 from .shape import as_shape
-from .shape import power_basis as power_basis
 from .shape import shape_of as shape_of
-from .shape import speed_vectors as speed_vectors
 
 S_EPS = 1e-9
 CUSP = 1e-9

@@ -91,24 +91,3 @@ def shape_of(segments: Array) -> Shape:
 def as_shape(curve: Array | Shape) -> Shape:
     """``curve`` itself if it is a :class:`Shape`, else the shape of the segments."""
     return curve if isinstance(curve, Shape) else shape_of(curve)
-
-
-def power_basis(segments: Array) -> Array:
-    """Power-basis coefficients ``(k, 4, 2)`` ``a0..a3`` of ``B(s) = sum_j a_j s^j``.
-
-    >>> power_basis(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], dtype=float))[0].tolist()
-    [[0.0, 0.0], [3.0, 0.0], [0.0, 0.0], [0.0, 3.0]]
-    """
-    sh = shape_of(segments)
-    return np.stack([sh.ax.T, sh.ay.T], axis=-1)
-
-
-def speed_vectors(a: Array, s: Array) -> Array:
-    """``B'(s) = a1 + 2 a2 s + 3 a3 s^2`` ``(q, 2)`` from power coefficients ``a`` ``(q, 4, 2)``.
-
-    >>> speed_vectors(power_basis(np.array([[[0, 0], [1, 0], [2, 0], [3, 3]]], float)), np.ones(1))
-    array([[3., 9.]])
-    """
-    s2 = s[:, None]
-    out: Array = a[:, 1] + s2 * (2.0 * a[:, 2] + 3.0 * s2 * a[:, 3])
-    return out

@@ -71,9 +71,10 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ...bezier import power
 from ...points import Array
 from ..inflection import reversals
-from ..shape import Shape, as_shape, power_basis
+from ..shape import Shape, as_shape
 from .loops import loops
 from .merge import merged
 from .outline import outline, turns_back
@@ -214,7 +215,7 @@ def search(
         return _simple(segments, closed, tolerance, extent, sh, line)
     relative = segments - origin  # translation changes nothing
     used = ~duplicates(relative)
-    a = power_basis(relative)
+    a = power(relative)
     g = pieces_of(relative, a, coarse_counts(relative, a, tolerance), used)
     boxes = _boxes(g, eps)
     tree = _tree(boxes)
@@ -264,7 +265,7 @@ def search_again(
     used = ~duplicates(relative)
     dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
     if tolerance != previous.tolerance:
-        a = power_basis(relative)
+        a = power(relative)
         was = coarse_counts(relative, a, previous.tolerance)
         dirty |= coarse_counts(relative, a, tolerance) != was
     if previous.tree is None:  # the former curve was simple: nothing to reuse
@@ -282,7 +283,7 @@ def search_again(
     if np.count_nonzero(stale) > len(stale) // 4:
         return search(segments, closed, tolerance, extent, shape)
     eps = NEAR * extent
-    a = power_basis(relative)
+    a = power(relative)
     h = pieces_of(relative, a, coarse_counts(relative, a, tolerance), stale & used)
     ask = np.flatnonzero(dirty[h.i])
     boxes = _boxes(h, 3.0 * eps)  # the tree's boxes grew by the former extent's slack

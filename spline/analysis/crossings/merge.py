@@ -17,10 +17,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ...bezier import cross, power, speed
 from ...points import Array
 from ...sample import positions
-from ..shape import power_basis, speed_vectors
-from .refine import JOINT, RESIDUAL, cross
+from .refine import JOINT, RESIDUAL
 
 MERGE = 1e-9
 
@@ -35,8 +35,8 @@ def expand(count: Index) -> tuple[Index, Index]:
 
 def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Array:
     """``bar`` per crossing (module notes)."""
-    di = speed_vectors(power_basis(segments[i]), s)  # only the segments named
-    dj = speed_vectors(power_basis(segments[j]), u)
+    di = speed(power(segments[i]), s)  # only the segments named
+    dj = speed(power(segments[j]), u)
     with np.errstate(invalid="ignore", divide="ignore"):
         sine = np.abs(cross(di, dj)) / (np.hypot(*di.T) * np.hypot(*dj.T))
         bar = np.nan_to_num(10.0 * RESIDUAL / sine, nan=np.inf)

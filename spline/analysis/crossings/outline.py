@@ -21,8 +21,9 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ...bezier import bernstein
 from ...points import Array
-from ...sample import MAX_POINTS, bernstein, flatten
+from ...sample import MAX_POINTS, flatten
 
 Index = NDArray[np.intp]
 

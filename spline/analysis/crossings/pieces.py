@@ -18,17 +18,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ...bezier import horner
 from ...points import Array
 
 Index = NDArray[np.intp]
 
 FLAT = 0.01  # coarse pieces: error bound at most this fraction of their arc
-
-
-def _horner(a: Array, s: Array) -> Array:
-    s2 = s[:, None]
-    out: Array = a[:, 0] + s2 * (a[:, 1] + s2 * (a[:, 2] + s2 * a[:, 3]))
-    return out
 
 
 def bounds(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> tuple[Array, Array, Array]:
@@ -45,8 +40,8 @@ def bounds(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> tuple[A
     d1 = d0 + 6.0 * h[:, None] * ai[:, 3]
     top = np.sqrt(np.maximum(np.einsum("qd,qd->q", d0, d0), np.einsum("qd,qd->q", d1, d1)))
     # the ends of segments are their control points, as in the flattening
-    p0 = np.where((s0 == 0.0)[:, None], segments[i, 0], _horner(ai, s0))
-    p1 = np.where((s1 == 1.0)[:, None], segments[i, 3], _horner(ai, s1))
+    p0 = np.where((s0 == 0.0)[:, None], segments[i, 0], horner(ai, s0))
+    p1 = np.where((s1 == 1.0)[:, None], segments[i, 3], horner(ai, s1))
     return p0, p1, h * h / 8.0 * top
 
 

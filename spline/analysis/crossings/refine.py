@@ -17,9 +17,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ...bezier import cross, horner, power, speed
 from ...points import Array
 from ...sample import positions
-from ..shape import power_basis, speed_vectors
 
 RESIDUAL = 1e-12
 NEAR = 1e-9
@@ -27,19 +27,6 @@ JOINT = 1e-6
 ITERATIONS = 60
 
 Index = NDArray[np.intp]
-
-
-def cross(a: Array, b: Array) -> Array:
-    """``a_x b_y - a_y b_x`` over the last axis."""
-    out: Array = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
-
-
-def _at(a: Array, s: Array) -> Array:
-    """``B(s)`` ``(q, 2)`` from power coefficients ``(q, 4, 2)`` (Horner)."""
-    s2 = s[:, None]
-    out: Array = a[:, 0] + s2 * (a[:, 1] + s2 * (a[:, 2] + s2 * a[:, 3]))
-    return out
 
 
 def _step(segments: Array, closed: bool, i: Index, s: Array) -> tuple[Index, Array]:
@@ -67,23 +54,23 @@ def refine(
     ([0.5], [0.5], [True])
     """
     i, j, s, u = i.copy(), j.copy(), s.astype(float), u.astype(float)
-    a = power_basis(segments)
+    a = power(segments)
     live = np.arange(len(i))
     for _ in range(ITERATIONS):
         ai, aj, sl, ul = a[i[live]], a[j[live]], s[live], u[live]
-        f = _at(ai, sl) - _at(aj, ul)
+        f = horner(ai, sl) - horner(aj, ul)
         done = np.hypot(f[:, 0], f[:, 1]) <= 1e-2 * RESIDUAL * extent
         if done.all():
             break
         live, f, ai, aj, sl, ul = live[~done], f[~done], ai[~done], aj[~done], sl[~done], ul[~done]
-        di, dj = speed_vectors(ai, sl), speed_vectors(aj, ul)
+        di, dj = speed(ai, sl), speed(aj, ul)
         det = -cross(di, dj)
         with np.errstate(invalid="ignore", divide="ignore"):
             ds = np.nan_to_num(cross(f, dj) / det)
             du = np.nan_to_num(cross(di, -f) / det)
         i[live], s[live] = _step(segments, closed, i[live], sl + np.clip(ds, -0.5, 0.5))
         j[live], u[live] = _step(segments, closed, j[live], ul + np.clip(du, -0.5, 0.5))
-    f = _at(a[i], s) - _at(a[j], u)
+    f = horner(a[i], s) - horner(a[j], u)
     ok = np.hypot(f[:, 0], f[:, 1]) <= RESIDUAL * extent
     return i, s, j, u, ok
 
@@ -109,8 +96,8 @@ def osculating(
     segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float
 ) -> NDArray[np.bool_]:
     """Pairs whose branches share tangent line and curvature: an overlap, not a point."""
-    a = power_basis(segments)
-    di, dj = speed_vectors(a[i], s), speed_vectors(a[j], u)
+    a = power(segments)
+    di, dj = speed(a[i], s), speed(a[j], u)
     ni, nj = np.hypot(di[:, 0], di[:, 1]), np.hypot(dj[:, 0], dj[:, 1])
     with np.errstate(invalid="ignore", divide="ignore"):
         tangent = np.abs(cross(di, dj)) <= 1e-6 * ni * nj

@@ -163,11 +163,11 @@ def starts(
 
     ``a`` are the power coefficients ``(k, 4, 2)`` of all ``seg``.
 
-    >>> from spline.analysis.shape import power_basis
+    >>> from spline.bezier import power
     >>> seg = np.array([[[-1, 0], [-1 / 3, 0], [1 / 3, 0], [1, 0]],  # a straight Z
     ...                 [[1, 0], [2 / 3, -1 / 3], [1 / 3, -2 / 3], [0, -1]],
     ...                 [[0, -1], [0, -1 / 3], [0, 1 / 3], [0, 1]]])
-    >>> a, one, zero = power_basis(seg), np.ones(1), np.zeros(1)
+    >>> a, one, zero = power(seg), np.ones(1), np.zeros(1)
     >>> found = starts(a, seg, False, (np.array([0]), zero, one, np.array([2]), zero, one),
     ...                1e-6, 1e-9)
     >>> found.s.tolist(), found.u.tolist(), found.parallel.tolist()
