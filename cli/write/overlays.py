@@ -161,45 +161,62 @@ def _square(h: float, precision: int) -> bytes:
     return f"m{m},{m}h{d}v{d}h-{d}z".encode()
 
 
-def _paths(
-    curves: Sequence[Any],
-    name: str,
-    size: dict[str, float],
-    p: int,
-    yd: bool,
-    relaxed: Sequence[Any] = (),
-    # (kept: the input points are the layer's child, see _inputs)
-) -> list[bytes]:
-    """The path data of overlay ``name`` for every curve (empty paths dropped)."""
+def _geometry(c: Any, name: str, size: dict[str, float], relaxed: Any, marks: Any) -> Any:
+    """What overlay ``name`` draws of curve ``c``, computed once for its paths and its box.
+
+    ``marks`` is the curve's ``(inflections, intersections)``, when asked for.
+    """
     from spline import overlay
 
+    if name == "relaxed":
+        return overlay.relaxed_points(c, relaxed)
+    if name == "polygon":
+        return overlay.polygon(c)
+    if name == "tangents":
+        return overlay.tangent_lines(c, size["extent"])
+    if name == "handles":
+        return overlay.handles(c)
+    if name == "apex":
+        return overlay.apex_triangles(c), overlay.reflections(c)
+    if name in ("inflections", "intersections"):
+        return marks[name == "intersections"]
+    if name == "comb":
+        return overlay.comb(c, size["extent"])
+    return None  # bounded, kept, points: the curve's own arrays
+
+
+def _paths(
+    curves: Sequence[Any], name: str, shapes: Sequence[Any], size: dict[str, float], p: int,
+    yd: bool,
+) -> list[bytes]:  # fmt: skip
+    """The path data of overlay ``name`` for every curve (empty paths dropped).
+
+    (kept: the input points are the layer's child, see _inputs)
+    """
     out: list[bytes] = []
-    for i, c in enumerate(curves):
+    for c, shape in zip(curves, shapes, strict=True):
         if name == "bounded":
             out.append(_cubics(c.segments[c.bounded], p, yd))
         elif name == "kept":
             out.append(_marks(c.points, _circle(size["marker"], p), p, yd))
         elif name == "relaxed":
-            where = overlay.relaxed_points(c, relaxed[i] if i < len(relaxed) else ())
-            out.append(_marks(where, _circle(size["marker"], p), p, yd))
+            out.append(_marks(shape, _circle(size["marker"], p), p, yd))
         elif name == "points":
             out.append(_marks(c.points, _circle(size["point"], p), p, yd))
         elif name == "polygon":
-            out.append(_polyline(overlay.polygon(c), p, yd, False))
+            out.append(_polyline(shape, p, yd, False))
         elif name == "tangents":
-            out.append(_lines(overlay.tangent_lines(c, size["extent"]), p, yd))
+            out.append(_lines(shape, p, yd))
         elif name == "handles":
-            lines, controls = overlay.handles(c)
+            lines, controls = shape
             out += [_lines(lines, p, yd), _marks(controls, _square(size["handle"], p), p, yd)]
         elif name == "apex":
-            out.append(_lines(overlay.apex_triangles(c), p, yd, closed=True))
+            out.append(_lines(shape[0], p, yd, closed=True))
         elif name in ("inflections", "intersections"):
-            found = overlay.marked_points(c)[name == "intersections"]
-            out.append(_marks(found, _circle(size["marker"], p), p, yd))
+            out.append(_marks(shape, _circle(size["marker"], p), p, yd))
         elif name == "comb":
-            teeth = overlay.comb(c, size["extent"])
-            out.append(_lines(np.stack([teeth.base, teeth.tip], 2).reshape(-1, 2, 2), p, yd))
-            out.append(_lines(teeth.tip, p, yd))
+            out.append(_lines(np.stack([shape.base, shape.tip], 2).reshape(-1, 2, 2), p, yd))
+            out.append(_lines(shape.tip, p, yd))
     return [piece for d in out for piece in _chunked(d)]
 
 
@@ -223,11 +240,9 @@ def _chunked(d: bytes, limit: int = MAX_ATTRIBUTE_BYTES) -> list[bytes]:
     return [*pieces, d] if d else pieces
 
 
-def _reflections(curves: Sequence[Any], size: dict[str, float], p: int, yd: bool) -> Layer:
-    from spline import overlay
-
+def _reflections(found: Sequence[Any], size: dict[str, float], p: int, yd: bool) -> Layer:
+    """The apex overlay's child: each curve's reflected tangents and where they cross."""
     stroke, _ = STYLES["reflection"]
-    found = [overlay.reflections(c) for c in curves]
     paths = [_lines(r.line, p, yd) for r in found]
     paths += [_marks(r.crossing, _circle(size["marker"], p), p, yd) for r in found]
     width = format_number(size["line"], p + 2)
@@ -261,6 +276,9 @@ def overlay_layers(
 
     size = {**overlay.sizes(extent), "extent": extent}
     width = format_number(size["line"], precision + 2)
+    marked = {"inflections", "intersections"} & set(names)
+    # the report, once per curve, for both mark overlays
+    marks = [overlay.marked_points(c) if marked else None for c in curves]
     layers = []
     for name in names:
         stroke, fill = STYLES[name]
@@ -268,37 +286,40 @@ def overlay_layers(
             fill = stroke
         wide = format_number(WIDER[name] * size["line"], precision + 2) if name in WIDER else width
         attrs = [("stroke", stroke), ("fill", fill), ("stroke-width", wide)]
-        children = [_reflections(curves, size, precision, y_down)] if name == "apex" else []
+        shapes = [_geometry(c, name, size, relaxed[i] if i < len(relaxed) else (), marks[i])
+                  for i, c in enumerate(curves)]  # fmt: skip
+        children = []
+        if name == "apex":
+            children = [_reflections([s[1] for s in shapes], size, precision, y_down)]
         if name == "kept":
             children = [_inputs(inputs, size, precision, y_down)]
-        box = _box(curves, name, extent, y_down)
         layers.append(
             Layer(
                 f"overlay-{name}",
                 attrs,
-                _paths(curves, name, size, precision, y_down, relaxed),
+                _paths(curves, name, shapes, size, precision, y_down),
                 children=children,
-                bbox=box,
+                bbox=_box(name, shapes, y_down),
             )  # fmt: skip
         )
     return layers
 
 
-def _box(curves: Sequence[Any], name: str, extent: float, y_down: bool) -> Any:
+def _box(name: str, shapes: Sequence[Any], y_down: bool) -> Any:
     """The drawn box of the marks that can leave the curves' box (tangents, handles, apexes...)."""
     from spline import overlay
 
     from .pathdata import drawn_bbox
 
     if name == "tangents":
-        ends = [overlay.tangent_lines(c, extent) for c in curves]
+        ends = list(shapes)
     elif name == "comb":
-        ends = [overlay.comb(c, extent).tip for c in curves]
+        ends = [teeth.tip for teeth in shapes]
     elif name == "handles":
-        ends = [overlay.handles(c)[1] for c in curves]
+        ends = [controls for _, controls in shapes]
     elif name == "apex":
-        ends = [overlay.apex_triangles(c) for c in curves]
-        ends += [overlay.reflections(c).line for c in curves]
+        ends = [triangles for triangles, _ in shapes]
+        ends += [reflection.line for _, reflection in shapes]
     else:
         return None
     return drawn_bbox(overlay.bounds(np.concatenate([e.reshape(-1, 2) for e in ends])), y_down)
