@@ -9,7 +9,8 @@ Goldens live in ``tests/golden/``; numbers in them are compared with a
 relative tolerance of 1e-9 (absolute 1e-12 near zero), everything else
 exactly.  Regenerate them after an intended change with::
 
-    UPDATE_GOLDEN=1 .venv/bin/python -m pytest tests/test_cli_path.py tests/test_cli_check.py
+    UPDATE_GOLDEN=1 .venv/bin/python -m pytest tests/cli/test_cli_path.py \
+        tests/cli/test_cli_check.py
 
 and review the diff by hand (``git diff tests/golden``) before committing.
 """
@@ -19,6 +20,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +40,10 @@ if os.environ.get("CI"):
 
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
+# the tests mirror the code (tests/cli/..., tests/spline/...); their shared helpers
+# (paper_reference, crossings_reference, figures, fuzz_readers) sit here
+if str(TESTS) not in sys.path:
+    sys.path.insert(0, str(TESTS))
 SAMPLES = REPO / "samples"
 GOLDEN = TESTS / "golden"
 # the inputs `make demo` renders (the data extensions), not the scripts or notes beside them

@@ -7,17 +7,16 @@ former one or a genuine crossing, checked here on the Bernstein form.
 ``search_again`` after a local change is compared with a whole search.
 """
 
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import SAMPLES
 from crossings_reference import self_intersections as reference
 
 import spline
 from spline.analysis.crossings import search, search_again, self_intersections
 from spline.region import extent
 
-SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 SUFFIXES = (".csv", ".tsv", ".txt", ".json", ".geojson")
 SETTINGS = [{}, {"tension": 2.9, "bias": "none"}, {"tension": 8.0}]
 

@@ -5,11 +5,11 @@ dense sampling of the exact Beziers (evaluated here from the Bernstein form), an
 hand-computed tensions (``2 * 0.7^k``).
 """
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 import shapely
+from conftest import SAMPLES
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -18,7 +18,6 @@ from spline.analysis.crossings import polygon_simple
 from spline.relax import keep_simple
 from spline.report import report
 
-SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 BIASES = [("natural", 0.0), ("none", 0.0), ("manual", 0.4), ("manual", -0.4)]
 TENSIONS = [1.0, 2.0, 2.9]
 

@@ -5,7 +5,7 @@ with five crossings in five-fold symmetry, a figure eight crossing at the
 origin, point-symmetric S segments inflecting at their centres), and numbers
 from the independent reference segments (``paper_reference``) by Gauss-Legendre
 quadrature (length, Green's area) and dense sampling (bounding box).
-Goldens: ``UPDATE_GOLDEN=1 .venv/bin/python -m pytest tests/test_cli_check.py``.
+Goldens: ``UPDATE_GOLDEN=1 .venv/bin/python -m pytest tests/cli/test_cli_check.py``.
 """
 
 from __future__ import annotations

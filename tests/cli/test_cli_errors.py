@@ -1,7 +1,7 @@
 """Failures of every command: bad inputs, usage errors, refused outputs, warnings, processes.
 
 Each bad input must give exit 2, exactly one stderr line ``cardinal: <file>...``
-with the reader's message (the strings of ``tests/test_cli_readers.py``), no
+with the reader's message (the strings of ``tests/cli/read/test_readers.py``), no
 stdout, no output file, an existing output file untouched and no partial file
 left behind.  The process tests run the installed console script.
 """

@@ -4,7 +4,7 @@ Expected values come from the independent reference of the paper
 (``paper_reference``), from hand computation (tangent-triangle apexes, tension
 0, manual bias on collinear points) and from the golden files in
 ``tests/golden/`` (regenerate: ``UPDATE_GOLDEN=1 .venv/bin/python -m pytest
-tests/test_cli_path.py``; see ``tests/conftest.py``).
+tests/cli/test_cli_path.py``; see ``tests/conftest.py``).
 """
 
 from __future__ import annotations
