@@ -68,19 +68,19 @@ def about(source: str) -> Iterator[None]:
 
 
 def _precision(built: list[Built], request: Request) -> int:
-    """``--precision``, else the fewest decimals that keep 1e-4 of the extent.
+    """``--precision``, else the fewest decimals that keep 1e-4 of the drawing's size.
 
     With ``--simplify TOL`` also a tenth of ``TOL``: rounding the control points
     moves the written curve by at most ``0.5 sqrt(2) 10^-P``.
     """
     from .numtext.formatter import MAX_PRECISION, default_precision
-    from .write.render import extent
+    from .write.render import drawing_size
     from .write.rounding import rounding_precision
 
     given = request.precision
     if given is not None:
         return given
-    size = extent(built)
+    size = drawing_size(built)
     if 0.5 * 10.0**-MAX_PRECISION > 1e-4 * size:
         raise InputError(
             built[0].source.source,

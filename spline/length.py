@@ -15,18 +15,16 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from .errors import SplineError
+from .points import Array, Index, checked_segments
 from .quadrature import blossoms, cuts, hodograph, integrals, whole_integrals
 
 if TYPE_CHECKING:
     from .analysis.shape import Shape
 
-Array = NDArray[np.float64]
-Index = NDArray[np.intp]
 
-HUGE = 1e300  # coordinates beyond this could overflow the differences
 _ROUNDS = 60
 
 
@@ -48,35 +46,6 @@ class ArcTable(NamedTuple):
     piece: Array
     segment: Array
     cum: Array
-
-
-def segments_array(segments: ArrayLike) -> Array:
-    """The shape half of the door: contiguous float64 ``(k, 4, 2)``, ``k >= 1``.
-
-    >>> segments_array([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
-    (1, 4, 2)
-    """
-    try:
-        p = np.asarray(segments, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        text = repr(segments)[:60]
-        raise SplineError(f"`segments` must be an array of numbers, got {text}") from exc
-    if p.ndim != 3 or p.shape[1:] != (4, 2) or len(p) == 0:
-        raise SplineError(f"`segments` must have shape (k, 4, 2) with k >= 1, got {p.shape}")
-    return np.ascontiguousarray(p)
-
-
-def checked_segments(segments: ArrayLike) -> Array:
-    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e300``.
-
-    >>> checked_segments([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
-    (1, 4, 2)
-    """
-    p = segments_array(segments)
-    if not (-HUGE <= p.min() and p.max() <= HUGE):  # NaN fails too
-        at = tuple(int(i) for i in np.argwhere(~(np.abs(p) <= HUGE))[0])
-        raise SplineError(f"`segments` must be finite and <= {HUGE:g}, got {p[at]!r} at {at}")
-    return p
 
 
 def arc_table(segments: ArrayLike) -> ArcTable:

@@ -3,12 +3,12 @@
 Notation: ``p`` points ``(n, 2)``, ``m`` tangents (here unit directions
 ``T0``, ``T1`` per segment, from :attr:`Curve.directions`), ``d`` chord
 vectors ``p1 - p0``, ``h`` chord lengths, ``s`` segment parameter, ``t``
-tension, ``E`` the drawing's extent (the larger side of its bounding box),
+tension, ``S`` the drawing's size (the larger side of its bounding box),
 ``k`` curvature.
 
 Every function returns plain primitives (points, line ends, polylines) in the
 curve's coordinates (y up); a drawing program only formats them.  Sizes are
-fractions of ``E`` (:data:`SIZES`), so markers keep their look at any scale:
+fractions of ``S`` (:data:`SIZES`), so markers keep their look at any scale:
 a point's circle has radius ``E / 200``, a control point's square half side
 ``E / 250``, a tangent line is ``E / 12.5`` long (centred on its point), the
 inflection and crossing markers have radius ``E / 120``.
@@ -66,19 +66,19 @@ class Reflection(NamedTuple):
     crossing: Array
 
 
-def sizes(extent: float) -> dict[str, float]:
-    """Marker sizes and widths for a drawing of extent ``E``: :data:`SIZES` times ``E``.
+def sizes(size: float) -> dict[str, float]:
+    """Marker sizes and widths for a drawing of size ``S``: :data:`SIZES` times ``S``.
 
     >>> sizes(200.0)["point"], sizes(200.0)["comb"]
     (1.0, 20.0)
     """
-    e = float(extent)
+    e = float(size)
     if not np.isfinite(e) or e <= 0:
-        raise SplineError(f"`extent` must be a finite number > 0, got {extent!r}")
+        raise SplineError(f"`size` must be a finite number > 0, got {size!r}")
     return {name: fraction * e for name, fraction in SIZES.items()}
 
 
-def _checked(curve: object) -> Curve:
+def _curve(curve: object) -> Curve:
     if not isinstance(curve, Curve):
         raise SplineError(f"`curve` must be a spline.Curve, got {type(curve).__name__}")
     return curve
@@ -91,12 +91,12 @@ def polygon(curve: Curve) -> Array:
     >>> polygon(build([[0, 0], [1, 1], [2, 0]], closed=True)).tolist()
     [[0.0, 0.0], [1.0, 1.0], [2.0, 0.0], [0.0, 0.0]]
     """
-    p = _checked(curve).points
+    p = _curve(curve).points
     out: Array = np.concatenate([p, p[:1]]) if curve.closed else p.copy()
     return out
 
 
-def tangent_lines(curve: Curve, extent: float) -> Array:
+def tangent_lines(curve: Curve, size: float) -> Array:
     """Lines ``(q, 2, 2)`` along the tangent direction at every point a segment touches.
 
     Each is ``p -/+ L T`` with ``L = E / 25``; the direction at a point is the
@@ -106,8 +106,8 @@ def tangent_lines(curve: Curve, extent: float) -> Array:
     >>> tangent_lines(build([[0, 0], [1, 1], [2, 0]]), 25.0)[1].tolist()
     [[0.0, 1.0], [2.0, 1.0]]
     """
-    c = _checked(curve)
-    half = sizes(extent)["tangent"]
+    c = _curve(curve)
+    half = sizes(size)["tangent"]
     index = np.concatenate([c.start, c.end])
     e = natural_records(c).directions
     direction = np.concatenate([e[:, 0], e[:, 1]])
@@ -126,7 +126,7 @@ def handles(curve: Curve) -> tuple[Array, Array]:
     >>> lines.tolist(), controls.tolist()
     ([[[0.0, 0.0], [1.0, 0.0]], [[2.0, 0.0], [3.0, 0.0]]], [[1.0, 0.0], [2.0, 0.0]])
     """
-    seg = _checked(curve).segments
+    seg = _curve(curve).segments
     lines = np.stack([seg[:, :2], seg[:, 2:]], axis=1).reshape(-1, 2, 2)
     return lines, seg[:, 1:3].reshape(-1, 2)
 
@@ -140,7 +140,7 @@ def apex_triangles(curve: Curve) -> Array:
     >>> apex_triangles(build([[0, 0], [1, 1], [2, 0]]))[0].tolist()
     [[0.0, 0.0], [0.5, 1.0], [1.0, 1.0]]
     """
-    c = _checked(curve)
+    c = _curve(curve)
     keep = c.case == 1
     return np.stack([c.points[c.start[keep]], c.apex[keep], c.points[c.end[keep]]], axis=1)
 
@@ -160,7 +160,7 @@ def reflections(curve: Curve) -> Reflection:
     >>> r.segment.tolist(), r.crossing.round(12).tolist()
     ([1], [[1.5, 0.5]])
     """
-    c = _checked(curve)
+    c = _curve(curve)
     idx = np.flatnonzero((c.case == 2) | (c.case == 3))
     seg = c.segments[idx]
     p0, d = seg[:, 0], seg[:, 3] - seg[:, 0]
@@ -186,7 +186,7 @@ def marked_points(curve: Curve) -> tuple[Array, Array]:
     """
     from .report import report
 
-    r = report(_checked(curve))
+    r = report(_curve(curve))
     bends = np.array([q["point"] for q in r.inflections], dtype=np.float64).reshape(-1, 2)
     return bends, np.array(r.self_intersections, dtype=np.float64).reshape(-1, 2)
 
@@ -214,7 +214,7 @@ class Legend(NamedTuple):
     size: float
 
 
-def legend_rows(box: ArrayLike, rows: int, longest: int, extent: float) -> Legend:
+def legend_rows(box: ArrayLike, rows: int, longest: int, size: float) -> Legend:
     """Where legend rows go: under ``box`` (drawn coordinates, y down), left aligned.
 
     With text size ``f = E / 30`` row ``j`` has its baseline at
@@ -226,7 +226,7 @@ def legend_rows(box: ArrayLike, rows: int, longest: int, extent: float) -> Legen
     ([[0.0, 32.65], [3.0, 32.65]], [3.5, 33.0], (0.0, 30.0, 5.9, 33.5))
     """
     x0, _, _, y1 = (float(v) for v in np.asarray(box, dtype=np.float64))
-    f = sizes(extent)["text"]
+    f = sizes(size)["text"]
     base = y1 + 1.5 * f * (np.arange(rows) + 1.0)
     key_y = base - 0.35 * f
     keys = np.stack(
@@ -238,7 +238,7 @@ def legend_rows(box: ArrayLike, rows: int, longest: int, extent: float) -> Legen
     return Legend(keys, anchors, (x0, y1, right, float(base[-1]) + 0.5 * f), f)
 
 
-def comb(curve: Curve, extent: float, samples: int = COMB_SAMPLES) -> Comb:
+def comb(curve: Curve, size: float, samples: int = COMB_SAMPLES) -> Comb:
     """The curvature comb: teeth ``base -> base - scale k N`` at ``samples`` ``s`` per segment.
 
     ``scale = (E / 10) / max |k|`` over the finite samples (0 on a straight
@@ -251,10 +251,10 @@ def comb(curve: Curve, extent: float, samples: int = COMB_SAMPLES) -> Comb:
     >>> c.base.shape, round(float(np.hypot(tooth[..., 0], tooth[..., 1]).max()), 12)
     ((4, 3, 2), 1.0)
     """
-    c = _checked(curve)
+    c = _curve(curve)
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2:
         raise SplineError(f"`samples` must be an int >= 2, got {samples!r}")
-    longest = sizes(extent)["comb"]
+    longest = sizes(size)["comb"]
     s = np.linspace(0.0, 1.0, samples)
     base = point(c.segments, s)
     tangent = derivative(c.segments, s)

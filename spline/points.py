@@ -1,4 +1,4 @@
-"""The door: validate and normalise points and per-point arrays, once.
+"""The door: validate and normalise points, per-point arrays and segments, once.
 
 Notation: ``p`` points ``(n, 2)``, ``t`` tension.  Everything after this module
 trusts its input: finite float64 arrays of the right shapes.
@@ -25,6 +25,7 @@ from .errors import SplineError
 from .parallel import concurrently
 
 Array = NDArray[np.float64]
+Index = NDArray[np.intp]
 
 #: Coordinates (and given tangents) must be within +-MAX_COORDINATE: the report
 #: squares cross products of coordinates, which overflows near 1e77.
@@ -155,3 +156,58 @@ def per_point_vectors(value: ArrayLike, name: str, prep: Prepared) -> Array:
     _check_finite(arr, name)
     _check_range(arr, name)
     return arr[prep.index] if len(arr) == prep.n_input else arr
+
+
+HUGE = 1e300  # segment coordinates beyond this could overflow the differences
+
+
+def segments_array(segments: ArrayLike) -> Array:
+    """The shape half of the door: contiguous float64 ``(k, 4, 2)``, ``k >= 1``.
+
+    >>> segments_array([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
+    (1, 4, 2)
+    """
+    try:
+        p = np.asarray(segments, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        text = repr(segments)[:60]
+        raise SplineError(f"`segments` must be an array of numbers, got {text}") from exc
+    if p.ndim != 3 or p.shape[1:] != (4, 2) or len(p) == 0:
+        raise SplineError(f"`segments` must have shape (k, 4, 2) with k >= 1, got {p.shape}")
+    return np.ascontiguousarray(p)
+
+
+def checked_segments(segments: ArrayLike) -> Array:
+    """The door for segments: finite float64 ``(k, 4, 2)``, ``k >= 1``, ``|x| <= 1e300``.
+
+    >>> checked_segments([[[0, 0], [1, 0], [2, 0], [3, 0]]]).shape
+    (1, 4, 2)
+    """
+    p = segments_array(segments)
+    if not (-HUGE <= p.min() and p.max() <= HUGE):  # NaN fails too
+        at = tuple(int(i) for i in np.argwhere(~(np.abs(p) <= HUGE))[0])
+        raise SplineError(f"`segments` must be finite and <= {HUGE:g}, got {p[at]!r} at {at}")
+    return p
+
+
+def checked_curve(segments: ArrayLike) -> Array:
+    """The door for polylines: valid segments where segment ``i`` ends at ``i + 1``'s start.
+
+    Ends may differ by rounding (``1e-12`` of the largest end coordinate); the
+    polyline then uses the next segment's start.
+
+    >>> checked_curve([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]]).shape
+    (2, 4, 2)
+    """
+    p = checked_segments(segments)
+    start, end = p[1:, 0], p[:-1, 3]
+    if np.array_equal(start, end):  # built curves join exactly: one pass, no temporaries
+        return p
+    jump = np.abs(start - end)
+    if len(jump) and jump.max() > 1e-12 * max(float(np.abs(end).max()), 1e-300):
+        i = int(np.argmax(jump.max(axis=1)))
+        raise SplineError(
+            f"`segments` must join up (segment i ends where i + 1 starts), "
+            f"got a gap of {float(np.hypot(*jump[i]))!r} after segment {i}"
+        )
+    return p

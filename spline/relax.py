@@ -29,17 +29,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from .analysis.crossings import Search, polygon_simple, search, search_again
-from .analysis.inflection import reversals, shape_of
+from .analysis.inflection import reversals
 from .builder.curve import Curve, build
 from .errors import SplineError
-from .points import Array
-from .region import bbox
-from .report import crossing_tolerance
-
-Index = NDArray[np.intp]
+from .points import Array, Index, positive
+from .report import crossing_tolerance, frame
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,18 +77,16 @@ def _involved(
     """Whether the curve is simple, the points of the segments through its crossings, and
     the search (``last``, if given, is the previous round's: only what changed is searched)."""
     seg = curve.segments
-    sh = shape_of(seg)
-    box = bbox(sh)
-    size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
-    tol = crossing_tolerance(seg, size) if tolerance is None else tolerance
+    f = frame(seg)
+    tol = crossing_tolerance(seg, f.extent) if tolerance is None else tolerance
     if last is None:
-        done = search(seg, curve.closed, tol, size, shape=sh)
+        done = search(seg, curve.closed, tol, f.extent, shape=f.shape)
     else:
-        done = search_again(last, seg, tol, size, shape=sh)
+        done = search_again(last, seg, tol, f.extent, shape=f.shape)
     found = done.crossings
     if len(found.point) == 0 and not found.overlap:
         return True, np.zeros(0, dtype=np.intp), done
-    segments = np.concatenate([found.first, found.second, np.flatnonzero(reversals(sh))])
+    segments = np.concatenate([found.first, found.second, np.flatnonzero(reversals(f.shape))])
     if len(segments) == 0:  # an overlap nothing locates: relieve everything
         return False, np.arange(len(curve.points)), done
     ends = np.concatenate([curve.start[segments], curve.end[segments]])
@@ -107,11 +102,9 @@ def _per_input(curve: Curve, t: Array, n_input: int) -> Array:
     return out
 
 
-def _checked(tolerance: object, max_rounds: object, factor: object) -> None:
-    if tolerance is not None and not (
-        isinstance(tolerance, int | float) and np.isfinite(tolerance) and tolerance > 0
-    ):
-        raise SplineError(f"`tolerance` must be a finite number > 0, got {tolerance!r}")
+def _check_settings(tolerance: object, max_rounds: object, factor: object) -> None:
+    if tolerance is not None:
+        positive(tolerance, "tolerance")
     if isinstance(max_rounds, bool) or not isinstance(max_rounds, int) or max_rounds < 0:
         raise SplineError(f"`max_rounds` must be an int >= 0, got {max_rounds!r}")
     if not (isinstance(factor, int | float) and 0 <= factor < 1):
@@ -162,7 +155,7 @@ def keep_simple(
     >>> r.tension.round(12).tolist()  # 2 * 0.7 * 0.7 at the tips of the C
     [0.98, 2.0, 2.0, 0.98, 0.98, 2.0, 2.0, 0.98]
     """
-    _checked(tolerance, max_rounds, factor)
+    _check_settings(tolerance, max_rounds, factor)
     curve = build(points, closed=closed, **build_kwargs)
     n_input = len(curve.index) + len(curve.dropped)
     requested = _per_input(curve, curve.tension, n_input)

@@ -25,8 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from numbers import Real
-from typing import TypedDict
+from typing import NamedTuple, TypedDict
 
 import numpy as np
 
@@ -41,12 +40,12 @@ from .analysis.records import (
     segment_info,
     segment_table,
 )
-from .analysis.shape import shape_of
+from .analysis.shape import Shape, shape_of
 from .builder.curve import Curve
 from .errors import SplineError
 from .length import shape_length
 from .parallel import concurrently
-from .points import Array
+from .points import Array, positive
 from .region import bbox, contains_polygon, signed_area
 
 __all__ = [
@@ -159,13 +158,30 @@ def crossing_tolerance(segments: Array, size: float) -> float:
     return tol
 
 
+class Frame(NamedTuple):
+    """What every crossing search starts from: the segments' :class:`Shape`, their
+    exact box ``(xmin, ymin, xmax, ymax)`` and its diagonal, the extent ``E``."""
+
+    shape: Shape
+    box: Array
+    extent: float
+
+
+def frame(segments: Array) -> Frame:
+    """The :class:`Frame` of ``segments`` ``(k, 4, 2)`` (trusted input).
+
+    >>> frame(np.array([[[0, 0], [1, 0], [2, 0], [3, 4]]], dtype=float)).extent
+    5.0
+    """
+    sh = shape_of(segments)
+    box = bbox(sh)
+    return Frame(sh, box, float(np.hypot(box[2] - box[0], box[3] - box[1])))
+
+
 def _tolerance(tolerance: object, size: float, segments: Array) -> float:
     if tolerance is None:
         return crossing_tolerance(segments, size)
-    ok = isinstance(tolerance, Real) and not isinstance(tolerance, bool)
-    if not ok or not np.isfinite(float(tolerance)) or float(tolerance) <= 0:  # type: ignore[arg-type]
-        raise SplineError(f"`tolerance` must be a finite number > 0, got {tolerance!r}")
-    return float(tolerance)  # type: ignore[arg-type]
+    return positive(tolerance, "tolerance")
 
 
 # extents whose squares and products neither underflow nor overflow: outside, the
@@ -222,9 +238,7 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     if not isinstance(curve, Curve):
         raise SplineError(f"`curve` must be a spline.Curve, got {type(curve).__name__}")
     seg, closed = curve.segments, curve.closed
-    sh = shape_of(seg)
-    box = bbox(sh)
-    size = float(np.hypot(box[2] - box[0], box[3] - box[1]))
+    sh, box, size = frame(seg)
     if size > 0 and not _UNIT_RANGE[0] <= size <= _UNIT_RANGE[1]:
         return _rescaled(curve, tolerance, size)
     tol = _tolerance(tolerance, size, seg)

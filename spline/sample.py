@@ -15,16 +15,13 @@ from functools import cached_property
 from numbers import Integral
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from .bezier import bernstein
 from .errors import SplineError
-from .length import HUGE, checked_segments, locate, segments_array, tabulate
+from .length import locate, tabulate
 from .parallel import each_block
-from .points import positive
-
-Array = NDArray[np.float64]
-Index = NDArray[np.intp]
+from .points import HUGE, Array, Index, checked_curve, positive, segments_array
 
 _ROWS = 1024  # segments per matrix product in per_segment
 _TASK = 16 * _ROWS  # segments per task of the thread pool
@@ -80,29 +77,6 @@ def positions(segments: Array, index: Index, s: Array) -> Array:
     for j in (1, 2, 3):
         out += b[:, j : j + 1] * segments[index, j]
     return out
-
-
-def checked_curve(segments: ArrayLike) -> Array:
-    """The door for polylines: valid segments where segment ``i`` ends at ``i + 1``'s start.
-
-    Ends may differ by rounding (``1e-12`` of the largest end coordinate); the
-    polyline then uses the next segment's start.
-
-    >>> checked_curve([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]]).shape
-    (2, 4, 2)
-    """
-    p = checked_segments(segments)
-    start, end = p[1:, 0], p[:-1, 3]
-    if np.array_equal(start, end):  # built curves join exactly: one pass, no temporaries
-        return p
-    jump = np.abs(start - end)
-    if len(jump) and jump.max() > 1e-12 * max(float(np.abs(end).max()), 1e-300):
-        i = int(np.argmax(jump.max(axis=1)))
-        raise SplineError(
-            f"`segments` must join up (segment i ends where i + 1 starts), "
-            f"got a gap of {float(np.hypot(*jump[i]))!r} after segment {i}"
-        )
-    return p
 
 
 def _count(n: int, name: str) -> None:

@@ -45,9 +45,8 @@ from numpy.typing import ArrayLike, NDArray
 from .builder.curve import Curve, build
 from .errors import SplineError
 from .nearest import distances
-from .points import Array, per_point, per_point_vectors, positive, prepare_points
+from .points import Array, Index, per_point, per_point_vectors, positive, prepare_points
 
-Index = NDArray[np.intp]
 STARTS = (np.inf, 8.0, 1.0)  # the ends alone, and Douglas-Peucker within 8 TOL and TOL
 CYCLES = 3
 

@@ -1,11 +1,9 @@
 """One block of rows as a matrix of quads, NUL where a number has no character.
 
-Notation as in :mod:`cli.numtext.formatter` and :mod:`cli.numtext.quads`.  Columns sharing a
-precision form a *group*, formatted together.  A group's fields come from a
-whole-field table (:mod:`cli.numtext.fields`) when its layout is short and the call
-large, else quad by quad (:mod:`cli.numtext.quads`).  :mod:`cli.numtext.formatter` squeezes
-the NULs out and splices in the rows with a field that needs the exact
-formatter.
+Notation as in :mod:`cli.numtext.formatter` and :mod:`cli.numtext.quads`.
+Columns sharing a precision form a *group*, formatted together, quad by quad
+(:mod:`cli.numtext.quads`).  :mod:`cli.numtext.formatter` squeezes the NULs
+out and splices in the rows with a field that needs the exact formatter.
 """
 
 from __future__ import annotations
@@ -15,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from . import fields, quads
+from . import quads
 
 _FAST_LIMIT = 2.0**52  # below it float division by 10^e and floor are exact on integers
 _NEAR_HALF = 2.0**-51  # 4x the product's rounding error bound, 2^-53 relative
@@ -31,7 +29,6 @@ class Block(NamedTuple):
     places: tuple[int, ...]  # decimals per column
     groups: tuple[tuple[int, tuple[int, ...]], ...]  # columns by precision
     seps: tuple[bytes, ...]
-    numbers: int  # rows of the whole call: whole-field tables pay for themselves above a size
 
 
 def split(
@@ -77,12 +74,10 @@ class _Group(NamedTuple):
     cols: tuple[int, ...]
     size: int  # quads per slot
     text: int  # bytes of a slot before padding and separator
-    slots: fields.Slots | None  # whole-field tables, with `lookup`
-    lookup: quads.Index | None
-    plan: quads.Plan | None  # else digit quads, from `n`, `r`, `negative`
-    n: Floats | None
-    r: Floats | None
-    negative: Mask | None
+    plan: quads.Plan  # digit quads, from `n`, `r`, `negative`
+    n: Floats
+    r: Floats
+    negative: Mask
     fallback: Mask | None
 
 
@@ -90,41 +85,14 @@ def _group(b: Block, k: int, work: quads.Work) -> _Group:
     p, cols = b.groups[k]
     x = b.v if len(cols) == b.v.shape[1] else b.v[:, cols]
     seps = tuple(b.seps[j] for j in cols)
-    scale = 10.0**p
     dot = p + 1 if p else 0
-    if x.size and fields.possible(p, seps, b.numbers * len(cols)):
-        top = max(float(x.max()), -float(x.min()))  # NaN: the digit path
-        if top * scale < 2.0**21:
-            w = len(str(int((float(np.rint(top * scale)) + 1.0) // scale)))  # + 1: a margin
-            table = fields.get(w, p, seps, b.numbers * len(cols))
-            if table is not None:
-                index, fallback = fields.indices(x, scale, table, work, k)
-                text = 1 + quads.plan(w, p, seps).w + dot
-                return _Group(
-                    cols, table.size, text, table, index, None, None, None, None, fallback
-                )
     n, r, negative, fallback = split(x, p, work, k)
     plan = quads.plan(len(str(int(n.max(initial=0.0)))), p, seps)
-    return _Group(cols, plan.size, 1 + plan.w + dot, None, None, plan, n, r, negative, fallback)
-
-
-def _fill_slots(text: Quads, start: list[int], g: _Group) -> None:
-    """One lookup per field."""
-    assert g.slots is not None and g.lookup is not None
-    table, size = g.slots.table, g.size
-    if len(g.cols) * size == text.shape[1] - start[g.cols[0]]:  # the row's only group
-        wide = text.view(np.uint64) if size == 2 else text
-        first = start[g.cols[0]] // size
-        np.take(table, g.lookup, out=wide[:, first:], mode="wrap")
-        return
-    for k, j in enumerate(g.cols):
-        column = np.take(table, g.lookup[:, k], mode="wrap")
-        text[:, start[j] : start[j] + size] = column.view(np.uint32).reshape(len(text), size)
+    return _Group(cols, plan.size, 1 + plan.w + dot, plan, n, r, negative, fallback)
 
 
 def _fill_quads(text: Quads, start: list[int], g: _Group, work: quads.Work) -> None:
     """One lookup per quad."""
-    assert g.plan is not None and g.n is not None and g.r is not None and g.negative is not None
     size = g.size
     together = len(g.cols) * size == text.shape[1] - start[g.cols[0]]  # the row's only group
     for q, idx in quads.indices(g.plan, g.n, g.r, g.negative, work):
@@ -164,8 +132,6 @@ def quad_matrix(
             spare = 4 * g.size - g.text if j == columns - 1 else spare
     shift = shift and 0 < prefix.shape[1] <= spare and b.seps[-1] == b""
     lead = 0 if shift else (prefix.shape[1] + 3) // 4
-    if not shift and len(groups) == 1 and groups[0].slots is not None and groups[0].size == 2:
-        lead += lead % 2  # fields on 8-byte boundaries: the table's uint64 go straight in
     start = [lead + sum(sizes[:j]) for j in range(columns)]
     raw = bytearray(4 * rows * (lead + sum(sizes)))  # squeezed in place, without a copy
     text = np.frombuffer(raw, dtype=np.uint32).reshape(rows, lead + sum(sizes))
@@ -174,10 +140,7 @@ def quad_matrix(
         chars[:, 4 * lead - prefix.shape[1] : 4 * lead] = prefix
     odd = None
     for g in groups:
-        if g.slots is not None:
-            _fill_slots(text, start, g)
-        else:
-            _fill_quads(text, start, g, work)
+        _fill_quads(text, start, g, work)
         if g.fallback is not None and g.fallback.any():
             odd = np.zeros((rows, columns), dtype=bool) if odd is None else odd
             odd[:, g.cols] = g.fallback

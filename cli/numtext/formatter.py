@@ -17,16 +17,13 @@ and spliced in.  Non-finite values come out as Python spells them (``nan``,
 Technique: rows go in blocks of ``_BLOCK`` numbers (large enough to hide
 numpy's cost per call, small enough for the cache); a block is a matrix of
 fixed-size slots of text with NUL bytes where a number has no character
-(:mod:`cli.numtext.blocks`: one lookup per field from :mod:`cli.numtext.fields` when the
-field is short and the call large, else one lookup per four bytes from
+(:mod:`cli.numtext.blocks`: one lookup per four bytes from
 :mod:`cli.numtext.quads`), and ``bytes.translate`` deletes the NULs, so separators
 and prefixes must not hold NUL bytes.  The rare cases are found with one
 reduction per block (a maximum), so a block without them pays no mask.
 :func:`row_chunks` gives the text block by block, and :class:`Formatter`
 formats rows made piece by piece, so that a large output is never held
-whole.  Measured and left out: a thread per core over blocks
-(``bytes.translate`` holds the GIL and half the time is there; two threads
-were no faster on two shared cores).
+whole.
 """
 
 from __future__ import annotations
@@ -59,19 +56,19 @@ def format_number(x: float, precision: int) -> str:
     return "0" if text == "-0" else text
 
 
-def default_precision(extent: float) -> int:
-    """Fewest decimals whose rounding loses at most 1e-4 of ``extent``.
+def default_precision(size: float) -> int:
+    """Fewest decimals whose rounding loses at most 1e-4 of ``size``.
 
-    The smallest ``P`` with ``0.5 10^-P <= 1e-4 extent`` (decided exactly on the
-    binary value), clamped to ``[0, 17]``; ``extent = 0`` gives 17.
+    The smallest ``P`` with ``0.5 10^-P <= 1e-4 size`` (decided exactly on the
+    binary value), clamped to ``[0, 17]``; ``size = 0`` gives 17.
 
     >>> default_precision(100.0), default_precision(0.5), default_precision(1e9)
     (2, 4, 0)
     """
-    if not np.isfinite(extent) or extent < 0:
-        raise ValueError(f"`extent` must be a finite number >= 0, got {extent!r}")
+    if not np.isfinite(size) or size < 0:
+        raise ValueError(f"`size` must be a finite number >= 0, got {size!r}")
     # the binary value exactly, as a ratio of integers (no fractions import)
-    num, den = float(extent).as_integer_ratio()
+    num, den = float(size).as_integer_ratio()
     for p in range(MAX_PRECISION + 1):
         if num * 10**p >= 5000 * den:
             return p
@@ -172,24 +169,22 @@ def row_chunks(
     >>> [bytes(b) for b in row_chunks([[1.0], [2.0]], 0, [b";"])]
     [b'1;2;']
     """
-    v, places, keep_arr, prefix_arr = _checked(values, precision, seps, prefix, keep)
-    return Formatter(places, seps, len(v))._chunks(v, prefix_arr, keep_arr)
+    v, places, keep_arr, prefix_arr = _validated(values, precision, seps, prefix, keep)
+    return Formatter(places, seps)._chunks(v, prefix_arr, keep_arr)
 
 
 class Formatter:
     """Rows of ``c`` numbers formatted piece after piece, sharing buffers and tables.
 
     For callers that make their rows in pieces, to hold no large table of
-    values: ``rows`` is how many rows all the pieces will have, which decides
-    whether whole-field tables pay for themselves (:mod:`cli.numtext.fields`).  The text
-    equals :func:`format_rows` of each piece.
+    values.  The text equals :func:`format_rows` of each piece.
 
-    >>> f = Formatter(1, [b",", b"\\n"], rows=2)
+    >>> f = Formatter(1, [b",", b"\\n"])
     >>> f.text([[1.25, 2.0]]) + f.text([[3.0, -0.5]], b">")
     b'1.2,2\\n>3,-0.5\\n'
     """
 
-    def __init__(self, precision: int | Sequence[int], seps: Sequence[bytes], rows: int = 0):
+    def __init__(self, precision: int | Sequence[int], seps: Sequence[bytes]):
         if not all(isinstance(s, bytes) and 0 not in s for s in seps):
             raise ValueError(f"`seps` must be bytes without NUL, got {seps!r}")
         self.places = _precisions(precision, len(seps))
@@ -198,7 +193,6 @@ class Formatter:
             (p, tuple(j for j, d in enumerate(self.places) if d == p))
             for p in sorted(set(self.places))
         )
-        self.rows = rows
         self._work = quads.Work()
 
     def text(
@@ -208,15 +202,14 @@ class Formatter:
         v = np.asarray(values, dtype=np.float64)
         if v.ndim == 2 and v.shape[1] != len(self.seps):
             raise ValueError(f"`values` must have {len(self.seps)} columns, got shape {v.shape}")
-        v, _, keep_arr, prefix_arr = _checked(v, self.places, self.seps, prefix, keep)
+        v, _, keep_arr, prefix_arr = _validated(v, self.places, self.seps, prefix, keep)
         return b"".join(self._chunks(v, prefix_arr, keep_arr))
 
     def _chunks(self, v: Floats, prefix: Bytes, keep: Mask | None) -> Iterator[bytes | bytearray]:
         step = max(1, _BLOCK // max(1, v.shape[1]))
         for lo in range(0, len(v), step):
             hi = lo + step
-            block = blocks.Block(v[lo:hi], self.places, self.groups, self.seps,
-                                    max(self.rows, len(v)))  # fmt: skip
+            block = blocks.Block(v[lo:hi], self.places, self.groups, self.seps)
             block_keep = None if keep is None else keep[lo:hi]
             block_prefix = prefix if prefix.shape[0] == 1 else prefix[lo:hi]
             head, raw, text, odd = blocks.quad_matrix(block, block_prefix, block_keep,
@@ -229,7 +222,7 @@ class Formatter:
                 yield _spliced(raw, text, odd, block, block_prefix, block_keep)
 
 
-def _checked(
+def _validated(
     values: ArrayLike,
     precision: int | Sequence[int],
     seps: Sequence[bytes],

@@ -256,7 +256,8 @@ def _curve(doc: Doc, obj: object, path: str, options: ReadOptions) -> Raw:
         fail(doc, f"{path}.name", f"expected a string, got {describe(name)}")
     if closed is not None and not isinstance(closed, bool):
         fail(doc, f"{path}.closed", f"expected true or false, got {describe(closed)}")
-    t, b = _checked(doc, obj, "tension", path, len(p)), _checked(doc, obj, "bias", path, len(p))
+    t = _per_point_column(doc, obj, "tension", path, len(p))
+    b = _per_point_column(doc, obj, "bias", path, len(p))
     m = None
     if options.need_tangents:
         if obj.get("tangents") is None:
@@ -267,7 +268,9 @@ def _curve(doc: Doc, obj: object, path: str, options: ReadOptions) -> Raw:
     return Raw(p, path, name or None, closed, m, t, b)
 
 
-def _checked(doc: Doc, obj: dict[str, object], key: str, path: str, n: int) -> Array | None:
+def _per_point_column(
+    doc: Doc, obj: dict[str, object], key: str, path: str, n: int
+) -> Array | None:
     """The per-point ``tension`` (>= 0) or ``bias`` (in (-1, 1)), when given."""
     value = obj.get(key)
     if value is None:

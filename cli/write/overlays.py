@@ -1,6 +1,6 @@
 """``svg --show`` and ``--compare``: the overlays' geometry as SVG layers, and their options.
 
-Notation: ``p`` points, ``E`` the drawing's extent, ``P`` the precision
+Notation: ``p`` points, ``S`` the drawing's size (the larger side of its box), ``P`` the precision
 (decimals); the geometry comes from :mod:`spline.overlay` in curve
 coordinates (y up) and is only formatted here: y negated unless ``y_down``,
 numbers by :func:`cli.numtext.formatter.format_rows`.
@@ -161,7 +161,7 @@ def _square(h: float, precision: int) -> bytes:
     return f"m{m},{m}h{d}v{d}h-{d}z".encode()
 
 
-def _geometry(c: Any, name: str, size: dict[str, float], relaxed: Any, marks: Any) -> Any:
+def _geometry(c: Any, name: str, looks: dict[str, float], relaxed: Any, marks: Any) -> Any:
     """What overlay ``name`` draws of curve ``c``, computed once for its paths and its box.
 
     ``marks`` is the curve's ``(inflections, intersections)``, when asked for.
@@ -173,7 +173,7 @@ def _geometry(c: Any, name: str, size: dict[str, float], relaxed: Any, marks: An
     if name == "polygon":
         return overlay.polygon(c)
     if name == "tangents":
-        return overlay.tangent_lines(c, size["extent"])
+        return overlay.tangent_lines(c, looks["size"])
     if name == "handles":
         return overlay.handles(c)
     if name == "apex":
@@ -181,12 +181,12 @@ def _geometry(c: Any, name: str, size: dict[str, float], relaxed: Any, marks: An
     if name in ("inflections", "intersections"):
         return marks[name == "intersections"]
     if name == "comb":
-        return overlay.comb(c, size["extent"])
+        return overlay.comb(c, looks["size"])
     return None  # bounded, kept, points: the curve's own arrays
 
 
 def _paths(
-    curves: Sequence[Any], name: str, shapes: Sequence[Any], size: dict[str, float], p: int,
+    curves: Sequence[Any], name: str, shapes: Sequence[Any], looks: dict[str, float], p: int,
     yd: bool,
 ) -> list[bytes]:  # fmt: skip
     """The path data of overlay ``name`` for every curve (empty paths dropped).
@@ -198,22 +198,22 @@ def _paths(
         if name == "bounded":
             out.append(_cubics(c.segments[c.bounded], p, yd))
         elif name == "kept":
-            out.append(_marks(c.points, _circle(size["marker"], p), p, yd))
+            out.append(_marks(c.points, _circle(looks["marker"], p), p, yd))
         elif name == "relaxed":
-            out.append(_marks(shape, _circle(size["marker"], p), p, yd))
+            out.append(_marks(shape, _circle(looks["marker"], p), p, yd))
         elif name == "points":
-            out.append(_marks(c.points, _circle(size["point"], p), p, yd))
+            out.append(_marks(c.points, _circle(looks["point"], p), p, yd))
         elif name == "polygon":
             out.append(_polyline(shape, p, yd, False))
         elif name == "tangents":
             out.append(_lines(shape, p, yd))
         elif name == "handles":
             lines, controls = shape
-            out += [_lines(lines, p, yd), _marks(controls, _square(size["handle"], p), p, yd)]
+            out += [_lines(lines, p, yd), _marks(controls, _square(looks["handle"], p), p, yd)]
         elif name == "apex":
             out.append(_lines(shape[0], p, yd, closed=True))
         elif name in ("inflections", "intersections"):
-            out.append(_marks(shape, _circle(size["marker"], p), p, yd))
+            out.append(_marks(shape, _circle(looks["marker"], p), p, yd))
         elif name == "comb":
             out.append(_lines(np.stack([shape.base, shape.tip], 2).reshape(-1, 2, 2), p, yd))
             out.append(_lines(shape.tip, p, yd))
@@ -240,19 +240,19 @@ def _chunked(d: bytes, limit: int = MAX_ATTRIBUTE_BYTES) -> list[bytes]:
     return [*pieces, d] if d else pieces
 
 
-def _reflections(found: Sequence[Any], size: dict[str, float], p: int, yd: bool) -> Layer:
+def _reflections(found: Sequence[Any], looks: dict[str, float], p: int, yd: bool) -> Layer:
     """The apex overlay's child: each curve's reflected tangents and where they cross."""
     stroke, _ = STYLES["reflection"]
     paths = [_lines(r.line, p, yd) for r in found]
-    paths += [_marks(r.crossing, _circle(size["marker"], p), p, yd) for r in found]
-    width = format_number(size["line"], p + 2)
+    paths += [_marks(r.crossing, _circle(looks["marker"], p), p, yd) for r in found]
+    width = format_number(looks["line"], p + 2)
     attrs = (("stroke", stroke), ("fill", "none"), ("stroke-width", width))
     return Layer("overlay-reflection", attrs, [piece for d in paths for piece in _chunked(d)])
 
 
-def _inputs(inputs: Sequence[Any], size: dict[str, float], p: int, yd: bool) -> Layer:
+def _inputs(inputs: Sequence[Any], looks: dict[str, float], p: int, yd: bool) -> Layer:
     """Every input point of the simplified curves, small and grey, under the kept ones."""
-    paths = [_marks(q, _circle(0.3 * size["point"], p), p, yd) for q in inputs if q is not None]
+    paths = [_marks(q, _circle(0.3 * looks["point"], p), p, yd) for q in inputs if q is not None]
     attrs = (("stroke", "none"), ("fill", "#999999"))
     return Layer("overlay-kept-input", attrs, [piece for d in paths for piece in _chunked(d)])
 
@@ -260,7 +260,7 @@ def _inputs(inputs: Sequence[Any], size: dict[str, float], p: int, yd: bool) -> 
 def overlay_layers(
     curves: Sequence[Any],
     names: Sequence[str],
-    extent: float,
+    size: float,
     precision: int,
     y_down: bool,
     relaxed: Sequence[Any] = (),
@@ -274,8 +274,8 @@ def overlay_layers(
     """
     from spline import overlay
 
-    size = {**overlay.sizes(extent), "extent": extent}
-    width = format_number(size["line"], precision + 2)
+    looks = {**overlay.sizes(size), "size": size}
+    width = format_number(looks["line"], precision + 2)
     marked = {"inflections", "intersections"} & set(names)
     # the report, once per curve, for both mark overlays
     marks = [overlay.marked_points(c) if marked else None for c in curves]
@@ -284,20 +284,20 @@ def overlay_layers(
         stroke, fill = STYLES[name]
         if name in ("inflections", "intersections", "relaxed", "kept"):
             fill = stroke
-        wide = format_number(WIDER[name] * size["line"], precision + 2) if name in WIDER else width
+        wide = format_number(WIDER[name] * looks["line"], precision + 2) if name in WIDER else width
         attrs = [("stroke", stroke), ("fill", fill), ("stroke-width", wide)]
-        shapes = [_geometry(c, name, size, relaxed[i] if i < len(relaxed) else (), marks[i])
+        shapes = [_geometry(c, name, looks, relaxed[i] if i < len(relaxed) else (), marks[i])
                   for i, c in enumerate(curves)]  # fmt: skip
         children = []
         if name == "apex":
-            children = [_reflections([s[1] for s in shapes], size, precision, y_down)]
+            children = [_reflections([s[1] for s in shapes], looks, precision, y_down)]
         if name == "kept":
-            children = [_inputs(inputs, size, precision, y_down)]
+            children = [_inputs(inputs, looks, precision, y_down)]
         layers.append(
             Layer(
                 f"overlay-{name}",
                 attrs,
-                _paths(curves, name, shapes, size, precision, y_down),
+                _paths(curves, name, shapes, looks, precision, y_down),
                 children=children,
                 bbox=_box(name, shapes, y_down),
             )  # fmt: skip
@@ -331,7 +331,7 @@ def _dash(pattern: Sequence[int], unit: float, precision: int) -> str:
 
 def compare_layers(
     drawn: Sequence[tuple[Setting, Sequence[bytes]]],
-    extent: float,
+    size: float,
     precision: int,
     boxes: Sequence[Any] = (),
 ) -> list[Layer]:
@@ -341,8 +341,8 @@ def compare_layers(
     """
     from spline import overlay
 
-    size = overlay.sizes(extent)
-    width = format_number(size["compare"], precision + 2)
+    looks = overlay.sizes(size)
+    width = format_number(looks["compare"], precision + 2)
     layers = []
     for j, (setting, paths) in enumerate(drawn):
         colour, pattern = PALETTE[j]
@@ -350,7 +350,7 @@ def compare_layers(
             ("stroke", colour),
             ("fill", "none"),
             ("stroke-width", width),
-            ("stroke-dasharray", _dash(pattern, size["dash"], precision)),
+            ("stroke-dasharray", _dash(pattern, looks["dash"], precision)),
         )
         box = boxes[j] if j < len(boxes) else None
         layers.append(
@@ -360,21 +360,21 @@ def compare_layers(
 
 
 def legend_layer(
-    main: tuple[str, str], settings: Sequence[Setting], box: Any, extent: float, precision: int
+    main: tuple[str, str], settings: Sequence[Setting], box: Any, size: float, precision: int
 ) -> Layer:
     """The legend under ``box``: the main curve's ``(label, colour)``, then each comparison."""
     from spline import overlay
 
     labels = [main[0], *(s.label for s in settings)]
-    rows = overlay.legend_rows(box, len(labels), max(len(t) for t in labels), extent)
-    size = overlay.sizes(extent)
-    width = format_number(size["compare"], precision + 2)
+    rows = overlay.legend_rows(box, len(labels), max(len(t) for t in labels), size)
+    looks = overlay.sizes(size)
+    width = format_number(looks["compare"], precision + 2)
     styles = [(main[1], ()), *PALETTE[: len(settings)]]
     children = []
     for j, (label, (colour, pattern)) in enumerate(zip(labels, styles, strict=True)):
         attrs = [("stroke", colour), ("fill", "none"), ("stroke-width", width)]
         if pattern:
-            attrs.append(("stroke-dasharray", _dash(pattern, size["dash"], precision)))
+            attrs.append(("stroke-dasharray", _dash(pattern, looks["dash"], precision)))
         key = Layer("legend-key", attrs, [_lines(rows.keys[j : j + 1], precision, True)])
         x, y = (format_number(v, precision + 2) for v in rows.anchors[j])
         scale = format_number(rows.size / LEGEND_FONT, precision + 4)

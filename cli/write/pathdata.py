@@ -175,7 +175,7 @@ def _pieces(
     point ``(x, y)`` is one complex number, so that a pair moves, and its y is
     negated (``conj``), in one operation.
     """
-    seg, quad, top = _checked(segments, quadratic, apex)
+    seg, quad, top = _drawable(segments, quadratic, apex)
     y_down = _flag(y_down, "y_down")
     start = b"M" + format_rows(_drawn_table(seg[:1, 0], y_down), precision, _M_SEPS)
     points = np.ascontiguousarray(seg).view(np.complex128)[..., 0]  # (k, 4)
@@ -200,9 +200,8 @@ def _drawn(pairs: list[Points], y_down: bool) -> Floats:
 def _runs(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int, y_down: bool,
           bounds: list[int]) -> Iterator[tuple[bytes, int]]:  # fmt: skip
     """Runs of one command: uniform rows, the fastest way through the formatter."""
-    quadratics = int(quad.sum())
-    cubic = Formatter(precision, _C_SEPS, len(points) - quadratics)
-    square = Formatter(precision, _Q_SEPS, quadratics)
+    cubic = Formatter(precision, _C_SEPS)
+    square = Formatter(precision, _Q_SEPS)
     for a, b in zip(bounds[:-1], bounds[1:], strict=True):
         for lo in range(a, b, _PIECE):
             hi = min(b, lo + _PIECE)
@@ -216,7 +215,7 @@ def _runs(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int,
 def _mixed(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int,
            y_down: bool) -> Iterator[tuple[bytes, int]]:  # fmt: skip
     """Commands when C and Q alternate often: one table, a Q row drops its middle pair."""
-    rows = Formatter(precision, _C_SEPS, len(points))
+    rows = Formatter(precision, _C_SEPS)
     for lo in range(0, len(points), _PIECE):
         hi = min(len(points), lo + _PIECE)
         q, p = quad[lo:hi], points[lo:hi]
@@ -236,7 +235,7 @@ def _drawn_table(table: Floats, y_down: bool) -> Floats:
     return out
 
 
-def _checked(
+def _drawable(
     segments: ArrayLike, quadratic: ArrayLike, apex: ArrayLike
 ) -> tuple[Floats, NDArray[np.bool_], Floats]:
     seg = np.asarray(segments, dtype=np.float64)

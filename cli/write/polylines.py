@@ -6,7 +6,7 @@ can make neighbours equal, and the repeat is left out (GIS readers reject
 rings with repeated vertices).  ``--tolerance E`` is kept by the written
 polyline, rounding included (:mod:`cli.write.rounding`).  Numbers use the fixed-point
 formatter; ``s`` always has 9 decimals, ``segment`` none, ``curvature`` the
-precision of the coordinates plus the digits needed for 1/extent.
+precision of the coordinates plus the digits needed for 1/size (the drawing's larger side).
 """
 
 from __future__ import annotations

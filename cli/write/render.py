@@ -1,7 +1,8 @@
 """``svg`` and ``path``: built curves to path data and SVG documents.
 
-The drawing's extent (for the default precision) and the bounding boxes come
-from the library; here they are only passed on.
+The drawing's size (the larger side of its box: it sets the default
+precision) and the bounding boxes come from the library; here they are only
+passed on.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ if TYPE_CHECKING:
 DEFAULT_SIZE = "800"  # pixels, the larger side, when neither --width nor --height is given
 
 
-def extent(built: list[Built]) -> float:
+def drawing_size(built: list[Built]) -> float:
     """The larger side of the union of the curves' exact bounding boxes."""
     boxes = [item.bbox for item in built]
     x0 = min(float(b[0]) for b in boxes)
@@ -100,7 +101,7 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, request: SvgRe
     names, compare = parse_show(request.show), [s for s, _ in compared]
     if not names and not compare:
         return []
-    size = extent(built) or 1.0  # a single point: a unit box, as svgdoc
+    size = drawing_size(built) or 1.0  # a single point: a unit box, as svgdoc
     y_down = request.y_down
     layers = []
     if compare:

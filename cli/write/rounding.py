@@ -8,7 +8,7 @@ Decisions:
 
 * The default precision keeps ``r`` within a tenth of ``--tolerance`` or a
   thousandth of ``--spacing`` (:data:`SHARE`), on top of the rule every
-  command follows (1e-4 of the extent).
+  command follows (1e-4 of the drawing's size).
 * With ``--tolerance E`` the curve is flattened within ``E - r``, so that the
   polyline as written is within ``E``.  An explicit ``--precision`` with
   ``r > E / 2`` cannot keep that promise: the curve is flattened within

@@ -22,7 +22,7 @@ several paths is refused: each subpath would be filled on its own.
 Extra groups (:class:`Layer`: overlays, comparisons, a legend) come after the
 curves, each a ``<g class="...">`` with its own presentation attributes, path
 data (spliced like the curves') and text (escaped by ElementTree).  Their
-boxes widen the viewBox but not the extent that sets the default stroke
+boxes widen the viewBox but not the size that sets the default stroke
 width, the margin and the precision, so adding a layer never restyles the
 curves.
 """
@@ -390,24 +390,24 @@ class _Frame:
     ) -> _Frame:
         x0, y0 = (min(Fraction(b[i]) for b in boxes) for i in (0, 1))
         x1, y1 = (max(Fraction(b[i]) for b in boxes) for i in (2, 3))
-        extent = max(x1 - x0, y1 - y0) or Fraction(1)  # a single point: a unit box
-        if extra:  # layers widen the view, not the extent that sets widths and margins
+        side = max(x1 - x0, y1 - y0) or Fraction(1)  # a single point: a unit box
+        if extra:  # layers widen the view, not the side that sets widths and margins
             x0, y0 = (min(v, *(Fraction(b[i]) for b in extra)) for v, i in ((x0, 0), (y0, 1)))
             x1, y1 = (max(v, *(Fraction(b[i]) for b in extra)) for v, i in ((x1, 2), (y1, 3)))
         if opts.stroke_width is None:
-            sw = _significant(extent / 500, 3)
+            sw = _significant(side / 500, 3)
         else:
             sw = Fraction(repr(opts.stroke_width))
-        margin = max(sw, extent / 100)
-        p = default_precision(float(extent)) if opts.precision is None else opts.precision
+        margin = max(sw, side / 100)
+        p = default_precision(float(side)) if opts.precision is None else opts.precision
         scale = 10**p
         left, top = math.floor((x0 - margin) * scale), math.floor((y0 - margin) * scale)
         right, bottom = math.ceil((x1 + margin) * scale), math.ceil((y1 + margin) * scale)
         w, h = Fraction(right - left, scale), Fraction(bottom - top, scale)
         # librsvg draws nothing in a viewBox smaller than about 5e-3: below a unit
-        # extent the view is magnified by a power of ten and the curves' group
+        # side the view is magnified by a power of ten and the curves' group
         # scaled to match, so the path data keeps the input's coordinates
-        zoom = Fraction(10) ** max(0, -_exponent(extent)) if extent < 1 else 1
+        zoom = Fraction(10) ** max(0, -_exponent(side)) if side < 1 else 1
         box = (Fraction(left, scale) * zoom, Fraction(top, scale) * zoom, w * zoom, h * zoom)
         view_box = " ".join(_exact_text(v) for v in box)
         transform = None if zoom == 1 else f"scale({_exact_text(Fraction(zoom))})"

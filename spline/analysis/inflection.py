@@ -35,7 +35,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ..points import Array
+from ..points import Array, Index
 from .roots import quadratic_roots as quadratic_roots
 from .shape import STRAIGHT as STRAIGHT
 from .shape import Shape as Shape
@@ -45,7 +45,6 @@ from .shape import shape_of as shape_of
 S_EPS = 1e-9
 CUSP = 1e-9
 
-Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
 
 

@@ -62,7 +62,10 @@ memory (MB) of both.  Rows, with the issue's targets:
   noisy circle of 1e5 and 1e6 points (target <= 4, at most 300 MB and
   1.5 GB) and on a line traced back and forth 10,000 times (<= 10, 300 MB),
   and ``check --keep-simple`` on a 20,000-point coastline against one
-  ``check`` (<= 5).
+  ``check`` (<= 5);
+- the number parser (``bench_numtext``): on a million rows written with
+  ``%.18e`` against ``np.loadtxt`` (<= 0.5), on fixed point against
+  ``np.fromstring`` (<= 0.67).
 
 Output: the table on stdout, and ``build/bench/results.json`` (every run's
 numbers and the machine) and ``build/bench/results.md`` (for the README).
@@ -81,6 +84,7 @@ import time
 from pathlib import Path
 
 from bench_crossings import check_rows
+from bench_numtext import numtext_rows
 from bench_setup import DEFAULT_FOLDER, ensure_inputs, ensure_peers, folder, machine, use_folder
 from bench_simplify import simplify_rows
 from bench_table import Row, text_table, write_results
@@ -148,6 +152,8 @@ def main() -> None:
     rows += check_vs_svg(largest, repeats(largest, quick))
     say("simplify: points kept against Douglas-Peucker, time against path")
     rows += simplify_rows(3)
+    say("the number parser: its wide path against np.loadtxt, against np.fromstring")
+    rows += numtext_rows(3 if quick else 5)
     say("crossing search: check vs svg, keep-simple vs check")
     rows += check_rows([10**5] if quick else [10**5, 10**6], 3)
     about = machine()

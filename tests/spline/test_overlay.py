@@ -231,7 +231,7 @@ def test_sizes_and_legend_layout() -> None:
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, math.inf, math.nan])
 def test_sizes_refuse_bad_extents(bad: float) -> None:
-    with pytest.raises(SplineError, match="`extent` must be a finite number > 0"):
+    with pytest.raises(SplineError, match="`size` must be a finite number > 0"):
         overlay.sizes(bad)
 
 

@@ -72,7 +72,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...bezier import power
-from ...points import Array
+from ...points import Array, Index
 from ..inflection import reversals
 from ..shape import Shape, as_shape
 from .loops import loops
@@ -92,7 +92,6 @@ __all__ = [
 _QUERY = 1 << 10  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
 
-Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
 Progress = Callable[[float], None] | None
 

@@ -12,13 +12,10 @@ once ``S^2`` is eliminated with the cross product by ``a3``.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
-from ...points import Array
+from ...points import Array, Index
 from ..shape import Shape, as_shape
 from .refine import NEAR
-
-Index = NDArray[np.intp]
 
 
 def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:

@@ -15,16 +15,14 @@ slightly different places).  The first in ``(i, s)`` order stays.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...bezier import cross, power, speed
-from ...points import Array
+from ...points import Array, Index
 from ...sample import positions
 from .refine import JOINT, RESIDUAL
 
 MERGE = 1e-9
 
-Index = NDArray[np.intp]
 
 
 def expand(count: Index) -> tuple[Index, Index]:

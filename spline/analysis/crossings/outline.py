@@ -19,13 +19,10 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ...bezier import bernstein
-from ...points import Array
+from ...points import Array, Index
 from ...sample import MAX_POINTS, flatten
-
-Index = NDArray[np.intp]
 
 
 class Outline(NamedTuple):

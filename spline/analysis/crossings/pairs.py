@@ -20,11 +20,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ...points import Array
+from ...points import Array, Index
 from .pieces import bounds, chord_gap, split
 from .subdivide import FINE
 
-Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
 
 

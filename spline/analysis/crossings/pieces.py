@@ -19,9 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...bezier import horner
-from ...points import Array
-
-Index = NDArray[np.intp]
+from ...points import Array, Index
 
 FLAT = 0.01  # coarse pieces: error bound at most this fraction of their arc
 

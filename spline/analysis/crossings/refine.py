@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...bezier import cross, horner, power, speed
-from ...points import Array
+from ...points import Array, Index
 from ...sample import positions
 
 RESIDUAL = 1e-12
@@ -26,7 +26,6 @@ NEAR = 1e-9
 JOINT = 1e-6
 ITERATIONS = 60
 
-Index = NDArray[np.intp]
 
 
 def _step(segments: Array, closed: bool, i: Index, s: Array) -> tuple[Index, Array]:

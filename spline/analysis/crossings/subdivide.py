@@ -34,10 +34,9 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ...points import Array
+from ...points import Array, Index
 from .pieces import bounds, chord_gap, cone
 
-Index = NDArray[np.intp]
 Mask = NDArray[np.bool_]
 
 SPREAD = 1.0

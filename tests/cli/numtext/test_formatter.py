@@ -1,6 +1,5 @@
 """cli.numtext.formatter: fixed-point text against Python's format and exact decimals."""
 
-from contextlib import contextmanager, nullcontext
 from decimal import ROUND_HALF_EVEN, Decimal, localcontext
 from fractions import Fraction
 
@@ -9,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli.numtext import fields, formatter
+from cli.numtext import formatter
 from cli.numtext.formatter import (
     Formatter,
     default_precision,
@@ -203,32 +202,13 @@ def test_default_precision_is_the_fewest_decimals(extent):
     assert p == 0 or not fits[p - 1]
 
 
-@pytest.mark.parametrize("extent", [-1.0, float("nan"), float("inf")])
-def test_default_precision_refuses(extent):
-    with pytest.raises(ValueError, match="extent"):
-        default_precision(extent)
+@pytest.mark.parametrize("size", [-1.0, float("nan"), float("inf")])
+def test_default_precision_refuses(size):
+    with pytest.raises(ValueError, match="`size` must be a finite number >= 0"):
+        default_precision(size)
 
 
-# ------------------------------------------------------------------ whole-field tables, pieces
-
-
-@contextmanager
-def whole_field_tables():
-    """Every eligible layout takes :mod:`cli.numtext.fields`, however small the call (counted)."""
-    calls = []
-    indices, worth = fields.indices, fields._WORTH
-
-    def spy(*args):
-        calls.append(1)
-        return indices(*args)
-
-    fields._WORTH, fields.indices = 0, spy
-    fields._cache.clear()
-    try:
-        yield calls
-    finally:
-        fields._WORTH, fields.indices = worth, indices
-        fields._cache.clear()
+# ---------------------------------------------------------- short fields, near halves, pieces
 
 
 def near_halves(p: int) -> st.SearchStrategy[float]:
@@ -244,7 +224,7 @@ def near_halves(p: int) -> st.SearchStrategy[float]:
 
 @settings(max_examples=80, deadline=None)
 @given(st.data(), st.integers(0, 3), st.sampled_from([[b",", b"\n"], [b" ", b""], [b", ", b"]"]]))
-def test_whole_field_tables_equal_python_format(data, p, seps):
+def test_short_fields_and_near_halves_equal_python_format(data, p, seps):
     small = st.floats(min_value=-(10.0 ** (4 - p)) + 1, max_value=10.0 ** (4 - p) - 1)
     values = data.draw(
         st.lists(
@@ -257,21 +237,15 @@ def test_whole_field_tables_equal_python_format(data, p, seps):
         f"{python_text(x, p)}{seps[0].decode()}{python_text(y, p)}{seps[1].decode()}"
         for x, y in values
     )
-    with whole_field_tables() as calls:
-        assert format_rows(values, p, seps).decode() == expected
-    assert calls  # the table path was taken
+    assert format_rows(values, p, seps).decode() == expected
 
 
-@pytest.mark.parametrize("tables", [False, True])
 @pytest.mark.parametrize("p", [0, 1, 2, 3])
-def test_every_short_number_and_its_half(tables, p):
+def test_every_short_number_and_its_half(p):
     # every value with four significant digits at P decimals, and the halves between them
     k = np.arange(-9999, 10000)
     values = np.concatenate([k / 10**p, (k + 0.5) / 10**p, -(k + 0.5) / 10**p])
-    context = whole_field_tables() if tables else nullcontext([1])
-    with context as calls:
-        text = format_rows(values[:, None], p, [b"\n"]).decode()
-    assert calls
+    text = format_rows(values[:, None], p, [b"\n"]).decode()
     assert text.split("\n")[:-1] == [python_text(x, p) for x in values.tolist()]
 
 
@@ -280,14 +254,11 @@ def test_every_short_number_and_its_half(tables, p):
     st.lists(st.tuples(magnitudes, magnitudes, magnitudes), min_size=1, max_size=30),
     st.integers(0, 3),
     st.lists(st.booleans(), min_size=90, max_size=90),
-    st.booleans(),
 )
-def test_row_prefixes_and_dropped_fields_in_either_path(rows, p, drops, tables):
+def test_row_prefixes_and_dropped_fields(rows, p, drops):
     # per-row prefixes with an empty last separator: each prefix is written at the end of the
     # row before (cli.numtext.blocks); dropped fields lose their separator
     v = np.array(rows, dtype=float)
-    if tables:
-        v = np.clip(v, -99.0, 99.0)
     seps = [b",", b" ", b""]
     letters = [b"CQ"[i % 2] for i in range(len(v))]
     prefix = np.array(letters, dtype=np.uint8)[:, None]
@@ -299,8 +270,7 @@ def test_row_prefixes_and_dropped_fields_in_either_path(rows, p, drops, tables):
         )
         for letter, r, kept in zip(letters, v.tolist(), keep, strict=True)
     )
-    with whole_field_tables() if tables else nullcontext():
-        assert format_rows(v, p, seps, prefix, keep=keep).decode() == expected
+    assert format_rows(v, p, seps, prefix, keep=keep).decode() == expected
 
 
 @settings(max_examples=40, deadline=None)
@@ -308,19 +278,17 @@ def test_row_prefixes_and_dropped_fields_in_either_path(rows, p, drops, tables):
     st.lists(st.tuples(st.floats(-99, 99), st.floats(-99, 99)), min_size=1, max_size=40),
     st.integers(1, 7),
     st.integers(1, 9),
-    st.booleans(),
 )
-def test_pieces_and_blocks_give_the_text_of_one_call(rows, block, piece, tables):
+def test_pieces_and_blocks_give_the_text_of_one_call(rows, block, piece):
     v = np.array(rows, dtype=float)
     seps = [b",", b"\n"]
     whole = "".join(f"{python_text(x, 3)},{python_text(y, 3)}\n" for x, y in rows).encode()
     old = formatter._BLOCK
     formatter._BLOCK = block  # a few numbers per block: many block boundaries
     try:
-        with whole_field_tables() if tables else nullcontext():
-            chunks = [bytes(c) for c in row_chunks(v, 3, seps)]
-            made = Formatter(3, seps, rows=len(v))
-            pieces = b"".join(made.text(v[i : i + piece]) for i in range(0, len(v), piece))
+        chunks = [bytes(c) for c in row_chunks(v, 3, seps)]
+        made = Formatter(3, seps)
+        pieces = b"".join(made.text(v[i : i + piece]) for i in range(0, len(v), piece))
     finally:
         formatter._BLOCK = old
     assert b"".join(chunks) == pieces == format_rows(v, 3, seps) == whole

@@ -7,7 +7,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli.numtext import fields
 from cli.write import pathdata
 from cli.write.pathdata import drawn_bbox, path_data, split_path
 
@@ -223,23 +222,16 @@ def test_split_in_pieces_equals_the_cuts_of_the_whole_path(curve, closed, p, lim
     assert chunks == expected
 
 
-@pytest.mark.parametrize("tables", [False, True])
-def test_a_long_mixed_curve_in_pieces(monkeypatch, tables):
-    # many segments alternating C and Q: pieces, row prefixes, and whole-field tables or not
+def test_a_long_mixed_curve_in_pieces():
+    # many segments alternating C and Q: pieces and row prefixes
     k = 40_000
     rng = np.random.default_rng(11)
     seg = rng.uniform(-30, 30, size=(k, 4, 2))
     seg[1:, 0] = seg[:-1, 3]
     quad = rng.random(k) < 0.9
     apex = rng.uniform(-30, 30, size=(k, 2))
-    calls = []
-    indices = fields.indices
-    monkeypatch.setattr(fields, "_WORTH", 0 if tables else 10**9)
-    monkeypatch.setattr(fields, "_cache", {})
-    monkeypatch.setattr(fields, "indices", lambda *args: calls.append(1) or indices(*args))
     text = path_data(seg, quad, apex, True, 3)
     assert text == reference(seg, quad, apex, True, 3, False)
     chunks = split_path(seg, quad, apex, True, 3, limit=100_000)
     assert chunks == greedy_split(seg, quad, apex, True, 3, 100_000)
     assert len(chunks) > 5
-    assert bool(calls) == tables
