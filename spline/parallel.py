@@ -4,8 +4,7 @@ The kernels (the build, uniform sampling) cut their work into blocks that
 stay in cache and write disjoint slices of preallocated outputs, so the
 blocks may run in any order and at the same time: the result is the same
 bits as a serial run.  The report runs its independent parts (crossings,
-length, inflections) side by side the same way.  Two threads make the build about 1.4x faster on two
-idle cores; on a busy machine they cost little.
+length, inflections) side by side the same way.
 """
 
 from __future__ import annotations

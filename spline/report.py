@@ -133,7 +133,7 @@ def _points(found: Located) -> list[PointInfo]:
     ]
 
 
-_THREADED = 1 << 15  # segments from which the report's parts run in threads
+THREADED = 1 << 15  # segments from which the report's parts run in threads
 
 
 FLAT_BUDGET = 8_000_000  # vertices of the crossing search's flattening, at the most
@@ -255,7 +255,7 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
         return found, area, contains
 
     parts = [crossing, lambda: shape_length(sh), lambda: special_points(sh)]
-    (found, area, contains), length, special = concurrently(parts, worth=len(seg) >= _THREADED)
+    (found, area, contains), length, special = concurrently(parts, worth=len(seg) >= THREADED)
     simple = len(found.point) == 0 and not found.overlap
     orientation = None if area is None else "counterclockwise" if area >= 0 else "clockwise"
     return Report(

@@ -23,8 +23,8 @@ from .length import locate, tabulate
 from .parallel import each_block
 from .points import HUGE, Array, Index, checked_curve, positive, segments_array
 
-_ROWS = 1024  # segments per matrix product in per_segment
-_TASK = 16 * _ROWS  # segments per task of the thread pool
+ROWS = 1024  # segments per matrix product in per_segment
+TASK = 16 * ROWS  # segments per task of the thread pool
 MAX_POINTS = 2 * 10**7  # about 3.5 GB at the peak of `cardinal sample`: refuse more
 
 
@@ -89,7 +89,7 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
 
     One matrix product: ``(k, 8)`` control points times the ``(8, 2n)``
     Bernstein matrix ``kron(B^T, I_2)``, written straight into the output, in
-    tasks of :data:`_TASK` segments that also check their part of the input
+    tasks of :data:`TASK` segments that also check their part of the input
     (the full door, :func:`checked_curve`, runs only when one finds a problem).
 
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [5, 0], [6, 0]]])
@@ -106,20 +106,20 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     basis = np.kron(bernstein(s).T, np.eye(2))
     points = np.empty((k * n + 1, 2))
     rows, out = p.reshape(k, 8), points[:-1].reshape(k, 2 * n)
-    tasks = range(0, k, _TASK)
+    tasks = range(0, k, TASK)
     plain = np.zeros(len(tasks), dtype=bool)
 
     def task(lo: int) -> None:
-        hi = min(lo + _TASK, k)
+        hi = min(lo + TASK, k)
         # the door, per task: in range (NaN fails) and joined exactly to the next
         block = rows[lo:hi]
         inside = bool(-HUGE <= block.min() and block.max() <= HUGE)
         nxt = min(hi + 1, k)
-        plain[lo // _TASK] = inside and np.array_equal(p[lo + 1 : nxt, 0], p[lo : nxt - 1, 3])
+        plain[lo // TASK] = inside and np.array_equal(p[lo + 1 : nxt, 0], p[lo : nxt - 1, 3])
         # blocks stay under OpenBLAS's threading threshold: threaded, this
         # small product runs about three times slower on a busy machine
-        for a in range(lo, hi, _ROWS):
-            np.matmul(rows[a : a + _ROWS], basis, out=out[a : a + _ROWS])
+        for a in range(lo, hi, ROWS):
+            np.matmul(rows[a : a + ROWS], basis, out=out[a : a + ROWS])
 
     each_block(task, tasks)
     if not plain.all():  # the whole door: its exact message, or joins within rounding

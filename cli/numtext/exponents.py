@@ -18,7 +18,7 @@ Decisions:
 * Whatever that cannot vouch for (a mantissa of more than 24 bytes, ``M`` of
   2^64 or more, near a halfway point, near overflow or underflow) is Python's
   ``float()`` of the field's bytes, one by one, spliced in.  If that is
-  infinite (``1e999``) the block is None, so the error is reported as before.
+  infinite (``1e999``) the block is None, so the row-by-row reader reports it.
   ``float()`` of a field costs about what ``np.loadtxt`` does, so even a block
   of such fields is no slower than the fallback.
 """

@@ -14,7 +14,7 @@ so the few products within ``y 2^-51`` of a half-integer, the values with
 and spliced in.  Non-finite values come out as Python spells them (``nan``,
 ``inf``, ``-inf``); callers that need valid SVG or CSV check finiteness first.
 
-Technique: rows go in blocks of ``_BLOCK`` numbers (large enough to hide
+Technique: rows go in blocks of ``BLOCK`` numbers (large enough to hide
 numpy's cost per call, small enough for the cache); a block is a matrix of
 fixed-size slots of text with NUL bytes where a number has no character
 (:mod:`cli.numtext.blocks`: one lookup per four bytes from
@@ -36,7 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import blocks, quads
 
 MAX_PRECISION = 17
-_BLOCK = 1 << 16  # numbers per block: measured best of 2^12..2^17 (2 MB of temporaries)
+BLOCK = 1 << 16  # numbers per block: measured best of 2^12..2^17 (2 MB of temporaries)
 
 Bytes = NDArray[np.uint8]
 Mask = NDArray[np.bool_]
@@ -109,8 +109,8 @@ def repeated_rows(xy: ArrayLike, precision: int) -> Mask:
     # only rows closer than a unit of the last decimal can print the same (a margin for
     # 10^-P itself and the differences being rounded)
     step = 10.0**-precision * (1 + 1e-9)
-    for lo in range(1, len(v), _BLOCK):  # in blocks: no temporary as large as the table
-        hi = min(lo + _BLOCK, len(v))
+    for lo in range(1, len(v), BLOCK):  # in blocks: no temporary as large as the table
+        hi = min(lo + BLOCK, len(v))
         near = np.abs(v[lo:hi, 0] - v[lo - 1 : hi - 1, 0]) <= step
         near &= np.abs(v[lo:hi, 1] - v[lo - 1 : hi - 1, 1]) <= step
         k = np.flatnonzero(near) + lo
@@ -206,7 +206,7 @@ class Formatter:
         return b"".join(self._chunks(v, prefix_arr, keep_arr))
 
     def _chunks(self, v: Floats, prefix: Bytes, keep: Mask | None) -> Iterator[bytes | bytearray]:
-        step = max(1, _BLOCK // max(1, v.shape[1]))
+        step = max(1, BLOCK // max(1, v.shape[1]))
         for lo in range(0, len(v), step):
             hi = lo + step
             block = blocks.Block(v[lo:hi], self.places, self.groups, self.seps)

@@ -16,7 +16,7 @@ Decisions:
   at most 15 digits in all; a block with longer fields or exponents (repr,
   ``%.18e``, ``%g``) is :mod:`cli.numtext.exponents`'s, once its separators and signs check.
 * Any mix of decimal counts and integers is exact; the common case is the
-  fast one: per block of rows (:data:`_BLOCK` bytes, cut at a line end) every
+  fast one: per block of rows (:data:`BLOCK` bytes, cut at a line end) every
   field with the decimals of the first (fixed-point output), or no dots.
 * Exactness: a field is the integer ``M`` of its digits over ``10^F``.  With
   at most 15 digits ``M < 2^53`` and ``F <= 15``, so both are exact doubles and
@@ -38,8 +38,8 @@ from numpy.typing import NDArray
 
 from .mantissas import Buffer, mantissas
 
-_BLOCK = 1 << 19  # bytes per block
-_LONGEST = 4 * _BLOCK  # bytes of a block at most: past that (one line that long), not plain
+BLOCK = 1 << 19  # bytes per block
+_LONGEST = 4 * BLOCK  # bytes of a block at most: past that (one line that long), not plain
 _DIGITS = 15  # most digits in a field: M < 10^15 < 2^53
 _PAD = 24  # bytes read before a field's end
 
@@ -58,11 +58,11 @@ def parse(data: bytes, start: int, delim: str | None, ncols: int) -> NDArray[np.
     # CRLF or LF line ends, the same on every line (a CR anywhere else gives None)
     newline = b"\r\n" if data.find(b"\r", start, end) >= 0 else b"\n"
     sep = ord(delim or " ")
-    whole = Buffer(data) if end - start > max(_BLOCK, _PAD) else None
+    whole = Buffer(data) if end - start > max(BLOCK, _PAD) else None
     blocks = []
     lo = start
     while lo < end:
-        hi = data.find(b"\n", min(lo + _BLOCK, end), end) + 1
+        hi = data.find(b"\n", min(lo + BLOCK, end), end) + 1
         if whole is not None and lo >= _PAD and hi:
             block = _block(whole, lo, hi, sep, ncols, len(newline))
         else:
@@ -85,7 +85,7 @@ def giant(data: bytes, start: int) -> bool:
     """
     lo, end = start, len(data)
     while lo < end:
-        hi = data.find(b"\n", min(lo + _BLOCK, end), end)
+        hi = data.find(b"\n", min(lo + BLOCK, end), end)
         hi = end if hi < 0 else hi + 1
         if hi - lo > _LONGEST:
             return True

@@ -19,7 +19,7 @@ segment boundaries into chunks of at most ``limit`` bytes, each a subpath that
 starts with ``M`` at its first point.  Split chunks carry no ``Z``: a ``Z`` in
 the last chunk would close to that chunk's start, not the curve's.
 
-The commands are formatted ``_PIECE`` segments at a time (a
+The commands are formatted ``PIECE`` segments at a time (a
 :class:`cli.numtext.formatter.Formatter` per command shape), so neither a table of the
 whole curve nor a second copy of its text is made: chunks are joined from
 the pieces directly.
@@ -39,7 +39,7 @@ _M_SEPS = [b",", b""]
 _C_SEPS = [b",", b" ", b",", b" ", b",", b""]
 _Q_SEPS = [b",", b" ", b",", b""]
 _MAX_RUNS = 64  # more runs of one command than this: one table with a mask is quicker
-_PIECE = 1 << 13  # segments formatted at a time: their tables stay small
+PIECE = 1 << 13  # segments formatted at a time: their tables stay small
 
 Floats = NDArray[np.float64]
 Points = NDArray[np.complex128]  # a point (x, y) as x + iy
@@ -203,8 +203,8 @@ def _runs(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int,
     cubic = Formatter(precision, _C_SEPS)
     square = Formatter(precision, _Q_SEPS)
     for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-        for lo in range(a, b, _PIECE):
-            hi = min(b, lo + _PIECE)
+        for lo in range(a, b, PIECE):
+            hi = min(b, lo + PIECE)
             p = points[lo:hi]
             if quad[a]:
                 yield square.text(_drawn([tops[lo:hi], p[:, 3]], y_down), b"Q"), hi - lo
@@ -216,8 +216,8 @@ def _mixed(points: Points, quad: NDArray[np.bool_], tops: Points, precision: int
            y_down: bool) -> Iterator[tuple[bytes, int]]:  # fmt: skip
     """Commands when C and Q alternate often: one table, a Q row drops its middle pair."""
     rows = Formatter(precision, _C_SEPS)
-    for lo in range(0, len(points), _PIECE):
-        hi = min(len(points), lo + _PIECE)
+    for lo in range(0, len(points), PIECE):
+        hi = min(len(points), lo + PIECE)
         q, p = quad[lo:hi], points[lo:hi]
         table = _drawn([np.where(q, tops[lo:hi], p[:, 1]), p[:, 2], p[:, 3]], y_down)
         prefix = np.where(q, np.uint8(ord("Q")), np.uint8(ord("C")))[:, None]

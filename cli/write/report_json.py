@@ -8,7 +8,7 @@ column, in blocks, instead of building one dict per segment for the encoder.
 Its numbers are ``float.__repr__``, as json's encoder writes them (shortest
 round trip); NaN ``x``/``y`` become ``null``, as the records have None there.
 A non-finite ``b`` or ``tension`` goes through the encoder, which refuses it
-as before.
+(the error the records would give).
 """
 
 from __future__ import annotations

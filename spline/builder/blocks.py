@@ -1,15 +1,15 @@
-"""The build's loop: the natural solve of every segment, block by block, handed to a filler.
+"""The build's blocks: the base tangents once, then the natural solve a block at a time.
 
 Notation as in :mod:`spline.builder.curve`.  Whole-array passes over a
 million segments run from memory; blocks of :data:`BLOCK` segments keep their
 temporaries in cache.  Blocks are independent (each writes its own slice), so
-they may run in threads (:func:`spline.parallel.each_block`).
+they run in a few threads (:func:`spline.parallel.each_block`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -40,32 +40,40 @@ def ends_of(n: int, closed: bool, ends: str) -> tuple[Window, Window]:
 BLOCK = 32768  # segments per block: temporaries of 256 KB, which stay in the L3 cache
 
 
-def solved_blocks(
-    p: Array,
-    closed: bool,
-    heuristic: str,
-    ends: str,
-    m: Array | None,
-    fill: Callable[[int, int, Array, Array, _bias.Solved], None],
-) -> None:
-    """Solve the natural bias block by block and hand each block to ``fill``.
+class Tangents(NamedTuple):
+    """Every segment's base tangents ``(k, 2)`` (leaving, arriving) and the windows that
+    give per-point values at each segment's first and last points."""
 
-    Whole-array passes over a million segments run from memory; blocks keep
-    their temporaries in cache, which makes the build several times faster.
-    """
+    leaving: Array
+    arriving: Array
+    first: Window
+    last: Window
+
+
+def base_tangents(
+    p: Array, closed: bool, heuristic: str, ends: str, m: Array | None
+) -> Tangents:
+    """The heuristic's tangents of the segments that are drawn (``paper`` ends: not the first
+    and last)."""
     leaving, arriving = tangent_pairs(p, closed, heuristic, m)
     if not closed and ends == "paper":
         leaving, arriving = leaving[1:-1], arriving[1:-1]
     first, last = ends_of(len(p), closed, ends)
-    k = len(leaving)
+    return Tangents(leaving, arriving, first, last)
 
-    def one(lo: int) -> None:
-        hi = min(lo + BLOCK, k)
-        q0, q1, m0, m1 = first(p, lo, hi), last(p, lo, hi), leaving[lo:hi], arriving[lo:hi]
-        dx, dy = q1[:, 0] - q0[:, 0], q1[:, 1] - q0[:, 1]
-        # contiguous components: numpy's fast loops need unit strides
-        m0x, m0y = np.ascontiguousarray(m0[:, 0]), np.ascontiguousarray(m0[:, 1])
-        m1x, m1y = np.ascontiguousarray(m1[:, 0]), np.ascontiguousarray(m1[:, 1])
-        fill(lo, hi, q0, q1, _bias.solve(dx, dy, m0x, m0y, m1x, m1y))
 
-    each_block(one, range(0, k, BLOCK))
+def solved(p: Array, tg: Tangents, lo: int, hi: int) -> tuple[Array, Array, _bias.Solved]:
+    """Segments ``lo:hi``: their first and last points and the natural solve of their tangents."""
+    q0, q1 = tg.first(p, lo, hi), tg.last(p, lo, hi)
+    m0, m1 = tg.leaving[lo:hi], tg.arriving[lo:hi]
+    dx, dy = q1[:, 0] - q0[:, 0], q1[:, 1] - q0[:, 1]
+    # contiguous components: numpy's fast loops need unit strides
+    m0x, m0y = np.ascontiguousarray(m0[:, 0]), np.ascontiguousarray(m0[:, 1])
+    m1x, m1y = np.ascontiguousarray(m1[:, 0]), np.ascontiguousarray(m1[:, 1])
+    return q0, q1, _bias.solve(dx, dy, m0x, m0y, m1x, m1y)
+
+
+def each(k: int, one: Callable[[int, int], None]) -> None:
+    """``one(lo, hi)`` for every block of :data:`BLOCK` of ``k`` segments, in a few threads
+    (each block writes its own slice)."""
+    each_block(lambda lo: one(lo, min(lo + BLOCK, k)), range(0, k, BLOCK))

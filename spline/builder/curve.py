@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import SplineError
 from ..points import Array, Prepared, per_point, per_point_vectors, positive, prepare_points
 from . import bias as _bias
-from .blocks import ends_of, solved_blocks
+from .blocks import base_tangents, each, solved
 from .hermite import bezier_into
 from .natural import natural_records
 from .tangents import HEURISTICS
@@ -299,12 +299,13 @@ def _assemble(
     drawing = Drawing(
         np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)), np.ones(k)
     )
-    first, last = ends_of(len(p), closed, ends)
     # per point: a quadratic needs natural bias and tension 2 at both ends
     two = t == 2.0 if mode == "natural" else None
+    tg = base_tangents(p, closed, heuristic, ends, m)  # 1. the heuristic's tangents
+    first, last = tg.first, tg.last
 
-    def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
-        t0, t1 = first(t, lo, hi), last(t, lo, hi)
+    def one(lo: int, hi: int) -> None:
+        q0, q1, r = solved(p, tg, lo, hi)  # 2. their directions, the natural solve
         apex = drawing.apex[lo:hi]
         # the natural a0 of case i is x: the apex p0 + x e0, as the records give
         # it; NaN elsewhere (x itself may be inf there)
@@ -318,6 +319,7 @@ def _assemble(
             quadratic &= last(two, lo, hi)
         else:
             quadratic[:] = False
+        # 3. the magnitudes of the bias mode, bounded
         a0, a1 = _bias.mode_magnitudes(mode, r, first(b, lo, hi) if mode == "manual" else b)
         if bound is not None:
             scale = drawing.scale[lo:hi]
@@ -325,11 +327,12 @@ def _assemble(
             if over.any():
                 a0, a1 = a0 * scale, a1 * scale
                 quadratic &= ~over  # no longer the parabola through the apex
+        t0, t1 = first(t, lo, hi), last(t, lo, hi)  # 4. tension
         k0, k1 = t0 * a0, t1 * a1
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
-        bezier_into(segments[lo:hi], q0, q1, m0, m1)
+        bezier_into(segments[lo:hi], q0, q1, m0, m1)  # 5. Hermite to Bezier
 
-    solved_blocks(p, closed, heuristic, ends, m, fill)
+    each(len(start), one)
     return Curve(
         points=p,
         index=index,

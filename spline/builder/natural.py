@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ..points import Array
 from . import bias as _bias
-from .blocks import solved_blocks
+from .blocks import base_tangents, each, solved
 
 if TYPE_CHECKING:
     from .curve import Curve
@@ -66,7 +66,10 @@ def _solved(c: Curve) -> NaturalRecords:
         np.empty((k, 2)),
     )
 
-    def fill(lo: int, hi: int, q0: Array, q1: Array, r: _bias.Solved) -> None:
+    tg = base_tangents(c.points, c.closed, c.heuristic, c.ends, c.given)
+
+    def one(lo: int, hi: int) -> None:
+        _, _, r = solved(c.points, tg, lo, hi)
         a0, a1 = _bias.natural_magnitudes(r)
         rec = _bias.records(r, a0, a1)
         e = out.directions[lo:hi]
@@ -75,5 +78,5 @@ def _solved(c: Curve) -> NaturalRecords:
         out.xy[lo:hi, 0], out.xy[lo:hi, 1] = rec.xs, rec.ys
         out.kind[lo:hi] = rec.kind
 
-    solved_blocks(c.points, c.closed, c.heuristic, c.ends, c.given, fill)
+    each(k, one)
     return out

@@ -54,13 +54,13 @@ def _parabola_ends(p: Array, m: Array) -> Array:
     return m
 
 
-_PART = 1 << 16  # the least points per part of the tangent computation
+PART = 1 << 16  # the least points per part of the tangent computation
 
 
 def _halves(p: Array, out: Array) -> None:
     """``out[i] = (p[i + 2] - p[i]) / 2`` for the interior, in blocks side by side."""
     k = len(out)
-    step = max(k // 4 + 1, _PART)
+    step = max(k // 4 + 1, PART)
 
     def part(lo: int) -> None:
         hi = min(lo + step, k)

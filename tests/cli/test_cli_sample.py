@@ -562,7 +562,7 @@ def test_streamed_pieces_are_the_whole_output(cli, monkeypatch, fmt, columns):
     named = built("hexagon.csv", "wave.txt")
     opts = request(columns, fmt)
     whole = sample_bytes(named, ("per_segment", 5), opts)
-    monkeypatch.setattr(formatter, "_BLOCK", 12)  # a few rows per block: many pieces
+    monkeypatch.setattr(formatter, "BLOCK", 12)  # a few rows per block: many pieces
     pieces = list(sample_chunks(named, ("per_segment", 5), opts))
     assert len(pieces) > 10
     assert b"".join(pieces) == whole

@@ -22,9 +22,9 @@ def test_threads_give_the_serial_bits(monkeypatch, closed, tangents):
     rng = np.random.default_rng(3)
     # 40 small blocks: enough for the pool, with a short last block
     monkeypatch.setattr(blocks, "BLOCK", 97)
-    monkeypatch.setattr(sample, "_ROWS", 31)
-    monkeypatch.setattr(sample, "_TASK", 93)
-    monkeypatch.setattr(tangent_module, "_PART", 50)
+    monkeypatch.setattr(sample, "ROWS", 31)
+    monkeypatch.setattr(sample, "TASK", 93)
+    monkeypatch.setattr(tangent_module, "PART", 50)
     p = np.cumsum(rng.normal(size=(97 * 40 + 13, 2)), axis=0)
     monkeypatch.setattr(parallel, "THREADS", 1)
     serial = spline.build(p, closed=closed, tangents=tangents)
@@ -60,7 +60,7 @@ def test_the_report_is_the_same_in_threads(monkeypatch):
     t = np.linspace(0, 2 * np.pi, 400, endpoint=False)
     p = np.c_[np.cos(3 * t), np.sin(2 * t)]  # a Lissajous figure: crossings, inflections
     c = spline.build(p, closed=True)
-    monkeypatch.setattr(report, "_THREADED", 1)
+    monkeypatch.setattr(report, "THREADED", 1)
     monkeypatch.setattr(parallel, "THREADS", 1)
     serial = report.report(c).as_dict()
     monkeypatch.setattr(parallel, "THREADS", 2)

@@ -7,16 +7,14 @@ box diagonal), ``tol`` the flattening tolerance.
 
 Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 
-1. loops inside one segment are solved in closed form (:mod:`spline.analysis.crossings.loops`);
-2. the curve is flattened within ``tol`` (:func:`spline.analysis.crossings.outline.outline`)
-   and one ``shapely.LineString`` asks ``is_simple``: when it is, no pairs
-   are looked at (the former search's test, and its cost: a simple curve of a
-   million segments takes a fraction of a second);
+1. loops inside one segment are solved in closed form (:mod:`.loops`);
+2. the curve is flattened within ``tol`` (:func:`.outline.outline`) and one
+   ``shapely.LineString`` asks ``is_simple``: when it is, no pairs are looked
+   at (a simple curve costs one flattening and one GEOS test);
 3. segments equal to an earlier one, either way round, are an overlap and
-   are left out of the pairs (:mod:`spline.analysis.crossings.retrace`): a stretch traced ``r``
-   times costs what it costs once; a straight segment turning back, and two
-   edges of the flattening running back over each other, are overlaps too
-   (as before);
+   are left out of the pairs (:mod:`.retrace`): a stretch traced ``r`` times
+   costs what it costs once; a straight segment turning back, and two edges
+   of the flattening running back over each other, are overlaps too;
 4. every other segment is cut into coarse pieces, each within ``FLAT`` of its
    arc and no finer than the flattening (:func:`spline.analysis.crossings.pieces.coarse_counts`),
    each with the exact bound ``e`` of its distance from its chord: the piece

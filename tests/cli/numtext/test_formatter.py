@@ -167,12 +167,12 @@ def test_blocks_and_splicing_do_not_change_the_text(rows, block, digits):
         "".join(python_text(x, p) + s.decode() for x, p, s in zip(r, digits, seps, strict=True))
         for r in rows
     )
-    old = formatter._BLOCK
-    formatter._BLOCK = block  # blocks of a few numbers: many block boundaries
+    old = formatter.BLOCK
+    formatter.BLOCK = block  # blocks of a few numbers: many block boundaries
     try:
         assert format_rows(v, digits, seps).decode() == expected
     finally:
-        formatter._BLOCK = old
+        formatter.BLOCK = old
 
 
 def test_large_array_matches_python_and_is_deterministic():
@@ -283,14 +283,14 @@ def test_pieces_and_blocks_give_the_text_of_one_call(rows, block, piece):
     v = np.array(rows, dtype=float)
     seps = [b",", b"\n"]
     whole = "".join(f"{python_text(x, 3)},{python_text(y, 3)}\n" for x, y in rows).encode()
-    old = formatter._BLOCK
-    formatter._BLOCK = block  # a few numbers per block: many block boundaries
+    old = formatter.BLOCK
+    formatter.BLOCK = block  # a few numbers per block: many block boundaries
     try:
         chunks = [bytes(c) for c in row_chunks(v, 3, seps)]
         made = Formatter(3, seps)
         pieces = b"".join(made.text(v[i : i + piece]) for i in range(0, len(v), piece))
     finally:
-        formatter._BLOCK = old
+        formatter.BLOCK = old
     assert b"".join(chunks) == pieces == format_rows(v, 3, seps) == whole
     assert len(chunks) == -(-len(v) // max(1, block // 2))  # one chunk per block
 

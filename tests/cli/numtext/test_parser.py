@@ -81,7 +81,7 @@ def tables(draw: st.DrawFn) -> tuple[str, str, int]:
 def test_plain_tables_parse_to_pythons_floats(table: tuple[str, str, int], block: int) -> None:
     text, delim, ncols = table
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(parser, "_BLOCK", block)  # many blocks, or one
+        mp.setattr(parser, "BLOCK", block)  # many blocks, or one
         got = parsed(text, None if delim == " " else delim, ncols)
     assert got is not None
     assert same_bits(got, floats(text, None if delim == " " else delim))
@@ -277,7 +277,7 @@ def test_formatted_floats_parse_to_pythons_floats_bit_for_bit(
     rows = [delim.join(tokens[i : i + ncols]) for i in range(0, len(tokens), ncols)]
     text = newline.join(rows) + newline
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(parser, "_BLOCK", block)
+        mp.setattr(parser, "BLOCK", block)
         got = parsed(text, None if delim == " " else delim, ncols)
     assert got is not None, text
     assert np.array_equal(got.ravel().view(np.uint64), bits_of(tokens))

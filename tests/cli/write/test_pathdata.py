@@ -206,15 +206,15 @@ def greedy_split(seg, quad, apex, closed, p, limit):
 @given(curves(max_k=60), st.booleans(), st.integers(0, 4), st.integers(30, 400), st.integers(1, 9))
 def test_split_in_pieces_equals_the_cuts_of_the_whole_path(curve, closed, p, limit, piece):
     seg, quad, apex = curve
-    old = pathdata._PIECE
-    pathdata._PIECE = piece  # pieces of a few segments: cuts fall inside and between them
+    old = pathdata.PIECE
+    pathdata.PIECE = piece  # pieces of a few segments: cuts fall inside and between them
     try:
         try:
             chunks = split_path(seg, quad, apex, closed, p, limit=limit)
         except ValueError:
             chunks = None
     finally:
-        pathdata._PIECE = old
+        pathdata.PIECE = old
     try:
         expected = greedy_split(seg, quad, apex, closed, p, limit)
     except ValueError:
