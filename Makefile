@@ -31,7 +31,7 @@ $(STAMP): $(RUNTIME)
 # them, and without it (or with PYTHONDONTWRITEBYTECODE set) every run of
 # `cardinal` compiles them again, about 50 ms of its start-up
 PYC := $(VENV)/.compiled
-$(PYC): $(RUNTIME) $(wildcard spline/*.py cli/*.py)
+$(PYC): $(RUNTIME) $(shell find spline cli -name "*.py")
 	$(PY) -m compileall -q spline cli
 	touch $@
 

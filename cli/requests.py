@@ -5,6 +5,9 @@ dictionary of options.  Values are as given (checked by click's types); what
 needs more checking (colours, lengths, ``--show``, ``--compare``, the choice
 of sampling) is checked by the module that uses it, at the moment the command
 has always checked it, so that the first problem reported stays the same.
+Requests are plain dataclasses, not frozen ones: a frozen class costs a
+millisecond of start-up each (its generated methods), and nothing writes to a
+request after :func:`cli.options.request_of` has built it.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ class CurveOptions:
     warn: bool = True
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(eq=False, kw_only=True)
 class Request:
     """Every command: the curves, ``-o``, ``-q``, ``--precision`` (None: the default rule)."""
 
@@ -42,14 +45,14 @@ class Request:
     precision: int | None = None
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(eq=False, kw_only=True)
 class PathRequest(Request):
     """``path``: also ``--y-down``."""
 
     y_down: bool
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(eq=False, kw_only=True)
 class SvgRequest(PathRequest):
     """``svg``: also the folder, the drawing's options as typed, overlays and comparison."""
 
@@ -63,7 +66,7 @@ class SvgRequest(PathRequest):
     compare: str | None
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(eq=False, kw_only=True)
 class SampleRequest(Request):
     """``sample``: the sampling as given (at most one of three), the format, extra columns."""
 
@@ -74,7 +77,7 @@ class SampleRequest(Request):
     columns: str
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(eq=False, kw_only=True)
 class CheckRequest(Request):
     """``check``: the format and ``--require``."""
 
