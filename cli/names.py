@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 
 # lone surrogates (a file name that is not UTF-8), NUL and the other C0/C1 controls
 # (terminal escapes), the line and paragraph separators, and the format characters
@@ -43,19 +44,32 @@ def _escaped(match: re.Match[str]) -> str:
     return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
 
 
-def unique(base: str, used: set[str]) -> str:
-    """``base``, or ``base-2``, ``base-3``, ... the first not in ``used`` (then added to it).
+class Unique:
+    """Unique names: ``base``, else ``base-2``, ``base-3``, ... the first not given yet.
 
-    >>> used = {"a"}
-    >>> unique("a", used), unique("a", used), unique("b", used)
-    ('a-2', 'a-3', 'b')
+    Each base remembers the last suffix it gave, so ``m`` names cost about
+    ``m`` set lookups however many share a base (restarting at ``-2`` for
+    every clash cost ``m^2 / 2``).  The answers are those of trying ``-2``,
+    ``-3``, ... from the start: a name once taken is never given back.
+
+    >>> names = Unique({"a"})
+    >>> names("a"), names("a"), names("b"), names("a-4"), names("a")
+    ('a-2', 'a-3', 'b', 'a-4', 'a-5')
     """
-    name, k = base, 1
-    while name in used:
-        k += 1
-        name = f"{base}-{k}"
-    used.add(name)
-    return name
+
+    def __init__(self, taken: Iterable[str] = ()) -> None:
+        self.taken = set(taken)
+        self._last: dict[str, int] = {}
+
+    def __call__(self, base: str) -> str:
+        name, k = base, self._last.get(base, 1)
+        while name in self.taken:
+            k += 1
+            name = f"{base}-{k}"
+        if k > 1:
+            self._last[base] = k
+        self.taken.add(name)
+        return name
 
 
 def quote(text: str) -> str:

@@ -9,7 +9,7 @@ from pathlib import PurePath
 
 import numpy as np
 
-from ..names import clean_name, quote, unique
+from ..names import Unique, clean_name, quote
 from . import model
 from .model import Array, InputCurve, InputError, Raw, ReadOptions
 
@@ -28,7 +28,7 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurv
         raise InputError(source, None, f"{total} points, more than the limit of {limit}")
     stem = clean_name(_stem(source))
     unnamed = sum(r.name is None and r.hole is None for r in raws)
-    used: set[str] = set()
+    unique = Unique()
     names: list[str] = []
     curves = []
     k = 0
@@ -40,7 +40,7 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurv
             base = stem if unnamed == 1 else f"{stem}-{k}"
         else:
             base = clean_name(raw.name)
-        names.append(unique(base, used))
+        names.append(unique(base))
         curves.append(_curve(source, raw, names[-1], options))
     return curves
 

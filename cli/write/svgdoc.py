@@ -40,7 +40,7 @@ from xml.etree import ElementTree
 import svgwrite
 from svgwrite.data.colors import colornames
 
-from ..names import quote, unique
+from ..names import Unique, quote
 from ..numtext.formatter import MAX_PRECISION, default_precision
 
 COLOURS = frozenset(colornames) | {"rebeccapurple"}  # CSS Color 4 named colours
@@ -198,8 +198,8 @@ def curve_ids(names: Sequence[str]) -> list[str]:
     >>> curve_ids(["Outline", "outline", "a b", '"><script>'])
     ['curve-outline', 'curve-outline-2', 'curve-a-b', 'curve----script-']
     """
-    used: set[str] = set()
-    return [unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower()), used) for name in names]
+    unique = Unique()
+    return [unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower())) for name in names]
 
 
 def svg_document(
@@ -234,7 +234,7 @@ def svg_document(
     if frame.transform is not None:
         group["transform"] = frame.transform
     ids = curve_ids([c.name for c in curves])
-    used = set(ids)  # part ids come after every curve id: a split never renames a curve
+    used = Unique(ids)  # part ids come after every curve id: a split never renames a curve
     for curve, cid in zip(curves, ids, strict=True):
         group.add(_element(drawing, curve, cid, used))
     drawing.add(group)
@@ -300,14 +300,14 @@ def _check_layer(layer: Layer) -> None:
         _check_layer(child)
 
 
-def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: set[str]) -> object:
+def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique) -> object:
     """A ``<path>`` (or a ``<g>`` of them when split) with the name as its title."""
     if len(curve.chunks) == 1:
         element = drawing.path(d=_PLACEHOLDER, id=cid)
     else:
         element = drawing.g(id=cid)
         for j in range(len(curve.chunks)):
-            element.add(drawing.path(d=_PLACEHOLDER, id=unique(f"{cid}-part-{j + 1}", used)))
+            element.add(drawing.path(d=_PLACEHOLDER, id=used(f"{cid}-part-{j + 1}")))
     element.set_desc(title=_NOT_XML.sub("\ufffd", curve.name))  # escaped by ElementTree
     return element
 
