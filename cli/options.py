@@ -237,6 +237,7 @@ def request_of(kind: type[R], opts: dict[str, Any], quiet: bool) -> R:
         y=opts["y_column"],
         closed=opts["closed"],
         need_tangents=opts["tangents"] == "given",
+        strict=opts.get("strict", False),
     )
     curve = CurveOptions(
         tangents=opts["tangents"],
@@ -324,6 +325,12 @@ curve_options = _stack(
         "--keep-simple",
         is_flag=True,
         help="Lower the tension where the curve crosses itself (a simple input stays simple).",
+    ),
+    click.option(
+        "--strict",
+        is_flag=True,
+        help="Fail on a curve of a collection that cannot be built (default: leave it out, "
+        "with a warning).",
     ),
     click.option(
         "--input-format",

@@ -180,10 +180,41 @@ def _in_range(built: Built) -> Built:
 
 
 def curves_of(source: str, options: CurveOptions) -> list[Built]:
-    """Every curve of one input, built; raises InputError for the first problem."""
+    """Every curve of one input, built; raises InputError for the first problem.
+
+    In a collection (several curves) a curve that cannot be read or built is
+    left out with one warning line, unless ``--strict``; when none is left,
+    the first problem is the input's error.
+    """
     data = read_bytes(source, hint=options.warn)
     items = read_input(shown(source), data, options.read)
-    return [build_curve(item, options) for item in items]
+    left_out = list(items.left_out)
+    several = len(items) + len(left_out) > 1 and not options.read.strict
+    built = []
+    for item in items:
+        try:
+            built.append(build_curve(item, options))
+        except InputError as exc:
+            if not several:
+                raise
+            left_out.append(exc)
+    if not built:
+        raise left_out[0]
+    if options.warn:
+        from .errors import say
+
+        for problem in left_out:
+            say(f"warning: {_left_out(problem)}")
+    return built
+
+
+def _left_out(problem: InputError) -> str:
+    """The warning of a curve left out: the file first, as every warning of an input."""
+    where = problem.place
+    if where is not None and not where.startswith("$"):
+        where = f"line {where}"
+    place = "" if where is None else f"{where}: "
+    return f"{problem.source}: {place}{problem.message}; left out (--strict makes it an error)"
 
 
 def _doing(source: str, options: CurveOptions) -> str:

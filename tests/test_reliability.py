@@ -109,7 +109,7 @@ BAD: list[tuple[str, bytes, tuple[str, ...], str]] = [
     ("huge-coordinate", b"0,0\n1e300,0\n1e300,1e300\n", (), ":1"),
     ("json-huge-coordinate", b"[[0, 0], [1e300, 0]]", (), ": $"),
     # issue 5's additions
-    ("one-point-curve-in-column", b"curve,x,y\na,0,0\nb,1,1\na,2,2\n", (), ":3"),
+    ("one-point-curve-in-column", b"curve,x,y\na,0,0\nb,1,1\na,2,2\n", ("--strict",), ":3"),
     ("nul-in-number", b"0,0\n1,2\x003\n2,0\n", (), ":2"),
     ("million-columns", b",".join([b"1"] * 1_000_000) + b"\n", (), ":1"),
     ("million-columns-late", b"0,0\n1,1\n" + b",".join([b"1"] * 1_000_000) + b"\n", (), ":3"),

@@ -26,9 +26,9 @@ from __future__ import annotations
 
 from ..names import quote
 from .finish import finish
-from .model import FORMATS, InputCurve, InputError, ReadOptions
+from .model import FORMATS, Curves, InputCurve, InputError, ReadOptions
 
-__all__ = ["InputCurve", "InputError", "ReadOptions", "read_input"]
+__all__ = ["Curves", "InputCurve", "InputError", "ReadOptions", "read_input"]
 
 
 def _line_of(data: bytes, offset: int) -> str:
@@ -50,8 +50,12 @@ def _decode(source: str, data: bytes) -> str:
         ) from None
 
 
-def read_input(source: str, data: bytes, options: ReadOptions) -> list[InputCurve]:
-    """Read every curve of one input; ``source`` names it in messages."""
+def read_input(source: str, data: bytes, options: ReadOptions) -> Curves:
+    """Read every curve of one input; ``source`` names it in messages.
+
+    The result is a list of the curves; its ``left_out`` holds the errors of
+    the curves of a collection that were left out (:func:`.finish.finish`).
+    """
     if options.input_format not in FORMATS:
         raise InputError(source, None, f"unknown input format {quote(options.input_format)}")
     text = _decode(source, data)

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..names import Unique, clean_name, quote
 from . import model
-from .model import Array, InputCurve, InputError, Raw, ReadOptions
+from .model import Array, Curves, InputCurve, InputError, Raw, ReadOptions
 
 
 def _stem(source: str) -> str:
@@ -20,8 +20,14 @@ def _stem(source: str) -> str:
     return PurePath(source).stem or "curve"
 
 
-def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurve]:
-    """Names, closing and point counts: the readers' curves made :class:`InputCurve`."""
+def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
+    """Names, closing and point counts: the readers' curves made :class:`InputCurve`.
+
+    In a collection (an input of several curves), a curve with too few
+    distinct points, or a feature without a geometry, is left out: its error
+    goes to ``Curves.left_out`` and the rest is read.  Alone, or with
+    ``strict``, it fails the input.
+    """
     total = sum(len(r.points) for r in raws)
     limit = model.MAX_POINTS  # read now: tests lower it
     if total > limit:
@@ -31,6 +37,8 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurv
     unique = Unique()
     names: list[str] = []
     curves = []
+    left_out: list[InputError] = []
+    several = len(raws) > 1 and not options.strict
     k = 0
     for raw in raws:
         if raw.hole is not None:
@@ -41,8 +49,17 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> list[InputCurv
         else:
             base = clean_name(raw.name)
         names.append(unique(base))
-        curves.append(_curve(source, raw, names[-1], options))
-    return curves
+        try:
+            if raw.absent is not None:
+                raise InputError(source, raw.where, raw.absent)
+            curves.append(_curve(source, raw, names[-1], options))
+        except InputError as exc:
+            if not several:
+                raise
+            left_out.append(exc)
+    if not curves:  # nothing of the collection can be built: its first problem
+        raise left_out[0]
+    return Curves(curves, left_out)
 
 
 def _distinct(p: Array, closed: bool) -> int:

@@ -10,14 +10,18 @@ Decisions:
   forms and GeometryCollection give their members in order.
 * A Feature's curves take ``properties.name`` (a string, or a number written
   as JSON); several curves of one name become ``name``, ``name-2``, ...
-* Point, MultiPoint, a null geometry, and empty coordinates are errors: every
-  geometry in the input must give a curve.
+* Point, MultiPoint and empty coordinates are errors: every geometry in the
+  input must give a curve.  A Feature whose geometry is null (valid GeoJSON)
+  has no curve: in a collection it is left out with a warning (an error with
+  ``--strict``), alone it is an error (:mod:`cli.read.finish`).
 * GeoJSON carries no tangents, tension or bias.
 """
 
 from __future__ import annotations
 
 import json
+
+import numpy as np
 
 from ..names import quote
 from .json import Doc, describe, fail, positions
@@ -75,8 +79,17 @@ def _object(doc: Doc, obj: object, path: str, out: list[Raw]) -> None:
             _object(doc, feature, where, out)
     elif kind == "Feature":
         geometry = obj.get("geometry")
-        if geometry is None:
-            fail(doc, f"{path}.geometry", "no geometry (null), so no coordinates")
+        if geometry is None:  # valid GeoJSON: a feature without a place (cli.read.finish)
+            where = f"{path}.geometry"
+            out.append(
+                Raw(
+                    np.zeros((0, 2)),
+                    where,
+                    _name(obj),
+                    absent="no geometry (null), so no coordinates",
+                )
+            )
+            return
         _geometry(doc, geometry, f"{path}.geometry", _name(obj), out)
     else:
         _geometry(doc, obj, path, None, out)

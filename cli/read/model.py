@@ -46,6 +46,8 @@ class ReadOptions:
     y: str | None = None
     closed: bool | None = None
     need_tangents: bool = False
+    strict: bool = False
+    """A curve of a collection that cannot be built fails the input (else: left out)."""
 
 
 class InputError(Exception):
@@ -75,7 +77,8 @@ class Raw:
     """A curve as a reader found it, before names, closing and counts.
 
     ``where`` is the error place of the curve; ``hole`` is ``(index of the
-    outer ring's Raw, hole number)`` for a Polygon hole.
+    outer ring's Raw, hole number)`` for a Polygon hole; ``absent`` says why a
+    feature gives no curve (a null geometry): the message it fails with.
     """
 
     points: Array
@@ -86,6 +89,16 @@ class Raw:
     tension: Array | None = None
     bias: Array | None = None
     hole: tuple[int, int] | None = None
+    absent: str | None = None
+
+
+class Curves(list[InputCurve]):
+    """An input's curves, and ``left_out``: the errors of the curves of a collection that
+    could not be built and were left out (:mod:`cli.read.finish`)."""
+
+    def __init__(self, curves: list[InputCurve], left_out: list[InputError]) -> None:
+        super().__init__(curves)
+        self.left_out = left_out
 
 
 def check_size(source: str, nbytes: int) -> None:

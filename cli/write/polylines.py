@@ -1,12 +1,14 @@
 """``sample``: polylines from the library, written as CSV, JSON, GeoJSON or WKT.
 
 A closed curve's polyline ends at its first point, and is a Polygon in GeoJSON
-and WKT.  No polyline has two consecutive points with the same text: rounding
+and WKT; several curves in WKT are one ``GEOMETRYCOLLECTION`` (a member a
+line).  No polyline has two consecutive points with the same text: rounding
 can make neighbours equal, and the repeat is left out (GIS readers reject
 rings with repeated vertices).  ``--tolerance E`` is kept by the written
-polyline, rounding included (:mod:`cli.write.rounding`).  Numbers use the fixed-point
-formatter; ``s`` always has 9 decimals, ``segment`` none, ``curvature`` the
-precision of the coordinates plus the digits needed for 1/size (the drawing's larger side).
+polyline, rounding included (:mod:`cli.write.rounding`).  Numbers use the
+fixed-point formatter; ``s`` always has 9 decimals, ``segment`` none,
+``curvature`` the precision of the coordinates plus the digits needed for
+1/size (the drawing's larger side).
 """
 
 from __future__ import annotations
@@ -168,7 +170,7 @@ def sample_chunks(
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
     if fmt == "wkt":
-        return (piece for item, table, digits in blocks for piece in _wkt(item, table, digits))
+        return _wkts(blocks)
     if fmt == "json":
         return _json(blocks, extra)
     return _geojson(blocks, extra)
@@ -207,6 +209,20 @@ def _trimmed(pieces: Iterator[bytes | bytearray], count: int) -> Iterator[bytes 
         else:
             held = bytes(held) + bytes(piece)
     yield held[: len(held) - count]
+
+
+def _wkts(blocks: list[Any]) -> Iterator[bytes | bytearray]:
+    """One geometry for one curve; several make one ``GEOMETRYCOLLECTION``, a member a line,
+    so that the file is one WKT any reader takes whole."""
+    if len(blocks) == 1:
+        yield from _wkt(*blocks[0])
+        return
+    yield b"GEOMETRYCOLLECTION (\n"
+    for j, block in enumerate(blocks):
+        *body, end = _wkt(*block)
+        yield from body
+        yield end[:-1] + (b",\n" if j < len(blocks) - 1 else b"\n")
+    yield b")\n"
 
 
 def _wkt(item: Built, table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:

@@ -239,7 +239,12 @@ def polylines(text: str, fmt: str) -> list[np.ndarray]:
         geometries = [f["geometry"] for f in json.loads(text)["features"]]
         return [np.array(g["coordinates"][0] if g["type"] == "Polygon" else g["coordinates"],
                          float) for g in geometries]  # fmt: skip
-    shapes = [shapely.wkt.loads(line) for line in text.splitlines()]
+    whole = shapely.wkt.loads(text)  # one WKT: a geometry, or a collection of them
+    shapes = (
+        list(getattr(whole, "geoms", [whole]))
+        if whole.geom_type == "GeometryCollection"
+        else [whole]
+    )
     return [np.array(getattr(g, "exterior", g).coords) for g in shapes]
 
 
@@ -271,7 +276,8 @@ def test_iceland_at_a_fine_tolerance_is_a_valid_polygon(cli, fmt):
     run = cli("sample", str(SAMPLES / "iceland.geojson"), "--tolerance", "1.09e-5", "--format", fmt)
     assert (run.code, run.err) == (0, [])
     if fmt == "wkt":
-        shapes = [shapely.wkt.loads(line) for line in run.text.splitlines()]
+        whole = shapely.wkt.loads(run.text)
+        shapes = list(whole.geoms) if whole.geom_type == "GeometryCollection" else [whole]
     else:
         shapes = [shapely.geometry.shape(f["geometry"]) for f in json.loads(run.text)["features"]]
     assert shapes and all(shapely.is_valid(g) for g in shapes), [
@@ -351,10 +357,23 @@ def test_a_precision_too_coarse_for_a_curve_is_one_line(cli, tmp_path):
 
 
 def test_wkt(cli):
+    import shapely.wkt
+
+    # several curves: one GEOMETRYCOLLECTION, a member a line (a WKT reader takes it whole)
     run = cli("sample", "--per-segment", "1", "--format", "wkt", str(SAMPLES / "several.csv"))
-    triangle, arc = run.text.splitlines()
-    assert triangle == "POLYGON ((0 0, 3 0, 1.5 2.5, 0 0))"
-    assert arc == "LINESTRING (5 0, 6 1.5, 8 2, 10 1.5, 11 0)"
+    assert run.text.splitlines() == [
+        "GEOMETRYCOLLECTION (",
+        "POLYGON ((0 0, 3 0, 1.5 2.5, 0 0)),",
+        "LINESTRING (5 0, 6 1.5, 8 2, 10 1.5, 11 0)",
+        ")",
+    ]
+    whole = shapely.wkt.loads(run.text)
+    assert [g.geom_type for g in whole.geoms] == ["Polygon", "LineString"]
+    assert whole.geoms[0].area == 3.75  # by hand: base 3, height 2.5
+    # one curve: its geometry alone
+    one = cli("sample", "--per-segment", "1", "--format", "wkt", str(SAMPLES / "hexagon.csv"))
+    assert one.text.startswith("POLYGON ((") and one.text.count("\n") == 1
+    assert shapely.wkt.loads(one.text).geom_type == "Polygon"
 
 
 def test_json(cli):

@@ -365,7 +365,7 @@ def test_csv_errors(data: bytes, message: str | None) -> None:
         (b"name,x\na,0\nb,1\n", {}, "pts.csv:2: no numeric column for y"),
         (
             b"curve,x,y\na,0,0\na,1,1\nb,2,2\n",
-            {},
+            {"strict": True},  # else left out (test_a_collection_leaves_out_what_cannot_be_built)
             "pts.csv:4: curve 'b' has 1 distinct point; an open curve needs at least 2",
         ),
         (
@@ -642,10 +642,6 @@ def test_json_large_fast_path_matches_numpy() -> None:
         ),
         ("[]", "a.json: $: curve 'a' has 0 distinct points; an open curve needs at least 2"),
         (
-            '[{"points": [[0,0],[1,1]]}, {"name": "b", "points": [[2,2]]}]',
-            "a.json: $[1]: curve 'b' has 1 distinct point; an open curve needs at least 2",
-        ),
-        (
             '{"points": [[0,0],[1,1],[0,0]]}',
             "a.json: $: curve 'a' has 2 distinct points; a closed curve needs at least 3",
         ),
@@ -657,6 +653,55 @@ def test_json_large_fast_path_matches_numpy() -> None:
 )
 def test_json_errors(text: str, message: str) -> None:
     assert error(text, "a.json") == message
+
+
+COLLECTIONS = [
+    (
+        "a.json",
+        '[{"points": [[0,0],[1,1]]}, {"name": "b", "points": [[2,2]]}]',
+        ["a"],
+        ["a.json: $[1]: curve 'b' has 1 distinct point; an open curve needs at least 2"],
+    ),
+    (
+        "pts.csv",
+        "curve,x,y\na,0,0\na,1,1\nb,2,2\nc,0,0\nc,3,3\n",
+        ["a", "c"],
+        ["pts.csv:4: curve 'b' has 1 distinct point; an open curve needs at least 2"],
+    ),
+    (
+        "w.geojson",
+        '{"type": "FeatureCollection", "features": ['
+        '{"type": "Feature", "properties": {"name": "land"}, "geometry": {"type": "Polygon",'
+        ' "coordinates": [[[0,0],[4,0],[4,3],[0,0]], [[1,1],[2,1],[1,1]]]}},'
+        '{"type": "Feature", "properties": {"name": "gone"}, "geometry": null}]}',
+        ["land"],
+        [
+            "w.geojson: $.features[0].geometry.coordinates[1]: curve 'land-hole-1' has 2 distinct"
+            " points; a closed curve needs at least 3",
+            "w.geojson: $.features[1].geometry: no geometry (null), so no coordinates",
+        ],
+    ),
+]
+
+
+@pytest.mark.parametrize(("source", "text", "names", "left_out"), COLLECTIONS)
+def test_a_collection_leaves_out_what_cannot_be_built(source, text, names, left_out) -> None:
+    curves = read(text, source)
+    assert [c.name for c in curves] == names
+    assert [str(e) for e in curves.left_out] == left_out  # type: ignore[attr-defined]
+    assert error(text, source, strict=True) == left_out[0]  # --strict: the first is the error
+
+
+def test_a_collection_with_nothing_to_build_fails_with_its_first_problem() -> None:
+    text = '{"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": null},'
+    text += ' {"type": "Feature", "geometry": null}]}'
+    assert error(text, "n.geojson") == (
+        "n.geojson: $.features[0].geometry: no geometry (null), so no coordinates"
+    )
+    alone = '{"type": "Feature", "properties": {}, "geometry": null}'
+    assert error(alone, "f.geojson") == (
+        "f.geojson: $.geometry: no geometry (null), so no coordinates"
+    )
 
 
 @pytest.mark.parametrize(

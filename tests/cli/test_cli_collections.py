@@ -1,0 +1,82 @@
+"""Collections: a curve that cannot be built is left out with one warning line, unless --strict.
+
+Expected values by hand: the collection below has a rectangle ring (built),
+an islet ring of two distinct points (a closed curve needs three) and a
+feature whose geometry is null (valid GeoJSON, no curve).
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import shapely
+from conftest import invoke
+
+RECTANGLE = [[[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]]
+COLLECTION = json.dumps(
+    {
+        "type": "FeatureCollection",
+        "features": [
+            {"type": "Feature", "properties": {"name": "coast"},
+             "geometry": {"type": "Polygon", "coordinates": RECTANGLE}},
+            {"type": "Feature", "properties": {"name": "islet"},
+             "geometry": {"type": "Polygon", "coordinates": [[[5, 5], [6, 5], [5, 5], [5, 5]]]}},
+            {"type": "Feature", "properties": {"name": "nothing"}, "geometry": None},
+        ],
+    }
+)  # fmt: skip
+WARNINGS = [
+    "cardinal: warning: <stdin>: $.features[1].geometry.coordinates[0]: curve 'islet' has 2 "
+    "distinct points; a closed curve needs at least 3; left out (--strict makes it an error)",
+    "cardinal: warning: <stdin>: $.features[2].geometry: no geometry (null), so no coordinates; "
+    "left out (--strict makes it an error)",
+]
+
+
+@pytest.mark.parametrize("command", ["path", "svg", "sample", "check"])
+def test_what_cannot_be_built_is_left_out_with_a_warning(command):
+    run = invoke([command, "-"], COLLECTION)
+    assert run.code == 0, run.err
+    assert run.err == WARNINGS
+    if command == "path":
+        assert len(run.text.splitlines()) == 1  # the coast only
+    if command == "check":
+        assert run.text.startswith("coast (<stdin>): closed, 4 points, 4 segments")
+        assert "islet" not in run.text
+
+
+def test_sample_writes_the_rest_as_readable_geojson():
+    run = invoke(["sample", "--format", "geojson", "-"], COLLECTION)
+    assert run.code == 0
+    doc = json.loads(run.out)
+    assert [f["properties"]["name"] for f in doc["features"]] == ["coast"]
+    assert shapely.geometry.shape(doc["features"][0]["geometry"]).is_valid
+
+
+@pytest.mark.parametrize("command", ["path", "svg", "sample", "check"])
+def test_strict_makes_it_the_error(command):
+    run = invoke([command, "--strict", "-"], COLLECTION)
+    assert run.code == 2 and run.out == b""
+    assert run.err == [
+        "cardinal: <stdin>: $.features[1].geometry.coordinates[0]: curve 'islet' has 2 distinct "
+        "points; a closed curve needs at least 3"
+    ]
+
+
+def test_quiet_says_nothing_and_a_lone_curve_is_still_an_error():
+    assert invoke(["path", "-q", "-"], COLLECTION).err == []
+    run = invoke(["path", "-"], "x,y\n0,0\n")
+    assert run.code == 2
+    assert run.err == ["cardinal: <stdin>:2: curve 'stdin' has 1 distinct point; an open curve "
+                       "needs at least 2"]  # fmt: skip
+
+
+def test_a_curve_the_library_refuses_is_left_out_too():
+    # a tension column too large for these coordinates: the curve's control points overflow
+    text = "curve,x,y,tension\na,0,0,1\na,1,1,1\na,2,0,1\nb,0,0,1e300\nb,1e10,1,1e300\nb,2e10,0,1\n"
+    run = invoke(["path", "-"], text)
+    assert run.code == 0 and len(run.text.splitlines()) == 1
+    assert len(run.err) == 1 and "curve 'b'" in run.err[0] and run.err[0].endswith(
+        "left out (--strict makes it an error)"
+    )
