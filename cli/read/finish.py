@@ -38,9 +38,12 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
     names: list[str] = []
     curves = []
     left_out: list[InputError] = []
-    several = len(raws) > 1 and not options.strict
+    # units: a curve, or a polygon with its holes (a hole goes with its outer ring)
+    several = sum(r.hole is None for r in raws) > 1 and not options.strict
+    gone: set[int] = set()  # the outer rings left out
+    first: InputError | None = None
     k = 0
-    for raw in raws:
+    for j, raw in enumerate(raws):
         if raw.hole is not None:
             base = f"{names[raw.hole[0]]}-hole-{raw.hole[1]}"
         elif raw.name is None:
@@ -49,6 +52,8 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
         else:
             base = clean_name(raw.name)
         names.append(unique(base))
+        if raw.hole is not None and raw.hole[0] in gone:
+            continue  # its polygon is left out, and said so
         try:
             if raw.absent is not None:
                 raise InputError(source, raw.where, raw.absent)
@@ -56,9 +61,15 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
         except InputError as exc:
             if not several:
                 raise
-            left_out.append(exc)
+            first = first or exc
+            problem = exc
+            if raw.absent is not None:  # the warning names the curve, as the others do
+                problem = InputError(source, raw.where, f"curve {quote(names[-1])}: {raw.absent}")
+            left_out.append(problem)
+            gone.add(j)
     if not curves:  # nothing of the collection can be built: its first problem
-        raise left_out[0]
+        assert first is not None
+        raise first
     return Curves(curves, left_out)
 
 

@@ -10,10 +10,12 @@ Decisions:
   forms and GeometryCollection give their members in order.
 * A Feature's curves take ``properties.name`` (a string, or a number written
   as JSON); several curves of one name become ``name``, ``name-2``, ...
-* Point, MultiPoint and empty coordinates are errors: every geometry in the
-  input must give a curve.  A Feature whose geometry is null (valid GeoJSON)
-  has no curve: in a collection it is left out with a warning (an error with
-  ``--strict``), alone it is an error (:mod:`cli.read.finish`).
+* Point and MultiPoint are errors: every geometry in the input must give a
+  curve.  A Feature whose geometry is null (valid GeoJSON) and an empty
+  geometry have no curve: in a collection they are left out with a warning
+  (an error with ``--strict``), alone they are an error
+  (:mod:`cli.read.finish`).  A Feature without a ``geometry`` member is
+  invalid GeoJSON, an error.
 * GeoJSON carries no tangents, tension or bias.
 """
 
@@ -79,6 +81,8 @@ def _object(doc: Doc, obj: object, path: str, out: list[Raw]) -> None:
             _object(doc, feature, where, out)
     elif kind == "Feature":
         geometry = obj.get("geometry")
+        if "geometry" not in obj:  # invalid GeoJSON
+            fail(doc, f"{path}.geometry", "no geometry (null), so no coordinates")
         if geometry is None:  # valid GeoJSON: a feature without a place (cli.read.finish)
             where = f"{path}.geometry"
             out.append(
@@ -120,8 +124,9 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
         fail(doc, path, f"expected a GeoJSON geometry, got {what}")
     where = f"{path}.coordinates"
     coords = _member(doc, g, "coordinates", path)
-    if not coords:
-        fail(doc, where, f"a {kind} with no coordinates")
+    if not coords:  # an empty geometry: no curve (cli.read.finish)
+        out.append(Raw(np.zeros((0, 2)), where, name, absent=f"a {kind} with no coordinates"))
+        return
     parts: list[tuple[object, str]] = [(coords, where)]
     if kind.startswith("Multi"):
         parts = [(part, f"{where}[{i}]") for i, part in enumerate(coords)]

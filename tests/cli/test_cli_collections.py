@@ -29,8 +29,8 @@ COLLECTION = json.dumps(
 WARNINGS = [
     "cardinal: warning: <stdin>: $.features[1].geometry.coordinates[0]: curve 'islet' has 2 "
     "distinct points; a closed curve needs at least 3; left out (--strict makes it an error)",
-    "cardinal: warning: <stdin>: $.features[2].geometry: no geometry (null), so no coordinates; "
-    "left out (--strict makes it an error)",
+    "cardinal: warning: <stdin>: $.features[2].geometry: curve 'nothing': no geometry (null), so "
+    "no coordinates; left out (--strict makes it an error)",
 ]
 
 

@@ -678,7 +678,8 @@ COLLECTIONS = [
         [
             "w.geojson: $.features[0].geometry.coordinates[1]: curve 'land-hole-1' has 2 distinct"
             " points; a closed curve needs at least 3",
-            "w.geojson: $.features[1].geometry: no geometry (null), so no coordinates",
+            "w.geojson: $.features[1].geometry: curve 'gone': no geometry (null), so no "
+            "coordinates",
         ],
     ),
 ]
@@ -689,7 +690,8 @@ def test_a_collection_leaves_out_what_cannot_be_built(source, text, names, left_
     curves = read(text, source)
     assert [c.name for c in curves] == names
     assert [str(e) for e in curves.left_out] == left_out  # type: ignore[attr-defined]
-    assert error(text, source, strict=True) == left_out[0]  # --strict: the first is the error
+    first = left_out[0].replace("curve 'gone': ", "")  # alone, a null geometry has no name
+    assert error(text, source, strict=True) == first  # --strict: the first is the error
 
 
 def test_a_collection_with_nothing_to_build_fails_with_its_first_problem() -> None:
@@ -990,3 +992,37 @@ def test_check_size() -> None:
     with pytest.raises(InputError) as info:
         check_size("big.csv", MAX_INPUT_BYTES + 1)
     assert str(info.value) == "big.csv: 1073741825 bytes, more than the limit of 1073741824 (1 GiB)"
+
+
+def test_a_polygon_is_one_unit_its_holes_go_with_its_outer_ring() -> None:
+    # one Polygon: its rings are not a collection, so a bad ring fails the input
+    bad_outer = (
+        '{"type": "Polygon", "coordinates": [[[0,0],[1,0],[0,0]], [[4,4],[6,4],[6,6],[4,4]]]}'
+    )
+    assert error(bad_outer, "p.geojson") == (
+        "p.geojson: $.coordinates[0]: curve 'p' has 2 distinct points; a closed curve needs at "
+        "least 3"
+    )
+    # in a collection the polygon is left out whole: its hole is not drawn as a shape of its own
+    line = '{"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[0,0],[1,1]]}}'
+    feature = f'{{"type": "Feature", "properties": {{"name": "A"}}, "geometry": {bad_outer}}}'
+    curves = read(f'{{"type": "FeatureCollection", "features": [{feature}, {line}]}}', "c.geojson")
+    assert [c.name for c in curves] == ["c"]
+    assert len(curves.left_out) == 1 and "curve 'A' has 2" in str(curves.left_out[0])  # type: ignore[attr-defined]
+
+
+def test_empty_and_missing_geometries() -> None:
+    line = '{"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[0,0],[1,1]]}}'
+    empty = '{"type": "Feature", "geometry": {"type": "LineString", "coordinates": []}}'
+    curves = read(f'{{"type": "FeatureCollection", "features": [{line}, {empty}]}}', "e.geojson")
+    assert len(curves) == 1 and [str(e) for e in curves.left_out] == [  # type: ignore[attr-defined]
+        "e.geojson: $.features[1].geometry.coordinates: curve 'e-2': a LineString with no "
+        "coordinates"
+    ]
+    alone = '{"type": "LineString", "coordinates": []}'
+    assert error(alone, "a.geojson") == "a.geojson: $.coordinates: a LineString with no coordinates"
+    # a Feature without a geometry member is invalid GeoJSON: an error, collection or not
+    missing = f'{{"type": "FeatureCollection", "features": [{line}, {{"type": "Feature"}}]}}'
+    assert error(missing, "m.geojson") == (
+        "m.geojson: $.features[1].geometry: no geometry (null), so no coordinates"
+    )
