@@ -23,8 +23,9 @@ def _stem(source: str) -> str:
 def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
     """Names, closing and point counts: the readers' curves made :class:`InputCurve`.
 
-    In a collection (an input of several curves), a curve with too few
-    distinct points, or a feature without a geometry, is left out: its error
+    In a collection (an input of several curves; a polygon and its holes
+    count as one), a curve with too few distinct points, or a null or empty
+    geometry, is left out, with the holes of a polygon left out: its error
     goes to ``Curves.left_out`` and the rest is read.  Alone, or with
     ``strict``, it fails the input.
     """
