@@ -160,3 +160,13 @@ def test_numtext_is_a_library_of_its_own():
 def test_the_writers_and_readers_do_not_import_the_commands():
     for name in (m for m in GRAPH if m.startswith(("cli.write", "cli.read", "cli.numtext"))):
         assert not GRAPH[name] & {"cli.commands", "cli.main", "cli.options"}, name
+
+
+def test_every_package_is_listed_for_the_wheel():
+    # setuptools installs only the packages pyproject.toml lists: a new folder must be there
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    listed = set(project["tool"]["setuptools"]["packages"])
+    found = {name for name, path in MODULES.items() if path.name == "__init__.py"}
+    assert listed == found
