@@ -215,20 +215,20 @@ def _wkts(blocks: list[Any]) -> Iterator[bytes | bytearray]:
     """One geometry for one curve; several make one ``GEOMETRYCOLLECTION``, a member a line,
     so that the file is one WKT any reader takes whole."""
     if len(blocks) == 1:
-        yield from _wkt(*blocks[0])
+        item, table, digits = blocks[0]
+        yield from _wkt(item, table, digits, b"\n")
         return
     yield b"GEOMETRYCOLLECTION (\n"
-    for j, block in enumerate(blocks):
-        *body, end = _wkt(*block)
-        yield from body
-        yield end[:-1] + (b",\n" if j < len(blocks) - 1 else b"\n")
+    for j, (item, table, digits) in enumerate(blocks):
+        yield from _wkt(item, table, digits, b",\n" if j < len(blocks) - 1 else b"\n")
     yield b")\n"
 
 
-def _wkt(item: Built, table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+def _wkt(item: Built, table: Any, digits: list[int], end: bytes) -> Iterator[bytes | bytearray]:
+    """One curve's geometry, streamed, then ``end``."""
     yield b"POLYGON ((" if item.curve.closed else b"LINESTRING ("
     yield from _trimmed(row_chunks(table, digits, [b" ", b", "]), 2)
-    yield b"))\n" if item.curve.closed else b")\n"
+    yield (b"))" if item.curve.closed else b")") + end
 
 
 def _coords(table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
