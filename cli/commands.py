@@ -21,7 +21,7 @@ from .errors import REQUIRE, USAGE, UsageProblem, say
 from .files import OutFolder, OutputError, out_dir_names
 from .names import quote
 from .output import Destination, refuse_overwriting_inputs
-from .pipeline import Built, build_curve, each_input, shown
+from .pipeline import Built, Input, build_curve, each_input, shown
 from .read.model import InputCurve, InputError
 from .requests import CheckRequest, PathRequest, Request, SampleRequest, SvgRequest
 
@@ -38,9 +38,7 @@ def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
             )
 
 
-def _gather(
-    sources: list[str], request: Request
-) -> tuple[list[tuple[str, list[Built]]], list[str]]:
+def _gather(sources: list[str], request: Request) -> tuple[list[tuple[str, Input]], list[str]]:
     """Every good input's curves, and the messages of the bad ones."""
     errors: list[str] = []
     good = []
@@ -108,8 +106,8 @@ def _destination(output: str, sources: list[str]) -> Iterator[Destination]:
 
 
 def run_path(sources: list[str], request: PathRequest) -> int:
-    """``cardinal path``: one line of path data per curve."""
-    from .write.render import path_bytes
+    """``cardinal path``: one line of path data per drawing unit (a curve, or a shape's rings)."""
+    from .write.render import unit_path_bytes, units_of
 
     with _destination(request.output, sources) as target:
         good, errors = _gather(sources, request)
@@ -119,7 +117,8 @@ def run_path(sources: list[str], request: PathRequest) -> int:
         for source, built in good:
             with about(source):
                 precision = _precision(built, request)
-                lines.extend(path_bytes(item, precision, request.y_down) + b"\n" for item in built)
+                lines.extend(unit_path_bytes(rings, precision, request.y_down) + b"\n"
+                             for rings in units_of(built))  # fmt: skip
         progress.writing()
         target.write(lines)
     return 0
@@ -246,12 +245,13 @@ def run_sample(sources: list[str], request: SampleRequest) -> int:
         ]
         # streamed: every polyline (and every refusal) is made before the first piece
         progress.writing()
-        target.write(sample_chunks(named, how, request))
+        target.write(sample_chunks(named, how, request, [built for _, built in good]))
     return 0
 
 
 def run_check(sources: list[str], request: CheckRequest) -> int:
     """``cardinal check``: the geometry report, and ``--require``."""
+    from .write.report_set import failed_sets, set_json, set_reports, set_text
     from .write.report_text import failed_requirements, report_bytes, reports_of
 
     with _destination(request.output, sources) as target:
@@ -261,9 +261,20 @@ def run_check(sources: list[str], request: CheckRequest) -> int:
         reports = reports_of(good, errors)
         if errors:
             return _fail(errors)
+        progress.now("checking the curves against each other")
+        own = {r.key: (bool(r.report.simple), r.report.self_intersections) for r in reports}
+        pairs, polygons = set_reports(good, own)
+        if request.fmt == "json":
+            sets = set_json(pairs, polygons)
+        else:
+            from .names import shown_text
+
+            several = [shown_text(shown(s)) for s, b in good if len(b) > 1]
+            sets = set_text(pairs, polygons, several)
         progress.writing()
-        target.write([report_bytes(reports, request.fmt)])
+        target.write([report_bytes(reports, request.fmt, sets)])
     failures = failed_requirements(reports, request.require)
+    failures += failed_sets(pairs, polygons, request.require)
     for message in failures:
         say(message)
     return REQUIRE if failures else 0

@@ -196,9 +196,10 @@ def sample(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 @click.option(
     "--require",
     multiple=True,
-    type=click.Choice(["convex", "simple", "contains-polygon"]),
+    type=click.Choice(["convex", "simple", "contains-polygon", "disjoint"]),
     show_default="nothing",
-    help="Exit 1 when a curve lacks this property (repeatable).",
+    help="Exit 1 when a curve lacks this property, or (disjoint) when two curves of one "
+    "input cross or touch (repeatable).",
 )
 @click.pass_context
 def check(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, cast
 
 from .names import quote
 from .read import read_input
-from .read.model import InputCurve, InputError, check_size
+from .read.model import EXTERIOR, INTERIOR, Curves, InputCurve, InputError, check_size
 from .requests import CurveOptions
 
 if TYPE_CHECKING:
@@ -179,18 +179,31 @@ def _in_range(built: Built) -> Built:
     return built
 
 
-def curves_of(source: str, options: CurveOptions) -> list[Built]:
+class Input(list[Built]):
+    """One input's built curves, in input order, and what :class:`~cli.read.model.Curves`
+    says of its structure: ``features`` (GeoJSON; else None) and ``by_raw``."""
+
+    def __init__(self, built: list[Built], read: Curves) -> None:
+        super().__init__(built)
+        self.features = read.features
+        self.by_raw = read.by_raw
+
+
+def curves_of(source: str, options: CurveOptions) -> Input:
     """Every curve of one input, built; raises InputError for the first problem.
 
     In a collection (several curves) a curve that cannot be read or built is
     left out with one warning line, unless ``--strict``; when none is left,
-    the first problem is the input's error.
+    the first problem is the input's error.  A polygon whose exterior ring is
+    left out goes with its holes.
     """
     data = read_bytes(source, hint=options.warn)
     items = read_input(shown(source), data, options.read)
     left_out = list(items.left_out)
-    several = len(items) + len(left_out) > 1 and not options.read.strict
+    several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
+    several = several and not options.read.strict
     built = []
+    failed: set[tuple[int, int]] = set()  # (unit, part) whose exterior ring is left out
     for item in items:
         try:
             built.append(build_curve(item, options))
@@ -198,6 +211,10 @@ def curves_of(source: str, options: CurveOptions) -> list[Built]:
             if not several:
                 raise
             left_out.append(exc)
+            if item.role == EXTERIOR:
+                failed.add((id(item.unit), item.part))
+    if failed:
+        built = [b for b in built if (id(b.source.unit), b.source.part) not in failed]
     if not built:
         raise left_out[0]
     if options.warn:
@@ -205,7 +222,7 @@ def curves_of(source: str, options: CurveOptions) -> list[Built]:
 
         for problem in left_out:
             say(f"warning: {_left_out(problem)}")
-    return built
+    return Input(built, items)
 
 
 def _left_out(problem: InputError) -> str:
@@ -228,7 +245,7 @@ def _doing(source: str, options: CurveOptions) -> str:
 
 def each_input(
     sources: list[str], options: CurveOptions, errors: list[str]
-) -> Iterator[tuple[str, list[Built]]]:
+) -> Iterator[tuple[str, Input]]:
     """(source, curves) per good input; each bad input's message goes to ``errors``."""
     from . import progress
 

@@ -12,7 +12,9 @@ off-curve (quadratic control points).  Only the explicit on-curve points are
 kept (no implied midpoints, no control points): the spline is asked to
 rebuild the letter from the points a type designer placed on the outline.
 Coordinates are font units (2048 per em), y up; each contour is one closed
-curve (its first point repeated at the end), named by the ``curve`` column.
+curve (its first point repeated at the end), named by the ``curve`` column;
+a glyph of several contours also has a ``shape`` column (the character), so
+that its contours are drawn as one shape, with the counters open.
 
 Notation: ``p`` points (font units).
 """
@@ -43,9 +45,11 @@ def contours(font: TTFont, char: str) -> list[list[tuple[int, int]]]:
 
 def write(char: str, rings: list[list[tuple[int, int]]], folder: Path) -> None:
     lines = [f"# DejaVu Sans '{char}': on-curve points of each contour (see SOURCES.md)"]
-    lines.append("curve,x,y")
+    shape = len(rings) > 1
+    lines.append("shape,curve,x,y" if shape else "curve,x,y")
+    head = f"{char}," if shape else ""
     for j, p in enumerate(rings):
-        lines.extend(f"{char}-{j + 1},{x},{y}" for x, y in [*p, p[0]])
+        lines.extend(f"{head}{char}-{j + 1},{x},{y}" for x, y in [*p, p[0]])
     (folder / f"glyph-{char}.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"glyph-{char}.csv: {len(rings)} contours, {sum(len(r) for r in rings)} points")
 

@@ -23,6 +23,7 @@ itself built on first use from ``Report.curve``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import NamedTuple, TypedDict
@@ -31,6 +32,7 @@ import numpy as np
 
 from .analysis.convexity import convex
 from .analysis.crossings import Crossings, self_intersections
+from .analysis.crossings.between import Between
 from .analysis.inflection import Located, special_points
 from .analysis.records import (
     SegmentInfo,
@@ -49,8 +51,8 @@ from .points import Array, positive
 from .region import bbox, contains_polygon, signed_area
 
 __all__ = [
-    "DEFAULT_TOLERANCE", "KEYS", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
-    "case_counts", "records", "report", "segment_info", "segment_table",
+    "DEFAULT_TOLERANCE", "KEYS", "Between", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
+    "between", "case_counts", "records", "report", "segment_info", "segment_table",
 ]  # fmt: skip
 
 DEFAULT_TOLERANCE = 1e-6
@@ -275,3 +277,35 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
         located=special,
         curve=curve,
     )
+
+
+def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[Between]:
+    """The pairs of ``curves`` that cross or touch each other, and where
+    (:mod:`spline.analysis.crossings.between`).
+
+    ``tolerance`` is the flattening's (default ``1e-6`` of the diagonal of the
+    union of the curves' boxes, coarser when the flattening would pass
+    :data:`FLAT_BUDGET` vertices); curves closer than twice it touch.
+
+    >>> from spline import build
+    >>> a = build([[0, 0], [2, 0], [2, 2], [0, 2]], closed=True)
+    >>> b = build([[1, 1], [3, 1], [3, 3], [1, 3]], closed=True)
+    >>> [(f.first, f.second, len(f.points)) for f in between([a, b, build([[9, 9], [9, 10]])])]
+    [(0, 1, 2)]
+    """
+    from .analysis.crossings.between import between as search
+
+    for c in curves:
+        if not isinstance(c, Curve):
+            raise SplineError(f"`curves` must hold spline.Curve objects, got {type(c).__name__}")
+    if len(curves) < 2:
+        return []
+    boxes = np.array([bbox(shape_of(c.segments)) for c in curves])
+    lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
+    size = float(np.hypot(*(hi - lo)))
+    if tolerance is None:
+        every = np.concatenate([c.segments for c in curves])
+        tol = crossing_tolerance(every, size) if size > 0 else 1.0
+    else:
+        tol = positive(tolerance, "tolerance")
+    return search([c.segments for c in curves], tol, size)

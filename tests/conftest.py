@@ -98,6 +98,11 @@ def in_repo(monkeypatch: pytest.MonkeyPatch) -> Path:
     return REPO
 
 
+def subpaths(d: str) -> list[str]:
+    """The subpaths of path data, each from its ``M`` (a shape's rings are one path)."""
+    return [part for part in re.split(r"(?=M)", d) if part]
+
+
 def parse_path(d: str) -> tuple[np.ndarray, bool, list[str]]:
     """Path data as cubic segments ``(k, 4, 2)`` (y as written), closed flag, command letters.
 
@@ -210,8 +215,9 @@ def sample_curves(name: str) -> list[tuple[list[tuple[float, float]], bool]]:
         body = table[1:] if header else table
         if header and "curve" in header:
             groups: dict[str, list[tuple[float, float]]] = {}
+            c, x, y = (header.index(k) for k in ("curve", "x", "y"))
             for row in body:
-                groups.setdefault(row[0], []).append((float(row[1]), float(row[2])))
+                groups.setdefault(row[c], []).append((float(row[x]), float(row[y])))
             raw = [(pts, None) for pts in groups.values()]
         else:
             raw = [([(float(r[0]), float(r[1])) for r in body], None)]

@@ -79,5 +79,8 @@ def read_input(source: str, data: bytes, options: ReadOptions) -> Curves:
             raise InputError(source, None, f"{flag} names a CSV column; this input is JSON")
         doc = json.parse(source, data, text, fast=fmt == "json")
         geo = fmt == "geojson" or (options.input_format == "auto" and geojson.is_geojson(doc.value))
-        raws = geojson.read(doc, options) if geo else json.read(doc, options)
+        if geo:
+            raws, features = geojson.read(doc, options)
+            return finish(source, raws, options, features)
+        raws = json.read(doc, options)
     return finish(source, raws, options)

@@ -9,6 +9,12 @@ Decisions (the delimiter, header, columns, comments and number grammar are
 
 * ``curve``: rows with one value form one curve, in order of first appearance;
   they need not be contiguous and keep file order; an empty value is unnamed.
+* ``shape``: rows with one value form one shape (a
+  :class:`~cli.read.model.Unit`: a glyph with its counters, a country with
+  its islands and lakes), whose rings are closed curves told apart by the
+  ``curve`` column (none: the shape is one ring).  Which rings are holes
+  follows from how they nest (:mod:`cli.read.finish`).  An empty value is no
+  shape.
 * tx, ty are read only with ``need_tangents``; other columns are ignored, not
   validated.  NaN, inf and overflow are errors.
 * Speed: all-numeric bodies are parsed at once, by :mod:`cli.numtext.parser` (decimal
@@ -31,7 +37,18 @@ from ..names import quote
 from ..numtext import parser
 from .finish import finish
 from .model import MAX_LINES, Array, InputError, Raw, ReadOptions
-from .table import NONFINITE, NUMBER, Layout, Row, content, find_layout, offset, ragged, split
+from .table import (
+    NONFINITE,
+    NUMBER,
+    TEXT_ROLES,
+    Layout,
+    Row,
+    content,
+    find_layout,
+    offset,
+    ragged,
+    split,
+)
 
 _NUMERIC = b"0123456789.eE+-"
 
@@ -48,11 +65,13 @@ def read(source: str, data: bytes, text: str, options: ReadOptions) -> list[Raw]
         finish(source, read(source, short, short.decode("utf-8"), options), options)
     rows = content(source, text)
     layout, first = find_layout(source, rows, options)
-    table = None if "curve" in layout.cols else _fast(data, layout)
+    named = "curve" in layout.cols or "shape" in layout.cols
+    table = None if named else _fast(data, layout)
     if table is not None:
-        return _raws(layout, table, None, [layout.first])
+        return _raws(layout, table, None, None, [layout.first])
     cells, where = _collect(source, layout, chain([first], rows))
-    return _raws(layout, _convert(source, layout, cells, where), cells.get("curve"), where)
+    table = _convert(source, layout, cells, where)
+    return _raws(layout, table, cells.get("curve"), cells.get("shape"), where)
 
 
 def _repeated(data: bytes) -> bytes | None:
@@ -149,7 +168,7 @@ def _convert(
     source: str, layout: Layout, cells: dict[str, list[str]], lines: list[int]
 ) -> dict[str, Array]:
     """Numbers per role: vectorised, or cell by cell to raise the first error."""
-    roles = [role for role in layout.cols if role != "curve"]
+    roles = [role for role in layout.cols if role not in TEXT_ROLES]
     table = {role: _floats(cells[role]) for role in roles}
     good = {role: a for role, a in table.items() if a is not None and _valid({role: a})}
     if len(good) == len(roles):
@@ -187,20 +206,31 @@ def _take(a: Array | None, k: np.ndarray) -> Array | None:
 
 
 def _raws(
-    layout: Layout, table: dict[str, Array], names: list[str] | None, lines: list[int]
+    layout: Layout,
+    table: dict[str, Array],
+    names: list[str] | None,
+    shapes: list[str] | None,
+    lines: list[int],
 ) -> list[Raw]:
     p = table["xy"] if "xy" in table else np.column_stack([table["x"], table["y"]])
     m = np.column_stack([table["tx"], table["ty"]]) if "tx" in table else None
     t, b = table.get("tension"), table.get("bias")
-    if names is None:
+    if names is None and shapes is None:
         return [Raw(p, str(lines[0]), None, None, m, t, b)]
-    groups: dict[str, list[int]] = {}
-    for i, name in enumerate(names):
-        groups.setdefault(name, []).append(i)
+    keys: list[tuple[str, str]] | zip[tuple[str, str]]
+    if shapes is None:
+        keys = [("", n) for n in names or ()]
+    else:
+        keys = zip(shapes, shapes if names is None else names, strict=True)
+    groups: dict[tuple[str, str], list[int]] = {}
+    for i, key in enumerate(keys):
+        groups.setdefault(key, []).append(i)
     out = []
-    for name, idx in groups.items():
+    for (shape, name), idx in groups.items():
         k = np.array(idx, dtype=np.intp)
-        out.append(
-            Raw(p[k], str(lines[idx[0]]), name or None, None, _take(m, k), _take(t, k), _take(b, k))
-        )
+        raw = Raw(p[k], str(lines[idx[0]]), name or None, None, _take(m, k), _take(t, k),
+                  _take(b, k))  # fmt: skip
+        if shape:  # a ring: closed, as a Polygon's
+            raw.closed, raw.shape = True, shape
+        out.append(raw)
     return out

@@ -11,7 +11,18 @@ import numpy as np
 
 from ..names import Unique, clean_name, quote
 from . import model
-from .model import Array, Curves, InputCurve, InputError, Raw, ReadOptions
+from .model import (
+    EXTERIOR,
+    INTERIOR,
+    Array,
+    Curves,
+    Feature,
+    InputCurve,
+    InputError,
+    Raw,
+    ReadOptions,
+    Unit,
+)
 
 
 def _stem(source: str) -> str:
@@ -20,14 +31,18 @@ def _stem(source: str) -> str:
     return PurePath(source).stem or "curve"
 
 
-def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
+def finish(
+    source: str, raws: list[Raw], options: ReadOptions, features: list[Feature] | None = None
+) -> Curves:
     """Names, closing and point counts: the readers' curves made :class:`InputCurve`.
 
     In a collection (an input of several curves; a polygon and its holes
     count as one), a curve with too few distinct points, or a null or empty
     geometry, is left out, with the holes of a polygon left out: its error
     goes to ``Curves.left_out`` and the rest is read.  Alone, or with
-    ``strict``, it fails the input.
+    ``strict``, it fails the input.  Rings of one unit share a
+    :class:`~cli.read.model.Unit`; a CSV or JSON shape's roles come from how
+    its rings nest (:func:`spline.nesting.nesting`).
     """
     total = sum(len(r.points) for r in raws)
     limit = model.MAX_POINTS  # read now: tests lower it
@@ -37,7 +52,7 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
     unnamed = sum(r.name is None and r.hole is None for r in raws)
     unique = Unique()
     names: list[str] = []
-    curves = []
+    by_raw: list[InputCurve | None] = [None] * len(raws)
     left_out: list[InputError] = []
     # units: a curve, or a polygon with its holes (a hole goes with its outer ring)
     several = sum(r.hole is None for r in raws) > 1 and not options.strict
@@ -58,7 +73,7 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
         try:
             if raw.absent is not None:
                 raise InputError(source, raw.where, raw.absent)
-            curves.append(_curve(source, raw, names[-1], options))
+            by_raw[j] = _curve(source, raw, names[-1], options)
         except InputError as exc:
             if not several:
                 raise
@@ -68,10 +83,44 @@ def finish(source: str, raws: list[Raw], options: ReadOptions) -> Curves:
                 problem = InputError(source, raw.where, f"curve {quote(names[-1])}: {raw.absent}")
             left_out.append(problem)
             gone.add(j)
+    _units(raws, by_raw)
+    curves = [c for c in by_raw if c is not None]
     if not curves:  # nothing of the collection can be built: its first problem
         assert first is not None
         raise first
-    return Curves(curves, left_out)
+    return Curves(curves, left_out, features, by_raw)
+
+
+def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
+    """Give the rings of each unit their :class:`Unit`, and a shape's rings their roles."""
+    units: dict[tuple[str, object], list[int]] = {}
+    for j, raw in enumerate(raws):
+        key = ("unit", raw.unit) if raw.unit is not None else ("shape", raw.shape)
+        if by_raw[j] is not None and key[1] is not None:
+            units.setdefault(key, []).append(j)
+    for (how, _), members in units.items():
+        rings = [by_raw[j] for j in members]
+        if how == "shape":
+            from spline.nesting import nesting
+
+            depth, parent = nesting([c.points for c in rings if c is not None])
+            part = np.cumsum(depth % 2 == 0) - 1  # the exteriors, numbered in order
+            for c, d, up, own in zip(rings, depth.tolist(), parent.tolist(), part.tolist(),
+                                     strict=True):  # fmt: skip
+                assert c is not None
+                c.role = EXTERIOR if d % 2 == 0 else INTERIOR
+                c.part = own if d % 2 == 0 else int(part[up])
+        else:
+            for c, j in zip(rings, members, strict=True):
+                assert c is not None
+                c.role, c.part = raws[j].role, raws[j].part
+        head = raws[members[0]]
+        name = head.unit_name if how == "unit" else head.shape
+        kind = "Polygon" if all(c is not None and c.part == 0 for c in rings) else "MultiPolygon"
+        unit = Unit(clean_name(name) if name else rings[0].name, kind)  # type: ignore[union-attr]
+        for c in rings:
+            assert c is not None
+            c.unit = unit
 
 
 def _distinct(p: Array, closed: bool) -> int:

@@ -7,7 +7,13 @@ Decisions:
 
 * LineString: one curve, closed when it ends where it starts.  Polygon: each
   ring is a closed curve; holes are named ``<polygon>-hole-1``, ...  The Multi
-  forms and GeometryCollection give their members in order.
+  forms and GeometryCollection give their members in order.  A Polygon and a
+  MultiPolygon are one :class:`~cli.read.model.Unit` each: drawn as one
+  path, their rings exterior (the first of each polygon) or interior.
+* The structure is kept (:class:`~cli.read.model.Feature`): ``sample
+  --format geojson`` writes each feature back with its members (``id``,
+  ``properties``, foreign members; not ``bbox``, which smoothing changes) and
+  its geometry's types.
 * A Feature's curves take ``properties.name`` (a string, or a number written
   as JSON); several curves of one name become ``name``, ``name-2``, ...
 * Point and MultiPoint are errors: every geometry in the input must give a
@@ -27,7 +33,7 @@ import numpy as np
 
 from ..names import quote
 from .json import Doc, describe, fail, positions
-from .model import Raw, ReadOptions
+from .model import EXTERIOR, INTERIOR, Feature, Geometry, Raw, ReadOptions
 
 _CURVES = ("LineString", "MultiLineString", "Polygon", "MultiPolygon")
 TYPES = (*_CURVES, "GeometryCollection", "Point", "MultiPoint", "Feature", "FeatureCollection")
@@ -38,17 +44,18 @@ def is_geojson(value: object) -> bool:
     return isinstance(value, dict) and value.get("type") in TYPES
 
 
-def read(doc: Doc, options: ReadOptions) -> list[Raw]:
-    """The curves of a GeoJSON document, in document order."""
+def read(doc: Doc, options: ReadOptions) -> tuple[list[Raw], list[Feature]]:
+    """The curves of a GeoJSON document, in document order, and its features."""
     if options.need_tangents:
         fail(doc, "$", 'GeoJSON has no given tangents (use CSV tx, ty or JSON "tangents")')
     if not is_geojson(doc.value):
         fail(doc, "$", f"expected a GeoJSON object with a GeoJSON type, got {_kind(doc.value)}")
     out: list[Raw] = []
-    _object(doc, doc.value, "$", out)
+    features: list[Feature] = []
+    _object(doc, doc.value, "$", out, features)
     if not out:
         fail(doc, "$", "no curves (an empty collection)")
-    return out
+    return out, features
 
 
 def _kind(value: object) -> str:
@@ -69,7 +76,7 @@ def _member(doc: Doc, obj: dict[str, object], key: str, path: str) -> list[objec
     return value
 
 
-def _object(doc: Doc, obj: object, path: str, out: list[Raw]) -> None:
+def _object(doc: Doc, obj: object, path: str, out: list[Raw], features: list[Feature]) -> None:
     if not isinstance(obj, dict):
         fail(doc, path, f"expected a GeoJSON object, got {describe(obj)}")
     kind = obj.get("type")
@@ -78,11 +85,12 @@ def _object(doc: Doc, obj: object, path: str, out: list[Raw]) -> None:
             where = f"{path}.features[{i}]"
             if not isinstance(feature, dict) or feature.get("type") != "Feature":
                 fail(doc, where, f"expected a Feature, got {_kind(feature)}")
-            _object(doc, feature, where, out)
+            _object(doc, feature, where, out, features)
     elif kind == "Feature":
         geometry = obj.get("geometry")
         if "geometry" not in obj:  # invalid GeoJSON
             fail(doc, f"{path}.geometry", "no geometry (null), so no coordinates")
+        members = {k: v for k, v in obj.items() if k not in ("geometry", "bbox")}
         if geometry is None:  # valid GeoJSON: a feature without a place (cli.read.finish)
             where = f"{path}.geometry"
             out.append(
@@ -93,10 +101,12 @@ def _object(doc: Doc, obj: object, path: str, out: list[Raw]) -> None:
                     absent="no geometry (null), so no coordinates",
                 )
             )
+            features.append(Feature(members, None))
             return
-        _geometry(doc, geometry, f"{path}.geometry", _name(obj), out)
+        features.append(Feature(members, _geometry(doc, geometry, f"{path}.geometry",
+                                                   _name(obj), out)))  # fmt: skip
     else:
-        _geometry(doc, obj, path, None, out)
+        features.append(Feature(None, _geometry(doc, obj, path, None, out)))
 
 
 def _name(feature: dict[str, object]) -> str | None:
@@ -109,14 +119,15 @@ def _name(feature: dict[str, object]) -> str | None:
     return None
 
 
-def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) -> None:
+def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) -> Geometry:
     if not isinstance(g, dict):
         fail(doc, path, f"expected a geometry object, got {describe(g)}")
     kind = g.get("type")
     if kind == "GeometryCollection":
-        for i, member in enumerate(_member(doc, g, "geometries", path)):
-            _geometry(doc, member, f"{path}.geometries[{i}]", name, out)
-        return
+        members = _member(doc, g, "geometries", path)
+        parts = [_geometry(doc, m, f"{path}.geometries[{i}]", name, out)
+                 for i, m in enumerate(members)]  # fmt: skip
+        return Geometry(kind, parts)
     if kind in ("Point", "MultiPoint"):
         fail(doc, path, f"a {kind} has no curve (use LineString or Polygon)")
     if not isinstance(kind, str) or kind not in _CURVES:
@@ -126,18 +137,27 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
     coords = _member(doc, g, "coordinates", path)
     if not coords:  # an empty geometry: no curve (cli.read.finish)
         out.append(Raw(np.zeros((0, 2)), where, name, absent=f"a {kind} with no coordinates"))
-        return
-    parts: list[tuple[object, str]] = [(coords, where)]
-    if kind.startswith("Multi"):
-        parts = [(part, f"{where}[{i}]") for i, part in enumerate(coords)]
-    for part, at in parts:
-        if kind.endswith("Polygon"):
-            _polygon(doc, part, at, name, out)
-        else:
-            out.append(Raw(positions(doc, part, at, None), at, name))
+        return Geometry(kind, [])
+    if kind == "LineString":
+        out.append(Raw(positions(doc, coords, where, None), where, name))
+        return Geometry(kind, len(out) - 1)
+    if kind == "MultiLineString":
+        lines = []
+        for i, part in enumerate(coords):
+            out.append(Raw(positions(doc, part, f"{where}[{i}]", None), f"{where}[{i}]", name))
+            lines.append(len(out) - 1)
+        return Geometry(kind, lines)
+    unit = len(out)  # the number of a unit: the raw index of its first ring
+    if kind == "Polygon":
+        return Geometry(kind, _polygon(doc, coords, where, name, out, unit, 0))
+    polygons = [_polygon(doc, part, f"{where}[{i}]", name, out, unit, i)
+                for i, part in enumerate(coords)]  # fmt: skip
+    return Geometry(kind, polygons)
 
 
-def _polygon(doc: Doc, rings: object, path: str, name: str | None, out: list[Raw]) -> None:
+def _polygon(
+    doc: Doc, rings: object, path: str, name: str | None, out: list[Raw], unit: int, part: int
+) -> list[int]:
     if not isinstance(rings, list):
         fail(doc, path, f"expected the rings of a Polygon, got {describe(rings)}")
     if not rings:
@@ -146,6 +166,18 @@ def _polygon(doc: Doc, rings: object, path: str, name: str | None, out: list[Raw
     for k, ring in enumerate(rings):
         where = f"{path}[{k}]"
         hole = (outer, k) if k else None
+        role = INTERIOR if k else EXTERIOR
         out.append(
-            Raw(positions(doc, ring, where, None), where, None if k else name, True, hole=hole)
+            Raw(
+                positions(doc, ring, where, None),
+                where,
+                None if k else name,
+                True,
+                hole=hole,
+                unit=unit,
+                unit_name=name,
+                role=role,
+                part=part,
+            )  # fmt: skip
         )
+    return list(range(outer, len(out)))

@@ -10,6 +10,9 @@ Decisions:
   (string), ``"closed"`` (true/false), ``"tension"`` and ``"bias"`` (one
   number per point) and ``"tangents"`` (``[[tx, ty], ...]``, read only with
   ``need_tangents``); other keys are ignored.  A point is exactly ``[x, y]``.
+* ``"shape"`` (a string): curve objects of one shape are the rings of one
+  :class:`~cli.read.model.Unit` (closed unless ``"closed": false``), as the
+  CSV ``shape`` column.
 * Numbers: booleans are not numbers; NaN, Infinity and overflow are errors.
 * Nesting deeper than ``MAX_DEPTH`` is refused before parsing.
 * Speed: a plain ``[[x, y], ...]`` is checked and converted with bytes and
@@ -256,6 +259,9 @@ def _curve(doc: Doc, obj: object, path: str, options: ReadOptions) -> Raw:
         fail(doc, f"{path}.name", f"expected a string, got {describe(name)}")
     if closed is not None and not isinstance(closed, bool):
         fail(doc, f"{path}.closed", f"expected true or false, got {describe(closed)}")
+    shape = obj.get("shape")
+    if shape is not None and not isinstance(shape, str):
+        fail(doc, f"{path}.shape", f"expected a string, got {describe(shape)}")
     t = _per_point_column(doc, obj, "tension", path, len(p))
     b = _per_point_column(doc, obj, "bias", path, len(p))
     m = None
@@ -265,7 +271,11 @@ def _curve(doc: Doc, obj: object, path: str, options: ReadOptions) -> Raw:
         m = positions(doc, obj["tangents"], f"{path}.tangents")
         if len(m) != len(p):
             fail(doc, f"{path}.tangents", f"expected {len(p)} tangents, got {len(m)}")
-    return Raw(p, path, name or None, closed, m, t, b)
+    raw = Raw(p, path, name or None, closed, m, t, b)
+    if shape:  # a ring of a shape: closed unless it says otherwise
+        raw.shape = shape
+        raw.closed = True if closed is None else closed
+    return raw
 
 
 def _per_point_column(

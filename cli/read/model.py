@@ -9,6 +9,7 @@ file and the place.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,8 +25,30 @@ FORMATS = ("auto", "csv", "json", "geojson")
 
 
 @dataclass(eq=False)
+class Unit:
+    """Rings drawn as one: a polygon with its holes, a MultiPolygon, a CSV or JSON ``shape``.
+
+    One ``<path>`` (``fill-rule="evenodd"``: holes stay open) and one line of
+    ``path``.  ``name`` is the shape's (a Feature's name, a ``shape`` value),
+    else its first ring's; ``kind`` is ``"Polygon"`` (one exterior ring) or
+    ``"MultiPolygon"``.
+    """
+
+    name: str
+    kind: str
+
+
+EXTERIOR, INTERIOR = "exterior", "interior"
+
+
+@dataclass(eq=False)
 class InputCurve:
-    """One curve read from the input, validated and ready for :func:`spline.build`."""
+    """One curve read from the input, validated and ready for :func:`spline.build`.
+
+    A ring of a polygon has its ``unit``, its ``role`` (``"exterior"`` or
+    ``"interior"``: a hole) and ``part``, the number of its polygon within the
+    unit (0 for a Polygon; the holes of part ``k`` follow its exterior ring).
+    """
 
     name: str
     points: Array
@@ -35,6 +58,9 @@ class InputCurve:
     bias: Array | None
     source: str
     place: str
+    unit: Unit | None = None
+    role: str | None = None
+    part: int = 0
 
 
 @dataclass(eq=False)
@@ -79,6 +105,10 @@ class Raw:
     ``where`` is the error place of the curve; ``hole`` is ``(index of the
     outer ring's Raw, hole number)`` for a Polygon hole; ``absent`` says why a
     feature gives no curve (a null geometry): the message it fails with.
+    ``unit`` numbers the rings drawn as one (the same number: the same
+    :class:`Unit`), ``unit_name`` names it, ``role`` and ``part`` are as in
+    :class:`InputCurve`; ``shape`` is a CSV or JSON shape's name, whose roles
+    come from how its rings nest (:mod:`cli.read.finish`).
     """
 
     points: Array
@@ -90,15 +120,55 @@ class Raw:
     bias: Array | None = None
     hole: tuple[int, int] | None = None
     absent: str | None = None
+    unit: int | None = None
+    unit_name: str | None = None
+    role: str | None = None
+    part: int = 0
+    shape: str | None = None
+
+
+@dataclass(eq=False)
+class Geometry:
+    """A GeoJSON geometry as read, its positions replaced by the numbers of its curves.
+
+    ``parts`` nests like ``coordinates`` without the positions: a LineString
+    is one raw index, a MultiLineString or a Polygon a list of them, a
+    MultiPolygon a list of lists; a GeometryCollection's ``parts`` are
+    Geometry objects; an empty geometry's are ``[]``.
+    """
+
+    kind: str
+    parts: Any
+
+
+@dataclass(eq=False)
+class Feature:
+    """A GeoJSON feature as read: its members but ``geometry`` and ``bbox`` (``members``;
+    None for a bare geometry), and its geometry (None: a null geometry)."""
+
+    members: dict[str, Any] | None
+    geometry: Geometry | None
 
 
 class Curves(list[InputCurve]):
     """An input's curves, and ``left_out``: the errors of the curves of a collection that
-    could not be built and were left out (:mod:`cli.read.finish`)."""
+    could not be built and were left out (:mod:`cli.read.finish`).
 
-    def __init__(self, curves: list[InputCurve], left_out: list[InputError]) -> None:
+    ``features`` is a GeoJSON input's structure (None for other formats) and
+    ``by_raw`` the curve of each raw index it names (None: left out).
+    """
+
+    def __init__(
+        self,
+        curves: list[InputCurve],
+        left_out: list[InputError],
+        features: list[Feature] | None = None,
+        by_raw: list[InputCurve | None] | None = None,
+    ) -> None:
         super().__init__(curves)
         self.left_out = left_out
+        self.features = features
+        self.by_raw = by_raw or []
 
 
 def check_size(source: str, nbytes: int) -> None:

@@ -12,7 +12,7 @@ Decisions:
   ``lng``, ``long``, ``longitude`` or ``easting``, y from ``lat``,
   ``latitude`` or ``northing``, whatever their order: a ``lat,lon`` file is not
   read transposed), else to the first columns numeric in the first data row,
-  other than tx, ty, tension, bias, curve.  A pair wins over single names
+  other than tx, ty, tension, bias, curve, shape.  A pair wins over single names
   (``lat,lon,x`` is read as lon, lat), and a name used that two columns carry
   is refused.  ``--x``/``--y`` take a name or a 1-based number.
 * ``#`` at the start of a line or after whitespace (outside quotes) comments
@@ -40,7 +40,8 @@ _QUOTED = re.compile(r'[ \t]*"((?:[^"]|"")*)"[ \t]*')
 _QUOTE_PROBLEM = 'unterminated or misplaced quote (quote a whole field, and double a " inside it)'
 DELIMS = (",", "\t", ";")
 DELIM_NAMES = {",": "','", "\t": "tab", ";": "';'", None: "spaces"}
-SPECIAL = ("tx", "ty", "tension", "bias", "curve")
+SPECIAL = ("tx", "ty", "tension", "bias", "curve", "shape")
+TEXT_ROLES = ("curve", "shape")  # names, not numbers
 # header names of x and y besides "x" and "y", in order of preference
 GEO_NAMES = {
     "x": ("lon", "lng", "long", "longitude", "easting"),
@@ -178,7 +179,7 @@ def _columns(
     cells: list[str],
     options: ReadOptions,
 ) -> dict[str, int]:
-    """Role -> 0-based column: x, y, and whichever of tx, ty, tension, bias, curve apply.
+    """Role -> 0-based column: x, y, and whichever of tx, ty, tension, bias, curve, shape apply.
 
     ``lines`` are the header's (or first row's) and the first data row's.
     """

@@ -27,6 +27,7 @@ from ..read.model import InputError
 from . import rounding
 
 if TYPE_CHECKING:
+    from ..pipeline import Input
     from ..requests import SampleRequest
 
 COLUMNS = ("segment", "s", "curvature")
@@ -146,19 +147,27 @@ def _compacted(table: Any, drop: Any) -> Any:
 
 
 def sample_bytes(
-    named: list[tuple[Built, int]], how: tuple[str, float], request: SampleRequest
+    named: list[tuple[Built, int]],
+    how: tuple[str, float],
+    request: SampleRequest,
+    inputs: list[Input] | None = None,
 ) -> bytes:
     """Every curve's polyline in the chosen format."""
-    return b"".join(sample_chunks(named, how, request))
+    return b"".join(sample_chunks(named, how, request, inputs))
 
 
 def sample_chunks(
-    named: list[tuple[Built, int]], how: tuple[str, float], request: SampleRequest
+    named: list[tuple[Built, int]],
+    how: tuple[str, float],
+    request: SampleRequest,
+    inputs: list[Input] | None = None,
 ) -> Iterator[bytes | bytearray]:
     """:func:`sample_bytes` in consecutive pieces, to write without holding the text whole.
 
     Every polyline is made (and every refusal raised) now, before the first
-    piece; the text is formatted as the pieces are taken.
+    piece; the text is formatted as the pieces are taken.  ``inputs`` (the
+    inputs that hold the curves of ``named``) give GeoJSON and WKT their
+    features (:mod:`cli.write.features`); without them each curve is one.
     """
     extra = [c for c in request.columns.split(",") if c]
     fmt = request.fmt
@@ -169,11 +178,20 @@ def sample_chunks(
         blocks.append((item, *_distinct(item, line, extra, precision, fixed)))
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
-    if fmt == "wkt":
-        return _wkts(blocks)
     if fmt == "json":
         return _json(blocks, extra)
-    return _geojson(blocks, extra)
+    from .features import features_of
+
+    if inputs is None:
+        from ..pipeline import Input
+        from ..read.model import Curves
+
+        inputs = [Input([item for item, _ in named], Curves([], []))]
+    tables = {id(item): (table, digits) for item, table, digits in blocks}
+    features = features_of(inputs)
+    if fmt == "wkt":
+        return _wkts(features, tables)
+    return _geojson(features, tables, extra)
 
 
 def _csv_name(name: str) -> bytes:
@@ -211,24 +229,67 @@ def _trimmed(pieces: Iterator[bytes | bytearray], count: int) -> Iterator[bytes 
     yield held[: len(held) - count]
 
 
-def _wkts(blocks: list[Any]) -> Iterator[bytes | bytearray]:
-    """One geometry for one curve; several make one ``GEOMETRYCOLLECTION``, a member a line,
-    so that the file is one WKT any reader takes whole."""
-    if len(blocks) == 1:
-        item, table, digits = blocks[0]
-        yield from _wkt(item, table, digits, b"\n")
+Tables = dict[int, tuple[Any, list[int]]]  # id of a Built -> its table and decimals
+
+
+def _table_of(ring: Any, tables: Tables) -> tuple[Any, list[int]]:
+    """A ring's table as written: closed, and backwards when RFC 7946 says so."""
+    table, digits = tables[id(ring.curve)]
+    if not ring.curve.curve.closed:  # a ring read open (--open): closed to be a ring
+        table = np.concatenate([table, table[:1]])
+    return (table[::-1] if ring.backwards else table), digits
+
+
+def _wkts(features: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
+    """One geometry for one feature; several make one ``GEOMETRYCOLLECTION``, a member a line,
+    so that the file is one WKT any reader takes whole.  A null geometry has no WKT."""
+    nodes = [f.geometry for f in features if f.geometry is not None]
+    if len(nodes) == 1:
+        yield from _wkt(nodes[0], tables)
+        yield b"\n"
         return
     yield b"GEOMETRYCOLLECTION (\n"
-    for j, (item, table, digits) in enumerate(blocks):
-        yield from _wkt(item, table, digits, b",\n" if j < len(blocks) - 1 else b"\n")
+    for j, node in enumerate(nodes):
+        yield from _wkt(node, tables)
+        yield b",\n" if j < len(nodes) - 1 else b"\n"
     yield b")\n"
 
 
-def _wkt(item: Built, table: Any, digits: list[int], end: bytes) -> Iterator[bytes | bytearray]:
-    """One curve's geometry, streamed, then ``end``."""
-    yield b"POLYGON ((" if item.curve.closed else b"LINESTRING ("
-    yield from _trimmed(row_chunks(table, digits, [b" ", b", "]), 2)
-    yield (b"))" if item.curve.closed else b")") + end
+def _wkt_coords(table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+    yield b"("
+    yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
+    yield b")"
+
+
+def _wkt_rings(rings: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
+    yield b"("
+    for k, ring in enumerate(rings):
+        yield b", " if k else b""
+        yield from _wkt_coords(*_table_of(ring, tables))
+    yield b")"
+
+
+def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
+    """One geometry's WKT, streamed."""
+    kind, parts = node.kind, node.parts
+    yield kind.upper().encode() + b" "
+    if isinstance(parts, list) and not parts:
+        yield b"EMPTY"
+    elif kind == "LineString":
+        yield from _wkt_coords(*tables[id(parts)])
+    elif kind == "Polygon":
+        yield from _wkt_rings(parts, tables)
+    else:
+        yield b"("
+        for k, part in enumerate(parts):
+            yield b", " if k else b""
+            if kind == "MultiLineString":
+                yield from _wkt_coords(*tables[id(part)])
+            elif kind == "MultiPolygon":
+                yield from _wkt_rings(part, tables)
+            else:
+                yield from _wkt(part, tables)
+        yield b")"
 
 
 def _coords(table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
@@ -256,17 +317,101 @@ def _json(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
     yield b"\n]\n"
 
 
-def _geojson(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
-    yield b'{"type": "FeatureCollection", "features": [\n'
-    for k, (item, table, digits) in enumerate(blocks):
-        props = json.dumps({"name": item.name})[:-1].encode()
-        yield (b",\n" if k else b"") + b'{"type": "Feature", "properties": ' + props
-        for j, name in enumerate(extra, start=2):
-            yield f', "{name}": '.encode()
+def _rings(rings: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
+    yield b"["
+    for k, ring in enumerate(rings):
+        yield b", " if k else b""
+        yield from _coords(*_table_of(ring, tables))
+    yield b"]"
+
+
+def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
+    """One geometry's GeoJSON, streamed."""
+    kind, parts = node.kind, node.parts
+    if kind == "GeometryCollection":
+        yield b'{"type": "GeometryCollection", "geometries": ['
+        for k, member in enumerate(parts):
+            yield b", " if k else b""
+            yield from _geometry(member, tables)
+        yield b"]}"
+        return
+    yield b'{"type": "' + kind.encode() + b'", "coordinates": '
+    if isinstance(parts, list) and not parts:
+        yield b"[]"
+    elif kind == "LineString":
+        yield from _coords(*tables[id(parts)])
+    elif kind == "Polygon":
+        yield from _rings(parts, tables)
+    else:
+        yield b"["
+        for k, part in enumerate(parts):
+            yield b", " if k else b""
+            if kind == "MultiLineString":
+                yield from _coords(*tables[id(part)])
+            else:
+                yield from _rings(part, tables)
+        yield b"]"
+    yield b"}"
+
+
+def _columns(
+    node: Any, tables: Tables, extra: list[str], first: bool = False
+) -> Iterator[bytes | bytearray]:
+    """``, "s": [...]`` per column (no comma before the ``first``): one array for a feature
+    of one curve, else one per curve in the order of its coordinates (a ring's as written)."""
+    from .features import curves_in
+
+    curves = curves_in(node)
+    rings = {}
+    if node.kind in ("Polygon", "MultiPolygon"):
+        found = node.parts if node.kind == "MultiPolygon" else [node.parts]
+        rings = {id(r.curve): r for p in found for r in p}
+    for j, name in enumerate(extra, start=2):
+        yield ("" if first and j == 2 else ", ").encode() + f'"{name}": '.encode()
+        yield b"" if len(curves) == 1 else b"["
+        for k, item in enumerate(curves):
+            ring = rings.get(id(item))
+            table, digits = tables[id(item)] if ring is None else _table_of(ring, tables)
+            yield b", " if k else b""
             yield from _json_numbers(table[:, j], digits[j])
-        kind = "Polygon" if item.curve.closed else "LineString"
-        yield b'}, "geometry": {"type": "' + kind.encode() + b'", "coordinates": '
-        yield b"[" if item.curve.closed else b""
-        yield from _coords(table, digits)
-        yield (b"]" if item.curve.closed else b"") + b"}}"
+        yield b"" if len(curves) == 1 else b"]"
+
+
+def _members(f: Any, tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
+    """A GeoJSON input's feature up to its geometry: its members as they came, the
+    columns added to its ``properties`` (where a property of that name is replaced)."""
+    members = dict(f.members)
+    columns = bool(extra) and f.geometry is not None
+    if columns and not isinstance(members.get("properties"), dict):
+        members["properties"] = {}
+    yield b"{"
+    for k, (key, value) in enumerate(members.items()):
+        yield (", " if k else "").encode() + json.dumps(key).encode() + b": "
+        if key == "properties" and columns:
+            props = {name: v for name, v in value.items() if name not in extra}
+            yield json.dumps(props, allow_nan=False)[:-1].encode()
+            yield from _columns(f.geometry, tables, extra, first=not props)
+            yield b"}"
+        else:
+            yield json.dumps(value, allow_nan=False).encode()
+
+
+def _geojson(features: list[Any], tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
+    yield b'{"type": "FeatureCollection", "features": [\n'
+    for k, f in enumerate(features):
+        yield b",\n" if k else b""
+        if f.members is None:
+            props = json.dumps({"name": f.name})[:-1].encode()
+            yield b'{"type": "Feature", "properties": ' + props
+            if f.geometry is not None:
+                yield from _columns(f.geometry, tables, extra)
+            yield b"}"
+        else:
+            yield from _members(f, tables, extra)
+        yield b', "geometry": '
+        if f.geometry is None:
+            yield b"null}"
+        else:
+            yield from _geometry(f.geometry, tables)
+            yield b"}"
     yield b"\n]}\n"

@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ..pipeline import Built
-from .pathdata import drawn_bbox, path_data, split_path
+from .pathdata import MAX_ATTRIBUTE_BYTES, drawn_bbox, path_data, split_path
 
 if TYPE_CHECKING:
     from ..requests import SvgRequest
@@ -28,10 +28,38 @@ def drawing_size(built: list[Built]) -> float:
     return max(x1 - x0, y1 - y0)
 
 
+def units_of(built: list[Built]) -> list[list[Built]]:
+    """The drawing units: a curve alone, or the rings of one unit (a polygon with its
+    holes, a MultiPolygon, a shape) together, in order of their first ring."""
+    out: list[list[Built]] = []
+    where: dict[int, list[Built]] = {}
+    for item in built:
+        unit = item.source.unit
+        if unit is None:
+            out.append([item])
+        elif id(unit) in where:
+            where[id(unit)].append(item)
+        else:
+            where[id(unit)] = [item]
+            out.append(where[id(unit)])
+    return out
+
+
+def unit_name(rings: list[Built]) -> str:
+    """A drawing unit's name: its unit's, or its one curve's."""
+    unit = rings[0].source.unit
+    return rings[0].name if unit is None else unit.name
+
+
 def path_bytes(item: Built, precision: int, y_down: bool) -> bytes:
     """The whole ``d`` of one curve, never split: what ``svg`` writes."""
     c = item.curve
     return path_data(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
+
+
+def unit_path_bytes(rings: list[Built], precision: int, y_down: bool) -> bytes:
+    """The ``d`` of a drawing unit: its rings' subpaths one after the other."""
+    return b"".join(path_bytes(item, precision, y_down) for item in rings)
 
 
 def svg_options(request: SvgRequest) -> Any:
@@ -67,7 +95,10 @@ def svg_bytes(
     settings: Any,
     compared: list[tuple[Any, list[Built]]],
 ) -> bytes:
-    """One SVG document with a path per curve (split when too long for one attribute).
+    """One SVG document with a path per drawing unit (split when too long for one attribute).
+
+    A unit of rings is one ``<path>`` with ``fill-rule="evenodd"``: its
+    subpaths are its rings, so a fill leaves its holes open.
 
     ``compared`` holds each ``--compare`` setting with the curves built with it.
     """
@@ -77,10 +108,13 @@ def svg_bytes(
 
     y_down = request.y_down
     drawn = []
-    for item in built:
-        c = item.curve
-        chunks = split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
-        drawn.append(DrawnCurve(item.name, chunks, drawn_bbox(item.bbox, y_down)))
+    for rings in units_of(built):
+        chunks = [d for item in rings for d in _chunks(item, precision, y_down)]
+        if len(rings) > 1 and sum(map(len, chunks)) <= MAX_ATTRIBUTE_BYTES:
+            chunks = [b"".join(chunks)]  # one <path>: the holes of its fill stay open
+        box = _union([drawn_bbox(item.bbox, y_down) for item in rings])
+        unit = rings[0].source.unit is not None
+        drawn.append(DrawnCurve(unit_name(rings), chunks, box, evenodd=unit))
     if settings.width is None and settings.height is None:
         # a document's user units would make a unit-sized drawing a few pixels wide
         wide = max(d.bbox[2] for d in drawn) - min(d.bbox[0] for d in drawn)

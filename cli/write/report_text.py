@@ -7,6 +7,7 @@ first inflections) and never builds the per-segment records; JSON writes them
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -18,6 +19,7 @@ if TYPE_CHECKING:
     from spline.report import Report
 
 REQUIRES = {"convex": "convex", "simple": "simple", "contains-polygon": "contains_polygon"}
+SET_REQUIRES = ("disjoint",)  # judged on the set (cli.write.report_set)
 
 
 @dataclass(frozen=True)
@@ -32,9 +34,15 @@ class Checked:
     """``--simplify``'s ``kept`` input indices and ``max_deviation`` (None without it)."""
     inputs: int = 0
     """The number of input points."""
+    polygon: str | None = None
+    """The name of the shape whose ring this curve is (None: not a ring of one)."""
+    role: str | None = None
+    """``"exterior"`` or ``"interior"`` for a ring."""
+    key: int = 0
+    """``id`` of the :class:`Built` reported."""
 
 
-def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[Checked]:
+def reports_of(good: Sequence[tuple[str, list[Built]]], errors: list[str]) -> list[Checked]:
     """One report per curve, named, in input order; a failed one's message goes to ``errors``."""
     import gc
 
@@ -69,7 +77,10 @@ def reports_of(good: list[tuple[str, list[Built]]], errors: list[str]) -> list[C
                     }
                 named = shown_text(shown(source))
                 inputs = len(item.source.points)
-                out.append(Checked(item.name, named, checked, relaxed, simplified, inputs))
+                unit = item.source.unit
+                out.append(Checked(item.name, named, checked, relaxed, simplified, inputs,
+                                   None if unit is None else unit.name, item.source.role,
+                                   id(item)))  # fmt: skip
     finally:
         gc.enable()
     return out
@@ -82,8 +93,19 @@ def _relaxed(item: Built) -> list[dict[str, Any]]:
     return [{"point": i, "tension": float(tension[i])} for i in item.relaxed.relaxed.tolist()]
 
 
-def report_bytes(reports: list[Checked], fmt: str) -> bytes:
-    """``{"version": 1, "curves": [...]}`` for JSON; aligned lines for text."""
+def _fields(r: Checked) -> dict[str, Any]:
+    fields: dict[str, Any] = {"name": r.name, "source": r.source}
+    if r.polygon is not None:
+        fields.update(polygon=r.polygon, ring=r.role)
+    return fields
+
+
+def report_bytes(reports: list[Checked], fmt: str, sets: str = "") -> bytes:
+    """``{"version": 1, "curves": [...], ...}`` for JSON; aligned lines for text.
+
+    ``sets`` is :mod:`cli.write.report_set`'s part: JSON members after
+    ``curves``, or text sections after the curves'.
+    """
     if fmt == "json":
         import gc
 
@@ -97,13 +119,13 @@ def report_bytes(reports: list[Checked], fmt: str) -> bytes:
             for n, r in enumerate(reports):
                 extra = {} if r.relaxed is None else {"relaxed": r.relaxed}
                 extra.update(r.simplified or {})
-                parts += report_parts({"name": r.name, "source": r.source}, r.report, extra)
+                parts += report_parts(_fields(r), r.report, extra)
                 parts.append(",\n" if n + 1 < len(reports) else "\n")
         finally:
             gc.enable()
-        parts.append("]}\n")
+        parts.append("],\n" + sets + "}\n" if sets else "]}\n")
         return b"".join(part.encode() for part in parts)
-    return "".join(_text(r) for r in reports).encode()
+    return ("".join(_text(r) for r in reports) + sets).encode()
 
 
 def _yes(value: object) -> str:
@@ -130,6 +152,7 @@ def _text(c: Checked) -> str:
     lines = [
         f"{c.name} ({c.source}): {'closed' if r.closed else 'open'}, "
         f"{r.points} points, {r.segments} segment{'' if r.segments == 1 else 's'}",
+        *([f"  ring                {c.role} of {quote(c.polygon)}"] if c.polygon else []),
         f"  convex              {_yes(r.convex)}",
         f"  simple              {_yes(r.simple)}",
         f"  contains polygon    {_yes(r.contains_polygon)}",
@@ -160,6 +183,8 @@ def failed_requirements(reports: list[Checked], require: tuple[str, ...]) -> lis
     failures = []
     for c in reports:
         for name in require:
+            if name in SET_REQUIRES:
+                continue
             value = getattr(c.report, REQUIRES[name])
             if not value:
                 what = "is open (no polygon to contain)" if value is None else f"is not {name}"

@@ -80,6 +80,8 @@ class DrawnCurve:
     name: str
     chunks: Sequence[bytes]  # from cli.write.pathdata.split_path: one, or several subpaths
     bbox: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax, y down
+    evenodd: bool = False
+    """Rings of one shape: ``fill-rule="evenodd"``, so that a fill leaves the holes open."""
 
 
 @dataclass(eq=False)
@@ -308,6 +310,8 @@ def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Uniqu
         element = drawing.g(id=cid)
         for j in range(len(curve.chunks)):
             element.add(drawing.path(d=_PLACEHOLDER, id=used(f"{cid}-part-{j + 1}")))
+    if curve.evenodd:
+        element["fill-rule"] = "evenodd"
     element.set_desc(title=_NOT_XML.sub("\ufffd", curve.name))  # escaped by ElementTree
     return element
 

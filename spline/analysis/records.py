@@ -68,9 +68,7 @@ def segment_table(curve: Curve) -> SegmentTable:
         b = np.where(total > 0, (a0 - a1) / total, 0.0)
     scale = curve.drawing.scale
     tension = (t0 * a0 + t1 * a1) * scale / (2.0 * h)
-    return SegmentTable(
-        curve.case, nat.kind, nat.xy[:, 0], nat.xy[:, 1], b, tension, curve.bounded
-    )
+    return SegmentTable(curve.case, nat.kind, nat.xy[:, 0], nat.xy[:, 1], b, tension, curve.bounded)
 
 
 def records(table: SegmentTable) -> list[SegmentInfo]:

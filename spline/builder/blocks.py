@@ -50,9 +50,7 @@ class Tangents(NamedTuple):
     last: Window
 
 
-def base_tangents(
-    p: Array, closed: bool, heuristic: str, ends: str, m: Array | None
-) -> Tangents:
+def base_tangents(p: Array, closed: bool, heuristic: str, ends: str, m: Array | None) -> Tangents:
     """The heuristic's tangents of the segments that are drawn (``paper`` ends: not the first
     and last)."""
     leaving, arriving = tangent_pairs(p, closed, heuristic, m)

@@ -48,7 +48,8 @@ def report(cli, *args: str, stdin: str | None = None) -> list[dict]:
     run = cli("check", "--format", "json", "-q", *args, stdin=stdin)
     assert run.code == 0, run.err
     doc = json.loads(run.text)
-    assert list(doc) == ["version", "curves"] and doc["version"] == 1
+    assert list(doc) == ["version", "curves", "intersections", "polygons"]
+    assert doc["version"] == 1
     return doc["curves"]
 
 
@@ -336,8 +337,8 @@ def test_input_error_wins_over_a_failed_requirement(cli, tmp_path):
 def test_require_is_a_choice(cli):
     run = cli("check", str(SAMPLES / "hexagon.csv"), "--require", "round")
     assert run.code == 2 and run.err == [
-        "cardinal: --require: 'round' is not one of 'convex', 'simple', 'contains-polygon' "
-        "(see cardinal check --help)"
+        "cardinal: --require: 'round' is not one of 'convex', 'simple', 'contains-polygon', "
+        "'disjoint' (see cardinal check --help)"
     ]
 
 

@@ -50,8 +50,10 @@ def test_sample_writes_the_rest_as_readable_geojson():
     run = invoke(["sample", "--format", "geojson", "-"], COLLECTION)
     assert run.code == 0
     doc = json.loads(run.out)
-    assert [f["properties"]["name"] for f in doc["features"]] == ["coast"]
+    # the islet is left out; the feature without a geometry passes through as it came
+    assert [f["properties"]["name"] for f in doc["features"]] == ["coast", "nothing"]
     assert shapely.geometry.shape(doc["features"][0]["geometry"]).is_valid
+    assert doc["features"][1]["geometry"] is None
 
 
 @pytest.mark.parametrize("command", ["path", "svg", "sample", "check"])
@@ -77,6 +79,8 @@ def test_a_curve_the_library_refuses_is_left_out_too():
     text = "curve,x,y,tension\na,0,0,1\na,1,1,1\na,2,0,1\nb,0,0,1e300\nb,1e10,1,1e300\nb,2e10,0,1\n"
     run = invoke(["path", "-"], text)
     assert run.code == 0 and len(run.text.splitlines()) == 1
-    assert len(run.err) == 1 and "curve 'b'" in run.err[0] and run.err[0].endswith(
-        "left out (--strict makes it an error)"
+    assert (
+        len(run.err) == 1
+        and "curve 'b'" in run.err[0]
+        and run.err[0].endswith("left out (--strict makes it an error)")
     )

@@ -17,7 +17,15 @@ from xml.etree import ElementTree
 import numpy as np
 import paper_reference as R
 import pytest
-from conftest import SAMPLE_NAMES, SAMPLES, bezier_points, invoke, parse_path, sample_curves
+from conftest import (
+    SAMPLE_NAMES,
+    SAMPLES,
+    bezier_points,
+    invoke,
+    parse_path,
+    sample_curves,
+    subpaths,
+)
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -108,12 +116,13 @@ def test_input_format_option_forces_the_reader(cli, tmp_path):
     )
 
 
-def test_polygon_with_hole_and_collections_give_one_line_per_ring(cli):
+def test_polygon_is_one_line_with_a_subpath_per_ring(cli):
     run = cli("path", str(SAMPLES / "ring.geojson"))
     assert run.code == 0
-    (outer, _, _), (hole, _, _) = (parse_path(d) for d in lines(run.text))
+    (line,) = lines(run.text)
+    (outer, outer_closed, _), (hole, hole_closed, _) = (parse_path(d) for d in subpaths(line))
     (outer_p, _), (hole_p, _) = sample_curves("ring.geojson")
-    assert parse_path(lines(run.text)[0])[1] and parse_path(lines(run.text)[1])[1]
+    assert outer_closed and hole_closed
     np.testing.assert_allclose(outer[:, 0], drawn(np.array(outer_p)), atol=1e-9)
     np.testing.assert_allclose(hole[:, 0], drawn(np.array(hole_p)), atol=1e-9)
     collection = {
@@ -146,7 +155,8 @@ def test_several_inputs_write_one_line_per_curve_in_order(cli):
     run = cli("path", *(str(SAMPLES / n) for n in names), "--precision", "9")
     assert run.code == 0
     expected = [p for n in names for p, _ in sample_curves(n)]
-    got = [nodes(d) for d in lines(run.text)]
+    assert len(lines(run.text)) == 6  # the ring and its hole are one line
+    got = [nodes(sub) for d in lines(run.text) for sub in subpaths(d)]
     assert len(got) == len(expected) == 7
     for starts, pts in zip(got, expected, strict=True):
         np.testing.assert_allclose(starts, drawn(np.array(pts)), atol=1e-9)
@@ -163,7 +173,7 @@ def test_samples_match_the_independent_reference(cli, name):
     run = cli("path", "--precision", "12", "-q", str(SAMPLES / name))
     assert run.code == 0
     curves = sample_curves(name)
-    got = lines(run.text)
+    got = [sub for d in lines(run.text) for sub in subpaths(d)]  # a shape's rings: one line
     assert len(got) == len(curves)
     for d, (points, closed) in zip(got, curves, strict=True):
         segments, is_closed, _ = parse_path(d)
@@ -409,7 +419,7 @@ def test_columns_by_name_and_number(cli):
     np.testing.assert_allclose(got, want, atol=1e-12)
 
 
-def test_multi_geometries_give_one_line_per_part(cli):
+def test_multi_geometries_give_a_line_per_line_and_one_per_multipolygon(cli):
     square = [[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]]
     hole = [[1, 1], [2, 1], [2, 2], [1, 1]]
     doc = {
@@ -424,7 +434,9 @@ def test_multi_geometries_give_one_line_per_part(cli):
     }
     run = cli("path", "--precision", "9", stdin=json.dumps(doc))
     got = lines(run.text)
-    assert [parse_path(d)[1] for d in got] == [False, False, True, True, True]
+    assert len(got) == 3  # two lines, then the MultiPolygon as one path of three rings
+    rings = subpaths(got[2])
+    assert [parse_path(d)[1] for d in [*got[:2], *rings]] == [False, False, True, True, True]
     np.testing.assert_allclose(nodes(got[0]), drawn(np.array(POINTS)))
-    np.testing.assert_allclose(nodes(got[3]), drawn(np.array(hole[:-1], dtype=float)))
-    assert got[2] == got[4]
+    np.testing.assert_allclose(nodes(rings[1]), drawn(np.array(hole[:-1], dtype=float)))
+    assert rings[0] == rings[2]

@@ -17,7 +17,15 @@ from xml.etree import ElementTree
 import numpy as np
 import paper_reference as R
 import pytest
-from conftest import SAMPLE_NAMES, SAMPLES, bezier_points, files_in, parse_path, sample_curves
+from conftest import (
+    SAMPLE_NAMES,
+    SAMPLES,
+    bezier_points,
+    files_in,
+    parse_path,
+    sample_curves,
+    subpaths,
+)
 
 from cli.write import render as cli_render
 from cli.write.pathdata import split_path
@@ -78,13 +86,19 @@ def test_one_path_per_curve_with_q_for_parabolas_and_z_when_closed(cli, name):
     root = parse(run.out)
     elements = paths(root)
     curves = sample_curves(name)
-    assert len(elements) == len(curves)
-    for element, (points, closed) in zip(elements, curves, strict=True):
+    # a shape (a Polygon, the CSV glyph with a shape column) is one path of all its rings
+    shapes = {"glyph-B.csv", "ring.geojson", "iceland.geojson", "italy.geojson"}
+    assert len(elements) == (1 if name in shapes else len(curves))
+    for element in elements:
+        assert (element.attrib.get("fill-rule") == "evenodd") == (name in shapes)
+    ds = [sub for element in elements for sub in subpaths(element.attrib["d"])]
+    assert len(ds) == len(curves)
+    for d, (points, closed) in zip(ds, curves, strict=True):
         p = R.fractions(points)
         _, records = R.natural_segments(p, closed)
         chords = [R.sub(p[(i + 1) % len(p)], p[i]) for i in range(len(records))]
         bounded = [R.bounded(r, d, R.BOUND) is not r for r, d in zip(records, chords, strict=True)]
-        _, is_closed, letters = parse_path(element.attrib["d"])
+        _, is_closed, letters = parse_path(d)
         assert is_closed == closed
         # a parabola: case i, unless the bound shortened its tangents
         parabola = [r.case == R.CASE_I and not b for r, b in zip(records, bounded, strict=True)]
@@ -402,9 +416,11 @@ def test_feature_names_become_titles_and_ids(cli):
     root = parse(cli("svg", stdin=json.dumps(doc)).out)
     elements = paths(root)
     titles = [e.find(SVG + "title").text for e in elements]  # type: ignore[union-attr]
-    assert titles == ["River Thames", "stdin", "lake", "lake-hole-1"]
+    assert titles == ["River Thames", "stdin", "lake"]  # the lake and its hole: one shape
     ids = [e.attrib["id"] for e in elements]
-    assert ids == ["curve-river-thames", "curve-stdin", "curve-lake", "curve-lake-hole-1"]
+    assert ids == ["curve-river-thames", "curve-stdin", "curve-lake"]
+    assert len(subpaths(elements[2].attrib["d"])) == 2
+    assert elements[2].attrib["fill-rule"] == "evenodd"
 
 
 def test_out_dir_refuses_to_overwrite_an_input_inside_it(cli, tmp_path):

@@ -5,7 +5,6 @@ dense sampling of the exact Beziers (evaluated here from the Bernstein form), an
 hand-computed tensions (``2 * 0.7^k``).
 """
 
-
 import numpy as np
 import pytest
 import shapely

@@ -24,7 +24,6 @@ from .refine import JOINT, RESIDUAL
 MERGE = 1e-9
 
 
-
 def expand(count: Index) -> tuple[Index, Index]:
     """``(owner, rank)`` for ``count[i]`` items per owner ``i``: ``rank`` 0, 1, ... within."""
     owner = np.repeat(np.arange(len(count)), count)

@@ -27,7 +27,6 @@ JOINT = 1e-6
 ITERATIONS = 60
 
 
-
 def _step(segments: Array, closed: bool, i: Index, s: Array) -> tuple[Index, Array]:
     """Move parameters that left [0, 1] to the neighbouring segment (clamp at open ends)."""
     k = len(segments)

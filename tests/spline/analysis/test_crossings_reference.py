@@ -7,7 +7,6 @@ former one or a genuine crossing, checked here on the Bernstein form.
 ``search_again`` after a local change is compared with a whole search.
 """
 
-
 import numpy as np
 import pytest
 from conftest import SAMPLES

@@ -1,0 +1,153 @@
+"""What ``sample --format geojson|wkt`` writes: features whose geometries hold built curves.
+
+Decisions:
+
+* A GeoJSON input keeps its structure.  Every feature comes out in input
+  order with its members unchanged (``id``, ``properties``, foreign members;
+  not ``bbox``, which smoothing changes) and its geometry's types: a
+  LineString stays a LineString even when it closes, a Polygon keeps its
+  holes, a MultiPolygon stays one, a GeometryCollection keeps its members.
+* A null geometry is passed through as null (the warning says it has no
+  curve).  A curve that was left out takes only itself away: a polygon whose
+  exterior ring is left out goes with its holes, a feature with nothing left
+  is left out, and the warning named each.  An empty geometry stays empty.
+* Other inputs: a shape (:class:`~cli.read.model.Unit`) is a Polygon (one
+  exterior ring) or a MultiPolygon, a closed curve a Polygon, an open one a
+  LineString; each is a Feature with ``properties`` ``{"name": ...}``.
+* Rings follow RFC 7946 (section 3.1.6): exterior rings counterclockwise,
+  holes clockwise, in the input's y-up coordinates.  A ring whose curve runs
+  the other way (the sign of its exact area, :func:`spline.region.signed_area`)
+  is written backwards, its columns too.  A LineString keeps its direction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from ..read.model import EXTERIOR, Geometry
+from .render import unit_name, units_of
+
+if TYPE_CHECKING:
+    from ..pipeline import Built, Input
+
+
+@dataclass(eq=False)
+class Ring:
+    """A polygon's ring: its curve, and whether it is written backwards (RFC 7946)."""
+
+    curve: Built
+    backwards: bool
+
+
+@dataclass(eq=False)
+class Node:
+    """A geometry to write; ``parts`` as :class:`cli.read.model.Geometry`'s, with a
+    :class:`Built` for each line, a :class:`Ring` for each ring, a Node for each member
+    of a GeometryCollection."""
+
+    kind: str
+    parts: Any
+
+
+@dataclass(eq=False)
+class Out:
+    """A feature to write: the input's members (None: ``properties`` ``{"name": name}``),
+    its name, and its geometry (None: null)."""
+
+    members: dict[str, Any] | None
+    name: str
+    geometry: Node | None
+
+
+def _ring(item: Built, exterior: bool) -> Ring:
+    from spline.region import signed_area
+
+    area = signed_area(item.curve.segments)
+    return Ring(item, area < 0.0 if exterior else area > 0.0)
+
+
+def _polygon(rings: list[Built | None]) -> list[Ring] | None:
+    """A polygon's rings, exterior first; None when its exterior is left out."""
+    if not rings or rings[0] is None:
+        return None
+    return [_ring(r, k == 0) for k, r in enumerate(rings) if r is not None]
+
+
+def _node(g: Geometry, curve: Any) -> Node | None:
+    """The geometry to write of ``g``; ``curve(raw index)`` is its built curve or None."""
+    kind, parts = g.kind, g.parts
+    if kind == "GeometryCollection":
+        members = [_node(m, curve) for m in parts]
+        kept = [m for m in members if m is not None]
+        return Node(kind, kept) if kept or not parts else None
+    if kind == "LineString" and isinstance(parts, int):
+        item = curve(parts)
+        return None if item is None else Node(kind, item)
+    if not parts:
+        return Node(kind, [])  # empty, as it came
+    if kind == "MultiLineString":
+        lines = [x for x in map(curve, parts) if x is not None]
+        return Node(kind, lines) if lines else None
+    if kind == "Polygon":
+        rings = _polygon([curve(j) for j in parts])
+        return None if rings is None else Node(kind, rings)
+    polygons = [_polygon([curve(j) for j in p]) for p in parts]
+    kept_polygons = [p for p in polygons if p is not None]
+    return Node(kind, kept_polygons) if kept_polygons else None
+
+
+def _unit(rings: list[Built]) -> Node:
+    """A shape (or a curve alone) of an input that is not GeoJSON."""
+    head = rings[0]
+    if head.source.unit is None:
+        if head.curve.closed:
+            return Node("Polygon", [_ring(head, True)])
+        return Node("LineString", head)
+    polygons: dict[int, list[Ring]] = {}
+    for item in sorted(rings, key=lambda r: r.source.role != EXTERIOR):  # exteriors first
+        polygons.setdefault(item.source.part, []).append(_ring(item, item.source.role == EXTERIOR))
+    parts = [polygons[k] for k in sorted(polygons)]
+    if head.source.unit.kind == "Polygon" and len(parts) == 1:
+        return Node("Polygon", parts[0])
+    return Node("MultiPolygon", parts)
+
+
+def features_of(inputs: list[Input]) -> list[Out]:
+    """The features of every input, in input order (module notes)."""
+    out: list[Out] = []
+    for built in inputs:
+        if built.features is None:
+            out += [Out(None, unit_name(u), _unit(u)) for u in units_of(built)]
+            continue
+        of_source = {id(b.source): b for b in built}
+
+        def curve(j: int, by_raw: Any = built.by_raw, of: Any = of_source) -> Built | None:
+            source = by_raw[j]
+            return None if source is None else of.get(id(source))
+
+        for f in built.features:
+            if f.geometry is None:
+                out.append(Out(f.members, "", None))
+                continue
+            node = _node(f.geometry, curve)
+            if node is not None:
+                items = curves_in(node)
+                out.append(Out(f.members, items[0].name if items else "", node))
+    return out
+
+
+def curves_in(node: Node | None) -> list[Built]:
+    """The curves of a geometry in the order of its coordinates."""
+    if node is None:
+        return []
+    kind, parts = node.kind, node.parts
+    if kind == "GeometryCollection":
+        return [c for m in parts for c in curves_in(m)]
+    if kind == "LineString":
+        return [] if isinstance(parts, list) else [parts]
+    if kind == "MultiLineString":
+        return list(parts)
+    if kind == "Polygon":
+        return [r.curve for r in parts]
+    return [r.curve for p in parts for r in p]

@@ -1,0 +1,140 @@
+"""Crossings and touches between different curves of one set.
+
+Notation: ``p`` control points ``(k, 4, 2)`` per curve, ``tol`` the
+flattening tolerance, ``E`` the set's extent (the diagonal of the union of
+the curves' boxes).
+
+Method:
+
+1. each curve is flattened within ``tol`` (:func:`.outline.outline`, the
+   vertices know their segment and parameter) and becomes one shapely
+   LineString;
+2. one ``shapely.STRtree`` of those lines gives the pairs of curves closer
+   than ``2 tol`` (``dwithin``): curves far apart cost one box test;
+3. the flattenings of each such pair are intersected by GEOS; a pair whose
+   flattenings do not meet but come within ``2 tol`` touches, at the middle
+   of their shortest line (a touch is what the flattening can see: within
+   ``2 tol``); two flattenings that share a stretch give that stretch's
+   vertices;
+4. each point is placed on both curves (segment and parameter, from its
+   position along the flattening) and refined by Newton's method on
+   ``B_a(s) - B_b(u) = 0`` (:func:`.refine.refine`); where Newton does not
+   converge (a tangential touch, an overlap), the flattening's point stays;
+5. points closer than ``MERGE * E`` are one.
+
+Cost: the flattenings (linear in the segments), the tree, and GEOS on the
+pairs that come close; curves that stay apart are never looked at twice.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from ...points import Array, Index
+from ..shape import as_shape
+from .outline import Outline, outline
+from .refine import refine
+
+MERGE = 1e-9  # points of one pair closer than this times E are one
+
+
+class Between(NamedTuple):
+    """Two curves of a set (their indices, ``first < second``) that cross or touch, and where."""
+
+    first: int
+    second: int
+    points: Array
+
+
+def _located(line: Outline, lengths: Array, at: Array) -> tuple[Index, Array]:
+    """Segment and parameter on the curve of the points ``at`` along the flattening."""
+    v = np.clip(np.searchsorted(lengths, at, side="right") - 1, 0, len(lengths) - 2)
+    span = lengths[v + 1] - lengths[v]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.nan_to_num(np.clip((at - lengths[v]) / span, 0.0, 1.0))
+    seg, s0 = line.segment[v], line.s[v]
+    nxt = line.segment[v + 1]
+    s1 = np.where(nxt == seg, line.s[v + 1], 1.0)  # the next vertex opens the next segment
+    return seg.astype(np.intp), s0 + f * (s1 - s0)
+
+
+def _lengths(points: Array) -> Array:
+    d = np.hypot(np.diff(points[:, 0]), np.diff(points[:, 1]))
+    return np.concatenate([[0.0], np.cumsum(d)])
+
+
+def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Between]:
+    """The pairs of curves (segments ``(k, 4, 2)`` each) that cross or touch (module notes).
+
+    >>> a = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]]], dtype=float)
+    >>> b = np.array([[[1, -1], [1, 0], [1, 1], [1, 2]]], dtype=float)
+    >>> found = between([a, b, b + 5.0], 1e-6, 10.0)
+    >>> [(f.first, f.second, f.points.round(12).tolist()) for f in found]
+    [(0, 1, [[1.0, 0.0]])]
+    """
+    import shapely
+
+    lines = []
+    outlines = []
+    for seg in curves:
+        sh = as_shape(seg)
+        line = outline(sh.x, sh.y, tolerance)
+        outlines.append(line)
+        lines.append(shapely.linestrings(line.points))
+    geoms = np.array(lines, dtype=object)
+    tree = shapely.STRtree(geoms)
+    a, b = tree.query(geoms, predicate="dwithin", distance=2.0 * tolerance)
+    keep = a < b
+    a, b = a[keep], b[keep]
+    out = []
+    for i, j in zip(a.tolist(), b.tolist(), strict=True):
+        points = _meeting(geoms[i], geoms[j])
+        if len(points) == 0:
+            continue
+        refined = _refined(curves[i], curves[j], outlines[i], outlines[j], geoms[i], geoms[j],
+                           points, extent)  # fmt: skip
+        out.append(Between(i, j, _merged(refined, MERGE * extent)))
+    return out
+
+
+def _meeting(g: object, h: object) -> Array:
+    """Where two flattenings meet: their intersection's vertices, else the middle of their
+    shortest line (they are within ``2 tol``)."""
+    import shapely
+
+    meet = shapely.intersection(g, h)
+    if not shapely.is_empty(meet):
+        return np.asarray(shapely.get_coordinates(meet), dtype=np.float64)
+    link = np.asarray(shapely.get_coordinates(shapely.shortest_line(g, h)), dtype=np.float64)
+    middle: Array = link.mean(axis=0, keepdims=True)
+    return middle
+
+
+def _refined(
+    p: Array, q: Array, lp: Outline, lq: Outline, gp: object, gq: object, at: Array, extent: float
+) -> Array:
+    """The points ``at`` refined onto both curves by Newton; unrefined where it fails."""
+    import shapely
+
+    where = shapely.points(at)
+    i, s = _located(lp, _lengths(lp.points), shapely.line_locate_point(gp, where))
+    j, u = _located(lq, _lengths(lq.points), shapely.line_locate_point(gq, where))
+    both = np.concatenate([p, q])  # one array: refine's segment numbers index it
+    k = len(p)
+    i2, s2, j2, u2, ok = refine(both, False, i, s, j + k, u, extent)
+    ok &= (i2 < k) & (j2 >= k)  # each branch still on its own curve
+    from ...sample import positions
+
+    found = positions(both, i2, s2)
+    return np.where(ok[:, None], found, at)
+
+
+def _merged(points: Array, eps: float) -> Array:
+    """The points without repeats (equal on a grid of ``eps``), in order of first appearance."""
+    if len(points) < 2 or eps <= 0.0:
+        return points
+    _, first = np.unique(np.round(points / eps), axis=0, return_index=True)
+    return points[np.sort(first)]
