@@ -80,7 +80,7 @@ build/demo/check.txt: $(SAMPLES) $(PYC)
 	@mkdir -p build/demo
 	$(CARDINAL) check -q $(SAMPLES) -o $@
 
-FIGURE_INPUTS := tests/figures.py $(SAMPLES) $(wildcard cli/*.py spline/*.py)
+FIGURE_INPUTS := tests/figures.py $(SAMPLES) $(shell find cli spline -name '*.py')
 figures: build/figures/.stamp ## regenerate the README's figures into build/figures/ (incremental)
 
 build/figures/.stamp: $(FIGURE_INPUTS) $(PYC)

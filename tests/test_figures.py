@@ -55,7 +55,7 @@ def test_every_readme_figure_is_committed_and_generated(fresh):
 def test_committed_figures_equal_fresh_ones(fresh):
     generated = sorted(p.name for p in fresh.glob("*.svg"))
     committed = sorted(p.name for p in COMMITTED.glob("*.svg"))
-    assert generated == committed and len(generated) == 11
+    assert generated == committed and len(generated) == 12
     for name in generated:
         assert (COMMITTED / name).read_bytes() == (fresh / name).read_bytes(), (
             f"samples/figures/{name} is stale: make figures && cp build/figures/*.svg "

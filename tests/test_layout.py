@@ -137,7 +137,11 @@ def test_the_library_never_imports_the_front_end(banned):
 
 
 def test_shapely_only_in_the_crossings_adapter():
-    assert _users("shapely", "spline") == {"spline.analysis.crossings"}
+    # the search within one curve, and between the curves of a set
+    assert _users("shapely", "spline") == {
+        "spline.analysis.crossings",
+        "spline.analysis.crossings.between",
+    }
 
 
 def test_svgwrite_only_in_the_svg_document():

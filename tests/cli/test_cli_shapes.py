@@ -1,0 +1,294 @@
+"""Shapes stay shapes: polygons with holes, MultiPolygons, features, winding, WKT, roles.
+
+Expected values come from shapely reading the outputs back (validity,
+orientation, areas), from the inputs written here by hand, and from the
+library's own area of each ring taken from ``check`` (Green's theorem on the
+exact Beziers) against shapely's area of the written polygon (the shoelace
+formula on the polyline): two different computations.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+import shapely.geometry
+import shapely.wkt
+from conftest import SAMPLES, invoke, parse_path, subpaths
+
+SQUARE = [[0, 0], [10, 0], [10, 10], [0, 10], [0, 0]]
+HOLE = [[3, 3], [3, 7], [7, 7], [7, 3], [3, 3]]  # clockwise, as RFC 7946 wants it
+ISLAND = [[20, 0], [24, 0], [24, 4], [20, 4], [20, 0]]
+LINE = [[0, 20], [5, 22], [10, 20], [15, 22]]
+
+
+def feature(geometry, **members):
+    return {"type": "Feature", **members, "geometry": geometry}
+
+
+def collection(*features, **members):
+    return json.dumps({"type": "FeatureCollection", **members, "features": list(features)})
+
+
+COUNTRY = collection(
+    feature(
+        {"type": "MultiPolygon", "coordinates": [[SQUARE, HOLE], [ISLAND]]},
+        id="c1",
+        properties={"name": "land", "pop": 12, "tags": ["a", "b"]},
+        bbox=[0, 0, 24, 10],
+        source="survey",
+    ),
+    feature({"type": "LineString", "coordinates": LINE}, id=2, properties={"name": "road"}),
+    feature(None, properties={"name": "nowhere"}),
+    feature({"type": "Polygon", "coordinates": [SQUARE[::-1]]}, properties=None),
+)
+
+
+def run_ok(args, stdin=None):
+    run = invoke(args, stdin)
+    assert run.code == 0, run.err
+    return run
+
+
+# ----------------------------------------------------------------------------- drawing units
+
+
+def test_a_multipolygon_is_one_path_of_all_its_rings_with_evenodd():
+    from xml.etree import ElementTree
+
+    run = run_ok(["svg", "-q", "--fill", "red", "-"], COUNTRY)
+    svg = "{http://www.w3.org/2000/svg}"
+    root = ElementTree.fromstring(run.out)
+    elements = [e for e in root.iter(svg + "path")]
+    titles = [e.find(svg + "title").text for e in elements]  # type: ignore[union-attr]
+    assert titles == ["land", "road", "stdin"]  # the unnamed polygon: the file stem
+    rings = subpaths(elements[0].attrib["d"])
+    assert len(rings) == 3 and all(parse_path(d)[1] for d in rings)
+    assert elements[0].attrib["fill-rule"] == "evenodd"
+    assert "fill-rule" not in elements[1].attrib  # a line is not a shape
+
+
+def test_path_writes_one_line_per_shape():
+    run = run_ok(["path", "-q", "-"], COUNTRY)
+    got = run.text.splitlines()
+    assert [len(subpaths(d)) for d in got] == [3, 1, 1]
+
+
+def test_a_filled_polygon_leaves_its_hole_open():
+    from test_render import Frame, decode_png, render
+
+    doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE, HOLE]}))
+    svg = run_ok(["svg", "--fill", "black", "--tension", "0", "-"], doc).out
+    image = decode_png(render(svg))
+    frame = Frame(svg, image)
+    (hole, ring), = [frame.pixels(np.array([[5.0, 5.0], [1.5, 5.0]]))]  # fmt: skip
+    dark = (image[..., :3].sum(axis=-1) < 100) & (image[..., 3] > 200)  # opaque black: filled
+    assert not dark[int(hole[1]), int(hole[0])], "the hole is filled"
+    assert dark[int(ring[1]), int(ring[0])], "the ring between outline and hole is not filled"
+
+
+# ----------------------------------------------------------------------------- GeoJSON out
+
+
+def sampled_geojson(text, *options):
+    return json.loads(run_ok(["sample", "--format", "geojson", "-q", *options, "-"], text).out)
+
+
+def test_sample_keeps_features_their_members_and_their_types():
+    doc = sampled_geojson(COUNTRY)
+    features = doc["features"]
+    assert len(features) == 4
+    land, road, nowhere, unnamed = features
+    assert land["id"] == "c1" and land["source"] == "survey" and "bbox" not in land
+    assert land["properties"] == {"name": "land", "pop": 12, "tags": ["a", "b"]}
+    assert land["geometry"]["type"] == "MultiPolygon"
+    assert [len(p) for p in land["geometry"]["coordinates"]] == [2, 1]  # rings per polygon
+    assert (road["id"], road["properties"], road["geometry"]["type"]) == (2, {"name": "road"},
+                                                                            "LineString")  # fmt: skip
+    assert nowhere == {"type": "Feature", "properties": {"name": "nowhere"}, "geometry": None}
+    assert unnamed["properties"] is None and unnamed["geometry"]["type"] == "Polygon"
+
+
+def test_written_rings_follow_rfc_7946_and_shapely_calls_them_valid():
+    doc = sampled_geojson(COUNTRY, "--tolerance", "1e-3")
+    land = shapely.geometry.shape(doc["features"][0]["geometry"])
+    unnamed = shapely.geometry.shape(doc["features"][3]["geometry"])
+    for polygon in [*land.geoms, unnamed]:
+        assert polygon.is_valid
+        assert shapely.is_ccw(polygon.exterior)  # exterior counterclockwise (y up)
+        assert not any(shapely.is_ccw(r) for r in polygon.interiors)  # holes clockwise
+    # the input square of the unnamed polygon ran clockwise: it was written backwards
+    assert len(land.geoms[0].interiors) == 1
+
+
+def test_the_written_area_is_the_outline_minus_its_hole():
+    doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE, HOLE]}))
+    check = json.loads(run_ok(["check", "--format", "json", "-"], doc).out)
+    outline, hole = (c["area"] for c in check["curves"])
+    written = sampled_geojson(doc, "--tolerance", "1e-6")["features"][0]["geometry"]
+    area = shapely.geometry.shape(written).area
+    assert area == pytest.approx(outline - hole, rel=1e-5)
+
+
+def test_a_left_out_ring_leaves_the_rest_of_its_multipolygon():
+    degenerate = [[30, 0], [31, 0], [30, 0], [30, 0]]  # two distinct points
+    doc = collection(
+        feature({"type": "MultiPolygon", "coordinates": [[SQUARE], [degenerate], [ISLAND]]},
+                properties={"name": "japan"}),  # fmt: skip
+    )
+    run = invoke(["sample", "--format", "geojson", "-"], doc)
+    assert run.code == 0
+    assert len(run.err) == 1 and "left out" in run.err[0] and "japan-2" in run.err[0]
+    (f,) = json.loads(run.out)["features"]
+    assert f["geometry"]["type"] == "MultiPolygon" and len(f["geometry"]["coordinates"]) == 2
+
+
+def test_a_hole_whose_outline_is_left_out_goes_with_it():
+    degenerate = [[0, 0], [1, 0], [0, 0], [0, 0]]
+    doc = collection(
+        feature({"type": "Polygon", "coordinates": [degenerate, HOLE]}, properties={"name": "a"}),
+        feature({"type": "LineString", "coordinates": LINE}, properties={"name": "b"}),
+    )
+    run = invoke(["sample", "--format", "geojson", "-"], doc)
+    assert run.code == 0 and len(run.err) == 1
+    assert [f["properties"]["name"] for f in json.loads(run.out)["features"]] == ["b"]
+
+
+def test_columns_of_a_feature_of_several_curves_are_one_array_per_curve():
+    doc = sampled_geojson(COUNTRY, "--per-segment", "2", "--columns", "s")
+    land, road = doc["features"][:2]
+    assert land["properties"]["pop"] == 12
+    rings = [r for p in land["geometry"]["coordinates"] for r in p]
+    assert [len(s) for s in land["properties"]["s"]] == [len(r) for r in rings]
+    assert len(road["properties"]["s"]) == len(road["geometry"]["coordinates"])
+
+
+def test_a_closed_linestring_stays_a_linestring():
+    ring = collection(feature({"type": "LineString", "coordinates": SQUARE}, properties={}))
+    (f,) = sampled_geojson(ring)["features"]
+    assert f["geometry"]["type"] == "LineString"
+    assert f["geometry"]["coordinates"][0] == f["geometry"]["coordinates"][-1]
+
+
+# ----------------------------------------------------------------------------- WKT out
+
+
+def test_wkt_is_one_geometry_that_shapely_reads_with_its_holes():
+    text = run_ok(["sample", "--format", "wkt", "-q", "-"], COUNTRY).text
+    g = shapely.wkt.loads(text)
+    assert g.geom_type == "GeometryCollection"
+    assert [m.geom_type for m in g.geoms] == ["MultiPolygon", "LineString", "Polygon"]
+    assert len(g.geoms[0].geoms[0].interiors) == 1 and g.geoms[0].is_valid
+
+
+def test_wkt_of_one_polygon_with_a_hole_is_a_polygon():
+    doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE, HOLE]}))
+    g = shapely.wkt.loads(run_ok(["sample", "--format", "wkt", "-"], doc).text)
+    assert g.geom_type == "Polygon" and len(g.interiors) == 1 and g.is_valid
+    assert shapely.is_ccw(g.exterior) and not shapely.is_ccw(g.interiors[0])
+
+
+# ----------------------------------------------------------------------------- CSV shapes
+
+
+def test_the_glyph_is_one_shape_and_its_counters_are_holes():
+    check = json.loads(run_ok(["check", "--format", "json", str(SAMPLES / "glyph-B.csv")]).out)
+    roles = {c["name"]: (c["polygon"], c["ring"]) for c in check["curves"]}
+    assert roles == {"B-1": ("B", "interior"), "B-2": ("B", "interior"), "B-3": ("B", "exterior")}
+    (polygon,) = check["polygons"]
+    assert (polygon["name"], polygon["simple"], len(polygon["rings"])) == ("B", True, 3)
+    written = json.loads(run_ok(["sample", "--format", "geojson", str(SAMPLES / "glyph-B.csv")]).out)
+    (f,) = written["features"]
+    g = shapely.geometry.shape(f["geometry"])
+    assert g.geom_type == "Polygon" and len(g.interiors) == 2 and g.is_valid
+
+
+def test_a_shape_column_nests_islands_in_lakes_into_a_multipolygon():
+    rows = ["shape,curve,x,y"]
+    for name, ring in (("lake", HOLE), ("outline", SQUARE), ("islet", [[4, 4], [6, 4], [5, 6]])):
+        rows += [f"country,{name},{x},{y}" for x, y in ring]
+    text = "\n".join(rows) + "\n"
+    check = json.loads(run_ok(["check", "--format", "json", "-"], text).out)
+    roles = {c["name"]: c["ring"] for c in check["curves"]}
+    assert roles == {"lake": "interior", "outline": "exterior", "islet": "exterior"}
+    (f,) = json.loads(run_ok(["sample", "--format", "geojson", "-"], text).out)["features"]
+    g = shapely.geometry.shape(f["geometry"])
+    assert f["properties"] == {"name": "country"} and g.geom_type == "MultiPolygon"
+    assert sorted(len(p.interiors) for p in g.geoms) == [0, 1] and g.is_valid
+    assert len(run_ok(["path", "-"], text).text.splitlines()) == 1
+
+
+def test_a_json_shape_key_makes_rings_of_one_shape():
+    doc = [
+        {"name": "out", "shape": "s", "points": SQUARE[:-1]},
+        {"name": "in", "shape": "s", "points": HOLE[:-1]},
+        {"name": "other", "points": LINE},
+    ]
+    lines = run_ok(["path", "-"], json.dumps(doc)).text.splitlines()
+    assert [len(subpaths(d)) for d in lines] == [2, 1]
+
+
+# ----------------------------------------------------------------------------- between curves
+
+
+def dense(text: str) -> list:
+    """Each curve of a check input sampled densely, as shapely lines (an independent look)."""
+    out = run_ok(["sample", "--per-segment", "400", "--format", "json", "--precision", "12", "-"],
+                 text)  # fmt: skip
+    return [shapely.LineString(c["points"]) for c in json.loads(out.out)]
+
+
+CROSSING = json.dumps(
+    [
+        {"name": "a", "points": [[0, 0], [1, 1], [2, 0], [3, 1]]},
+        {"name": "b", "points": [[0, 1], [1, 0], [2, 1], [3, 0]]},
+        {"name": "far", "points": [[0, 5], [1, 6], [2, 5]]},
+    ]
+)
+
+
+def test_check_reports_where_two_curves_cross():
+    doc = json.loads(run_ok(["check", "--format", "json", "-"], CROSSING).out)
+    (pair,) = doc["intersections"]
+    assert pair["curves"] == ["a", "b"]
+    got = np.array(sorted(pair["points"]))
+    a, b, _ = dense(CROSSING)
+    want = np.array(sorted(shapely.get_coordinates(a.intersection(b)).tolist()))
+    assert got.shape == want.shape == (3, 2)
+    np.testing.assert_allclose(got, want, atol=1e-6)
+    np.testing.assert_allclose(got[:, 1], 0.5, atol=1e-12)  # the curves mirror in y = 0.5
+
+
+def test_require_disjoint_fails_when_two_curves_cross_and_passes_when_apart():
+    run = invoke(["check", "--require", "disjoint", "-"], CROSSING)
+    assert run.code == 1
+    assert run.err == ["cardinal: <stdin>: curves 'a' and 'b' cross or touch"]
+    assert "between curves (<stdin>): 1 pair cross or touch" in run.text
+    apart = json.dumps([json.loads(CROSSING)[0], json.loads(CROSSING)[2]])
+    run = invoke(["check", "--require", "disjoint", "--format", "json", "-"], apart)
+    assert run.code == 0 and json.loads(run.out)["intersections"] == []
+
+
+def test_curves_that_touch_are_not_disjoint():
+    # two unit squares sharing an edge: the curves touch where the corners meet
+    left = {"name": "l", "points": [[0, 0], [1, 0], [1, 1], [0, 1]], "closed": True}
+    right = {"name": "r", "points": [[1, 0], [2, 0], [2, 1], [1, 1]], "closed": True}
+    run = invoke(["check", "--require", "disjoint", "--tension", "0", "-"],
+                 json.dumps([left, right]))  # fmt: skip
+    assert run.code == 1
+
+
+def test_a_hole_crossing_its_outline_makes_the_polygon_not_simple():
+    poking = [[8, 3], [8, 7], [12, 7], [12, 3], [8, 3]]  # reaches outside the square
+    doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE, poking]},
+                             properties={"name": "bad"}))  # fmt: skip
+    out = json.loads(run_ok(["check", "--format", "json", "-"], doc).out)
+    (polygon,) = out["polygons"]
+    assert polygon["simple"] is False and len(polygon["intersections"]) == 2
+    assert all(c["simple"] for c in out["curves"])  # each ring alone is simple
+    run = invoke(["check", "--require", "simple", "-"], doc)
+    assert run.code == 1 and run.err == ["cardinal: <stdin>: polygon 'bad' is not simple"]
+    good = collection(feature({"type": "Polygon", "coordinates": [SQUARE, HOLE]}))
+    assert invoke(["check", "--require", "simple", "-"], good).code == 0
