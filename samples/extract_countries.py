@@ -5,6 +5,14 @@ Run once, by hand (no make target runs it; its outputs are committed)::
     mkdir -p build/extract && (cd build/extract && npm install world-atlas@2.0.2)
     .venv/bin/python samples/extract_countries.py \
         build/extract/node_modules/world-atlas/countries-50m.json samples
+    .venv/bin/python samples/extract_countries.py \
+        build/extract/node_modules/world-atlas/countries-10m.json samples
+
+The 1:50m file gives the single outlines below (``COUNTRIES``); the 1:10m
+file gives ``gis/adriatic.geojson`` (``COLLECTION``): whole countries as they are,
+each a Feature with its ``id`` (ISO 3166 numeric) and every polygon with its
+holes (Italy's are San Marino and the Vatican, which are features of their
+own), islands close to the coast and to each other.
 
 ``countries-50m.json`` is TopoJSON: each arc is a list of quantised positions,
 delta-encoded after the first, mapped to degrees by ``transform``; a geometry
@@ -30,6 +38,7 @@ COUNTRIES = {
     "Greece": ("greece.json", 4),
 }
 DIGITS = 4
+COLLECTION = ("gis/adriatic.geojson", ["Italy", "San Marino", "Vatican", "Croatia", "Slovenia"])
 
 
 def arcs_in_degrees(topology: dict) -> list[list[tuple[float, float]]]:
@@ -87,10 +96,30 @@ def write(name: str, filename: str, rings: list[list[list[float]]], folder: Path
     print(f"{filename}: {len(rings)} rings, {sum(len(r) for r in rings)} points")
 
 
+def feature(geometry: dict, arcs: list[list[tuple[float, float]]]) -> dict:
+    """A country as a GeoJSON Feature: every polygon, with its holes, rings closed."""
+    polygons = geometry["arcs"] if geometry["type"] == "MultiPolygon" else [geometry["arcs"]]
+    coordinates = []
+    for polygon in polygons:
+        rings = [ring_points(ring, arcs) for ring in polygon]
+        coordinates.append([ring + [ring[0]] for ring in rings])
+    shape = {"type": "MultiPolygon", "coordinates": coordinates}
+    if len(coordinates) == 1:
+        shape = {"type": "Polygon", "coordinates": coordinates[0]}
+    return {"type": "Feature", "id": geometry["id"], "properties": dict(geometry["properties"]),
+            "geometry": shape}  # fmt: skip
+
+
 def main(source: str, folder: str) -> None:
     topology = json.loads(Path(source).read_text(encoding="utf-8"))
     arcs = arcs_in_degrees(topology)
     by_name = {g["properties"]["name"]: g for g in topology["objects"]["countries"]["geometries"]}
+    if "10m" in Path(source).name:
+        filename, names = COLLECTION
+        doc = {"type": "FeatureCollection", "features": [feature(by_name[n], arcs) for n in names]}
+        (Path(folder) / filename).write_text(json.dumps(doc, separators=(",", ":")) + "\n")
+        print(f"{filename}: {len(names)} features")
+        return
     for name, (filename, keep) in COUNTRIES.items():
         write(name, filename, outer_rings(by_name[name], arcs)[:keep], Path(folder))
 
