@@ -111,10 +111,8 @@ def _bounded(stream: io.BufferedIOBase, where: str, head: bytes = b"") -> bytes:
     )
 
 
-def build_curve(item: InputCurve, options: CurveOptions) -> Built:
-    """Call the library; its errors become input errors naming the curve."""
-    import spline
-
+def _build_kwargs(item: InputCurve, options: CurveOptions) -> dict[str, Any]:
+    """The :func:`spline.build` keywords of one input curve (but its points)."""
     kwargs: dict[str, Any] = {
         "closed": item.closed,
         "tangents": options.tangents,
@@ -128,7 +126,16 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
         kwargs["given_tangents"] = item.tangents
     if options.bound is not None and options.bias == "natural":
         kwargs["bound"] = None if options.bound == "none" else options.bound
+    return kwargs
+
+
+def build_curve(item: InputCurve, options: CurveOptions) -> Built:
+    """Call the library; its errors become input errors naming the curve."""
+    import spline
+
     from .errors import user_terms
+
+    kwargs = _build_kwargs(item, options)
 
     try:
         if options.simplify is not None:
@@ -217,12 +224,52 @@ def curves_of(source: str, options: CurveOptions) -> Input:
         built = [b for b in built if (id(b.source.unit), b.source.part) not in failed]
     if not built:
         raise left_out[0]
+    if options.keep_simple and len(built) > 1:
+        built = _kept_apart(built, options)
     if options.warn:
         from .errors import say
 
         for problem in left_out:
             say(f"warning: {_left_out(problem)}")
     return Input(built, items)
+
+
+def _kept_apart(built: list[Built], options: CurveOptions) -> list[Built]:
+    """``--keep-simple`` on the set (:func:`spline.apart.keep_apart`): curves whose inputs
+    keep apart keep apart.  A simplified curve is an obstacle, not relaxed."""
+    from . import progress
+
+    progress.now("keeping the curves apart")
+    import spline
+    from spline.apart import keep_apart
+
+    from .errors import user_terms
+
+    fixed = [b.simplified is not None or b.relaxed is None for b in built]
+    per_curve = []
+    for b in built:
+        kwargs = _build_kwargs(b.source, options)
+        kwargs.pop("closed")
+        per_curve.append(kwargs)
+    relaxed = [b.relaxed for b in built]
+    try:
+        done = keep_apart(
+            [
+                b.source.points if not f else b.curve.points
+                for b, f in zip(built, fixed, strict=True)
+            ],
+            closed=[b.curve.closed for b in built],
+            per_curve=per_curve,
+            relaxed=relaxed,  # type: ignore[arg-type]
+            fixed=fixed,
+        )
+    except spline.SplineError as exc:
+        first = built[0].source
+        raise InputError(first.source, None, user_terms(str(exc))) from None
+    out = []
+    for b, r, f in zip(built, done, fixed, strict=True):
+        out.append(b if f or r is b.relaxed else _in_range(Built(b.source, r.curve, r)))
+    return out
 
 
 def _left_out(problem: InputError) -> str:

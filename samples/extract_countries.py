@@ -9,7 +9,8 @@ Run once, by hand (no make target runs it; its outputs are committed)::
         build/extract/node_modules/world-atlas/countries-10m.json samples
 
 The 1:50m file gives the single outlines below (``COUNTRIES``); the 1:10m
-file gives ``gis/adriatic.geojson`` (``COLLECTION``): whole countries as they are,
+file gives ``gis/adriatic.geojson`` and ``gis/japan.geojson``
+(``COLLECTIONS``): whole countries as they are,
 each a Feature with its ``id`` (ISO 3166 numeric) and every polygon with its
 holes (Italy's are San Marino and the Vatican, which are features of their
 own), islands close to the coast and to each other.
@@ -38,7 +39,10 @@ COUNTRIES = {
     "Greece": ("greece.json", 4),
 }
 DIGITS = 4
-COLLECTION = ("gis/adriatic.geojson", ["Italy", "San Marino", "Vatican", "Croatia", "Slovenia"])
+COLLECTIONS = [
+    ("gis/adriatic.geojson", ["Italy", "San Marino", "Vatican", "Croatia", "Slovenia"]),
+    ("gis/japan.geojson", ["Japan"]),  # islands that touch once smoothed
+]
 
 
 def arcs_in_degrees(topology: dict) -> list[list[tuple[float, float]]]:
@@ -115,10 +119,11 @@ def main(source: str, folder: str) -> None:
     arcs = arcs_in_degrees(topology)
     by_name = {g["properties"]["name"]: g for g in topology["objects"]["countries"]["geometries"]}
     if "10m" in Path(source).name:
-        filename, names = COLLECTION
-        doc = {"type": "FeatureCollection", "features": [feature(by_name[n], arcs) for n in names]}
-        (Path(folder) / filename).write_text(json.dumps(doc, separators=(",", ":")) + "\n")
-        print(f"{filename}: {len(names)} features")
+        for filename, names in COLLECTIONS:
+            features = [feature(by_name[n], arcs) for n in names]
+            doc = {"type": "FeatureCollection", "features": features}
+            (Path(folder) / filename).write_text(json.dumps(doc, separators=(",", ":")) + "\n")
+            print(f"{filename}: {len(names)} features")
         return
     for name, (filename, keep) in COUNTRIES.items():
         write(name, filename, outer_rings(by_name[name], arcs)[:keep], Path(folder))

@@ -52,7 +52,7 @@ from .region import bbox, contains_polygon, signed_area
 
 __all__ = [
     "DEFAULT_TOLERANCE", "KEYS", "Between", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
-    "between", "case_counts", "records", "report", "segment_info", "segment_table",
+    "between", "case_counts", "set_tolerance", "records", "report", "segment_info", "segment_table",
 ]  # fmt: skip
 
 DEFAULT_TOLERANCE = 1e-6
@@ -279,13 +279,24 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     )
 
 
+def set_tolerance(curves: Sequence[Curve]) -> float:
+    """The default flattening tolerance of a set's searches: ``1e-6`` of the diagonal of the
+    union of the curves' boxes, coarser when that flattening would pass :data:`FLAT_BUDGET`
+    vertices (a set of one point: 1)."""
+    boxes = np.array([bbox(shape_of(c.segments)) for c in curves]).reshape(-1, 4)
+    lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
+    size = float(np.hypot(*(hi - lo)))
+    if size <= 0:
+        return 1.0
+    return crossing_tolerance(np.concatenate([c.segments for c in curves]), size)
+
+
 def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[Between]:
     """The pairs of ``curves`` that cross or touch each other, and where
     (:mod:`spline.analysis.crossings.between`).
 
-    ``tolerance`` is the flattening's (default ``1e-6`` of the diagonal of the
-    union of the curves' boxes, coarser when the flattening would pass
-    :data:`FLAT_BUDGET` vertices); curves closer than twice it touch.
+    ``tolerance`` is the flattening's (default :func:`set_tolerance`); curves
+    closer than twice it touch.
 
     >>> from spline import build
     >>> a = build([[0, 0], [2, 0], [2, 2], [0, 2]], closed=True)
@@ -303,9 +314,5 @@ def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     boxes = np.array([bbox(shape_of(c.segments)) for c in curves])
     lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
     size = float(np.hypot(*(hi - lo)))
-    if tolerance is None:
-        every = np.concatenate([c.segments for c in curves])
-        tol = crossing_tolerance(every, size) if size > 0 else 1.0
-    else:
-        tol = positive(tolerance, "tolerance")
+    tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
     return search([c.segments for c in curves], tol, size)

@@ -65,8 +65,14 @@ DIRECT = {
         "points",
     ],  # fmt: skip
     "overlays": ["svg", str(REPO / "samples" / "glyph-B.csv"), "--show", "points,comb"],
-    "glyph-filled": ["svg", str(REPO / "samples" / "glyph-B.csv"), "--fill", "#1f77b4",
-                     "--height", "200"],  # fmt: skip
+    "glyph-filled": [
+        "svg",
+        str(REPO / "samples" / "glyph-B.csv"),
+        "--fill",
+        "#1f77b4",
+        "--height",
+        "200",
+    ],  # fmt: skip
     "coast-before": ["svg", GREECE, "--show", "intersections"],
     "coast-after": ["svg", GREECE, "--keep-simple", "--show", "relaxed,intersections"],
 }

@@ -105,8 +105,8 @@ def test_sample_keeps_features_their_members_and_their_types():
     assert land["properties"] == {"name": "land", "pop": 12, "tags": ["a", "b"]}
     assert land["geometry"]["type"] == "MultiPolygon"
     assert [len(p) for p in land["geometry"]["coordinates"]] == [2, 1]  # rings per polygon
-    assert (road["id"], road["properties"], road["geometry"]["type"]) == (2, {"name": "road"},
-                                                                            "LineString")  # fmt: skip
+    assert (road["id"], road["properties"]) == (2, {"name": "road"})
+    assert road["geometry"]["type"] == "LineString"
     assert nowhere == {"type": "Feature", "properties": {"name": "nowhere"}, "geometry": None}
     assert unnamed["properties"] is None and unnamed["geometry"]["type"] == "Polygon"
 
@@ -135,8 +135,10 @@ def test_the_written_area_is_the_outline_minus_its_hole():
 def test_a_left_out_ring_leaves_the_rest_of_its_multipolygon():
     degenerate = [[30, 0], [31, 0], [30, 0], [30, 0]]  # two distinct points
     doc = collection(
-        feature({"type": "MultiPolygon", "coordinates": [[SQUARE], [degenerate], [ISLAND]]},
-                properties={"name": "japan"}),  # fmt: skip
+        feature(
+            {"type": "MultiPolygon", "coordinates": [[SQUARE], [degenerate], [ISLAND]]},
+            properties={"name": "japan"},
+        ),  # fmt: skip
     )
     run = invoke(["sample", "--format", "geojson", "-"], doc)
     assert run.code == 0
@@ -199,7 +201,9 @@ def test_the_glyph_is_one_shape_and_its_counters_are_holes():
     assert roles == {"B-1": ("B", "interior"), "B-2": ("B", "interior"), "B-3": ("B", "exterior")}
     (polygon,) = check["polygons"]
     assert (polygon["name"], polygon["simple"], len(polygon["rings"])) == ("B", True, 3)
-    written = json.loads(run_ok(["sample", "--format", "geojson", str(SAMPLES / "glyph-B.csv")]).out)
+    written = json.loads(
+        run_ok(["sample", "--format", "geojson", str(SAMPLES / "glyph-B.csv")]).out
+    )
     (f,) = written["features"]
     g = shapely.geometry.shape(f["geometry"])
     assert g.geom_type == "Polygon" and len(g.interiors) == 2 and g.is_valid
@@ -292,3 +296,53 @@ def test_a_hole_crossing_its_outline_makes_the_polygon_not_simple():
     assert run.code == 1 and run.err == ["cardinal: <stdin>: polygon 'bad' is not simple"]
     good = collection(feature({"type": "Polygon", "coordinates": [SQUARE, HOLE]}))
     assert invoke(["check", "--require", "simple", "-"], good).code == 0
+
+
+# ----------------------------------------------------------------------------- real coastlines
+
+JAPAN = SAMPLES / "gis" / "japan.geojson"  # Natural Earth 1:10m: 109 islands, one MultiPolygon
+ADRIATIC = SAMPLES / "gis" / "adriatic.geojson"
+
+
+def input_rings(path) -> dict[str, shapely.LinearRing]:
+    """The input rings by the names cardinal gives them, read here with shapely."""
+    check = json.loads(run_ok(["check", "-q", "--format", "json", "--tension", "0", str(path)]).out)
+    names = [c["name"] for c in check["curves"]]
+    doc = json.loads(path.read_text())
+    rings = []
+    for f in doc["features"]:
+        g = shapely.geometry.shape(f["geometry"])
+        for polygon in getattr(g, "geoms", [g]):
+            rings += [polygon.exterior, *polygon.interiors]
+    kept = [r for r in rings if len(set(r.coords)) >= 3]  # cardinal leaves out the others
+    assert len(kept) == len(names)
+    return dict(zip(names, kept, strict=True))
+
+
+def test_smoothed_islands_that_touch_are_kept_apart_on_real_data():
+    rings = input_rings(JAPAN)
+    plain = json.loads(run_ok(["check", "-q", "--format", "json", str(JAPAN)]).out)
+    crossing = [tuple(p["curves"]) for p in plain["intersections"]]
+    apart = [(a, b) for a, b in crossing if rings[a].distance(rings[b]) > 0]
+    assert apart, "the smoothed islands should touch somewhere without --keep-simple"
+    kept = json.loads(run_ok(["check", "-q", "--format", "json", "--keep-simple", str(JAPAN)]).out)
+    left = [tuple(p["curves"]) for p in kept["intersections"]]
+    # what still meets met in the input already (islands that share a point in the data)
+    assert all(rings[a].intersects(rings[b]) for a, b in left)
+    assert not set(apart) & set(left)
+    relaxed = {c["name"] for c in kept["curves"] if c.get("relaxed")}
+    assert {a for a, _ in apart} | {b for _, b in apart} <= relaxed
+
+
+def test_the_adriatic_keeps_its_holes_and_its_left_out_vatican_is_said():
+    run = invoke(["sample", "--format", "geojson", "--tolerance", "1e-4", str(ADRIATIC)])
+    assert run.code == 0
+    assert len(run.err) == 2 and all("2 distinct points" in e for e in run.err)  # Vatican
+    features = json.loads(run.out)["features"]
+    assert [f["properties"]["name"] for f in features] == ["Italy", "San Marino", "Croatia",
+                                                            "Slovenia"]  # fmt: skip
+    assert [f["id"] for f in features] == ["380", "674", "191", "705"]
+    italy = shapely.geometry.shape(features[0]["geometry"])
+    assert italy.geom_type == "MultiPolygon"
+    holes = [len(p.interiors) for p in italy.geoms]
+    assert sum(holes) == 1  # San Marino's; the Vatican's has 2 distinct points, as the Vatican

@@ -42,11 +42,14 @@ MERGE = 1e-9  # points of one pair closer than this times E are one
 
 
 class Between(NamedTuple):
-    """Two curves of a set (their indices, ``first < second``) that cross or touch, and where."""
+    """Two curves of a set (their indices, ``first < second``) that cross or touch, where,
+    and the segment of each curve at each point (``on_first``, ``on_second``)."""
 
     first: int
     second: int
     points: Array
+    on_first: Index
+    on_second: Index
 
 
 def _located(line: Outline, lengths: Array, at: Array) -> tuple[Index, Array]:
@@ -94,9 +97,10 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
         points = _meeting(geoms[i], geoms[j])
         if len(points) == 0:
             continue
-        refined = _refined(curves[i], curves[j], outlines[i], outlines[j], geoms[i], geoms[j],
-                           points, extent)  # fmt: skip
-        out.append(Between(i, j, _merged(refined, MERGE * extent)))
+        x, si, sj = _refined(curves[i], curves[j], outlines[i], outlines[j], geoms[i], geoms[j],
+                             points, extent)  # fmt: skip
+        keep = _merged(x, MERGE * extent)
+        out.append(Between(i, j, x[keep], si[keep], sj[keep]))
     return out
 
 
@@ -115,8 +119,9 @@ def _meeting(g: object, h: object) -> Array:
 
 def _refined(
     p: Array, q: Array, lp: Outline, lq: Outline, gp: object, gq: object, at: Array, extent: float
-) -> Array:
-    """The points ``at`` refined onto both curves by Newton; unrefined where it fails."""
+) -> tuple[Array, Index, Index]:
+    """The points ``at`` refined onto both curves by Newton (unrefined where it fails), and
+    their segments on each curve."""
     import shapely
 
     where = shapely.points(at)
@@ -129,12 +134,37 @@ def _refined(
     from ...sample import positions
 
     found = positions(both, i2, s2)
-    return np.where(ok[:, None], found, at)
+    return np.where(ok[:, None], found, at), np.where(ok, i2, i), np.where(ok, j2 - k, j)
 
 
-def _merged(points: Array, eps: float) -> Array:
-    """The points without repeats (equal on a grid of ``eps``), in order of first appearance."""
+def _merged(points: Array, eps: float) -> Index:
+    """The rows of the points without repeats (equal on a grid of ``eps``), in order."""
     if len(points) < 2 or eps <= 0.0:
-        return points
+        return np.arange(len(points))
     _, first = np.unique(np.round(points / eps), axis=0, return_index=True)
-    return points[np.sort(first)]
+    return np.sort(first)
+
+
+def meeting(lines: Sequence[Array], closed: Sequence[bool]) -> set[tuple[int, int]]:
+    """The pairs ``(a, b)``, ``a < b``, of polylines (points ``(n, 2)``; ``closed`` ones
+    join their last point to their first) that cross or touch."""
+    import shapely
+
+    geoms = np.array([shapely.linestrings(np.concatenate([p, p[:1]]) if c else p)
+                      for p, c in zip(lines, closed, strict=True)], dtype=object)  # fmt: skip
+    a, b = shapely.STRtree(geoms).query(geoms, predicate="intersects")
+    return {(i, j) for i, j in zip(a.tolist(), b.tolist(), strict=True) if i < j}
+
+
+def inside(rings: Sequence[Array | None], probes: Array) -> set[tuple[int, int]]:
+    """The pairs ``(a, j)``, ``a != j``: probe ``j`` ``(m, 2)`` lies inside ring ``a`` (its
+    points ``(n, 2)``, closing implied; None: not a ring)."""
+    import shapely
+
+    which = [a for a, r in enumerate(rings) if r is not None and len(r) >= 3]
+    if not which:
+        return set()
+    polygons = np.array([shapely.Polygon(rings[a]) for a in which], dtype=object)
+    polygons = shapely.make_valid(polygons)
+    j, k = shapely.STRtree(polygons).query(shapely.points(probes), predicate="within")
+    return {(which[b], i) for i, b in zip(j.tolist(), k.tolist(), strict=True) if which[b] != i}

@@ -1,0 +1,198 @@
+"""Curves that keep out of each other: tension relief across a set (``keep_apart``).
+
+Notation: ``p`` points ``(n, 2)`` per curve, ``t`` tension per point, ``f``
+the relief factor, ``E`` the set's extent (the diagonal of the union of the
+curves' boxes).
+
+The arrangement to keep is the input's: two polylines that do not meet give
+curves that do not meet, and a curve whose first point lies inside another
+closed polyline lies inside its curve (and outside when outside: an island
+the smoothed coast would swallow whole stays out).  Pairs whose polylines
+already cross or touch are left as they are (a shared border, a hole and the
+country that fills it).
+
+Each curve is first made simple on its own (:func:`spline.relax.keep_simple`).
+Then a round finds the pairs that break the arrangement
+(:func:`spline.report.between`, at one tolerance for every round, and the
+containment of each curve's first point, which every curve passes through at
+any tension) and multiplies by ``f`` the tension at both end points of every
+segment through a crossing, and of the segment of a swallowing curve nearest
+the point it swallowed.  After ``max_rounds`` rounds the points go to 0:
+at ``t = 0`` every curve is its polyline, which keeps the arrangement, so the
+loop ends.  A curve lowered by the set is made simple on its own again (a
+lower tension can, rarely, make a curve cross itself), and the rounds go on
+until neither changes anything.  Points never involved keep their tension.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .analysis.crossings.between import inside, meeting
+from .builder.curve import Curve, build
+from .errors import SplineError
+from .points import Array
+from .relax import Relaxed, _check_settings, _per_input, keep_simple
+from .report import between, set_tolerance
+
+PASSES = 4  # set rounds, then each curve on its own again, at most this many times
+
+
+def _rings(curves: Sequence[Curve], tol: float) -> list[Array | None]:
+    from .analysis.crossings.outline import outline
+    from .analysis.shape import as_shape
+
+    out: list[Array | None] = []
+    for c in curves:
+        if not c.closed:
+            out.append(None)
+            continue
+        sh = as_shape(c.segments)
+        out.append(outline(sh.x, sh.y, tol).points)
+    return out
+
+
+def _nearest_segment(curve: Curve, q: Array) -> int:
+    """The segment of ``curve`` whose control points come nearest ``q`` (the one to relax)."""
+    d = np.hypot(*(curve.segments - q).transpose(2, 0, 1)).min(axis=1)
+    return int(np.argmin(d))
+
+
+def keep_apart(
+    points: Sequence[ArrayLike],
+    *,
+    closed: bool | Sequence[bool] = False,
+    per_curve: Sequence[dict[str, Any]] | None = None,
+    relaxed: Sequence[Relaxed] | None = None,
+    fixed: Sequence[bool] | None = None,
+    tolerance: float | None = None,
+    max_rounds: int = 40,
+    factor: float = 0.7,
+    **build_kwargs: Any,
+) -> list[Relaxed]:
+    """Each curve of :func:`spline.build`, simple, and the set keeping its inputs' arrangement.
+
+    Parameters
+    ----------
+    points : sequence of (n, 2) array_like
+        One polyline per curve.
+    closed : bool or sequence of bool
+        As for :func:`spline.build`, for all curves or per curve.
+    per_curve : sequence of dict, optional
+        Further :func:`spline.build` keywords per curve (a tension per point, ...).
+    relaxed : sequence of Relaxed, optional
+        Each curve's :func:`spline.relax.keep_simple` when already done.
+    fixed : sequence of bool, optional
+        Curves that are kept as they are (obstacles only).
+    tolerance : float, optional
+        Flattening tolerance of the searches (default: :func:`spline.report.set_tolerance`).
+    max_rounds, factor : int, float
+        As for :func:`spline.relax.keep_simple`.
+    **build_kwargs
+        :func:`spline.build` keywords for every curve.
+
+    Returns
+    -------
+    list of Relaxed
+        One per curve; ``tension``, ``relaxed`` and ``rounds`` count the set's relief too.
+
+    Examples
+    --------
+    >>> from spline.report import between
+    >>> coast = [[0, 0], [4, 0], [4, 1], [2, 1.2], [0, 1]]
+    >>> island = [[1.6, 1.3], [2.4, 1.3], [2, 1.7]]
+    >>> plain = [build(coast, closed=True), build(island, closed=True)]
+    >>> len(between(plain))  # the smoothed coast reaches the island
+    1
+    >>> done = keep_apart([coast, island], closed=True)
+    >>> between([r.curve for r in done]), [r.relaxed.tolist() for r in done]
+    ([], [[2, 3, 4], [0, 1]])
+    """
+    _check_settings(tolerance, max_rounds, factor)
+    m = len(points)
+    shut = [bool(closed)] * m if isinstance(closed, bool) else [bool(c) for c in closed]
+    extra = [dict(x) for x in per_curve] if per_curve is not None else [{} for _ in range(m)]
+    frozen = [False] * m if fixed is None else [bool(x) for x in fixed]
+    if not (len(shut) == len(extra) == len(frozen) == m):
+        raise SplineError("`closed`, `per_curve` and `fixed` need one entry per curve")
+    if relaxed is None:
+        relaxed = [keep_simple(p, closed=c, tolerance=tolerance, max_rounds=max_rounds,
+                               factor=factor, **build_kwargs, **x)
+                   for p, c, x in zip(points, shut, extra, strict=True)]  # fmt: skip
+    done = list(relaxed)
+    if m < 2:
+        return done
+    requested = [r.requested for r in done]
+    curves = [r.curve for r in done]
+    tol = set_tolerance(curves) if tolerance is None else tolerance
+    polylines = [c.points for c in curves]
+    apart = meeting(polylines, shut)  # pairs that meet already: left alone
+    probes = np.array([c.points[0] for c in curves])
+    held = inside([p if c else None for p, c in zip(polylines, shut, strict=True)], probes)
+    t = [c.tension.copy() for c in curves]
+    rounds = [0] * m
+    simple = [r.simple for r in done]
+    kwargs = [{k: v for k, v in {**build_kwargs, **x}.items() if k != "tension"} for x in extra]
+    n_input = [len(r.tension) for r in done]
+
+    def rebuild(j: int) -> None:
+        tension = _per_input(curves[j], t[j], n_input[j])
+        curves[j] = build(points[j], closed=shut[j], tension=tension, **kwargs[j])
+
+    for _ in range(PASSES):
+        lowered = False
+        for _ in range(10 * (max_rounds + max(map(len, t)))):
+            hits: dict[int, set[int]] = {}
+            for f in between(curves, tolerance=tol):
+                if (f.first, f.second) not in apart:
+                    hits.setdefault(f.first, set()).update(f.on_first.tolist())
+                    hits.setdefault(f.second, set()).update(f.on_second.tolist())
+            now = inside(_rings(curves, tol), probes)
+            for a, j in now ^ held:
+                if (min(a, j), max(a, j)) not in apart:
+                    hits.setdefault(a, set()).add(_nearest_segment(curves[a], probes[j]))
+            hits = {j: s for j, s in hits.items() if not frozen[j]}
+            if not hits:
+                break
+            changed = False
+            for j, segments in hits.items():
+                at = np.array(sorted(segments), dtype=np.intp)
+                ends = np.unique(np.concatenate([curves[j].start[at], curves[j].end[at]]))
+                if not (t[j][ends] > 0).any():
+                    continue
+                t[j][ends] *= factor if rounds[j] < max_rounds else 0.0
+                rounds[j] += 1
+                rebuild(j)
+                changed = lowered = True
+            if not changed:
+                break  # only points at tension 0 are involved: polylines within the tolerance
+        if not lowered:
+            break
+        again = False
+        for j in range(m):  # a curve the set lowered is made simple on its own again
+            if rounds[j] and not frozen[j]:
+                tension = _per_input(curves[j], t[j], n_input[j])
+                own = keep_simple(points[j], closed=shut[j], tolerance=tolerance,
+                                  max_rounds=max_rounds, factor=factor, tension=tension,
+                                  **kwargs[j])  # fmt: skip
+                if own.rounds:
+                    again = True
+                curves[j], t[j], simple[j] = own.curve, own.curve.tension.copy(), own.simple
+        if not again:
+            break
+    out = []
+    for j, r in enumerate(done):
+        if not rounds[j]:
+            out.append(r)
+            continue
+        c = curves[j]
+        tension = _per_input(c, c.tension, n_input[j])
+        lowered_points = c.index[c.tension < requested[j][c.index]]
+        out.append(replace(r, curve=c, tension=tension, relaxed=lowered_points,
+                           rounds=r.rounds + rounds[j], simple=simple[j]))  # fmt: skip
+    return out
