@@ -107,7 +107,7 @@ def _destination(output: str, sources: list[str]) -> Iterator[Destination]:
 
 def run_path(sources: list[str], request: PathRequest) -> int:
     """``cardinal path``: one line of path data per drawing unit (a curve, or a shape's rings)."""
-    from .write.render import unit_path_bytes, units_of
+    from .write.render import paths_of, unit_path_bytes, units_of
 
     with _destination(request.output, sources) as target:
         good, errors = _gather(sources, request)
@@ -117,8 +117,8 @@ def run_path(sources: list[str], request: PathRequest) -> int:
         for source, built in good:
             with about(source):
                 precision = _precision(built, request)
-                lines.extend(unit_path_bytes(rings, precision, request.y_down) + b"\n"
-                             for rings in units_of(built))  # fmt: skip
+                paths = paths_of(built, precision, request.y_down)
+                lines.extend(unit_path_bytes(rings, paths) + b"\n" for rings in units_of(built))
         progress.writing()
         target.write(lines)
     return 0

@@ -209,9 +209,9 @@ def curves_of(source: str, options: CurveOptions) -> Input:
     left_out = list(items.left_out)
     several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
     several = several and not options.read.strict
-    built = []
+    built = _built_together(items, options) or []
     failed: set[tuple[int, int]] = set()  # (unit, part) whose exterior ring is left out
-    for item in items:
+    for item in items if not built else []:
         try:
             built.append(build_curve(item, options))
         except InputError as exc:
@@ -232,6 +232,42 @@ def curves_of(source: str, options: CurveOptions) -> Input:
         for problem in left_out:
             say(f"warning: {_left_out(problem)}")
     return Input(built, items)
+
+
+def _built_together(items: list[InputCurve], options: CurveOptions) -> list[Built] | None:
+    """Every curve of a collection built as one set (:func:`spline.build_set`, the same
+    curves as one by one), with their boxes; None when a curve is refused (then each is
+    built alone, so that each refusal names its curve) or for ``--simplify`` and
+    ``--keep-simple``, which work curve by curve."""
+    if len(items) < 2 or options.simplify is not None or options.keep_simple:
+        return None
+    import numpy as np
+
+    import spline
+    from spline.analysis.bounds import bboxes
+
+    each = [_build_kwargs(item, options) for item in items]
+    common = {k: v for k, v in each[0].items() if k not in _PER_CURVE}
+    per: dict[str, Any] = {
+        k: [kw.get(k) for kw in each] for k in _PER_CURVE if any(k in kw for kw in each)
+    }
+    try:
+        done = spline.build_set([item.points for item in items], **common, **per)
+    except spline.SplineError:
+        return None
+    seg = done.segments
+    if not (-LARGEST <= seg.min() and seg.max() <= LARGEST):  # NaN too: curve by curve
+        return None
+    boxes = bboxes(seg, done.offsets)
+    out = []
+    for item, curve, box in zip(items, done.curves, boxes, strict=True):
+        b = Built(item, curve)
+        b.__dict__["bbox"] = np.ascontiguousarray(box)  # the cached property, filled
+        out.append(b)
+    return out
+
+
+_PER_CURVE = ("closed", "tension", "bias_value", "given_tangents")
 
 
 def _kept_apart(built: list[Built], options: CurveOptions) -> list[Built]:

@@ -253,3 +253,59 @@ def _drawable(
     if not (np.isfinite(seg).all() and (pair | ~quad).all()):
         raise ValueError("`segments` and `apex` (where quadratic) must be finite")
     return seg, quad, top
+
+
+def set_path_data(
+    segments: ArrayLike,
+    quadratic: ArrayLike,
+    apex: ArrayLike,
+    offsets: ArrayLike,
+    closed: ArrayLike,
+    precision: int,
+    y_down: bool = False,
+) -> list[bytes]:
+    """:func:`path_data` of every curve of a set, formatted in one pass: the same bytes.
+
+    Curve ``j`` is ``segments[offsets[j]:offsets[j + 1]]``.  One table holds a
+    row per curve start (``M``: its pair in the last two cells) and per segment
+    (``C``, or ``Q`` without the middle pair); ``M`` appears nowhere else, so
+    the text splits into curves there.
+
+    >>> seg = [[[0, 0], [1, 2], [3, 2], [4, 0]], [[9, 9], [9, 8], [8, 8], [8, 9]]]
+    >>> set_path_data(seg, [False, False], [[0, 0], [0, 0]], [0, 1, 2], [False, True], 0)
+    [b'M0,0C1,-2 3,-2 4,0', b'M9,-9C9,-8 8,-8 8,-9Z']
+    """
+    seg, quad, top = _drawable(segments, quadratic, apex)
+    o = np.asarray(offsets, dtype=np.intp)
+    shut = np.asarray(closed, dtype=bool)
+    y_down = _flag(y_down, "y_down")
+    m, k = len(o) - 1, len(seg)
+    if o.ndim != 1 or m < 1 or o[0] != 0 or o[-1] != k or (np.diff(o) < 1).any():
+        raise ValueError("`offsets` must rise from 0 to the number of segments, every curve one")
+    if shut.shape != (m,):
+        raise ValueError(f"`closed` must hold one flag per curve ({m}), got shape {shut.shape}")
+    points = np.ascontiguousarray(seg).view(np.complex128)[..., 0]  # (k, 4)
+    tops = np.ascontiguousarray(top).view(np.complex128)[:, 0]
+    cid = np.repeat(np.arange(m), np.diff(o))
+    row = np.arange(k) + cid + 1  # each curve's rows: its M, then its segments
+    moves = o[:-1] + np.arange(m)
+    n = k + m
+    a, b, c = (np.zeros(n, dtype=np.complex128) for _ in range(3))
+    a[row] = np.where(quad, tops, points[:, 1])
+    b[row] = points[:, 2]
+    c[row] = points[:, 3]
+    c[moves] = points[o[:-1], 0]
+    letter = np.full(n, ord("C"), dtype=np.uint8)
+    letter[row[quad]] = ord("Q")
+    letter[moves] = ord("M")
+    keep = np.ones((n, 6), dtype=bool)
+    keep[row[quad], 2:4] = False  # Q: no middle pair
+    keep[moves, :4] = False  # M: the last pair only
+    rows = Formatter(precision, _C_SEPS)
+    parts = []
+    for lo in range(0, n, PIECE):
+        hi = min(n, lo + PIECE)
+        table = _drawn([a[lo:hi], b[lo:hi], c[lo:hi]], y_down)
+        parts.append(rows.text(table, letter[lo:hi, None], keep[lo:hi]))
+    pieces = b"".join(parts).split(b"M")[1:]
+    return [b"M" + d + b"Z" if z else b"M" + d for d, z in zip(pieces, shut.tolist(), strict=True)]

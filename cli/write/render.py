@@ -57,9 +57,33 @@ def path_bytes(item: Built, precision: int, y_down: bool) -> bytes:
     return path_data(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
 
 
-def unit_path_bytes(rings: list[Built], precision: int, y_down: bool) -> bytes:
+def paths_of(built: list[Built], precision: int, y_down: bool) -> dict[int, bytes]:
+    """The whole ``d`` of every curve (by ``id`` of its Built): a set formatted in one pass
+    (:func:`cli.write.pathdata.set_path_data`), one curve alone as :func:`path_bytes`."""
+    if len(built) == 1:
+        return {id(built[0]): path_bytes(built[0], precision, y_down)}
+    import numpy as np
+
+    from .pathdata import set_path_data
+
+    curves = [b.curve for b in built]
+    sizes = [len(c.segments) for c in curves]
+    offsets = np.concatenate([[0], np.cumsum(sizes)])
+    texts = set_path_data(
+        np.concatenate([c.segments for c in curves]),
+        np.concatenate([c.quadratic for c in curves]),
+        np.concatenate([c.apex for c in curves]),
+        offsets,
+        np.array([c.closed for c in curves]),
+        precision,
+        y_down,
+    )
+    return {id(b): d for b, d in zip(built, texts, strict=True)}
+
+
+def unit_path_bytes(rings: list[Built], paths: dict[int, bytes]) -> bytes:
     """The ``d`` of a drawing unit: its rings' subpaths one after the other."""
-    return b"".join(path_bytes(item, precision, y_down) for item in rings)
+    return b"".join(paths[id(item)] for item in rings)
 
 
 def svg_options(request: SvgRequest) -> Any:
@@ -108,8 +132,9 @@ def svg_bytes(
 
     y_down = request.y_down
     drawn = []
+    paths = paths_of(built, precision, y_down)
     for rings in units_of(built):
-        chunks = [d for item in rings for d in _chunks(item, precision, y_down)]
+        chunks = [d for item in rings for d in _whole_or_split(item, paths, precision, y_down)]
         if len(rings) > 1 and sum(map(len, chunks)) <= MAX_ATTRIBUTE_BYTES:
             chunks = [b"".join(chunks)]  # one <path>: the holes of its fill stay open
         box = _union([drawn_bbox(item.bbox, y_down) for item in rings])
@@ -155,6 +180,14 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, request: SvgRe
         layers.append(legend_layer((main, settings.stroke or "black"), compare, box, size,
                                    precision))  # fmt: skip
     return layers
+
+
+def _whole_or_split(
+    item: Built, paths: dict[int, bytes], precision: int, y_down: bool
+) -> list[bytes]:
+    """The curve's ``d`` in one piece, or split when too long for one attribute."""
+    d = paths[id(item)]
+    return [d] if len(d) <= MAX_ATTRIBUTE_BYTES else _chunks(item, precision, y_down)
 
 
 def _chunks(item: Built, precision: int, y_down: bool) -> list[bytes]:

@@ -17,6 +17,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..points import Array
 from .roots import quadratic_roots
@@ -91,3 +92,39 @@ def _range(x: Array) -> tuple[float, float]:
         seg_low, seg_high = _extremes(x[:, reach])
         low, high = min(low, float(seg_low.min())), max(high, float(seg_high.max()))
     return low, high
+
+
+def bboxes(segments: Array, offsets: NDArray[np.intp]) -> Array:
+    """The exact box of every curve of a set, ``(m, 4)``: :func:`bbox` of each curve's
+    segments ``segments[offsets[j]:offsets[j + 1]]``, the same numbers.
+
+    Per curve, the range of its end points, widened by the extremes of the
+    segments whose inner control points pass it (as :func:`bbox` does, which
+    for a curve of more than one block solves the segments passing their
+    block's range: those curves are left to it).
+
+    >>> seg = np.array([[[0, 0], [0, 1], [1, 1], [1, 0]], [[5, 5], [6, 5], [7, 5], [8, 5]]], float)
+    >>> bboxes(seg, np.array([0, 1, 2])).tolist()
+    [[0.0, 0.0, 1.0, 0.75], [5.0, 5.0, 8.0, 5.0]]
+    """
+    m = len(offsets) - 1
+    out = np.empty((m, 4))
+    if m == 0:
+        return out
+    sizes = np.diff(offsets)
+    cid = np.repeat(np.arange(m), sizes)
+    starts = offsets[:-1]
+    for c in (0, 1):
+        x = segments[:, :, c].T  # rows (4, K)
+        low = np.minimum.reduceat(np.minimum(x[0], x[3]), starts)
+        high = np.maximum.reduceat(np.maximum(x[0], x[3]), starts)
+        inner_low, inner_high = np.minimum(x[1], x[2]), np.maximum(x[1], x[2])
+        reach = np.flatnonzero((inner_low < low[cid]) | (inner_high > high[cid]))
+        if len(reach):
+            seg_low, seg_high = _extremes(np.ascontiguousarray(x[:, reach]))
+            np.minimum.at(low, cid[reach], seg_low)
+            np.maximum.at(high, cid[reach], seg_high)
+        out[:, c], out[:, 2 + c] = low, high
+    for j in np.flatnonzero(sizes > _BLOCK).tolist():  # as bbox sees them: block by block
+        out[j] = bbox(np.ascontiguousarray(segments[offsets[j] : offsets[j + 1]]))
+    return out

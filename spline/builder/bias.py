@@ -55,15 +55,19 @@ _TINY = 1e-290  # below it a sum of squares may have lost precision to underflow
 
 
 def length(x: Array, y: Array) -> Array:
-    """``|(x, y)|`` per element: ``sqrt(x^2 + y^2)``, ``hypot`` if any square underflows.
+    """``|(x, y)|`` per element: ``sqrt(x^2 + y^2)``, ``hypot`` where the square underflows.
+
+    Element by element, so that a segment's length never depends on the other
+    segments of its block (a set's curves are their single builds' bits).
 
     >>> length(np.array([3.0, 3e-200]), np.array([4.0, 4e-200])).tolist()
     [5.0, 5e-200]
     """
     s = x * x + y * y
+    out: Array = np.sqrt(s)
     if len(s) and not s.min() >= _TINY:  # zero vectors too: rare, and hypot is exact for them
-        return np.hypot(x, y)
-    out: Array = np.sqrt(s, out=s)
+        small = ~(s >= _TINY)
+        out[small] = np.hypot(x[small], y[small])
     return out
 
 

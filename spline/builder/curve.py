@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import SplineError
 from ..points import Array, Prepared, per_point, per_point_vectors, positive, prepare_points
 from . import bias as _bias
-from .blocks import base_tangents, each, solved
+from .blocks import Tangents, base_tangents, each, solved
 from .hermite import bezier_into
 from .natural import natural_records
 from .tangents import HEURISTICS
@@ -294,14 +294,37 @@ def _assemble(
 ) -> Curve:
     """The kernel after the door: everything here is validated."""
     start = _segment_starts(len(p), closed, ends)
-    segments = np.empty((len(start), 4, 2))
-    k = len(start)
+    tg = base_tangents(p, closed, heuristic, ends, m)  # 1. the heuristic's tangents
+    segments, drawing = kernel(p, tg, len(start), mode, t, b, bound)
+    return Curve(
+        points=p,
+        index=index,
+        closed=closed,
+        segments=segments,
+        start=start,
+        tension=t,
+        mode=mode,
+        heuristic=heuristic,
+        drawing=drawing,
+        ends=ends,
+        given=m,
+        bound=bound,
+    )
+
+
+def kernel(
+    p: Array, tg: Tangents, k: int, mode: str, t: Array, b: Array, bound: float | None
+) -> tuple[Array, Drawing]:
+    """Segments ``(k, 4, 2)`` and their :class:`Drawing` from the base tangents ``tg``
+    (whose windows give each segment's per-point values): the natural solve, the bias
+    mode's magnitudes, the bound, the tension and the Hermite step, a block at a time.
+    One curve's build and a set's (:mod:`spline.builder.curveset`) share it."""
+    segments = np.empty((k, 4, 2))
     drawing = Drawing(
         np.empty(k, dtype=np.int8), np.empty(k, dtype=bool), np.empty((k, 2)), np.ones(k)
     )
     # per point: a quadratic needs natural bias and tension 2 at both ends
     two = t == 2.0 if mode == "natural" else None
-    tg = base_tangents(p, closed, heuristic, ends, m)  # 1. the heuristic's tangents
     first, last = tg.first, tg.last
 
     def one(lo: int, hi: int) -> None:
@@ -332,18 +355,5 @@ def _assemble(
         m0, m1 = (k0 * r.e0x, k0 * r.e0y), (k1 * r.e1x, k1 * r.e1y)
         bezier_into(segments[lo:hi], q0, q1, m0, m1)  # 5. Hermite to Bezier
 
-    each(len(start), one)
-    return Curve(
-        points=p,
-        index=index,
-        closed=closed,
-        segments=segments,
-        start=start,
-        tension=t,
-        mode=mode,
-        heuristic=heuristic,
-        drawing=drawing,
-        ends=ends,
-        given=m,
-        bound=bound,
-    )
+    each(k, one)
+    return segments, drawing

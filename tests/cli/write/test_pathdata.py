@@ -235,3 +235,30 @@ def test_a_long_mixed_curve_in_pieces():
     chunks = split_path(seg, quad, apex, True, 3, limit=100_000)
     assert chunks == greedy_split(seg, quad, apex, True, 3, 100_000)
     assert len(chunks) > 5
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.lists(st.tuples(st.integers(-50, 50), st.integers(-50, 50)), min_size=3,
+                     max_size=9, unique=True),
+            st.booleans(),
+        ),
+        min_size=1, max_size=6,
+    ),
+    st.integers(0, 6),
+    st.booleans(),
+)  # fmt: skip
+def test_a_set_formatted_at_once_is_each_curves_path_data(curves, precision, y_down):
+    from cli.write.pathdata import path_data, set_path_data
+    from spline import build_set
+
+    built = build_set([np.array(p, dtype=float) / 7 for p, _ in curves],
+                      closed=[c for _, c in curves])  # fmt: skip
+    quad = np.concatenate([c.quadratic for c in built.curves])
+    apex = np.concatenate([c.apex for c in built.curves])
+    got = set_path_data(built.segments, quad, apex, built.offsets, built.closed, precision, y_down)
+    want = [path_data(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
+            for c in built.curves]  # fmt: skip
+    assert got == want
