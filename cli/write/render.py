@@ -132,7 +132,7 @@ def svg_bytes(
 
     y_down = request.y_down
     drawn = []
-    paths = paths_of(built, precision, y_down)
+    paths = paths_of(built, precision, y_down) if len(built) > 1 else {}
     for rings in units_of(built):
         chunks = [d for item in rings for d in _whole_or_split(item, paths, precision, y_down)]
         if len(rings) > 1 and sum(map(len, chunks)) <= MAX_ATTRIBUTE_BYTES:
@@ -185,9 +185,12 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, request: SvgRe
 def _whole_or_split(
     item: Built, paths: dict[int, bytes], precision: int, y_down: bool
 ) -> list[bytes]:
-    """The curve's ``d`` in one piece, or split when too long for one attribute."""
-    d = paths[id(item)]
-    return [d] if len(d) <= MAX_ATTRIBUTE_BYTES else _chunks(item, precision, y_down)
+    """The curve's ``d`` in one piece, or split when too long for one attribute (a curve
+    alone: :func:`cli.write.pathdata.split_path`, which streams a large one)."""
+    d = paths.get(id(item))
+    if d is None or len(d) > MAX_ATTRIBUTE_BYTES:
+        return _chunks(item, precision, y_down)
+    return [d]
 
 
 def _chunks(item: Built, precision: int, y_down: bool) -> list[bytes]:
