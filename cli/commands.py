@@ -238,11 +238,11 @@ def run_sample(sources: list[str], request: SampleRequest) -> int:
         good, errors = _gather(sources, request)
         if errors:
             return _fail(errors)
-        named = [
-            (item, sample_precision(_precision(built, request), request.precision, how))
-            for _, built in good
-            for item in built
-        ]
+        named = []
+        for source, built in good:  # one precision per input, as path and svg have
+            with about(source):
+                precision = sample_precision(_precision(built, request), request.precision, how)
+            named += [(item, precision) for item in built]
         # streamed: every polyline (and every refusal) is made before the first piece
         progress.writing()
         target.write(sample_chunks(named, how, request, [built for _, built in good]))

@@ -128,6 +128,49 @@ def per_segment(segments: ArrayLike, n: int) -> Polyline:
     return Polyline(points, located=lambda: _uniform_located(k, n))
 
 
+def per_segment_set(segments: ArrayLike, offsets: ArrayLike, n: int) -> list[Polyline]:
+    """:func:`per_segment` of every curve of a set, in one product: curve ``j`` is
+    ``segments[offsets[j]:offsets[j + 1]]``, its polyline ``k_j n + 1`` points.
+
+    The points are those of the same product on every segment (a row of
+    control points times the Bernstein matrix); a set that fails the door (a
+    curve not joined, a coordinate out of range) is sampled curve by curve,
+    which gives the first curve's exact refusal.
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[5, 5], [6, 5], [7, 5], [8, 5]]])
+    >>> [line.points[:, 0].tolist() for line in per_segment_set(seg, [0, 1, 2], 2)]
+    [[0.0, 1.5, 3.0], [5.0, 6.5, 8.0]]
+    """
+    p = segments_array(segments)
+    o = np.asarray(offsets, dtype=np.intp)
+    if not isinstance(n, Integral) or isinstance(n, bool) or n < 1:
+        raise SplineError(f"`n` must be an integer >= 1, got {n!r}")
+    k, n, m = len(p), int(n), len(o) - 1
+    if o.ndim != 1 or m < 1 or o[0] != 0 or o[-1] != k or (np.diff(o) < 1).any():
+        raise SplineError("`offsets` must rise from 0 to the number of segments, every curve one")
+    joined = p[1:, 0] == p[:-1, 3]
+    joined[o[1:-1] - 1] = True  # no join between curves
+    if not (-HUGE <= p.min() and p.max() <= HUGE and joined.all()) or k * n + m > MAX_POINTS:
+        return [per_segment(p[o[j] : o[j + 1]], n) for j in range(m)]
+    basis = np.kron(bernstein(np.arange(n) / n).T, np.eye(2))
+    every = np.empty((k * n, 2))
+    rows, out = p.reshape(k, 8), every.reshape(k, 2 * n)
+
+    def task(lo: int) -> None:
+        for a in range(lo, min(lo + TASK, k), ROWS):
+            np.matmul(rows[a : a + ROWS], basis, out=out[a : a + ROWS])
+
+    each_block(task, range(0, k, TASK))
+    lines = []
+    for j in range(m):
+        lo, hi = int(o[j]), int(o[j + 1])
+        points = np.empty(((hi - lo) * n + 1, 2))
+        points[:-1] = every[lo * n : hi * n]
+        points[-1] = p[hi - 1, 3]
+        lines.append(Polyline(points, located=lambda kj=hi - lo: _uniform_located(kj, n)))
+    return lines
+
+
 def _uniform_located(k: int, n: int) -> tuple[Index, Array]:
     """``(segment, s)`` of :func:`per_segment`'s ``k n + 1`` points."""
     segment = np.empty(k * n + 1, dtype=np.intp)

@@ -76,6 +76,63 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
         raise InputError(where.source, where.place, message) from None
 
 
+def _polylines(named: list[tuple[Built, int]], how: tuple[str, float]) -> list[Any]:
+    """Every curve's polyline: ``--per-segment`` of a collection in one product
+    (:func:`spline.sample.per_segment_set`), else (and for a refusal) curve by curve."""
+    from spline import SplineError
+    from spline.sample import MAX_POINTS, per_segment_set
+
+    kind, value = how
+    if kind != "per_segment" or len(named) < 2:
+        return [_polyline(item, how, precision) for item, precision in named]
+    segments = [item.curve.segments for item, _ in named]
+    sizes = np.array([len(s) for s in segments])
+    if int(sizes.sum()) * int(value) + len(sizes) <= MAX_POINTS:
+        try:
+            offsets = np.concatenate([[0], np.cumsum(sizes)])
+            return per_segment_set(np.concatenate(segments), offsets, int(value))
+        except SplineError:
+            pass
+    return [_polyline(item, how, precision) for item, precision in named]
+
+
+def _blocks(
+    named: list[tuple[Built, int]], lines: list[Any], extra: list[str], fixed: bool
+) -> list[tuple[Built, Any, list[int]]]:
+    """:func:`_distinct` of every curve; the repeats of many curves with the same precision
+    and no columns found in one pass (the same rows)."""
+    from ..numtext.formatter import repeated_rows
+
+    out: list[tuple[Built, Any, list[int]]] = []
+    j = 0
+    while j < len(named):
+        precision = named[j][1]
+        end = j + 1
+        while end < len(named) and named[end][1] == precision and not extra:
+            end += 1
+        if end - j < 2:
+            out.append((named[j][0], *_distinct(named[j][0], lines[j], extra, precision, fixed)))
+            j = end
+            continue
+        points = [lines[i].points for i in range(j, end)]
+        sizes = np.array([len(p) for p in points])
+        starts = np.concatenate([[0], np.cumsum(sizes)])
+        repeated = repeated_rows(np.concatenate(points), precision)
+        repeated[starts[:-1]] = False  # a curve's first row repeats nothing
+        kept = sizes - np.add.reduceat(repeated, starts[:-1])
+        for k, i in enumerate(range(j, end)):
+            item = named[i][0]
+            least = 4 if item.curve.closed else 2
+            if kept[k] < least:  # more decimals, or its refusal: as one curve
+                out.append((item, *_distinct(item, lines[i], extra, precision, fixed)))
+                continue
+            drop = repeated[starts[k] : starts[k + 1]]
+            table = points[k] if kept[k] == sizes[k] else points[k][~drop]
+            out.append((item, table, [precision, precision]))
+        j = end
+    return out
+
+
 def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[Any, list[int]]:
     from spline.bezier import curvature
 
@@ -171,11 +228,9 @@ def sample_chunks(
     """
     extra = [c for c in request.columns.split(",") if c]
     fmt = request.fmt
-    blocks = []
     fixed = request.precision is not None
-    for item, precision in named:
-        line = _polyline(item, how, precision)
-        blocks.append((item, *_distinct(item, line, extra, precision, fixed)))
+    lines = _polylines(named, how)
+    blocks = _blocks(named, lines, extra, fixed)
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
     if fmt == "json":
@@ -187,7 +242,7 @@ def sample_chunks(
         from ..read.model import Curves
 
         inputs = [Input([item for item, _ in named], Curves([], []))]
-    tables = {id(item): (table, digits) for item, table, digits in blocks}
+    tables = Tables(blocks)
     features = features_of(inputs)
     if fmt == "wkt":
         return _wkts(features, tables)
@@ -229,7 +284,61 @@ def _trimmed(pieces: Iterator[bytes | bytearray], count: int) -> Iterator[bytes 
     yield held[: len(held) - count]
 
 
-Tables = dict[int, tuple[Any, list[int]]]  # id of a Built -> its table and decimals
+_MARK = b"\x01"  # starts each table's text in a window: no number or separator holds it
+_WINDOW = 1 << 16  # rows formatted together
+
+
+class Tables(dict[int, tuple[Any, list[int]]]):
+    """id of a Built -> its table and decimals; and the coordinates' text of many small
+    tables formatted together, a window of consecutive tables at a time.
+
+    A formatter pass costs about as much for 20 rows as for thousands, so the
+    tables of a collection are formatted :data:`_WINDOW` rows at a time, each
+    table's first row marked, and the text cut at the marks: the same bytes as
+    one table at a time.  Only the window being written is held.
+    """
+
+    def __init__(self, blocks: list[Any]) -> None:
+        super().__init__((id(item), (table, digits)) for item, table, digits in blocks)
+        self.order = [(table, digits) for _, table, digits in blocks]
+        self.at = {id(table): j for j, (table, _) in enumerate(self.order)}
+        self.texts: dict[tuple[str, int], bytes] = {}
+
+    def _window(self, kind: str, first: int) -> None:
+        """Format the tables from ``first`` on, up to :data:`_WINDOW` rows, as ``kind``."""
+        self.texts.clear()
+        j, rows, digits = first, 0, self.order[first][1][:2]
+        while j < len(self.order) and (rows < _WINDOW or j == first):
+            table, d = self.order[j]
+            if d[:2] != digits or table.shape[1] < 2:
+                break
+            rows += len(table)
+            j += 1
+        group = [t[:, :2] for t, _ in self.order[first:j]]
+        prefix = np.full((rows, 1), ord(" ") if kind == "wkt" else ord("["), dtype=np.uint8)
+        if kind != "wkt":
+            prefix = np.concatenate([np.full((rows, 1), ord(" "), dtype=np.uint8), prefix], 1)
+        starts = np.cumsum([0] + [len(t) for t in group[:-1]])
+        prefix[starts, 0] = _MARK[0]
+        seps = [b" ", b","] if kind == "wkt" else [b", ", b"],"]
+        text = b"".join(row_chunks(np.concatenate(group), digits, seps, prefix))
+        for k, piece in enumerate(text.split(_MARK)[1:]):
+            self.texts[(kind, first + k)] = piece[:-1]  # the last row's comma
+
+    def rows(self, kind: str, table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+        """The rows of ``table`` as ``kind`` (``"json"``: ``[x, y], [x, y]``; ``"wkt"``:
+        ``x y, x y``), from the window when the table is one of the blocks'."""
+        j = self.at.get(id(table))
+        if j is None or len(table) == 0:
+            if kind == "wkt":
+                yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
+            else:
+                yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "],
+                                               prefix=b"["), 2)  # fmt: skip
+            return
+        if (kind, j) not in self.texts:
+            self._window(kind, j)
+        yield self.texts[(kind, j)]
 
 
 def _table_of(ring: Any, tables: Tables) -> tuple[Any, list[int]]:
@@ -255,9 +364,14 @@ def _wkts(features: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
     yield b")\n"
 
 
-def _wkt_coords(table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+def _wkt_coords(
+    table: Any, digits: list[int], tables: Tables | None = None
+) -> Iterator[bytes | bytearray]:
     yield b"("
-    yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
+    if tables is None:
+        yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
+    else:
+        yield from tables.rows("wkt", table, digits)
     yield b")"
 
 
@@ -265,7 +379,7 @@ def _wkt_rings(rings: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
     yield b"("
     for k, ring in enumerate(rings):
         yield b", " if k else b""
-        yield from _wkt_coords(*_table_of(ring, tables))
+        yield from _wkt_coords(*_table_of(ring, tables), tables)
     yield b")"
 
 
@@ -276,7 +390,7 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     if isinstance(parts, list) and not parts:
         yield b"EMPTY"
     elif kind == "LineString":
-        yield from _wkt_coords(*tables[id(parts)])
+        yield from _wkt_coords(*tables[id(parts)], tables)
     elif kind == "Polygon":
         yield from _wkt_rings(parts, tables)
     else:
@@ -284,7 +398,7 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
         for k, part in enumerate(parts):
             yield b", " if k else b""
             if kind == "MultiLineString":
-                yield from _wkt_coords(*tables[id(part)])
+                yield from _wkt_coords(*tables[id(part)], tables)
             elif kind == "MultiPolygon":
                 yield from _wkt_rings(part, tables)
             else:
@@ -292,9 +406,15 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
         yield b")"
 
 
-def _coords(table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
+def _coords(
+    table: Any, digits: list[int], tables: Tables | None = None
+) -> Iterator[bytes | bytearray]:
     yield b"["
-    yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "], prefix=b"["), 2)
+    if tables is None:
+        yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "],
+                                       prefix=b"["), 2)  # fmt: skip
+    else:
+        yield from tables.rows("json", table, digits)
     yield b"]"
 
 
@@ -305,11 +425,12 @@ def _json_numbers(values: Any, digits: int) -> Iterator[bytes | bytearray]:
 
 
 def _json(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
+    tables = Tables(blocks)
     yield b"[\n"
     for k, (item, table, digits) in enumerate(blocks):
         head = {"name": item.name, "closed": item.curve.closed}
         yield (b",\n" if k else b"") + json.dumps(head)[:-1].encode() + b', "points": '
-        yield from _coords(table, digits)
+        yield from _coords(table, digits, tables)
         for j, name in enumerate(extra, start=2):
             yield f', "{name}": '.encode()
             yield from _json_numbers(table[:, j], digits[j])
@@ -321,7 +442,7 @@ def _rings(rings: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
     yield b"["
     for k, ring in enumerate(rings):
         yield b", " if k else b""
-        yield from _coords(*_table_of(ring, tables))
+        yield from _coords(*_table_of(ring, tables), tables)
     yield b"]"
 
 
@@ -339,7 +460,7 @@ def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     if isinstance(parts, list) and not parts:
         yield b"[]"
     elif kind == "LineString":
-        yield from _coords(*tables[id(parts)])
+        yield from _coords(*tables[id(parts)], tables)
     elif kind == "Polygon":
         yield from _rings(parts, tables)
     else:
@@ -347,7 +468,7 @@ def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
         for k, part in enumerate(parts):
             yield b", " if k else b""
             if kind == "MultiLineString":
-                yield from _coords(*tables[id(part)])
+                yield from _coords(*tables[id(part)], tables)
             else:
                 yield from _rings(part, tables)
         yield b"]"

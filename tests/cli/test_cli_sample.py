@@ -630,7 +630,11 @@ def test_refusals_come_before_the_first_piece(monkeypatch):
             raise SplineError("too many points")
         return per_segment(segments, n)
 
+    def the_set_refuses(segments, offsets, n):
+        raise SplineError("a set the door refuses: each curve is sampled alone")
+
     per_segment = spline.sample.per_segment
     monkeypatch.setattr(spline.sample, "per_segment", second_refuses)
+    monkeypatch.setattr(spline.sample, "per_segment_set", the_set_refuses)
     with pytest.raises(InputError, match="wave.*too many points"):
         sample_chunks(named, ("per_segment", 5), request("", "csv"))

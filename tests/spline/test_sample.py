@@ -269,3 +269,25 @@ def test_bad_segments_are_refused():
         S.per_segment([[0, 0], [1, 1]], 4)
     with pytest.raises(spline.SplineError, match="`segments`"):
         S.flatten([[[0, 0], [1, np.inf], [2, 0], [3, 0]]], 0.1)
+
+
+def test_a_set_sampled_at_once_is_each_curve_sampled_alone():
+    from spline import build_set
+    from spline.sample import per_segment, per_segment_set
+
+    rng = np.random.default_rng(3)
+    built = build_set(
+        [rng.normal(size=(int(n), 2)).cumsum(axis=0) for n in rng.integers(2, 30, 50)]
+    )
+    lines = per_segment_set(built.segments, built.offsets, 7)
+    for line, c in zip(lines, built.curves, strict=True):
+        alone = per_segment(c.segments, 7)
+        np.testing.assert_allclose(line.points, alone.points, rtol=0, atol=1e-12)
+        assert (
+            line.segment.tolist() == alone.segment.tolist() and line.s.tolist() == alone.s.tolist()
+        )
+    # a set that is not joined within a curve is sampled curve by curve: the same refusal
+    broken = built.segments.copy()
+    broken[1, 0] += 1.0
+    with pytest.raises(spline.SplineError):
+        per_segment_set(broken, built.offsets, 7)
