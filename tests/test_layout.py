@@ -137,10 +137,12 @@ def test_the_library_never_imports_the_front_end(banned):
 
 
 def test_shapely_only_in_the_crossings_adapter():
-    # the search within one curve, and between the curves of a set
+    # the search within one curve, and between the curves of a set; and the adapter
+    # of shapely's geometry arrays (spline.ragged), whose currency they are
     assert _users("shapely", "spline") == {
         "spline.analysis.crossings",
         "spline.analysis.crossings.between",
+        "spline.ragged",
     }
 
 
