@@ -31,7 +31,8 @@ SMALL_POINTS = 50
 
 
 def ensure_peers() -> None:
-    """Install d3-shape (npm, from the lockfile) and scipy/splines (pip) when missing."""
+    """Install d3-shape (npm, from the lockfile) and scipy/splines/catsmoothing (pip) when
+    missing."""
     for tool in ("node", "npm"):
         if shutil.which(tool) is None:
             sys.exit(f"bench: `{tool}` is not on PATH; install Node.js for the d3-shape peer")
@@ -39,6 +40,8 @@ def ensure_peers() -> None:
         print("bench: npm ci (d3-shape) in tests/bench", file=sys.stderr)
         subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=BENCH, check=True)
     missing = [m for m in ("scipy", "splines") if importlib.util.find_spec(m) is None]
+    if importlib.util.find_spec("catsmoothing") is None:  # the collection rows' peer
+        missing.append("catsmoothing==0.4.1")
     if missing:
         print(f"bench: pip install {' '.join(missing)}", file=sys.stderr)
         subprocess.run([sys.executable, "-m", "pip", "install", "-q", *missing], check=True)

@@ -63,6 +63,11 @@ memory (MB) of both.  Rows, with the issue's targets:
   1.5 GB) and on a line traced back and forth 10,000 times (<= 10, 300 MB),
   and ``check --keep-simple`` on a 20,000-point coastline against one
   ``check`` (<= 5);
+- collections (``bench_collections``): 10,000 GeoJSON LineStrings of 20
+  points, ``path`` and ``svg`` against d3-shape (<= 0.5), ``sample --format
+  geojson`` against catsmoothing (<= 0.2), ``check`` against ``path`` (<= 3),
+  each against one curve of the same points (<= 1.5 per point, memory too),
+  and 100,000 features against 10,000 (<= 11);
 - the number parser (``bench_numtext``): on a million rows written with
   ``%.18e`` against ``np.loadtxt`` (<= 0.5), on fixed point against
   ``np.fromstring`` (<= 0.67).
@@ -83,6 +88,7 @@ import sys
 import time
 from pathlib import Path
 
+from bench_collections import collection_rows
 from bench_crossings import check_rows
 from bench_numtext import numtext_rows
 from bench_setup import DEFAULT_FOLDER, ensure_inputs, ensure_peers, folder, machine, use_folder
@@ -154,6 +160,8 @@ def main() -> None:
     rows += simplify_rows(3)
     say("the number parser: its wide path against np.loadtxt, against np.fromstring")
     rows += numtext_rows(3 if quick else 5)
+    say("collections: 10,000 GeoJSON LineStrings against d3-shape, catsmoothing, one curve")
+    rows += collection_rows(3 if quick else 5, 1, scale=not quick)
     say("crossing search: check vs svg, keep-simple vs check")
     rows += check_rows([10**5] if quick else [10**5, 10**6], 3)
     about = machine()
