@@ -88,8 +88,9 @@ def collection_rows(repeats: int, check_repeats: int, scale: bool) -> list[Row]:
     single = alternate([_ours("path", one), _ours("svg", one)], repeats)
     (sample_one,) = alternate([_ours("sample", one, "--format", "geojson")], 1, warm=False)
     (check_one,) = alternate([_ours("check", one, "--format", "json")], 1, warm=False)
-    for name, ours, alone in (("path", path, single[0]), ("svg", svg, single[1]),
-                              ("sample", sample, sample_one), ("check", check, check_one)):  # fmt: skip
+    pairs = [("path", path, single[0]), ("svg", svg, single[1]), ("sample", sample, sample_one),
+             ("check", check, check_one)]  # fmt: skip
+    for name, ours, alone in pairs:
         rows.append(_row(f"per point: collection {name} vs one curve", "2e5 points", ours,
                          "one curve", alone, 1.5))  # fmt: skip
     memory = Row("peak memory: collection path vs one curve", "2e5 points", path.peak,
