@@ -74,6 +74,8 @@ def smooth(
 
     if per_segment is not None and tolerance is not None:
         raise SplineError("give `per_segment` or `tolerance`, not both")
+    if "closed" in build_kwargs:
+        raise SplineError("`closed` follows the geometry type: rings are closed, lines open")
     kind, coords, offsets = shapely.to_ragged_array(np.asarray(geometries, dtype=object))
     coords = np.ascontiguousarray(coords[:, :2], dtype=np.float64)
     starts = np.asarray(offsets[0], dtype=np.intp)

@@ -132,10 +132,13 @@ def per_segment_set(segments: ArrayLike, offsets: ArrayLike, n: int) -> list[Pol
     """:func:`per_segment` of every curve of a set, in one product: curve ``j`` is
     ``segments[offsets[j]:offsets[j + 1]]``, its polyline ``k_j n + 1`` points.
 
-    The points are those of the same product on every segment (a row of
-    control points times the Bernstein matrix); a set that fails the door (a
-    curve not joined, a coordinate out of range) is sampled curve by curve,
-    which gives the first curve's exact refusal.
+    The points are :func:`per_segment`'s, bit for bit: each curve's rows times
+    the Bernstein matrix in the same products (BLAS may round a product of one
+    row otherwise than a batch, so the shapes are kept); the set saves the
+    door, the basis and the Polyline set-up per curve.  A set that fails the
+    door (a curve not joined, a coordinate out of range) or passes
+    :data:`MAX_POINTS` in all is sampled curve by curve, which gives the first
+    curve's exact refusal.
 
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[5, 5], [6, 5], [7, 5], [8, 5]]])
     >>> [line.points[:, 0].tolist() for line in per_segment_set(seg, [0, 1, 2], 2)]
@@ -153,19 +156,15 @@ def per_segment_set(segments: ArrayLike, offsets: ArrayLike, n: int) -> list[Pol
     if not (-HUGE <= p.min() and p.max() <= HUGE and joined.all()) or k * n + m > MAX_POINTS:
         return [per_segment(p[o[j] : o[j + 1]], n) for j in range(m)]
     basis = np.kron(bernstein(np.arange(n) / n).T, np.eye(2))
-    every = np.empty((k * n, 2))
-    rows, out = p.reshape(k, 8), every.reshape(k, 2 * n)
-
-    def task(lo: int) -> None:
-        for a in range(lo, min(lo + TASK, k), ROWS):
-            np.matmul(rows[a : a + ROWS], basis, out=out[a : a + ROWS])
-
-    each_block(task, range(0, k, TASK))
+    rows = p.reshape(k, 8)
     lines = []
-    for j in range(m):
+    for j in range(m):  # each curve's products as per_segment makes them: the same bits
         lo, hi = int(o[j]), int(o[j + 1])
         points = np.empty(((hi - lo) * n + 1, 2))
-        points[:-1] = every[lo * n : hi * n]
+        out = points[:-1].reshape(hi - lo, 2 * n)
+        for a in range(lo, hi, ROWS):
+            b = min(a + ROWS, hi)
+            np.matmul(rows[a:b], basis, out=out[a - lo : b - lo])
         points[-1] = p[hi - 1, 3]
         lines.append(Polyline(points, located=lambda kj=hi - lo: _uniform_located(kj, n)))
     return lines

@@ -96,31 +96,47 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
     units: dict[tuple[str, object], list[int]] = {}
     for j, raw in enumerate(raws):
         key = ("unit", raw.unit) if raw.unit is not None else ("shape", raw.shape)
-        if by_raw[j] is not None and key[1] is not None:
+        # a shape's rings nest among all of them, left-out ones too (a hole of a
+        # left-out outline goes with it); a GeoJSON unit says its roles itself
+        if key[1] is not None and (by_raw[j] is not None or key[0] == "shape"):
             units.setdefault(key, []).append(j)
     for (how, _), members in units.items():
-        rings = [by_raw[j] for j in members]
         if how == "shape":
-            from spline.nesting import nesting
-
-            depth, parent = nesting([c.points for c in rings if c is not None])
-            part = np.cumsum(depth % 2 == 0) - 1  # the exteriors, numbered in order
-            for c, d, up, own in zip(rings, depth.tolist(), parent.tolist(), part.tolist(),
-                                     strict=True):  # fmt: skip
-                assert c is not None
-                c.role = EXTERIOR if d % 2 == 0 else INTERIOR
-                c.part = own if d % 2 == 0 else int(part[up])
+            _shape_roles(raws, members, by_raw)
         else:
-            for c, j in zip(rings, members, strict=True):
-                assert c is not None
-                c.role, c.part = raws[j].role, raws[j].part
+            for j in members:
+                c = by_raw[j]
+                if c is not None:
+                    c.role, c.part = raws[j].role, raws[j].part
+        rings = [c for c in (by_raw[j] for j in members) if c is not None]
+        if not rings:
+            continue
         head = raws[members[0]]
         name = head.unit_name if how == "unit" else head.shape
-        kind = "Polygon" if all(c is not None and c.part == 0 for c in rings) else "MultiPolygon"
-        unit = Unit(clean_name(name) if name else rings[0].name, kind)  # type: ignore[union-attr]
+        kind = head.unit_kind or ("Polygon" if all(c.part == 0 for c in rings) else "MultiPolygon")
+        unit = Unit(clean_name(name) if name else rings[0].name, kind)
         for c in rings:
-            assert c is not None
             c.unit = unit
+
+
+def _shape_roles(raws: list[Raw], members: list[int], by_raw: list[InputCurve | None]) -> None:
+    """Roles of a CSV or JSON shape's rings by how they nest (:func:`spline.nesting.nesting`,
+    on every ring as read); a hole whose outline is left out is left out with it."""
+    from spline.nesting import nesting
+
+    shown = [j for j in members if len(raws[j].points)]
+    depth, parent = nesting([raws[j].points for j in shown])
+    part = np.cumsum(depth % 2 == 0) - 1  # the exteriors, numbered in order
+    for k, j in enumerate(shown):
+        c = by_raw[j]
+        if c is None:
+            continue
+        if depth[k] % 2 == 0:
+            c.role, c.part = EXTERIOR, int(part[k])
+        elif by_raw[shown[parent[k]]] is None:  # its outline is left out, and said so
+            by_raw[j] = None
+        else:
+            c.role, c.part = INTERIOR, int(part[parent[k]])
 
 
 def _distinct(p: Array, closed: bool) -> int:

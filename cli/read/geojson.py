@@ -101,12 +101,12 @@ def _object(doc: Doc, obj: object, path: str, out: list[Raw], features: list[Fea
                     absent="no geometry (null), so no coordinates",
                 )
             )
-            features.append(Feature(members, None))
+            features.append(Feature(members, None, path))
             return
         features.append(Feature(members, _geometry(doc, geometry, f"{path}.geometry",
-                                                   _name(obj), out)))  # fmt: skip
+                                                   _name(obj), out), path))  # fmt: skip
     else:
-        features.append(Feature(None, _geometry(doc, obj, path, None, out)))
+        features.append(Feature(None, _geometry(doc, obj, path, None, out), path))
 
 
 def _name(feature: dict[str, object]) -> str | None:
@@ -149,14 +149,21 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
         return Geometry(kind, lines)
     unit = len(out)  # the number of a unit: the raw index of its first ring
     if kind == "Polygon":
-        return Geometry(kind, _polygon(doc, coords, where, name, out, unit, 0))
-    polygons = [_polygon(doc, part, f"{where}[{i}]", name, out, unit, i)
+        return Geometry(kind, _polygon(doc, coords, where, name, out, unit, 0, kind))
+    polygons = [_polygon(doc, part, f"{where}[{i}]", name, out, unit, i, kind)
                 for i, part in enumerate(coords)]  # fmt: skip
     return Geometry(kind, polygons)
 
 
 def _polygon(
-    doc: Doc, rings: object, path: str, name: str | None, out: list[Raw], unit: int, part: int
+    doc: Doc,
+    rings: object,
+    path: str,
+    name: str | None,
+    out: list[Raw],
+    unit: int,
+    part: int,
+    kind: str,
 ) -> list[int]:
     if not isinstance(rings, list):
         fail(doc, path, f"expected the rings of a Polygon, got {describe(rings)}")

@@ -11,8 +11,8 @@ Decisions:
   number per point) and ``"tangents"`` (``[[tx, ty], ...]``, read only with
   ``need_tangents``); other keys are ignored.  A point is exactly ``[x, y]``.
 * ``"shape"`` (a string): curve objects of one shape are the rings of one
-  :class:`~cli.read.model.Unit` (closed unless ``"closed": false``), as the
-  CSV ``shape`` column.
+  :class:`~cli.read.model.Unit`, closed (``"closed": false`` is refused), as
+  the CSV ``shape`` column.
 * Numbers: booleans are not numbers; NaN, Infinity and overflow are errors.
 * Nesting deeper than ``MAX_DEPTH`` is refused before parsing.
 * Speed: a plain ``[[x, y], ...]`` is checked and converted with bytes and
@@ -272,9 +272,10 @@ def _curve(doc: Doc, obj: object, path: str, options: ReadOptions) -> Raw:
         if len(m) != len(p):
             fail(doc, f"{path}.tangents", f"expected {len(p)} tangents, got {len(m)}")
     raw = Raw(p, path, name or None, closed, m, t, b)
-    if shape:  # a ring of a shape: closed unless it says otherwise
-        raw.shape = shape
-        raw.closed = True if closed is None else closed
+    if shape:  # a ring of a shape: closed
+        if closed is False:
+            fail(doc, f"{path}.closed", 'a ring of a "shape" is closed: drop "closed": false')
+        raw.shape, raw.closed = shape, True
     return raw
 
 

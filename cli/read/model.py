@@ -106,7 +106,8 @@ class Raw:
     outer ring's Raw, hole number)`` for a Polygon hole; ``absent`` says why a
     feature gives no curve (a null geometry): the message it fails with.
     ``unit`` numbers the rings drawn as one (the same number: the same
-    :class:`Unit`), ``unit_name`` names it, ``role`` and ``part`` are as in
+    :class:`Unit`), ``unit_name`` names it and ``unit_kind`` is its GeoJSON
+    type (``Polygon``, ``MultiPolygon``), ``role`` and ``part`` are as in
     :class:`InputCurve`; ``shape`` is a CSV or JSON shape's name, whose roles
     come from how its rings nest (:mod:`cli.read.finish`).
     """
@@ -122,6 +123,7 @@ class Raw:
     absent: str | None = None
     unit: int | None = None
     unit_name: str | None = None
+    unit_kind: str | None = None
     role: str | None = None
     part: int = 0
     shape: str | None = None
@@ -148,6 +150,8 @@ class Feature:
 
     members: dict[str, Any] | None
     geometry: Geometry | None
+    where: str = "$"
+    """The feature's place in the document."""
 
 
 class Curves(list[InputCurve]):

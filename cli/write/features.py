@@ -127,6 +127,7 @@ def features_of(inputs: list[Input]) -> list[Out]:
             return None if source is None else of.get(id(source))
 
         for f in built.features:
+            _writable(f, built)
             if f.geometry is None:
                 out.append(Out(f.members, "", None))
                 continue
@@ -135,6 +136,34 @@ def features_of(inputs: list[Input]) -> list[Out]:
                 items = curves_in(node)
                 out.append(Out(f.members, items[0].name if items else "", node))
     return out
+
+
+def _writable(f: Any, built: Input) -> None:
+    """Refuse, before anything is written, a feature whose members JSON cannot hold (a NaN,
+    an Infinity, a number beyond the doubles such as 1e999): they were read, not checked."""
+    if f.members is None:
+        return
+    import json
+
+    from ..read.json import NonFinite
+    from ..read.model import InputError
+
+    def literal(value: Any) -> bool:  # NaN or Infinity as the input wrote it (not JSON)
+        if isinstance(value, dict):
+            return any(literal(v) for v in value.values())
+        if isinstance(value, list):
+            return any(literal(v) for v in value)
+        return isinstance(value, NonFinite)
+
+    try:
+        json.dumps(f.members, allow_nan=False)
+        bad = literal(f.members)
+    except (TypeError, ValueError):
+        bad = True
+    if bad:
+        source = built[0].source.source if built else "<input>"
+        raise InputError(source, f.where, "a member that is not a finite number (NaN, "
+                         "Infinity, 1e999) cannot be written back as JSON") from None  # fmt: skip
 
 
 def curves_in(node: Node | None) -> list[Built]:

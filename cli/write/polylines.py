@@ -21,7 +21,7 @@ import numpy as np
 
 from ..errors import UsageProblem
 from ..names import quote
-from ..numtext.formatter import MAX_PRECISION, row_chunks
+from ..numtext.formatter import MAX_PRECISION, equal_text, row_chunks
 from ..pipeline import Built
 from ..read.model import InputError
 from . import rounding
@@ -310,7 +310,7 @@ class Tables(dict[int, tuple[Any, list[int]]]):
         j, rows, digits = first, 0, self.order[first][1][:2]
         while j < len(self.order) and (rows < _WINDOW or j == first):
             table, d = self.order[j]
-            if d[:2] != digits or table.shape[1] < 2:
+            if d[:2] != digits or (j > first and len(table) > _WINDOW):
                 break
             rows += len(table)
             j += 1
@@ -329,7 +329,7 @@ class Tables(dict[int, tuple[Any, list[int]]]):
         """The rows of ``table`` as ``kind`` (``"json"``: ``[x, y], [x, y]``; ``"wkt"``:
         ``x y, x y``), from the window when the table is one of the blocks'."""
         j = self.at.get(id(table))
-        if j is None or len(table) == 0:
+        if j is None or len(table) == 0 or len(table) > _WINDOW:  # a large one: streamed alone
             if kind == "wkt":
                 yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
             else:
@@ -344,8 +344,11 @@ class Tables(dict[int, tuple[Any, list[int]]]):
 def _table_of(ring: Any, tables: Tables) -> tuple[Any, list[int]]:
     """A ring's table as written: closed, and backwards when RFC 7946 says so."""
     table, digits = tables[id(ring.curve)]
-    if not ring.curve.curve.closed:  # a ring read open (--open): closed to be a ring
-        table = np.concatenate([table, table[:1]])
+    if not ring.curve.curve.closed:  # a ring read open (--open): closed, unless it ends there
+        x, y = table[[0, -1], 0], table[[0, -1], 1]
+        same = equal_text(x[:1], x[1:], digits[0]) & equal_text(y[:1], y[1:], digits[1])
+        if not same[0]:
+            table = np.concatenate([table, table[:1]])
     return (table[::-1] if ring.backwards else table), digits
 
 
@@ -483,10 +486,7 @@ def _columns(
     from .features import curves_in
 
     curves = curves_in(node)
-    rings = {}
-    if node.kind in ("Polygon", "MultiPolygon"):
-        found = node.parts if node.kind == "MultiPolygon" else [node.parts]
-        rings = {id(r.curve): r for p in found for r in p}
+    rings = {id(r.curve): r for r in _rings_in(node)}
     for j, name in enumerate(extra, start=2):
         yield ("" if first and j == 2 else ", ").encode() + f'"{name}": '.encode()
         yield b"" if len(curves) == 1 else b"["
@@ -496,6 +496,17 @@ def _columns(
             yield b", " if k else b""
             yield from _json_numbers(table[:, j], digits[j])
         yield b"" if len(curves) == 1 else b"]"
+
+
+def _rings_in(node: Any) -> list[Any]:
+    """Every ring of a geometry, members of a GeometryCollection too."""
+    if node.kind == "GeometryCollection":
+        return [r for member in node.parts for r in _rings_in(member)]
+    if node.kind == "Polygon":
+        return list(node.parts)
+    if node.kind == "MultiPolygon":
+        return [r for p in node.parts for r in p]
+    return []
 
 
 def _members(f: Any, tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:

@@ -57,16 +57,22 @@ def path_bytes(item: Built, precision: int, y_down: bool) -> bytes:
     return path_data(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
 
 
-def paths_of(built: list[Built], precision: int, y_down: bool) -> dict[int, bytes]:
-    """The whole ``d`` of every curve (by ``id`` of its Built): a set formatted in one pass
-    (:func:`cli.write.pathdata.set_path_data`), one curve alone as :func:`path_bytes`."""
-    if len(built) == 1:
-        return {id(built[0]): path_bytes(built[0], precision, y_down)}
+def paths_of(
+    built: list[Built], precision: int, y_down: bool, large: bool = True
+) -> dict[int, bytes]:
+    """The whole ``d`` of every curve (by ``id`` of its Built): the small curves of a set
+    formatted in one pass (:func:`cli.write.pathdata.set_path_data`), a large one alone
+    (:func:`path_bytes`; left out without ``large``, for the caller to stream)."""
+    small = [b for b in built if len(b.curve.segments) <= _SET_SEGMENTS]
+    alone = [b for b in built if len(b.curve.segments) > _SET_SEGMENTS] if large else []
+    out = {id(b): path_bytes(b, precision, y_down) for b in alone}
+    if len(small) < 2:
+        return out | {id(b): path_bytes(b, precision, y_down) for b in small}
     import numpy as np
 
     from .pathdata import set_path_data
 
-    curves = [b.curve for b in built]
+    curves = [b.curve for b in small]
     sizes = [len(c.segments) for c in curves]
     offsets = np.concatenate([[0], np.cumsum(sizes)])
     texts = set_path_data(
@@ -78,7 +84,10 @@ def paths_of(built: list[Built], precision: int, y_down: bool) -> dict[int, byte
         precision,
         y_down,
     )
-    return {id(b): d for b, d in zip(built, texts, strict=True)}
+    return out | {id(b): d for b, d in zip(small, texts, strict=True)}
+
+
+_SET_SEGMENTS = 1 << 14  # a curve of more segments is formatted alone (streamed, not held twice)
 
 
 def unit_path_bytes(rings: list[Built], paths: dict[int, bytes]) -> bytes:
@@ -132,7 +141,7 @@ def svg_bytes(
 
     y_down = request.y_down
     drawn = []
-    paths = paths_of(built, precision, y_down) if len(built) > 1 else {}
+    paths = paths_of(built, precision, y_down, large=False) if len(built) > 1 else {}
     for rings in units_of(built):
         chunks = [d for item in rings for d in _whole_or_split(item, paths, precision, y_down)]
         if len(rings) > 1 and sum(map(len, chunks)) <= MAX_ATTRIBUTE_BYTES:

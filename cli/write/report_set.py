@@ -127,8 +127,8 @@ def set_text(pairs: list[Pair], polygons: list[Polygon], sources: list[str]) -> 
         roles = [r for _, r in p.rings]
         inner = roles.count("interior")
         lines += [
-            f"polygon {p.name} ({p.source}): {len(roles)} ring{'' if len(roles) == 1 else 's'}, "
-            f"{inner} hole{'' if inner == 1 else 's'}",
+            f"polygon {quote(p.name)} ({p.source}): {len(roles)} "
+            f"ring{'' if len(roles) == 1 else 's'}, {inner} hole{'' if inner == 1 else 's'}",
             f"  simple              {'yes' if p.simple else 'no'}",
             f"  crossings           {_points(p.points)}",
         ]

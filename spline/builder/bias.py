@@ -64,9 +64,11 @@ def length(x: Array, y: Array) -> Array:
     [5.0, 5e-200]
     """
     s = x * x + y * y
-    out: Array = np.sqrt(s)
+    small = None
     if len(s) and not s.min() >= _TINY:  # zero vectors too: rare, and hypot is exact for them
         small = ~(s >= _TINY)
+    out: Array = np.sqrt(s, out=s)
+    if small is not None:
         out[small] = np.hypot(x[small], y[small])
     return out
 

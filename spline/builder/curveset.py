@@ -14,11 +14,13 @@ solve, the bound, the tension and the Hermite step are the one kernel
 (:func:`spline.builder.curve.kernel`) with windows that gather each
 segment's first and last points.  Each step is the single-curve build's own
 arithmetic on the same numbers, so every curve's segments are, bit for bit,
-those of :func:`spline.build` of that curve alone (a property test).  Other
-heuristics and ``ends='paper'`` take their tangents curve by curve and then
-join the same kernel.  Per-curve work is bookkeeping on offsets: no Python
-loop over curves runs on the hot path, but the making of the :class:`Curve`
-views at the end.
+those of :func:`spline.build` of that curve alone (a property test).
+Per-curve work is bookkeeping on offsets: no Python loop over curves runs on
+the hot path, but the making of the :class:`Curve` views at the end.
+
+Other heuristics, ``ends='paper'``, manual bias, per-point tensions and
+anything :func:`spline.build` refuses are built curve by curve (the same
+curves, not views of one array; the first refusal names its curve).
 """
 
 from __future__ import annotations
@@ -51,8 +53,8 @@ from .tangents import HEURISTICS
 class CurveSet:
     """Curves built together: ``segments`` ``(K, 4, 2)`` and ``offsets`` ``(m + 1,)``.
 
-    ``curves[j]`` is curve ``j`` as :func:`spline.build` gives it; its arrays
-    are views of the set's (``segments[offsets[j]:offsets[j + 1]]``, ...).
+    ``curves[j]`` is curve ``j`` as :func:`spline.build` gives it; built in one
+    pass, its arrays are views of the set's (``segments[offsets[j]:offsets[j + 1]]``, ...).
     """
 
     segments: Array
@@ -77,7 +79,10 @@ class CurveSet:
 def _ragged(points: Any, offsets: ArrayLike | None) -> tuple[Array, Index]:
     """All points ``(N, 2)`` and their offsets ``(m + 1,)``, from a list or a ragged array."""
     if offsets is None:
-        parts = [np.asarray(p, dtype=np.float64) for p in points]
+        try:
+            parts = [np.asarray(p, dtype=np.float64) for p in points]
+        except (TypeError, ValueError) as exc:
+            raise SplineError(f"`points` must be arrays of numbers, got {exc}") from None
         for j, p in enumerate(parts):
             if p.ndim != 2 or p.shape[1] != 2:
                 if not (p.ndim == 1 and p.size == 0):
@@ -85,8 +90,11 @@ def _ragged(points: Any, offsets: ArrayLike | None) -> tuple[Array, Index]:
         sizes = np.array([len(p) for p in parts], dtype=np.intp)
         flat = np.concatenate([p.reshape(-1, 2) for p in parts]) if parts else np.zeros((0, 2))
         return np.ascontiguousarray(flat), np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
-    flat = np.ascontiguousarray(np.asarray(points, dtype=np.float64))
-    o = np.asarray(offsets)
+    try:
+        flat = np.ascontiguousarray(np.asarray(points, dtype=np.float64))
+        o = np.asarray(offsets)
+    except (TypeError, ValueError) as exc:
+        raise SplineError(f"`points` and `offsets` must be arrays of numbers, got {exc}") from None
     if flat.ndim != 2 or flat.shape[1] != 2:
         raise SplineError(f"`points` must have shape (N, 2) with `offsets`, got {flat.shape}")
     if o.ndim != 1 or len(o) < 1 or o[0] != 0 or o[-1] != len(flat) or (np.diff(o) < 0).any():
@@ -213,7 +221,12 @@ def build_set(
     values = _per_curve(bias_value, m, "bias_value")
     given = _per_curve(given_tangents, m, "given_tangents")
     scalars = all(v is None or isinstance(v, int | float | np.number) for v in tensions)
-    fast = heuristic == "catmull-rom" and ends == "parabola" and mode != "manual" and scalars
+    # what build refuses goes curve by curve, to be refused there: a tension below 0 or not
+    # finite, a bias value out of (-1, 1) (checked in every mode), given tangents unasked
+    plain = all(v is None or 0.0 <= float(v) < np.inf for v in tensions) if scalars else False
+    plain = plain and all(isinstance(v, int | float | np.number) and -1.0 < float(v) < 1.0
+                          for v in values) and all(g is None for g in given)  # fmt: skip
+    fast = heuristic == "catmull-rom" and ends == "parabola" and mode != "manual" and plain
     low, high = (p.min(initial=0.0), p.max(initial=0.0)) if len(p) else (0.0, 0.0)
     sizes = np.diff(starts)
     if not fast or not (-MAX_COORDINATE <= low and high <= MAX_COORDINATE) or (sizes < 2).any():
@@ -221,7 +234,7 @@ def build_set(
                            bias=mode, ends=ends, bound=bound)  # fmt: skip
     keep, counts = _kept(p, starts, shut)
     need = np.where(shut, 3, 2)
-    if (counts < need).any() or any(t is not None and not (float(t) >= 0) for t in tensions):
+    if (counts < need).any():
         return _one_by_one(p, starts, shut, tensions, values, given, tangents=heuristic,
                            bias=mode, ends=ends, bound=bound)  # fmt: skip
     bound_value = None if bound is None else _checked_bound(bound)  # checked in every mode

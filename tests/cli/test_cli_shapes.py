@@ -346,3 +346,54 @@ def test_the_adriatic_keeps_its_holes_and_its_left_out_vatican_is_said():
     assert italy.geom_type == "MultiPolygon"
     holes = [len(p.interiors) for p in italy.geoms]
     assert sum(holes) == 1  # San Marino's; the Vatican's has 2 distinct points, as the Vatican
+
+
+# ----------------------------------------------------------------------------- edge cases
+
+
+def test_columns_of_a_ring_in_a_geometry_collection_follow_its_written_order():
+    clockwise = SQUARE[::-1]  # written backwards (RFC 7946), and its columns with it
+    doc = collection(feature({"type": "GeometryCollection", "geometries": [
+        {"type": "Polygon", "coordinates": [clockwise]}]}, properties={}))  # fmt: skip
+    (f,) = sampled_geojson(doc, "--per-segment", "1", "--columns", "segment")["features"]
+    ring = f["geometry"]["geometries"][0]["coordinates"][0]
+    assert shapely.is_ccw(shapely.LinearRing(ring))
+    # the segment numbers run backwards with the ring: 3, 2, 1, 0 then the closing 0 of 3
+    assert f["properties"]["segment"] == [3, 3, 2, 1, 0]
+
+
+def test_a_ring_read_open_is_closed_once():
+    doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE]}))
+    text = run_ok(["sample", "--open", "--format", "wkt", "--per-segment", "1", "-"], doc).text
+    g = shapely.wkt.loads(text)
+    coords = list(g.exterior.coords)
+    assert coords[0] == coords[-1] and coords[-1] != coords[-2]  # no repeated vertex
+
+
+def test_a_json_shape_ring_cannot_be_open():
+    doc = [{"shape": "s", "closed": False, "points": SQUARE[:-1]}]
+    run = invoke(["path", "-"], json.dumps(doc))
+    assert run.code == 2 and run.err == [
+        'cardinal: <stdin>: $[0].closed: a ring of a "shape" is closed: drop "closed": false'
+    ]
+
+
+def test_a_hole_of_a_left_out_outline_goes_with_it_in_a_csv_shape():
+    # the outline's tension overflows its control points: the library refuses it
+    rows = ["shape,curve,x,y,tension", "s,hole,3,3,1", "s,hole,3,7,1", "s,hole,7,7,1"]
+    rows += ["s,hole,7,3,1", "s,outline,0,0,1e300", "s,outline,10,0,1e300", "s,outline,10,10,1"]
+    rows += ["s,outline,0,10,1", "t,other,20,0,1", "t,other,24,0,1", "t,other,22,3,1"]
+    run = invoke(["sample", "--format", "geojson", "-"], "\n".join(rows) + "\n")
+    assert run.code == 0 and len(run.err) == 1 and "'outline'" in run.err[0]
+    names = [f["properties"]["name"] for f in json.loads(run.out)["features"]]
+    assert names == ["t"]  # the hole did not become a filled polygon
+
+
+def test_a_property_json_cannot_hold_is_refused_before_anything_is_written():
+    doc = '{"type": "Feature", "properties": {"a": NaN}, "geometry": {"type": "LineString", ' \
+          '"coordinates": [[0, 0], [1, 1], [2, 0]]}}'  # fmt: skip
+    run = invoke(["sample", "--format", "geojson", "-"], doc)
+    assert run.code == 2 and run.out == b""
+    assert run.err == ["cardinal: <stdin>: $: a member that is not a finite number (NaN, "
+                       "Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
+    assert invoke(["path", "-"], doc).code == 0  # the other commands do not write it

@@ -84,3 +84,21 @@ def test_a_million_points_in_many_curves_match_too():
     for j in range(0, 3000, 97):
         same(got.curves[j], build(points[j], closed=closed[j]))
     assert spline.build_set is build_set
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"tension": np.inf}, "`tension` must be finite"),
+        ({"tension": -1.0}, "`tension` must be >= 0"),
+        ({"bias_value": 5.0}, "`bias_value` must be in"),
+        ({"given_tangents": [[[1.0, 0.0]] * 3] * 2}, "`given_tangents` needs tangents='given'"),
+    ],
+)
+def test_what_build_refuses_the_set_refuses_naming_the_curve(kwargs, message):
+    with pytest.raises(SplineError, match=r"^curve 0: " + message.replace("(", r"\(")):
+        build_set([[[0, 0], [1, 1], [2, 0]]] * 2, **kwargs)
+    with pytest.raises(SplineError, match="must be arrays of numbers"):
+        build_set([[["a", "b"]]])
+    with pytest.raises(SplineError, match="^`bound` must be"):  # one for the set: no curve
+        build_set([[[0, 0], [1, 1], [2, 0]]] * 2, bound=-2.0)
