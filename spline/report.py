@@ -52,7 +52,8 @@ from .region import bbox, contains_polygon, signed_area
 
 __all__ = [
     "DEFAULT_TOLERANCE", "KEYS", "Between", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
-    "between", "case_counts", "set_tolerance", "records", "report", "segment_info", "segment_table",
+    "between", "case_counts", "polygon_problem", "records", "report", "segment_info",
+    "segment_table", "set_tolerance",
 ]  # fmt: skip
 
 DEFAULT_TOLERANCE = 1e-6
@@ -316,3 +317,29 @@ def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     size = float(np.hypot(*(hi - lo)))
     tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
     return search([c.segments for c in curves], tol, size)
+
+
+def polygon_problem(
+    curves: Sequence[Curve], parts: Sequence[int], exterior: Sequence[bool], *,
+    tolerance: float | None = None,
+) -> str | None:  # fmt: skip
+    """Why the polygon whose rings are these closed ``curves`` is not valid, or None: their
+    flattenings (within ``tolerance``, default :func:`set_tolerance`) judged by GEOS as a
+    Polygon or MultiPolygon (``parts`` numbers each ring's polygon, ``exterior`` marks its
+    outline): rings that cross, a hole outside its outline, nested holes or shells.
+
+    >>> from spline import build
+    >>> square = build([[0, 0], [4, 0], [4, 4], [0, 4]], closed=True)
+    >>> far = build([[9, 9], [9, 10], [10, 10]], closed=True)
+    >>> polygon_problem([square, far], [0, 0], [True, False])
+    'Hole lies outside shell'
+    """
+    from .analysis.crossings.between import polygon_problem as judged
+    from .analysis.crossings.outline import outline
+
+    tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
+    rings = []
+    for c in curves:
+        sh = shape_of(c.segments)
+        rings.append(outline(sh.x, sh.y, tol).points)
+    return judged(rings, parts, exterior)

@@ -7,10 +7,12 @@ Decisions:
   are not compared (each input is its own set).
 * ``polygons``: one record per shape (:class:`~cli.read.model.Unit`: a
   GeoJSON Polygon or MultiPolygon, a CSV or JSON shape) with its rings.  A
-  polygon is ``simple`` when each ring is simple and no two of its rings
-  cross or touch (a hole crossing its outline, two holes crossing: an
-  invalid polygon); its ``intersections`` are those of its rings with each
-  other and with themselves.
+  polygon is ``simple`` when each ring is simple, no two of its rings cross
+  or touch, and GEOS calls the polygon of the rings' flattenings valid (no
+  hole outside its outline, no nested holes, no outline inside another
+  part's: :func:`spline.report.polygon_problem`, whose reason is
+  ``problem``); its ``intersections`` are those of its rings with each other
+  and with themselves.
 * ``--require disjoint`` fails for each pair of curves of one input that
   cross or touch; ``--require simple`` fails for each polygon that is not
   simple, as for each curve.
@@ -24,6 +26,7 @@ from typing import Any
 
 from ..names import quote
 from ..pipeline import Built, shown
+from ..read.model import EXTERIOR
 from .render import units_of
 
 
@@ -46,6 +49,8 @@ class Polygon:
     rings: list[tuple[str, str]]  # (name, role)
     simple: bool
     points: list[tuple[float, float]]
+    problem: str | None = None
+    """Why GEOS calls the smoothed polygon invalid (None: valid)."""
 
 
 def set_reports(
@@ -53,7 +58,7 @@ def set_reports(
 ) -> tuple[list[Pair], list[Polygon]]:
     """The pairs and polygons of every input; ``simple`` is each curve's own (by id of its
     Built): whether it is simple, and its self-intersections."""
-    from spline.report import between
+    from spline.report import between, polygon_problem
 
     from ..names import shown_text
 
@@ -77,9 +82,14 @@ def set_reports(
                 continue
             own = [simple.get(id(r), (True, [])) for r in rings]
             points = list(within.get(id(unit), [])) + [p for _, ps in own for p in ps]
-            ok = id(unit) not in crossed and all(s for s, _ in own)
+            problem = None
+            if all(r.curve.closed for r in rings):
+                parts = [r.source.part for r in rings]
+                outline = [r.source.role == EXTERIOR for r in rings]
+                problem = polygon_problem([r.curve for r in rings], parts, outline)
+            ok = id(unit) not in crossed and all(s for s, _ in own) and problem is None
             roles = [(r.name, r.source.role or "") for r in rings]
-            polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points))
+            polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points, problem))
     return pairs, polygons
 
 
@@ -98,6 +108,7 @@ def set_json(pairs: list[Pair], polygons: list[Polygon]) -> str:
             "type": p.kind,
             "rings": [{"name": n, "role": r} for n, r in p.rings],
             "simple": p.simple,
+            "problem": p.problem,
             "intersections": [list(x) for x in p.points],
         }
         for p in polygons
@@ -129,7 +140,8 @@ def set_text(pairs: list[Pair], polygons: list[Polygon], sources: list[str]) -> 
         lines += [
             f"polygon {quote(p.name)} ({p.source}): {len(roles)} "
             f"ring{'' if len(roles) == 1 else 's'}, {inner} hole{'' if inner == 1 else 's'}",
-            f"  simple              {'yes' if p.simple else 'no'}",
+            f"  simple              {'yes' if p.simple else 'no'}"
+            + (f" ({p.problem.lower()})" if p.problem else ""),
             f"  crossings           {_points(p.points)}",
         ]
     for source in sources:
@@ -146,8 +158,12 @@ def failed_sets(pairs: list[Pair], polygons: list[Polygon], require: tuple[str, 
     """``--require disjoint`` and ``--require simple`` on pairs and polygons: a message each."""
     out = []
     if "simple" in require:
-        out += [f"{p.source}: polygon {quote(p.name)} is not simple" for p in polygons
-                if not p.simple]  # fmt: skip
+        out += [
+            f"{p.source}: polygon {quote(p.name)} is not simple"
+            + (f" ({p.problem.lower()})" if p.problem else "")
+            for p in polygons
+            if not p.simple
+        ]
     if "disjoint" in require:
         out += [
             f"{p.source}: curves {quote(p.curves[0])} and {quote(p.curves[1])} cross or touch"

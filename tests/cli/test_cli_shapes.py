@@ -293,7 +293,8 @@ def test_a_hole_crossing_its_outline_makes_the_polygon_not_simple():
     assert polygon["simple"] is False and len(polygon["intersections"]) == 2
     assert all(c["simple"] for c in out["curves"])  # each ring alone is simple
     run = invoke(["check", "--require", "simple", "-"], doc)
-    assert run.code == 1 and run.err == ["cardinal: <stdin>: polygon 'bad' is not simple"]
+    assert run.code == 1
+    assert run.err == ["cardinal: <stdin>: polygon 'bad' is not simple (self-intersection)"]
     good = collection(feature({"type": "Polygon", "coordinates": [SQUARE, HOLE]}))
     assert invoke(["check", "--require", "simple", "-"], good).code == 0
 
@@ -397,3 +398,20 @@ def test_a_property_json_cannot_hold_is_refused_before_anything_is_written():
     assert run.err == ["cardinal: <stdin>: $: a member that is not a finite number (NaN, "
                        "Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
     assert invoke(["path", "-"], doc).code == 0  # the other commands do not write it
+
+
+@pytest.mark.parametrize(
+    ("rings", "problem"),
+    [
+        ([("o", SQUARE[:-1]), ("h", [[10.5, 4], [11, 5], [10.5, 6]])], "Nested shells"),
+        ([("o", SQUARE[:-1]), ("h", [[3, 3], [3, 7], [7, 7], [7, 3]]),
+          ("i", [[4, 4], [4, 6], [6, 6], [6, 4]])], None),  # an island in a lake: valid
+    ],
+)  # fmt: skip
+def test_a_polygon_is_simple_only_when_geos_calls_it_valid(rings, problem):
+    # the smoothed outline swallows ring h whole: a MultiPolygon of nested shells
+    text = "shape,curve,x,y\n" + "".join(f"S,{n},{x},{y}\n" for n, r in rings for x, y in r)
+    (polygon,) = json.loads(run_ok(["check", "--format", "json", "-"], text).out)["polygons"]
+    assert polygon["problem"] == problem and polygon["simple"] is (problem is None)
+    written = shapely.wkt.loads(run_ok(["sample", "--format", "wkt", "-"], text).text)
+    assert written.is_valid is (problem is None)  # what check says is what shapely finds

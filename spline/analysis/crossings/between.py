@@ -168,3 +168,25 @@ def inside(rings: Sequence[Array | None], probes: Array) -> set[tuple[int, int]]
     polygons = shapely.make_valid(polygons)
     j, k = shapely.STRtree(polygons).query(shapely.points(probes), predicate="within")
     return {(which[b], i) for i, b in zip(j.tolist(), k.tolist(), strict=True) if which[b] != i}
+
+
+def polygon_problem(
+    rings: Sequence[Array], parts: Sequence[int], exterior: Sequence[bool]
+) -> str | None:
+    """Why the polygon of these closed rings (points ``(n, 2)`` each, flattenings) is not
+    valid, in shapely's words (``Self-intersection``, ``Hole lies outside shell``, ``Nested
+    shells``, ...), or None when it is.  ``parts`` numbers each ring's polygon, ``exterior``
+    says which ring is its outline (one per part)."""
+    import shapely
+
+    polygons = []
+    for k in sorted(set(parts)):
+        shell = [r for r, p, e in zip(rings, parts, exterior, strict=True) if p == k and e]
+        holes = [r for r, p, e in zip(rings, parts, exterior, strict=True) if p == k and not e]
+        if len(shell) != 1:
+            return "a polygon without one outline"
+        polygons.append(shapely.Polygon(shell[0], holes))
+    shape = polygons[0] if len(polygons) == 1 else shapely.MultiPolygon(polygons)
+    if shapely.is_valid(shape):
+        return None
+    return str(shapely.is_valid_reason(shape)).split("[")[0].strip()
