@@ -239,14 +239,27 @@ def run_sample(sources: list[str], request: SampleRequest) -> int:
         if errors:
             return _fail(errors)
         named = []
-        for source, built in good:  # one precision per input, as path and svg have
+        for source, built in good:  # the input's precision, and each curve's own (below)
             with about(source):
                 precision = sample_precision(_precision(built, request), request.precision, how)
-            named += [(item, precision) for item in built]
+            named += [(item, _own_precision(item, precision, request)) for item in built]
         # streamed: every polyline (and every refusal) is made before the first piece
         progress.writing()
         target.write(sample_chunks(named, how, request, [built for _, built in good]))
     return 0
+
+
+def _own_precision(item: Built, precision: int, request: SampleRequest) -> int:
+    """A sampled curve keeps 1e-4 of its own size too (an islet beside a continent is
+    not rounded away): the input's precision, raised for a curve much smaller than the
+    drawing, unless ``--precision`` is given."""
+    if request.precision is not None:
+        return precision
+    from .numtext.formatter import default_precision
+
+    box = item.bbox
+    size = max(float(box[2] - box[0]), float(box[3] - box[1]))
+    return max(precision, default_precision(size)) if size > 0 else precision
 
 
 def run_check(sources: list[str], request: CheckRequest) -> int:
