@@ -21,7 +21,9 @@ the point it swallowed.  After ``max_rounds`` rounds the points go to 0:
 at ``t = 0`` every curve is its polyline, which keeps the arrangement, so the
 loop ends.  A curve lowered by the set is made simple on its own again (a
 lower tension can, rarely, make a curve cross itself), and the rounds go on
-until neither changes anything.  Points never involved keep their tension.
+until neither changes anything, at most :data:`PASSES` times (a curve made
+simple on its own in the last pass is not checked against the set again).
+Points never involved keep their tension.
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ from .points import Array
 from .relax import Relaxed, _check_settings, _per_input, keep_simple
 from .report import between, set_tolerance
 
-PASSES = 4  # set rounds, then each curve on its own again, at most this many times
+PASSES = 6  # set rounds, then each curve on its own again, at most this many times
 
 
 def _rings(curves: Sequence[Curve], tol: float) -> list[Array | None]:

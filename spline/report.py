@@ -284,12 +284,21 @@ def set_tolerance(curves: Sequence[Curve]) -> float:
     """The default flattening tolerance of a set's searches: ``1e-6`` of the diagonal of the
     union of the curves' boxes, coarser when that flattening would pass :data:`FLAT_BUDGET`
     vertices (a set of one point: 1)."""
-    boxes = np.array([bbox(shape_of(c.segments)) for c in curves]).reshape(-1, 4)
-    lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
-    size = float(np.hypot(*(hi - lo)))
+    size = _set_extent(curves)
     if size <= 0:
         return 1.0
     return crossing_tolerance(np.concatenate([c.segments for c in curves]), size)
+
+
+def _set_extent(curves: Sequence[Curve]) -> float:
+    """The diagonal of the union of the curves' exact boxes (one pass over the set)."""
+    from .analysis.bounds import bboxes
+
+    sizes = [len(c.segments) for c in curves]
+    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+    boxes = bboxes(np.concatenate([c.segments for c in curves]), offsets)
+    lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
+    return float(np.hypot(*(hi - lo)))
 
 
 def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[Between]:
@@ -312,9 +321,7 @@ def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
             raise SplineError(f"`curves` must hold spline.Curve objects, got {type(c).__name__}")
     if len(curves) < 2:
         return []
-    boxes = np.array([bbox(shape_of(c.segments)) for c in curves])
-    lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
-    size = float(np.hypot(*(hi - lo)))
+    size = _set_extent(curves)
     tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
     return search([c.segments for c in curves], tol, size)
 
