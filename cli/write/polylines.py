@@ -262,12 +262,32 @@ def _csv_name(name: str) -> bytes:
     return name.encode() + b","
 
 
+def _shape_names(blocks: list[Any]) -> dict[int, str] | None:
+    """A distinct ``shape`` value per unit (by ``id`` of its Unit), so that CSV and JSON
+    read back as the same shapes; None when no curve is a ring of one."""
+    from ..names import Unique
+
+    units = [item.source.unit for item, _, _ in blocks if item.source.unit is not None]
+    if not units:
+        return None
+    unique = Unique()
+    names: dict[int, str] = {}
+    for unit in units:
+        if id(unit) not in names:
+            names[id(unit)] = unique(unit.name)
+    return names
+
+
 def _csv(blocks: list[Any], extra: list[str], several: bool) -> Iterator[bytes | bytearray]:
-    header = (["curve"] if several else []) + ["x", "y", *extra]
+    shapes = _shape_names(blocks)
+    header = (["shape"] if shapes else []) + (["curve"] if several else []) + ["x", "y", *extra]
     yield ",".join(header).encode() + b"\n"
     for item, table, digits in blocks:
         seps = [b","] * (table.shape[1] - 1) + [b"\n"]
         prefix = _csv_name(item.name) if several else b""
+        if shapes is not None:
+            unit = item.source.unit
+            prefix = (_csv_name(shapes[id(unit)]) if unit is not None else b",") + prefix
         yield from row_chunks(table, digits, seps, prefix)
 
 
@@ -429,9 +449,12 @@ def _json_numbers(values: Any, digits: int) -> Iterator[bytes | bytearray]:
 
 def _json(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
     tables = Tables(blocks)
+    shapes = _shape_names(blocks) or {}
     yield b"[\n"
     for k, (item, table, digits) in enumerate(blocks):
-        head = {"name": item.name, "closed": item.curve.closed}
+        head: dict[str, Any] = {"name": item.name, "closed": item.curve.closed}
+        if item.source.unit is not None:
+            head["shape"] = shapes[id(item.source.unit)]
         yield (b",\n" if k else b"") + json.dumps(head)[:-1].encode() + b', "points": '
         yield from _coords(table, digits, tables)
         for j, name in enumerate(extra, start=2):

@@ -71,7 +71,9 @@ def test_default_is_16_per_segment_on_the_curve(cli, name):
     table = rows(run.text)
     curves = reference(name)
     several = len(curves) > 1
-    assert list(table[0]) == (["curve", "x", "y"] if several else ["x", "y"])
+    shapes = {"glyph-B.csv", "ring.geojson", "iceland.geojson", "italy.geojson"}
+    header = (["shape"] if name in shapes else []) + (["curve"] if several else []) + ["x", "y"]
+    assert list(table[0]) == header  # rings of a shape say so: they read back as one
     names = [r["curve"] for r in table] if several else [""] * len(table)
     blocks = [names.index(n) for n in dict.fromkeys(names)] + [len(table)]
     assert len(blocks) - 1 == len(curves)

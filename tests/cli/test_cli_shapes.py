@@ -415,3 +415,13 @@ def test_a_polygon_is_simple_only_when_geos_calls_it_valid(rings, problem):
     assert polygon["problem"] == problem and polygon["simple"] is (problem is None)
     written = shapely.wkt.loads(run_ok(["sample", "--format", "wkt", "-"], text).text)
     assert written.is_valid is (problem is None)  # what check says is what shapely finds
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json"])
+def test_csv_and_json_samples_read_back_as_the_same_shapes(fmt):
+    text = run_ok(["sample", "--format", fmt, "--per-segment", "2", "-"], COUNTRY).text
+    check = json.loads(run_ok(["check", "--format", "json", "-"], text).out)
+    roles = [(c["polygon"], c["ring"]) for c in check["curves"] if "polygon" in c]
+    assert roles == [("land", "exterior"), ("land", "interior"), ("land", "exterior"),
+                     ("stdin", "exterior")]  # fmt: skip
+    assert [len(subpaths(d)) for d in run_ok(["path", "-"], text).text.splitlines()] == [3, 1, 1]
