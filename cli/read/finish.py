@@ -100,6 +100,7 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
         # left-out outline goes with it); a GeoJSON unit says its roles itself
         if key[1] is not None and (by_raw[j] is not None or key[0] == "shape"):
             units.setdefault(key, []).append(j)
+    distinct = Unique()  # two features of one name are two shapes: X and X-2, as their rings
     for (how, _), members in units.items():
         if how == "shape":
             _shape_roles(raws, members, by_raw)
@@ -114,7 +115,7 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
         head = raws[members[0]]
         name = head.unit_name if how == "unit" else head.shape
         kind = head.unit_kind or ("Polygon" if all(c.part == 0 for c in rings) else "MultiPolygon")
-        unit = Unit(clean_name(name) if name else rings[0].name, kind)
+        unit = Unit(distinct(clean_name(name) if name else rings[0].name), kind)
         for c in rings:
             c.unit = unit
 

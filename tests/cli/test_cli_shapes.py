@@ -425,3 +425,12 @@ def test_csv_and_json_samples_read_back_as_the_same_shapes(fmt):
     assert roles == [("land", "exterior"), ("land", "interior"), ("land", "exterior"),
                      ("stdin", "exterior")]  # fmt: skip
     assert [len(subpaths(d)) for d in run_ok(["path", "-"], text).text.splitlines()] == [3, 1, 1]
+
+
+def test_two_features_of_one_name_are_two_shapes_named_as_their_rings():
+    square = {"type": "Polygon", "coordinates": [SQUARE]}
+    doc = collection(feature(square, properties={"name": "X"}),
+                     feature(square, properties={"name": "X"}))  # fmt: skip
+    out = json.loads(run_ok(["check", "--format", "json", "-"], doc).out)
+    assert [(c["name"], c["polygon"]) for c in out["curves"]] == [("X", "X"), ("X-2", "X-2")]
+    assert [p["name"] for p in out["polygons"]] == ["X", "X-2"]
