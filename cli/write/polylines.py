@@ -398,12 +398,14 @@ def _wkt_coords(
     yield b")"
 
 
-def _wkt_rings(rings: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
-    yield b"("
+def _ring_list(rings: list[Any], tables: Tables, kind: str) -> Iterator[bytes | bytearray]:
+    """A polygon's rings as written: ``(ring, ...)`` in WKT, ``[ring, ...]`` in GeoJSON."""
+    wkt = kind == "wkt"
+    yield b"(" if wkt else b"["
     for k, ring in enumerate(rings):
         yield b", " if k else b""
-        yield from _wkt_coords(*_table_of(ring, tables), tables)
-    yield b")"
+        yield from (_wkt_coords if wkt else _coords)(*_table_of(ring, tables), tables)
+    yield b")" if wkt else b"]"
 
 
 def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
@@ -415,7 +417,7 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     elif kind == "LineString":
         yield from _wkt_coords(*tables[id(parts)], tables)
     elif kind == "Polygon":
-        yield from _wkt_rings(parts, tables)
+        yield from _ring_list(parts, tables, "wkt")
     else:
         yield b"("
         for k, part in enumerate(parts):
@@ -423,7 +425,7 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
             if kind == "MultiLineString":
                 yield from _wkt_coords(*tables[id(part)], tables)
             elif kind == "MultiPolygon":
-                yield from _wkt_rings(part, tables)
+                yield from _ring_list(part, tables, "wkt")
             else:
                 yield from _wkt(part, tables)
         yield b")"
@@ -464,14 +466,6 @@ def _json(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
     yield b"\n]\n"
 
 
-def _rings(rings: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
-    yield b"["
-    for k, ring in enumerate(rings):
-        yield b", " if k else b""
-        yield from _coords(*_table_of(ring, tables), tables)
-    yield b"]"
-
-
 def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     """One geometry's GeoJSON, streamed."""
     kind, parts = node.kind, node.parts
@@ -488,7 +482,7 @@ def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     elif kind == "LineString":
         yield from _coords(*tables[id(parts)], tables)
     elif kind == "Polygon":
-        yield from _rings(parts, tables)
+        yield from _ring_list(parts, tables, "json")
     else:
         yield b"["
         for k, part in enumerate(parts):
@@ -496,7 +490,7 @@ def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
             if kind == "MultiLineString":
                 yield from _coords(*tables[id(part)], tables)
             else:
-                yield from _rings(part, tables)
+                yield from _ring_list(part, tables, "json")
         yield b"]"
     yield b"}"
 
