@@ -24,6 +24,13 @@ Method:
 
 Cost: the flattenings (linear in the segments), the tree, and GEOS on the
 pairs that come close; curves that stay apart are never looked at twice.
+
+Limits: where two flattenings cross, a touch of the same two curves
+elsewhere (within ``2 tol``, not crossing) is not reported; where they do not
+cross, one touch point is reported for the pair.  Newton runs on the two
+curves' segments side by side, so a branch that would step past a closed
+curve's last segment stops there, and such a point keeps the flattening's
+position (within ``tol``).
 """
 
 from __future__ import annotations
