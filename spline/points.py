@@ -74,6 +74,17 @@ def _check_range(arr: Array, name: str) -> None:
         )
 
 
+def offsets_of(sizes: ArrayLike) -> NDArray[np.intp]:
+    """Ragged offsets ``(m + 1,)`` of ``sizes``: part ``j`` is ``offsets[j]:offsets[j + 1]``.
+
+    >>> offsets_of([3, 0, 2]).tolist()
+    [0, 3, 3, 5]
+    """
+    out: NDArray[np.intp] = np.zeros(len(np.asarray(sizes)) + 1, dtype=np.intp)
+    np.cumsum(sizes, out=out[1:])
+    return out
+
+
 def positive(value: object, name: str) -> float:
     """``value`` as a finite float > 0 (a real number, not a bool), else SplineError.
 

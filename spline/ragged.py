@@ -32,14 +32,14 @@ import numpy as np
 
 from .builder.curveset import build_set
 from .errors import SplineError
-from .points import Array, Index
+from .points import Array, Index, offsets_of
 from .sample import flatten, per_segment_set
 
 
 def _flat(lines: list[Array]) -> tuple[Array, Index]:
     sizes = np.array([len(p) for p in lines], dtype=np.int64)
     coords = np.concatenate(lines) if lines else np.zeros((0, 2))
-    return coords, np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    return coords, offsets_of(sizes).astype(np.int64)
 
 
 def smooth(

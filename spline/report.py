@@ -47,7 +47,7 @@ from .builder.curve import Curve
 from .errors import SplineError
 from .length import shape_length
 from .parallel import concurrently
-from .points import Array, positive
+from .points import Array, offsets_of, positive
 from .region import bbox, contains_polygon, signed_area
 
 __all__ = [
@@ -295,7 +295,7 @@ def _set_extent(curves: Sequence[Curve]) -> float:
     from .analysis.bounds import bboxes
 
     sizes = [len(c.segments) for c in curves]
-    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+    offsets = offsets_of(sizes)
     boxes = bboxes(np.concatenate([c.segments for c in curves]), offsets)
     lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
     return float(np.hypot(*(hi - lo)))

@@ -19,6 +19,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from spline.points import offsets_of
+
 from ..errors import UsageProblem
 from ..names import quote
 from ..numtext.formatter import MAX_PRECISION, equal_text, row_chunks
@@ -89,7 +91,7 @@ def _polylines(named: list[tuple[Built, int]], how: tuple[str, float]) -> list[A
     sizes = np.array([len(s) for s in segments])
     if int(sizes.sum()) * int(value) + len(sizes) <= MAX_POINTS:
         try:
-            offsets = np.concatenate([[0], np.cumsum(sizes)])
+            offsets = offsets_of(sizes)
             return per_segment_set(np.concatenate(segments), offsets, int(value))
         except SplineError:
             pass
@@ -116,7 +118,7 @@ def _blocks(
             continue
         points = [lines[i].points for i in range(j, end)]
         sizes = np.array([len(p) for p in points])
-        starts = np.concatenate([[0], np.cumsum(sizes)])
+        starts = offsets_of(sizes)
         repeated = repeated_rows(np.concatenate(points), precision)
         repeated[starts[:-1]] = False  # a curve's first row repeats nothing
         kept = sizes - np.add.reduceat(repeated, starts[:-1])
@@ -387,14 +389,9 @@ def _wkts(features: list[Any], tables: Tables) -> Iterator[bytes | bytearray]:
     yield b")\n"
 
 
-def _wkt_coords(
-    table: Any, digits: list[int], tables: Tables | None = None
-) -> Iterator[bytes | bytearray]:
+def _wkt_coords(table: Any, digits: list[int], tables: Tables) -> Iterator[bytes | bytearray]:
     yield b"("
-    if tables is None:
-        yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
-    else:
-        yield from tables.rows("wkt", table, digits)
+    yield from tables.rows("wkt", table, digits)
     yield b")"
 
 
@@ -431,15 +428,9 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
         yield b")"
 
 
-def _coords(
-    table: Any, digits: list[int], tables: Tables | None = None
-) -> Iterator[bytes | bytearray]:
+def _coords(table: Any, digits: list[int], tables: Tables) -> Iterator[bytes | bytearray]:
     yield b"["
-    if tables is None:
-        yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "],
-                                       prefix=b"["), 2)  # fmt: skip
-    else:
-        yield from tables.rows("json", table, digits)
+    yield from tables.rows("json", table, digits)
     yield b"]"
 
 

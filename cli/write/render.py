@@ -70,11 +70,13 @@ def paths_of(
         return out | {id(b): path_bytes(b, precision, y_down) for b in small}
     import numpy as np
 
+    from spline.points import offsets_of
+
     from .pathdata import set_path_data
 
     curves = [b.curve for b in small]
     sizes = [len(c.segments) for c in curves]
-    offsets = np.concatenate([[0], np.cumsum(sizes)])
+    offsets = offsets_of(sizes)
     texts = set_path_data(
         np.concatenate([c.segments for c in curves]),
         np.concatenate([c.quadratic for c in curves]),

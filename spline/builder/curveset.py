@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import SplineError
-from ..points import MAX_COORDINATE, Array, Index
+from ..points import MAX_COORDINATE, Array, Index, offsets_of
 from . import bias as _bias
 from .blocks import Tangents
 from .curve import (
@@ -65,16 +65,6 @@ class CurveSet:
     def __len__(self) -> int:
         return len(self.curves)
 
-    @property
-    def quadratic(self) -> NDArray[np.bool_]:
-        """``(K,)``: the segments written ``Q``."""
-        return np.concatenate([c.quadratic for c in self.curves])
-
-    @property
-    def apex(self) -> Array:
-        """``(K, 2)``: the quadratic segments' control points (NaN elsewhere)."""
-        return np.concatenate([c.apex for c in self.curves])
-
 
 def _ragged(points: Any, offsets: ArrayLike | None) -> tuple[Array, Index]:
     """All points ``(N, 2)`` and their offsets ``(m + 1,)``, from a list or a ragged array."""
@@ -89,7 +79,7 @@ def _ragged(points: Any, offsets: ArrayLike | None) -> tuple[Array, Index]:
                     raise SplineError(f"curve {j}: `points` must have shape (n, 2), got {p.shape}")
         sizes = np.array([len(p) for p in parts], dtype=np.intp)
         flat = np.concatenate([p.reshape(-1, 2) for p in parts]) if parts else np.zeros((0, 2))
-        return np.ascontiguousarray(flat), np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+        return np.ascontiguousarray(flat), offsets_of(sizes)
     try:
         flat = np.ascontiguousarray(np.asarray(points, dtype=np.float64))
         o = np.asarray(offsets)
@@ -240,14 +230,14 @@ def build_set(
     bound_value = None if bound is None else _checked_bound(bound)  # checked in every mode
     bound_value = bound_value if mode == "natural" else None
     q = np.ascontiguousarray(p[keep])
-    o = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)
+    o = offsets_of(counts)
     cid = np.repeat(np.arange(m), counts)
     default = DEFAULT_TENSION[mode]
     per = np.array([default if t is None else float(t) for t in tensions])
     t = per[cid]
     m_pt = _catmull_rom(q, o, shut)
     segs_per = np.where(shut, counts, counts - 1)
-    seg_off = np.concatenate([[0], np.cumsum(segs_per)]).astype(np.intp)
+    seg_off = offsets_of(segs_per)
     k = int(seg_off[-1])
     seg_cid = np.repeat(np.arange(m), segs_per)
     first_pt = o[seg_cid] + (np.arange(k) - seg_off[seg_cid])
@@ -314,5 +304,5 @@ def _one_by_one(
             raise SplineError(f"curve {j}: {exc}") from None
     segments = np.concatenate([c.segments for c in curves]) if curves else np.zeros((0, 4, 2))
     sizes = [len(c.segments) for c in curves]
-    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+    offsets = offsets_of(sizes)
     return CurveSet(segments, offsets, shut, curves)
