@@ -72,6 +72,33 @@ def shape_length(sh: Shape) -> float:
     return float(np.cumsum(_lengths(*hodograph(sh.x, sh.y)).segment)[-1])
 
 
+_RANKS = 64  # curves of at most this many segments are summed together, a rank at a time
+
+
+def shape_lengths(sh: Shape, offsets: Index) -> Array:
+    """:func:`shape_length` of each curve of a set, ``(m,)``: curve ``c`` owns segments
+    ``offsets[c]:offsets[c + 1]`` (at least one); the same numbers (each curve's segment
+    lengths added in order, as :func:`numpy.cumsum` adds them).
+
+    >>> from spline.analysis.shape import shape_of
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[5, 5], [5, 6], [5, 7], [5, 9]]], float)
+    >>> shape_lengths(shape_of(seg), np.array([0, 1, 2])).round(12).tolist()
+    [3.0, 4.0]
+    """
+    seg = _lengths(*hodograph(sh.x, sh.y)).segment
+    start = np.asarray(offsets[:-1], dtype=np.intp)
+    count = np.diff(offsets)
+    out = np.zeros(len(start))
+    # short curves a rank at a time, all together; long ones one by one
+    short = np.flatnonzero(count <= _RANKS)
+    for r in range(int(count[short].max(initial=0))):
+        live = short[count[short] > r]
+        out[live] += seg[start[live] + r]
+    for c in np.flatnonzero(count > _RANKS).tolist():
+        out[c] = np.cumsum(seg[start[c] : start[c] + count[c]])[-1]
+    return out
+
+
 class _Lengths(NamedTuple):
     """Segment lengths ``(k,)``, cuts per segment ``(k,)``, and the pieces of the
     segments with cuts: ``owner``, ``lo``, ``hi``, ``piece`` in segment order."""

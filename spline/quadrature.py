@@ -166,16 +166,29 @@ def blossoms(v: Array, owner: Index, a: Array, b: Array) -> Array:
 def speed_integrals(e: Array) -> Array:
     """``int_0^1 |sum_j b_j(u) e_j| du`` ``(q,)`` for hodograph rows ``e`` ``(6, q)``.
 
-    16-node Gauss-Legendre; node velocities ``(16, 3) @ (3, q)`` per coordinate.
+    16-node Gauss-Legendre; node velocities ``(16, 3) @ (3, q)`` per coordinate,
+    written out rather than a matrix product: a BLAS kernel's sums depend on how
+    many columns it is given (2 or 13 columns give other last bits than 100),
+    so a segment's length would depend on its neighbours in the call.  Written
+    out, each column is the same sum in the same order, however it is batched.
 
     >>> speed_integrals(np.array([[3.0]] * 3 + [[4.0]] * 3)).round(12).tolist()
     [5.0]
     """
-    x, y = _B2 @ e[:3], _B2 @ e[3:]
+    b0, b1, b2 = _B2[:, 0:1], _B2[:, 1:2], _B2[:, 2:3]
+    x = b0 * e[0]
+    x += b1 * e[1]
+    x += b2 * e[2]
+    y = b0 * e[3]
+    y += b1 * e[4]
+    y += b2 * e[5]
     x *= x
     y *= y
     x += y
-    out: Array = WEIGHTS @ np.sqrt(x, out=x)
+    np.sqrt(x, out=x)
+    out: Array = WEIGHTS[0] * x[0]
+    for n in range(1, len(WEIGHTS)):
+        out += WEIGHTS[n] * x[n]
     return out
 
 
@@ -196,7 +209,8 @@ def integrals(v: Array, owner: Index, a: Array, b: Array) -> tuple[Array, Array]
     Blocks of columns keep the temporaries in cache.
 
     >>> v = np.array([[3.0], [3.0], [3.0], [0.0], [0.0], [0.0]])  # x = 3 s
-    >>> [x.tolist() for x in integrals(v, np.array([0]), np.array([0.5]), np.array([1.0]))]
+    >>> found = integrals(v, np.array([0]), np.array([0.5]), np.array([1.0]))
+    >>> [x.round(12).tolist() for x in found]
     [[1.5], [3.0]]
     """
     out, end = np.empty(len(a)), np.empty(len(a))

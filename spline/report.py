@@ -26,7 +26,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import NamedTuple, TypedDict
+from typing import Any, NamedTuple, TypedDict
 
 import numpy as np
 
@@ -52,7 +52,7 @@ from .region import bbox, contains_polygon, signed_area
 
 __all__ = [
     "DEFAULT_TOLERANCE", "KEYS", "Between", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
-    "between", "case_counts", "polygon_problem", "records", "report", "segment_info",
+    "between", "case_counts", "polygon_problem", "records", "report", "reports", "segment_info",
     "segment_table", "set_tolerance",
 ]  # fmt: skip
 
@@ -278,6 +278,115 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
         located=special,
         curve=curve,
     )
+
+
+def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[Report]:
+    """The :func:`report` of each of ``curves``, computed over the whole set at once.
+
+    Curve by curve the same report as :func:`report` of that curve alone: the
+    same tolerance (each curve's own default unless ``tolerance`` is given),
+    the same crossings, lengths, boxes and decisions.  The self-intersection
+    search, the boxes, the lengths and the inflections each run once over
+    every segment of the set (:func:`spline.analysis.crossings.search_set`);
+    what is left per curve is bookkeeping, and the convexity and containment
+    tests of the curves that need them.  A curve of no extent, or one too
+    small or too large to square, is reported alone, as :func:`report` does.
+
+    >>> from spline import build
+    >>> both = reports([build([[0, 0], [2, 0], [2, 2], [0, 2]], closed=True),
+    ...                 build([[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]], closed=True)])
+    >>> [(r.simple, len(r.self_intersections)) for r in both]
+    [(True, 0), (False, 1)]
+    """
+    from .analysis.bounds import bboxes
+    from .analysis.crossings import search_set
+    from .length import shape_lengths
+    from .sample import piece_counts
+
+    for given in curves:
+        if not isinstance(given, Curve):
+            raise SplineError(
+                f"`curves` must hold spline.Curve objects, got {type(given).__name__}"
+            )
+    m = len(curves)
+    if m == 0:
+        return []
+    tol_given = None if tolerance is None else positive(tolerance, "tolerance")
+    sizes = [len(c.segments) for c in curves]
+    offsets = offsets_of(sizes)
+    seg = np.concatenate([c.segments for c in curves])
+    sh = shape_of(seg)
+    boxes = bboxes(seg, offsets)
+    extent = np.hypot(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])
+    alone = (extent <= 0) | ~((extent >= _UNIT_RANGE[0]) & (extent <= _UNIT_RANGE[1]))
+    if tol_given is not None:
+        tol = np.full(m, tol_given)
+    else:
+        tol = DEFAULT_TOLERANCE * extent
+        each = piece_counts(seg, np.repeat(tol, np.diff(offsets)))
+        flat = np.add.reduceat(each, offsets[:-1]) + 1.0
+        for c in np.flatnonzero(~alone & ~(flat <= FLAT_BUDGET)).tolist():
+            tol[c] = crossing_tolerance(curves[c].segments, float(extent[c]))
+    together = np.flatnonzero(~alone)
+    out: list[Report | None] = [None] * m
+    for c in np.flatnonzero(alone).tolist():
+        out[c] = report(curves[c], tolerance=tolerance)
+    if not len(together):
+        return [r for r in out if r is not None]
+    if len(together) < m:  # the rest, as a set of their own
+        keep = [curves[c] for c in together.tolist()]
+        for c, r in zip(together.tolist(), reports(keep, tolerance=tolerance), strict=True):
+            out[c] = r
+        return [r for r in out if r is not None]
+    closed = np.array([c.closed for c in curves])
+
+    def crossing() -> Any:
+        return search_set(seg, offsets, closed, tol, extent, shape=sh)
+
+    def special() -> tuple[Located, Located]:
+        return special_points(sh)
+
+    parts = [crossing, lambda: shape_lengths(sh, offsets), special]
+    found, length, (bends, stops) = concurrently(parts, worth=len(seg) >= THREADED)
+    starts = offsets[:-1]
+    split_bends = np.searchsorted(bends.segment, offsets)
+    split_stops = np.searchsorted(stops.segment, offsets)
+    reported: list[Report] = []
+    for c, curve in enumerate(curves):
+        a, b = int(offsets[c]), int(offsets[c + 1])
+        rows = sh.part(a, b)
+        own = found.one(c)
+        simple = len(own.point) == 0 and not own.overlap
+        here = []
+        for f, cut in ((bends, split_bends), (stops, split_stops)):
+            at = slice(int(cut[c]), int(cut[c + 1]))
+            here.append(Located(f.segment[at] - starts[c], f.s[at], f.point[at]))
+        located = (here[0], here[1])
+        area = contains = None
+        if curve.closed:
+            area = signed_area(rows)
+            contains = contains_polygon(curve.segments, curve.points, simple=simple,
+                                        tolerance=float(tol[c]), shape=rows, area=area)  # fmt: skip
+        orientation = None if area is None else "counterclockwise" if area >= 0 else "clockwise"
+        box = boxes[c]
+        reported.append(Report(
+            closed=curve.closed,
+            points=len(curve.points),
+            segments=b - a,
+            dropped=curve.dropped,
+            convex=convex(rows, curve.closed, located),
+            simple=simple,
+            self_intersections=[(x, y) for x, y in own.point.tolist()],
+            contains_polygon=contains,
+            length=float(length[c]),
+            area=None if area is None else abs(area),
+            orientation=orientation,
+            bbox=(float(box[0]), float(box[1]), float(box[2]), float(box[3])),
+            tolerance=float(tol[c]),
+            located=located,
+            curve=curve,
+        ))  # fmt: skip
+    return reported
 
 
 def set_tolerance(curves: Sequence[Curve]) -> float:

@@ -235,7 +235,7 @@ def by_spacing(segments: ArrayLike, spacing: float) -> Polyline:
     return _ended(p, index, s)
 
 
-def piece_counts(segments: Array, tol: float) -> Array:
+def piece_counts(segments: Array, tol: float | Array) -> Array:
     """Uniform pieces per segment ``(k,)`` for a chord distance ``<= tol`` (trusted).
 
     On a piece of parameter length ``1/m`` the curve leaves its chord by at

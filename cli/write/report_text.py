@@ -47,7 +47,7 @@ def reports_of(good: Sequence[tuple[str, list[Built]]], errors: list[str]) -> li
     import gc
 
     from spline import SplineError
-    from spline.report import report
+    from spline.report import report, reports
 
     from ..errors import user_terms
 
@@ -59,11 +59,17 @@ def reports_of(good: Sequence[tuple[str, list[Built]]], errors: list[str]) -> li
         from .. import progress
 
         for source, built in good:
-            for item in built:
-                progress.now(f"{shown(source)}: checking {item.name}")
+            what = built[0].name if len(built) == 1 else f"{len(built)} curves"
+            progress.now(f"{shown(source)}: checking {what}")
+            together: list[Report | None]
+            try:  # the whole set in one pass; a refusal is then named curve by curve
+                together = list(reports([item.curve for item in built]))
+            except SplineError:
+                together = [None] * len(built)
+            for item, checked in zip(built, together, strict=True):
                 relaxed = None if item.relaxed is None else _relaxed(item)
                 try:
-                    checked = report(item.curve)
+                    checked = report(item.curve) if checked is None else checked
                 except SplineError as exc:
                     where = item.source
                     message = f"curve {quote(item.name)}: {user_terms(str(exc))}"

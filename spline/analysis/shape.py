@@ -36,6 +36,11 @@ class Shape(NamedTuple):
     coef: Array
     flat: Mask
 
+    def part(self, a: int, b: int) -> Shape:
+        """The shape of segments ``a:b`` (views: every field's last axis is the segments')."""
+        return Shape(self.x[:, a:b], self.y[:, a:b], self.ax[:, a:b], self.ay[:, a:b],
+                     self.coef[:, a:b], self.flat[a:b])  # fmt: skip
+
 
 _BLOCK = 1 << 12  # segments per block of the transposition to rows
 

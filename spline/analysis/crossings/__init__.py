@@ -33,6 +33,17 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 :func:`search_again` reuses the starts of pairs of unchanged segments and
 searches the pairs with a changed one: the same answer as a whole search.
 
+:func:`search_set` runs these steps once over every segment of a set of
+curves (:mod:`.layout` gives each segment its curve, and each pair its
+curve's neighbours, wrap, tolerance and slack): one flattening of all curves
+and one vectorised ``is_simple``, one tree of the pieces of the curves whose
+flattening crosses itself (boxes at their place, so that pieces of two
+curves meet only where the curves do, and are then dropped), one Newton
+pass.  Curve by curve the answer is that curve's own search, bit for bit (a
+test on every sample and random sets); curves are taken in groups of about
+``_VERTICES`` flattening vertices, so memory stays bounded.  Crossings
+between curves are :mod:`.between`'s.
+
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
 not a crossing, and so is a branch that Newton moves onto the other's segment
@@ -73,22 +84,24 @@ from ...bezier import power
 from ...points import Array, Index
 from ..inflection import reversals
 from ..shape import Shape, as_shape
+from .layout import Layout, layout, one
 from .loops import loops
 from .merge import merged
-from .outline import outline, turns_back
-from .pairs import Near, Pieces, near_pairs, ordered, pieces_of
+from .outline import Outline, outlines, turns_back_each
+from .pairs import Pieces, near_pairs, ordered, pieces_of
 from .pieces import coarse_counts
-from .refine import NEAR, osculating, refine, trivial
+from .refine import NEAR, osculating, refine, refine_in, trivial
 from .retrace import duplicates
 from .subdivide import Starts, joined, starts
 
 __all__ = [
-    "Crossings", "Search", "loops", "polygon_simple", "refine", "region_covers", "search",
-    "search_again", "self_intersections",
+    "Crossings", "Search", "SetCrossings", "loops", "polygon_simple", "refine", "region_covers",
+    "search", "search_again", "search_set", "self_intersections",
 ]  # fmt: skip
 
 _QUERY = 1 << 10  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
+_VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
 
 Mask = NDArray[np.bool_]
 Progress = Callable[[float], None] | None
@@ -105,6 +118,28 @@ class Crossings(NamedTuple):
     overlap: bool
 
 
+class SetCrossings(NamedTuple):
+    """Self-intersections of each curve of a set, curve after curve: ``point`` ``(n, 2)``,
+    its ``curve``, branches ``(first, s)`` and ``(second, u)`` (segment indices within the
+    curve), ``offsets`` ``(m + 1,)`` (curve ``c`` owns rows ``offsets[c]:offsets[c + 1]``) and
+    ``overlap`` ``(m,)``."""
+
+    point: Array
+    curve: Index
+    first: Index
+    s: Array
+    second: Index
+    u: Array
+    offsets: Index
+    overlap: Mask
+
+    def one(self, c: int) -> Crossings:
+        """The :class:`Crossings` of curve ``c``."""
+        at = slice(int(self.offsets[c]), int(self.offsets[c + 1]))
+        return Crossings(self.point[at], self.first[at], self.s[at], self.second[at],
+                         self.u[at], bool(self.overlap[c]))  # fmt: skip
+
+
 class Search(NamedTuple):
     """A finished search and what :func:`search_again` reuses: the segments (not copied:
     do not change them) and Newton starts."""
@@ -119,13 +154,23 @@ class Search(NamedTuple):
     tree: tuple[Any, Any, Mask] | None  # the pieces' tree, its pieces, segments changed since
 
 
-def _boxes(g: Pieces, eps: float) -> Any:
-    """The boxes of the pieces' capsules, grown by ``eps / 2``: as the diagonals from
-    ``lo`` to ``hi`` (the tree sees envelopes only; two points weigh less than a polygon)."""
+def _boxes(g: Pieces, eps: Array, shift: Array | None = None) -> Any:
+    """The boxes of the pieces' capsules, grown by ``eps / 2`` (each piece's): as the
+    diagonals from ``lo`` to ``hi`` (the tree sees envelopes only; two points weigh less than
+    a polygon).
+
+    ``shift`` ``(q, 2)``: each piece's curve's first point, for the boxes of a set of curves,
+    which must meet only where their curves do (the pieces are relative to their own
+    curve's first point); the boxes then grow by a few units in the last place of the shift
+    as well, so that the pairs the tree gives include all those of each curve alone.
+    """
     import shapely
 
     grow = (g.e + 0.5 * eps)[:, None]
     lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
+    if shift is not None:
+        slack = 8.0 * np.spacing(np.abs(shift) + np.abs(lo) + np.abs(hi))
+        lo, hi = lo + shift - slack, hi + shift + slack
     return shapely.linestrings(np.stack([lo, hi], axis=1))
 
 
@@ -136,7 +181,7 @@ def _tree(boxes: Any) -> Any:
 
 
 def _query(
-    tree: Any, g: Pieces, boxes: Any, ask: Index, h: Pieces, skip: Mask, near: Near
+    tree: Any, g: Pieces, boxes: Any, ask: Index, h: Pieces, skip: Mask, lay: Layout
 ) -> tuple[Index, Index]:
     """:func:`.pairs.near_pairs` of the pieces ``ask`` of ``h`` and those of ``g`` in
     ``tree``, asked ``_QUERY`` boxes at a time."""
@@ -144,52 +189,176 @@ def _query(
     for first in range(0, len(ask), _QUERY):
         chunk = ask[first : first + _QUERY]
         at, r = tree.query(boxes[chunk])
-        found.append(near_pairs(h, chunk[at], g, r, skip, near))
+        found.append(near_pairs(h, chunk[at], g, r, skip, lay))
     return np.concatenate([f[0] for f in found]), np.concatenate([f[1] for f in found])
 
 
-def _finish(
-    relative: Array, closed: bool, line: Array, extent: float, sh: Shape, used: Mask, st: Starts
-) -> Crossings:
-    """Crossings from the Newton starts, the loops and the overlaps seen without pairs."""
+class _Lines(NamedTuple):
+    """The curves' flattenings (relative to each curve's first point), their vertex offsets,
+    and which of them GEOS calls simple."""
+
+    outline: Outline
+    at: Index
+    simple: Mask
+
+
+def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
+    import shapely
+
+    line, at = outlines(sh.x - origin[:, 0], sh.y - origin[:, 1], lay.tol[lay.curve], offsets)
+    count = np.diff(at)
+    simple = np.ones(len(count), dtype=bool)
+    some = np.flatnonzero(count >= 2)
+    if len(some) == 1:  # one curve: no copy of its vertices into a ragged array
+        c = int(some[0])
+        simple[c] = shapely.LineString(line.points[at[c] : at[c + 1]]).is_simple
+    elif len(some):
+        owner = np.repeat(np.arange(len(count)), count)
+        rows = np.flatnonzero(count[owner] >= 2)
+        which = np.repeat(np.arange(len(some)), count[some])  # numbered without gaps
+        simple[some] = shapely.is_simple(shapely.linestrings(line.points[rows], indices=which))
+    return _Lines(line, at, simple)
+
+
+def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
+            st: Starts) -> SetCrossings:  # fmt: skip
+    """Crossings from the Newton starts, the loops and the overlaps seen without pairs
+    (relative to each curve's first point)."""
+    m = len(lay.start)
     order = np.lexsort((st.u, st.j, st.s, st.i))  # the same order however the starts came
-    i, si, j, uj, ok = refine(relative, closed, st.i[order], st.s[order], st.j[order],
-                              st.u[order], extent)  # fmt: skip
+    i, si, j, uj, ok = refine_in(relative, lay, st.i[order], st.s[order], st.j[order],
+                                 st.u[order])  # fmt: skip
     # a branch that Newton moved onto the other's segment: loops() has that segment's own
-    keep = ok & (i != j) & ~trivial(relative, closed, i, si, j, uj, extent)
-    same = osculating(relative, i, si, j, uj, extent)
-    overlap = bool(((~ok & st.parallel[order]) | (keep & same)).any())
+    keep = ok & (i != j) & ~trivial(relative, lay, i, si, j, uj)
+    same = osculating(relative, i, si, j, uj, lay.extent[lay.curve[i]])
+    overlap = np.zeros(m, dtype=bool)
+    overlap[lay.curve[i[(~ok & st.parallel[order]) | (keep & same)]]] = True
     keep &= ~same
-    overlap |= bool(reversals(sh).any()) or not used.all() or turns_back(line, closed)
+    overlap[lay.curve[reversals(sh) | ~used]] = True
+    overlap |= turns_back_each(lines.outline.points, lines.at, lay.closed)
     li, ls, lu = loops(sh)
     parts = [(li, ls, li, lu), (i[keep], si[keep], j[keep], uj[keep])]
-    k = len(relative)
-    if not closed and np.hypot(*relative[-1, 3]) <= NEAR * extent:  # back at its start
-        parts.append((np.array([0]), np.array([0.0]), np.array([k - 1]), np.array([1.0])))
+    last = lay.start + lay.k - 1
+    back = np.flatnonzero(~lay.closed & (np.hypot(*relative[last, 3].T) <= lay.eps))
+    if len(back):  # an open curve back at its start
+        parts.append((lay.start[back], np.zeros(len(back)), last[back], np.ones(len(back))))
     cat = joined([Starts(p[0], p[1], p[2], p[3], np.zeros(len(p[0]), dtype=bool)) for p in parts])
-    x, i, si, j, uj = merged(relative, cat.i, cat.s, cat.j, cat.u, extent)
-    return Crossings(x, i, si, j, uj, overlap)
+    c = lay.curve[cat.i]
+    x, i, si, j, uj = merged(relative, cat.i, cat.s, cat.j, cat.u, lay.extent[c], c)
+    c = lay.curve[i]
+    offsets = np.searchsorted(c, np.arange(m + 1))
+    return SetCrossings(x, c, lay.local(i), si, lay.local(j), uj, offsets, overlap)
 
 
-def _simple(
-    segments: Array, closed: bool, tol: float, extent: float, sh: Shape, line: Array
-) -> Search:
-    """The search of a curve whose flattening is simple: loops, end at start, overlaps.
+class _Found(NamedTuple):
+    crossings: SetCrossings
+    used: Mask
+    starts: Starts
+    tree: tuple[Any, Any, Mask] | None
 
-    (A segment traced twice would make the flattening overlap itself: all are used.)
-    """
+
+def _search(
+    segments: Array, offsets: Index, lay: Layout, shape: Shape | None, progress: Progress
+) -> _Found:
+    """The search over every curve of ``lay`` at once (module notes)."""
+    sh = as_shape(segments if shape is None else shape)
+    origin = segments[lay.start, 0]
+    at = origin[lay.curve]
+    lines = _lines(sh, at, lay, offsets)
+    relative = segments - at[:, None, :]  # translation changes nothing
+    hard = ~lines.simple[lay.curve]  # segments of curves whose flattening crosses itself
+    # a simple flattening: no pairs to look at, and no segment traced twice
     used = np.ones(len(segments), dtype=bool)
-    st = joined([])
-    back = not closed and np.hypot(*(segments[-1, 3] - segments[0, 0])) <= NEAR * extent
-    if len(loops(sh)[0]) or back:
-        origin = segments[0, 0]
-        found = _finish(segments - origin, closed, line, extent, sh, used, st)
-        crossings = found._replace(point=found.point + origin)
-    else:
-        overlap = bool(reversals(sh).any()) or turns_back(line, closed)
-        none = np.zeros(0, dtype=np.intp)
-        crossings = Crossings(np.zeros((0, 2)), none, np.zeros(0), none, np.zeros(0), overlap)
-    return Search(crossings, segments, closed, tol, extent, used, st, None)
+    found_starts = []
+    index = None
+    if hard.any():
+        used[hard] = ~duplicates(relative[hard], lay.curve[hard])
+        a = power(relative)
+        g = pieces_of(relative, a, coarse_counts(relative, a, lay.tol[lay.curve]), used & hard)
+        at_piece = lay.curve[g.i]
+        shift = origin[at_piece] if len(lay.start) > 1 else None
+        boxes = _boxes(g, lay.eps[at_piece], shift)
+        tree = _tree(boxes)
+        every, none = np.arange(len(g.i)), np.zeros(len(g.i), dtype=bool)
+        for first in range(0, len(every), _ASK):  # a slice of the pieces at a time: bounded memory
+            q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, lay)
+            keep = q < r  # each pair asked from both ends
+            found_starts.append(starts(a, relative, lay, ordered(g, q[keep], g, r[keep])))
+            if progress is not None:
+                progress(0.9 * min(first + _ASK, len(every)) / len(every))
+        index = (tree, g, np.zeros(len(segments), dtype=bool))
+    found = _finish(relative, lay, lines, sh, used, joined(found_starts))
+    if progress is not None:
+        progress(1.0)
+    point = found.point + origin[found.curve]
+    return _Found(found._replace(point=point), used, joined(found_starts), index)
+
+
+def search_set(
+    segments: Array,
+    offsets: Index,
+    closed: Mask,
+    tolerance: Array,
+    extent: Array,
+    shape: Shape | None = None,
+    *,
+    progress: Progress = None,
+) -> SetCrossings:
+    """The self-intersections of every curve of a set, in one search (module notes).
+
+    ``segments`` ``(K, 4, 2)`` of all curves, curve ``c`` owning
+    ``offsets[c]:offsets[c + 1]`` (at least one each); ``closed``, ``tolerance`` and
+    ``extent`` ``(m,)`` are each curve's.  Curve by curve the answer is
+    :func:`self_intersections` of that curve alone.
+
+    >>> from spline import build
+    >>> eight = build([[1, 1], [2, 0], [1, -1], [-1, 1], [-2, 0], [-1, -1]], closed=True)
+    >>> ring = build([[5, 0], [6, 0], [6, 1]], closed=True)
+    >>> seg = np.concatenate([eight.segments, ring.segments])
+    >>> found = search_set(seg, np.array([0, 6, 9]), np.array([True, True]),
+    ...                    np.array([4e-3, 1e-3]), np.array([4.0, 1.5]))
+    >>> found.curve.tolist(), found.first.tolist(), found.offsets.tolist()
+    ([0], [2], [0, 1, 1])
+    """
+    from .outline import piece_counts
+
+    offsets = np.asarray(offsets, dtype=np.intp)
+    closed, tolerance = np.asarray(closed, dtype=bool), np.asarray(tolerance, dtype=np.float64)
+    extent = np.asarray(extent, dtype=np.float64)
+    sh = as_shape(segments if shape is None else shape)
+    count = np.diff(offsets)
+    vertices = np.add.reduceat(piece_counts(sh.x, sh.y, np.repeat(tolerance, count)),
+                               offsets[:-1]) + 1.0  # fmt: skip
+    group = ((np.cumsum(vertices) - vertices) // _VERTICES).astype(np.intp)
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(group)) + 1, [len(count)]])
+    parts: list[SetCrossings] = []
+    for lo, hi in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
+        a, b = int(offsets[lo]), int(offsets[hi])
+        lay = layout(offsets[lo : hi + 1] - a, closed[lo:hi], tolerance[lo:hi], extent[lo:hi],
+                     NEAR)  # fmt: skip
+        tick = None
+        if progress is not None:
+
+            def tick(f: float, done: float = float(a), share: float = float(b - a)) -> None:
+                progress((done + f * share) / max(len(segments), 1))
+
+        part = _search(segments[a:b], offsets[lo : hi + 1] - a, lay, sh.part(a, b), tick)
+        parts.append(part.crossings._replace(curve=part.crossings.curve + lo))
+    return _joined_sets(parts, len(count))
+
+
+def _joined_sets(parts: list[SetCrossings], m: int) -> SetCrossings:
+    """The crossings of consecutive groups of curves, as one set of ``m`` curves."""
+
+    def cat(n: int) -> Any:
+        return np.concatenate([p[n] for p in parts])
+
+    counts = np.bincount(cat(1), minlength=m)
+    offsets = np.zeros(m + 1, dtype=np.intp)
+    np.cumsum(counts, out=offsets[1:])
+    point = cat(0).reshape(-1, 2)
+    return SetCrossings(point, cat(1).astype(np.intp), cat(2).astype(np.intp), cat(3),
+                        cat(4).astype(np.intp), cat(5), offsets, cat(7).astype(bool))  # fmt: skip
 
 
 def search(
@@ -202,38 +371,10 @@ def search(
     progress: Progress = None,
 ) -> Search:
     """:func:`self_intersections`, with what :func:`search_again` needs to check again."""
-    import shapely
-
-    sh = as_shape(segments if shape is None else shape)
-    origin = segments[0, 0]
-    eps = NEAR * extent
-    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
-    if shapely.LineString(line).is_simple:  # the flattening does not cross: no pairs to look at
-        return _simple(segments, closed, tolerance, extent, sh, line)
-    relative = segments - origin  # translation changes nothing
-    used = ~duplicates(relative)
-    a = power(relative)
-    g = pieces_of(relative, a, coarse_counts(relative, a, tolerance), used)
-    boxes = _boxes(g, eps)
-    tree = _tree(boxes)
-    near = Near(tolerance, eps, closed, len(segments))
-    every, none = np.arange(len(g.i)), np.zeros(len(g.i), dtype=bool)
-    found_starts = []
-    for first in range(0, len(every), _ASK):  # a slice of the pieces at a time: bounded memory
-        q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, near)
-        keep = q < r  # each pair asked from both ends
-        pairs = ordered(g, q[keep], g, r[keep])
-        found_starts.append(starts(a, relative, closed, pairs, tolerance, eps))
-        if progress is not None:
-            progress(0.9 * min(first + _ASK, len(every)) / len(every))
-    st = joined(found_starts)
-    found = _finish(relative, closed, line, extent, sh, used, st)
-    if progress is not None:
-        progress(1.0)
-    crossings = found._replace(point=found.point + origin)
-    fresh = np.zeros(len(segments), dtype=bool)
-    index = (tree, g, fresh)
-    return Search(crossings, segments, closed, tolerance, extent, used, st, index)
+    lay = one(len(segments), closed, tolerance, extent, NEAR)
+    found = _search(segments, np.array([0, len(segments)]), lay, shape, progress)
+    return Search(found.crossings.one(0), segments, closed, tolerance, extent, found.used,
+                  found.starts, found.tree)  # fmt: skip
 
 
 def search_again(
@@ -256,44 +397,42 @@ def search_again(
     ):
         return search(segments, previous.closed, tolerance, extent, shape)
     closed = previous.closed
+    if previous.tree is None:  # the former curve was simple: nothing to reuse
+        return search(segments, closed, tolerance, extent, shape)
     sh = as_shape(segments if shape is None else shape)
     origin = segments[0, 0]
     relative = segments - origin
+    lay = one(len(segments), closed, tolerance, extent, NEAR)
+    offsets = np.array([0, len(segments)])
     used = ~duplicates(relative)
-    dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
-    if tolerance != previous.tolerance:
-        a = power(relative)
-        was = coarse_counts(relative, a, previous.tolerance)
-        dirty |= coarse_counts(relative, a, tolerance) != was
-    if previous.tree is None:  # the former curve was simple: nothing to reuse
-        return search(segments, closed, tolerance, extent, shape)
-    import shapely
-
-    tree, g, stale = previous.tree
-    line = outline(sh.x - origin[0], sh.y - origin[1], tolerance).points
-    if shapely.LineString(line).is_simple:  # as in search: no pairs to look at
+    lines = _lines(sh, origin[None, :], lay, offsets)
+    if lines.simple[0]:  # as in search: no pairs to look at
         st = joined([])
-        found = _finish(relative, closed, line, extent, sh, used, st)
+        found = _finish(relative, lay, lines, sh, used, st).one(0)
         crossings = found._replace(point=found.point + origin)
         return Search(crossings, segments, closed, tolerance, extent, used, st, None)
+    dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
+    a = power(relative)
+    if tolerance != previous.tolerance:
+        was = coarse_counts(relative, a, previous.tolerance)
+        dirty |= coarse_counts(relative, a, tolerance) != was
+    tree, g, stale = previous.tree
     stale = stale | dirty  # segments whose pieces in the tree are out of date
     if np.count_nonzero(stale) > len(stale) // 4:
         return search(segments, closed, tolerance, extent, shape)
     eps = NEAR * extent
-    a = power(relative)
     h = pieces_of(relative, a, coarse_counts(relative, a, tolerance), stale & used)
     ask = np.flatnonzero(dirty[h.i])
-    boxes = _boxes(h, 3.0 * eps)  # the tree's boxes grew by the former extent's slack
-    near = Near(tolerance, eps, closed, len(segments))
-    q, r = _query(tree, g, boxes, ask, h, stale[g.i], near)
-    q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), near)
+    boxes = _boxes(h, np.full(len(h.i), 3.0 * eps))  # the tree's grew by the former extent's
+    q, r = _query(tree, g, boxes, ask, h, stale[g.i], lay)
+    q2, r2 = _query(_tree(boxes), h, boxes, ask, h, np.zeros(len(h.i), dtype=bool), lay)
     keep = (q2 < r2) | ~dirty[h.i[r2]]  # a pair of two changed segments asked once
     pairs = [ordered(h, q, g, r), ordered(h, q2[keep], h, r2[keep])]
     old = previous.starts
     clean = ~dirty[old.i] & ~dirty[old.j]
     kept = Starts(old.i[clean], old.s[clean], old.j[clean], old.u[clean], old.parallel[clean])
-    st = joined([kept, *(starts(a, relative, closed, p, tolerance, eps) for p in pairs)])
-    found = _finish(relative, closed, line, extent, sh, used, st)
+    st = joined([kept, *(starts(a, relative, lay, p) for p in pairs)])
+    found = _finish(relative, lay, lines, sh, used, st).one(0)
     crossings = found._replace(point=found.point + origin)
     index = (tree, g, stale)
     return Search(crossings, segments, closed, tolerance, extent, used, st, index)

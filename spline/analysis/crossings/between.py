@@ -42,7 +42,8 @@ import numpy as np
 
 from ...points import Array, Index
 from ..shape import as_shape
-from .outline import Outline, outline
+from .outline import Outline
+from .outline import outlines as flattened
 from .refine import refine
 
 MERGE = 1e-9  # points of one pair closer than this times E are one
@@ -87,14 +88,19 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
     """
     import shapely
 
-    lines = []
-    outlines = []
-    for seg in curves:
-        sh = as_shape(seg)
-        line = outline(sh.x, sh.y, tolerance)
-        outlines.append(line)
-        lines.append(shapely.linestrings(line.points))
-    geoms = np.array(lines, dtype=object)
+    if not len(curves):
+        return []
+    sizes = [len(seg) for seg in curves]
+    offsets = np.zeros(len(sizes) + 1, dtype=np.intp)
+    np.cumsum(sizes, out=offsets[1:])
+    sh = as_shape(np.concatenate(curves))
+    every, at = flattened(sh.x, sh.y, tolerance, offsets)  # every curve's in one pass
+    owner = np.repeat(np.arange(len(sizes)), np.diff(at))
+    geoms = shapely.linestrings(every.points, indices=owner)
+    outlines = [
+        Outline(every.points[a:b], every.segment[a:b] - offsets[c], every.s[a:b])
+        for c, (a, b) in enumerate(zip(at[:-1].tolist(), at[1:].tolist(), strict=True))
+    ]
     tree = shapely.STRtree(geoms)
     a, b = tree.query(geoms, predicate="dwithin", distance=2.0 * tolerance)
     keep = a < b

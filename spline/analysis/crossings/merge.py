@@ -30,7 +30,7 @@ def expand(count: Index) -> tuple[Index, Index]:
     return owner, np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
 
 
-def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float) -> Array:
+def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: Array) -> Array:
     """``bar`` per crossing (module notes)."""
     di = speed(power(segments[i]), s)  # only the segments named
     dj = speed(power(segments[j]), u)
@@ -42,9 +42,18 @@ def _bars(segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float
 
 
 def merged(
-    segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float
+    segments: Array,
+    i: Index,
+    s: Array,
+    j: Index,
+    u: Array,
+    extent: float | Array,
+    curve: Index | None = None,
 ) -> tuple[Array, Index, Array, Index, Array]:
     """Crossings ``(x, i, s, j, u)`` sorted by ``(i, s)``, ``i <= j``, merged (module notes).
+
+    ``extent`` is the curve's, or each crossing's; ``curve`` numbers each crossing's curve
+    (default: all of one), and crossings of two curves never merge.
 
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[1, -1], [1, 0], [1, 0], [1, 1]]], float)
     >>> x, i, s, j, u = merged(seg, np.array([1, 0]), np.array([0.5, 1 / 3]),
@@ -52,15 +61,19 @@ def merged(
     >>> x.round(12).tolist(), i.tolist(), j.tolist()
     ([[1.0, 0.0]], [0], [1])
     """
+    extent = np.broadcast_to(np.asarray(extent, dtype=np.float64), i.shape)
+    curve = np.zeros(len(i), dtype=np.intp) if curve is None else curve
     swap = (j < i) | ((j == i) & (u < s))
     i, j = np.where(swap, j, i), np.where(swap, i, j)
     s, u = np.where(swap, u, s), np.where(swap, s, u)
     order = np.lexsort((s, i))
-    i, s, j, u = i[order], s[order], j[order], u[order]
+    i, s, j, u, extent, curve = i[order], s[order], j[order], u[order], extent[order], curve[order]
     x = positions(segments, i, s)
-    _, first = np.unique(np.round(x / (MERGE * extent)), axis=0, return_index=True)
+    cell = np.round(x / (MERGE * extent)[:, None])
+    _, first = np.unique(np.column_stack([curve, cell]), axis=0, return_index=True)
     keep = np.sort(first)
-    x, i, s, j, u = x[keep], i[keep], s[keep], j[keep], u[keep]
+    x, i, s, j, u, extent, curve = (x[keep], i[keep], s[keep], j[keep], u[keep], extent[keep],
+                                    curve[keep])  # fmt: skip
     bar = _bars(segments, i, s, j, u, extent)
     wide = np.flatnonzero(bar > MERGE * extent)
     if len(wide):
@@ -69,7 +82,7 @@ def merged(
         lo = np.searchsorted(xs, x[wide, 0] - bar[wide], "left")
         owner, rank = expand(np.searchsorted(xs, x[wide, 0] + bar[wide], "right") - lo)
         q, p = wide[owner], by_x[lo[owner] + rank]
-        close = (p != q) & (np.hypot(*(x[p] - x[q]).T) <= bar[q])
+        close = (p != q) & (curve[p] == curve[q]) & (np.hypot(*(x[p] - x[q]).T) <= bar[q])
         drop = np.zeros(len(x), dtype=bool)
         drop[np.maximum(p, q)[close]] = True  # the later of the two in (i, s) order
         x, i, s, j, u = x[~drop], i[~drop], s[~drop], j[~drop], u[~drop]

@@ -19,6 +19,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ...bezier import bernstein
 from ...points import Array, Index
@@ -33,8 +34,9 @@ class Outline(NamedTuple):
     s: Array
 
 
-def piece_counts(x: Array, y: Array, tol: float) -> Array:
-    """:func:`spline.sample.piece_counts` from rows: ``ceil(sqrt(max|B''| / (8 tol)))``.
+def piece_counts(x: Array, y: Array, tol: float | Array) -> Array:
+    """:func:`spline.sample.piece_counts` from rows: ``ceil(sqrt(max|B''| / (8 tol)))``
+    (``tol`` one for all segments, or each segment's).
 
     >>> x, y = np.array([[0.0], [1.0], [2.0], [3.0]]), np.array([[0.0], [1.0], [1.0], [0.0]])
     >>> piece_counts(x, y, 0.01).tolist()
@@ -48,6 +50,9 @@ def piece_counts(x: Array, y: Array, tol: float) -> Array:
         square = np.maximum(ax * ax + ay * ay, bx * bx + by * by)
         more = np.flatnonzero(~(square <= 0.9 * (8.0 * tol / 6.0) ** 2))
     ax, ay, bx, by = ax[more], ay[more], bx[more], by[more]
+    tol = np.asarray(tol)
+    if tol.ndim:
+        tol = tol[more]
     top = 6.0 * np.maximum(np.hypot(ax, ay), np.hypot(bx, by))
     with np.errstate(over="ignore"):
         m[more] = np.maximum(np.ceil(np.sqrt(top / (8.0 * tol)) * (1.0 + 1e-12)), 1.0)
@@ -62,23 +67,37 @@ def outline(x: Array, y: Array, tol: float) -> Outline:
     >>> line.points.tolist(), line.s.tolist()
     ([[0.0, 0.0], [1.5, 0.75], [3.0, 0.0]], [0.0, 0.5, 1.0])
     """
+    return outlines(x, y, tol, np.array([0, x.shape[1]]))[0]
+
+
+def outlines(x: Array, y: Array, tol: float | Array, offsets: Index) -> tuple[Outline, Index]:
+    """The :func:`outline` of each curve of a set, one after the other, and the ragged offsets
+    ``(m + 1,)`` of its vertices: curve ``c`` owns segments ``offsets[c]:offsets[c + 1]``
+    (at least one) and ``tol`` is each segment's (or one for all).
+
+    >>> x = np.array([[0.0, 4.0], [1.0, 5.0], [2.0, 6.0], [3.0, 7.0]])
+    >>> line, at = outlines(x, np.zeros((4, 2)), 0.2, np.array([0, 1, 2]))
+    >>> line.points[:, 0].tolist(), at.tolist()
+    ([0.0, 3.0, 4.0, 7.0], [0, 2, 4])
+    """
     k = x.shape[1]
-    m = piece_counts(x, y, tol)
-    if np.all(m == 1.0):
-        index, s = np.append(np.arange(k), k - 1), np.zeros(k + 1)
-        s[-1] = 1.0
-        px, py = np.append(x[0], x[3, -1]), np.append(y[0], y[3, -1])
-    else:
-        total = float(np.sum(m))
-        if not total + 1 <= MAX_POINTS:  # too many points: flatten says so
-            flatten(np.stack([x.T, y.T], axis=-1), tol)
-        mi = m.astype(np.intp)
-        index = np.repeat(np.arange(k), mi)
-        start = np.cumsum(mi) - mi
-        s = (np.arange(len(index)) - start[index]) / m[index]
-        index, s = np.append(index, k - 1), np.append(s, 1.0)
-        px, py = x[0, index], y[0, index]
-        inner = np.flatnonzero(s[:-1] > 0.0)
+    m = piece_counts(x, y, np.asarray(tol, dtype=np.float64))
+    each = np.add.reduceat(m, offsets[:-1]) + 1.0
+    for c in np.flatnonzero(~(each <= MAX_POINTS)):  # too many points: flatten says so
+        own = slice(int(offsets[c]), int(offsets[c + 1]))
+        flatten(np.stack([x[:, own].T, y[:, own].T], axis=-1), float(np.min(tol)))
+    mi = m.astype(np.intp)
+    last = np.asarray(offsets[1:], dtype=np.intp) - 1
+    counts = mi.copy()
+    counts[last] += 1  # each curve's end point, after its last segment's pieces
+    index = np.repeat(np.arange(k), counts)
+    first = np.cumsum(counts) - counts
+    rank = np.arange(len(index)) - first[index]
+    s = rank / m[index]
+    end = rank == mi[index]
+    px, py = x[0, index], y[0, index]
+    inner = np.flatnonzero((s > 0.0) & ~end)
+    if len(inner):
         b = bernstein(s[inner])
         for row, out in ((x, px), (y, py)):
             at = row[:, index[inner]]
@@ -86,12 +105,17 @@ def outline(x: Array, y: Array, tol: float) -> Outline:
             for j in (1, 2, 3):
                 value += b[:, j] * at[j]
             out[inner] = value
-        px[-1], py[-1] = x[3, -1], y[3, -1]
+    px[end], py[end] = x[3, index[end]], y[3, index[end]]
     fresh = np.ones(len(px), dtype=bool)
     fresh[1:] = (px[1:] != px[:-1]) | (py[1:] != py[:-1])
+    starts = first[np.asarray(offsets[:-1], dtype=np.intp)]
+    fresh[starts] = True  # a curve's first vertex is never a repeat of another curve's
     points = np.empty((int(np.count_nonzero(fresh)), 2))
     points[:, 0], points[:, 1] = px[fresh], py[fresh]
-    return Outline(points, index[fresh], s[fresh])
+    kept = np.zeros(len(px) + 1, dtype=np.intp)
+    np.cumsum(fresh, out=kept[1:])
+    at = kept[np.append(starts, len(px))]
+    return Outline(points, index[fresh], s[fresh]), at
 
 
 def turns_back(v: Array, closed: bool) -> bool:
@@ -100,11 +124,32 @@ def turns_back(v: Array, closed: bool) -> bool:
     >>> turns_back(np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 0.0]]), False)
     True
     """
+    return bool(turns_back_each(v, np.array([0, len(v)]), np.array([closed]))[0])
+
+
+def turns_back_each(v: Array, at: Index, closed: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """:func:`turns_back` of each polyline of a set: vertices ``v[at[c]:at[c + 1]]``.
+
+    >>> v = np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    >>> turns_back_each(v, np.array([0, 3, 6]), np.array([False, False])).tolist()
+    [True, False]
+    """
+    m = len(at) - 1
     dx, dy = np.diff(v[:, 0]), np.diff(v[:, 1])
     n = np.hypot(dx, dy)
-    if closed:
-        nx, ny, nn = np.roll(dx, -1), np.roll(dy, -1), np.roll(n, -1)
-    else:
-        dx, dy, n, nx, ny, nn = dx[:-1], dy[:-1], n[:-1], dx[1:], dy[1:], n[1:]
-    back = (np.abs(dx * ny - dy * nx) <= 1e-12 * (n * nn)) & (dx * nx + dy * ny < 0)
-    return bool(back.any())
+    # edge e joins vertices e and e + 1; the last vertex of each curve starts no edge
+    edge = np.ones(len(dx), dtype=bool)
+    edge[at[1:-1] - 1] = False
+    owner = np.repeat(np.arange(m), np.diff(at))[:-1] if len(v) else np.zeros(0, np.intp)
+    pair = edge[:-1] & edge[1:]  # edges e and e + 1 of one curve
+    e = np.flatnonzero(pair)
+    count = np.diff(at)
+    ring = np.flatnonzero(closed & (count >= 2))
+    # around a closed curve: its last edge and its first
+    e0, e1 = np.concatenate([e, at[ring + 1] - 2]), np.concatenate([e + 1, at[ring]])
+    back = (np.abs(dx[e0] * dy[e1] - dy[e0] * dx[e1]) <= 1e-12 * (n[e0] * n[e1])) & (
+        dx[e0] * dx[e1] + dy[e0] * dy[e1] < 0
+    )
+    out: NDArray[np.bool_] = np.zeros(m, dtype=bool)
+    out[owner[e0[back]]] = True
+    return out

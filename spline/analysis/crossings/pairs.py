@@ -3,7 +3,8 @@
 Notation: pieces ``(i, s0, s1)`` of segments with chord ends ``p0``, ``p1``
 and error bounds ``e`` (:mod:`spline.analysis.crossings.pieces`), ``q``, ``r`` piece indices of
 a candidate pair, ``reach`` how close their chords must come, ``tol`` the
-flattening tolerance, ``eps`` the slack ``1e-9 E``.
+flattening tolerance, ``eps`` the slack ``1e-9 E`` (both the pair's curve's:
+:mod:`spline.analysis.crossings.layout`).  Pieces of two curves are never a pair.
 
 Two pieces can cross only if their capsules meet: chords within
 ``e_q + e_r + eps``.  Two pieces already as fine as :mod:`spline.analysis.crossings.subdivide`
@@ -21,19 +22,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...points import Array, Index
+from .layout import Layout
 from .pieces import bounds, chord_gap, split
 from .subdivide import FINE
 
 Mask = NDArray[np.bool_]
-
-
-class Near(NamedTuple):
-    """What decides whether two pieces are near: the flattening tolerance and ``1e-9 E``."""
-
-    tol: float
-    eps: float
-    closed: bool
-    k: int
 
 
 class Pieces(NamedTuple):
@@ -65,25 +58,30 @@ def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:
 
 
 def near_pairs(
-    h: Pieces, q: Index, g: Pieces, r: Index, skip: Mask, near: Near
+    h: Pieces, q: Index, g: Pieces, r: Index, skip: Mask, lay: Layout
 ) -> tuple[Index, Index]:
     """The candidates ``(q, r)`` (pieces of ``h`` and ``g``) that may cross (module notes):
-    of different segments, ``r`` not in ``skip``.
+    of different segments of one curve, ``r`` not in ``skip``.
 
+    >>> from spline.analysis.crossings.layout import one
     >>> z = np.zeros(2)
     >>> g = Pieces(np.array([0, 2]), z, z + 1, np.array([[0.0, 0], [1, -1]]),
     ...            np.array([[2.0, 0], [1, 1]]), np.array([0.0, 0.0]))
     >>> near_pairs(g, np.array([0, 0]), g, np.array([1, 0]), np.zeros(2, bool),
-    ...            Near(1e-6, 1e-9, False, 3))
+    ...            one(3, False, 1e-6, 1.0, 1e-9))
     (array([0]), array([1]))
     """
-    keep = (h.i[q] != g.i[r]) & ~skip[r]
+    hi, gi = h.i[q], g.i[r]
+    keep = (hi != gi) & ~skip[r] & (lay.curve[hi] == lay.curve[gi])
     q, r = q[keep], r[keep]
+    c = lay.curve[h.i[q]]
     ap0, ap1, ae, bp0, bp1, be = h.p0[q], h.p1[q], h.e[q], g.p0[r], g.p1[r], g.e[r]
     apart = np.abs(h.i[q] - g.i[r])
-    bar = np.where((apart == 1) | (near.closed & (apart == near.k - 1)), FINE, 1.0) * near.tol
+    wrap = lay.closed[c] & (apart == lay.k[c] - 1)
+    bar = np.where((apart == 1) | wrap, FINE, 1.0) * lay.tol[c]
     fine = (ae <= bar) & (be <= bar)
-    reach = np.where(fine, near.eps, ae + be + near.eps)
+    eps = lay.eps[c]
+    reach = np.where(fine, eps, ae + be + eps)
     keep = ~_beside(ap0, ap1, bp0, bp1, reach) & ~_beside(bp0, bp1, ap0, ap1, reach)
     q, r, reach = q[keep], r[keep], reach[keep]
     keep = chord_gap(ap0[keep], ap1[keep], bp0[keep], bp1[keep])[0] <= reach

@@ -69,7 +69,7 @@ def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]
     return v, angle, spread
 
 
-def coarse_counts(segments: Array, a: Array, tol: float) -> Index:
+def coarse_counts(segments: Array, a: Array, tol: float | Array) -> Index:
     """Pieces per segment: each within ``FLAT`` of its arc, none finer than ``tol`` needs.
 
     ``m = ceil(max|B''| / (8 FLAT L))``, ``L`` the mean of the chord and the

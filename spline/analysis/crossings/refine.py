@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from ...bezier import cross, horner, power, speed
 from ...points import Array, Index
 from ...sample import positions
+from .layout import Layout, one
 
 RESIDUAL = 1e-12
 NEAR = 1e-9
@@ -27,16 +28,17 @@ JOINT = 1e-6
 ITERATIONS = 60
 
 
-def _step(segments: Array, closed: bool, i: Index, s: Array) -> tuple[Index, Array]:
-    """Move parameters that left [0, 1] to the neighbouring segment (clamp at open ends)."""
-    k = len(segments)
+def _step(lay: Layout, i: Index, s: Array) -> tuple[Index, Array]:
+    """Move parameters that left [0, 1] to the neighbouring segment of their curve (around a
+    closed curve; clamped at an open curve's ends)."""
+    c = lay.curve[i]
+    first, k, closed = lay.start[c], lay.k[c], lay.closed[c]
     up, down = s > 1.0, s < 0.0
     i = i + up - down
     s = s - up + down
-    if closed:
-        return i % k, s
-    s = np.where(i > k - 1, 1.0, np.where(i < 0, 0.0, s))
-    return np.clip(i, 0, k - 1), s
+    ends = np.where(i > first + k - 1, 1.0, np.where(i < first, 0.0, s))
+    return (np.where(closed, first + (i - first) % k, np.clip(i, first, first + k - 1)),
+            np.where(closed, s, ends))  # fmt: skip
 
 
 def refine(
@@ -51,13 +53,21 @@ def refine(
     >>> s.round(12).tolist(), u.round(12).tolist(), ok.tolist()
     ([0.5], [0.5], [True])
     """
+    return refine_in(segments, one(len(segments), closed, 1.0, extent, NEAR), i, s, j, u)
+
+
+def refine_in(
+    segments: Array, lay: Layout, i: Index, s: Array, j: Index, u: Array
+) -> tuple[Index, Array, Index, Array, NDArray[np.bool_]]:
+    """:func:`refine` of pairs of segments of the curves of ``lay``, each its curve's."""
     i, j, s, u = i.copy(), j.copy(), s.astype(float), u.astype(float)
     a = power(segments)
+    extent = lay.extent[lay.curve[i]]
     live = np.arange(len(i))
     for _ in range(ITERATIONS):
         ai, aj, sl, ul = a[i[live]], a[j[live]], s[live], u[live]
         f = horner(ai, sl) - horner(aj, ul)
-        done = np.hypot(f[:, 0], f[:, 1]) <= 1e-2 * RESIDUAL * extent
+        done = np.hypot(f[:, 0], f[:, 1]) <= 1e-2 * RESIDUAL * extent[live]
         if done.all():
             break
         live, f, ai, aj, sl, ul = live[~done], f[~done], ai[~done], aj[~done], sl[~done], ul[~done]
@@ -66,24 +76,26 @@ def refine(
         with np.errstate(invalid="ignore", divide="ignore"):
             ds = np.nan_to_num(cross(f, dj) / det)
             du = np.nan_to_num(cross(di, -f) / det)
-        i[live], s[live] = _step(segments, closed, i[live], sl + np.clip(ds, -0.5, 0.5))
-        j[live], u[live] = _step(segments, closed, j[live], ul + np.clip(du, -0.5, 0.5))
+        i[live], s[live] = _step(lay, i[live], sl + np.clip(ds, -0.5, 0.5))
+        j[live], u[live] = _step(lay, j[live], ul + np.clip(du, -0.5, 0.5))
     f = horner(a[i], s) - horner(a[j], u)
     ok = np.hypot(f[:, 0], f[:, 1]) <= RESIDUAL * extent
     return i, s, j, u, ok
 
 
 def trivial(
-    segments: Array, closed: bool, i: Index, s: Array, j: Index, u: Array, extent: float
+    segments: Array, lay: Layout, i: Index, s: Array, j: Index, u: Array
 ) -> NDArray[np.bool_]:
-    """Pairs naming one point twice, or meeting within ``JOINT * E`` of their shared joint."""
-    k = len(segments)
-    gap = np.abs((i + s) - (j + u))
-    if closed:
-        gap = np.minimum(gap, k - gap)
-    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    """Pairs naming one point twice, or meeting within ``JOINT * E`` of their shared joint
+    (``i`` and ``j`` of one curve of ``lay``)."""
+    c = lay.curve[i]
+    first, k, closed, extent = lay.start[c], lay.k[c], lay.closed[c], lay.extent[c]
+    li, lj = i - first, j - first
+    gap = np.abs((li + s) - (lj + u))
+    gap = np.where(closed, np.minimum(gap, k - gap), gap)
+    lo, hi = np.minimum(li, lj), np.maximum(li, lj)
     joint = np.where(hi - lo == 1, hi, np.where(closed & (lo == 0) & (hi == k - 1), 0, -1))
-    near = positions(segments, i, s) - segments[joint, 0]
+    near = positions(segments, i, s) - segments[np.where(joint >= 0, first + joint, i), 0]
     close = (joint >= 0) & (np.hypot(near[:, 0], near[:, 1]) <= JOINT * extent)
     close &= gap <= 1e-3  # both branches just beside the joint
     same: NDArray[np.bool_] = (gap <= NEAR) | close
@@ -91,9 +103,10 @@ def trivial(
 
 
 def osculating(
-    segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float
+    segments: Array, i: Index, s: Array, j: Index, u: Array, extent: float | Array
 ) -> NDArray[np.bool_]:
-    """Pairs whose branches share tangent line and curvature: an overlap, not a point."""
+    """Pairs whose branches share tangent line and curvature: an overlap, not a point
+    (``extent`` the curve's, or each pair's)."""
     a = power(segments)
     di, dj = speed(a[i], s), speed(a[j], u)
     ni, nj = np.hypot(di[:, 0], di[:, 1]), np.hypot(dj[:, 0], dj[:, 1])

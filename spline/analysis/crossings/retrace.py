@@ -18,12 +18,13 @@ from ...points import Array
 Mask = NDArray[np.bool_]
 
 
-def duplicates(segments: Array) -> Mask:
-    """Segments ``(k,)`` equal to an earlier one, forwards or backwards (not single points).
+def duplicates(segments: Array, curve: NDArray[np.intp] | None = None) -> Mask:
+    """Segments ``(k,)`` equal to an earlier one of the same curve (``curve`` numbers each
+    segment's; default all of one), forwards or backwards (not single points).
 
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [2, 0], [1, 0], [0, 0]]], float)
-    >>> duplicates(seg).tolist()
-    [False, True]
+    >>> duplicates(seg).tolist(), duplicates(seg, np.array([0, 1])).tolist()
+    ([False, True], [False, False])
     """
     k = len(segments)
     flat = segments.reshape(k, 8) + 0.0  # -0.0 is 0.0
@@ -31,6 +32,8 @@ def duplicates(segments: Array) -> Mask:
     at = np.argmax(flat != back, axis=1)
     rows = np.arange(k)
     canon = np.where((flat[rows, at] <= back[rows, at])[:, None], flat, back)
+    if curve is not None:
+        canon = np.column_stack([curve, canon])
     _, first = np.unique(canon, axis=0, return_index=True)
     again = np.ones(k, dtype=bool)
     again[first] = False

@@ -2,7 +2,8 @@
 
 Notation: a pair of pieces ``(i, a0, a1)`` and ``(j, b0, b1)`` with ``i < j``
 (:mod:`spline.analysis.crossings.pieces`), ``e`` their error bounds, ``tol`` the flattening
-tolerance, ``eps`` the slack of the distance tests (``1e-9 E``).
+tolerance, ``eps`` the slack of the distance tests (``1e-9 E``): both those of
+the pair's curve (:mod:`spline.analysis.crossings.layout`).
 
 Each round every pair is judged:
 
@@ -35,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...points import Array, Index
+from .layout import Layout
 from .pieces import bounds, chord_gap, cone
 
 Mask = NDArray[np.bool_]
@@ -98,29 +100,32 @@ def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: A
     return out
 
 
-def _round(
-    a: Array, seg: Array, closed: bool, k: int, p: _Pairs, tol: float, eps: float, last: bool
-) -> tuple[_Pairs, Starts]:
+def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_Pairs, Starts]:
     """One round of judgement (module notes): the pairs to halve again, and the starts."""
     (pa0, pa1, ea), (pb0, pb1, eb) = (
         bounds(a, p.i, p.a0, p.a1, seg),
         bounds(a, p.j, p.b0, p.b1, seg),
     )
+    eps = lay.eps[lay.curve[p.i]]
     grow = (ea + eb + eps)[:, None]  # boxes first: cheap, and most halves are far apart
     box = np.all((np.minimum(pa0, pa1) <= np.maximum(pb0, pb1) + grow)
                  & (np.minimum(pb0, pb1) <= np.maximum(pa0, pa1) + grow), axis=1)  # fmt: skip
     at = np.flatnonzero(box)
     p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
+    eps = eps[at]
     gap, lam, mu, parallel = chord_gap(pa0, pa1, pb0, pb1)
     at = np.flatnonzero(gap <= ea + eb + eps)
     p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
-    gap, lam, mu, parallel = gap[at], lam[at], mu[at], parallel[at]
+    gap, lam, mu, parallel, eps = gap[at], lam[at], mu[at], parallel[at], eps[at]
     (va, angle_a, spread_a), (vb, angle_b, spread_b) = (
         cone(a, p.i, p.a0, p.a1),
         cone(a, p.j, p.b0, p.b1),
     )
-    next_to = (p.j == p.i + 1) & (p.a1 == 1.0) & (p.b0 == 0.0)
-    wrap = closed & (p.i == 0) & (p.j == k - 1) & (p.a0 == 0.0) & (p.b1 == 1.0)
+    c = lay.curve[p.i]
+    closed, k, tol = lay.closed[c], lay.k[c], lay.tol[c]
+    follows, around = lay.neighbours(p.i, p.j)
+    next_to = follows & (p.a1 == 1.0) & (p.b0 == 0.0)
+    wrap = around & (p.a0 == 0.0) & (p.b1 == 1.0)
     adjacent = next_to ^ wrap  # both: two segments making the whole closed curve
     ends = (np.stack([pa0, pa1]), np.stack([pb0, pb1]))
     near = ~_monotone(adjacent, wrap & ~next_to, va, vb, *ends)
@@ -152,27 +157,26 @@ def _round(
 def starts(
     a: Array,
     seg: Array,
-    closed: bool,
+    lay: Layout,
     pairs: tuple[Index, Array, Array, Index, Array, Array],
-    tol: float,
-    eps: float,
     progress: Callable[[float], None] | None = None,
 ) -> Starts:
-    """Newton starts for the piece pairs ``(i, a0, a1, j, b0, b1)``, ``i < j`` (module notes).
+    """Newton starts for the piece pairs ``(i, a0, a1, j, b0, b1)``, ``i < j``, each of one
+    curve of ``lay`` (module notes).
 
     ``a`` are the power coefficients ``(k, 4, 2)`` of all ``seg``.
 
     >>> from spline.bezier import power
+    >>> from spline.analysis.crossings.layout import one
     >>> seg = np.array([[[-1, 0], [-1 / 3, 0], [1 / 3, 0], [1, 0]],  # a straight Z
     ...                 [[1, 0], [2 / 3, -1 / 3], [1 / 3, -2 / 3], [0, -1]],
     ...                 [[0, -1], [0, -1 / 3], [0, 1 / 3], [0, 1]]])
-    >>> a, one, zero = power(seg), np.ones(1), np.zeros(1)
-    >>> found = starts(a, seg, False, (np.array([0]), zero, one, np.array([2]), zero, one),
-    ...                1e-6, 1e-9)
+    >>> a, whole, zero = power(seg), np.ones(1), np.zeros(1)
+    >>> found = starts(a, seg, one(3, False, 1e-6, 1.0, 1e-9),
+    ...                (np.array([0]), zero, whole, np.array([2]), zero, whole))
     >>> found.s.tolist(), found.u.tolist(), found.parallel.tolist()
     ([0.5], [0.5], [False])
     """
-    k = len(a)
     total = len(pairs[0])
     out: list[Starts] = []
     for first in range(0, total, BLOCK):
@@ -180,9 +184,9 @@ def starts(
         for rounds in range(ROUNDS):
             while len(p.i) > BLOCK:  # a crowd of pairs: finish a block of it first
                 head = _take(p, slice(0, BLOCK))
-                out.append(starts(a, seg, closed, head, tol, eps))
+                out.append(starts(a, seg, lay, head))
                 p = _take(p, slice(BLOCK, None))
-            p, found = _round(a, seg, closed, k, p, tol, eps, rounds == ROUNDS - 1)
+            p, found = _round(a, seg, lay, p, rounds == ROUNDS - 1)
             out.append(found)
             if not len(p.i):
                 break
