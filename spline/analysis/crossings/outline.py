@@ -21,9 +21,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ...bezier import bernstein
 from ...points import Array, Index
 from ...sample import MAX_POINTS, flatten
+
+_BLOCK = 1 << 16  # vertices per block of the Bernstein sums
 
 
 class Outline(NamedTuple):
@@ -97,14 +98,17 @@ def outlines(x: Array, y: Array, tol: float | Array, offsets: Index) -> tuple[Ou
     end = rank == mi[index]
     px, py = x[0, index], y[0, index]
     inner = np.flatnonzero((s > 0.0) & ~end)
-    if len(inner):
-        b = bernstein(s[inner])
+    for lo in range(0, len(inner), _BLOCK):  # the Bernstein sums, a cache-sized block at a time
+        at = inner[lo : lo + _BLOCK]
+        si, idx = s[at], index[at]
+        u = 1.0 - si
+        # bezier.bernstein's weights, as four rows: the same products, the same bits
+        w = (u * u * u, 3.0 * u * u * si, 3.0 * u * si * si, si * si * si)
         for row, out in ((x, px), (y, py)):
-            at = row[:, index[inner]]
-            value = b[:, 0] * at[0]
+            value = w[0] * row[0].take(idx)
             for j in (1, 2, 3):
-                value += b[:, j] * at[j]
-            out[inner] = value
+                value += w[j] * row[j].take(idx)
+            out[at] = value
     px[end], py[end] = x[3, index[end]], y[3, index[end]]
     fresh = np.ones(len(px), dtype=bool)
     fresh[1:] = (px[1:] != px[:-1]) | (py[1:] != py[:-1])
@@ -136,20 +140,21 @@ def turns_back_each(v: Array, at: Index, closed: NDArray[np.bool_]) -> NDArray[n
     """
     m = len(at) - 1
     dx, dy = np.diff(v[:, 0]), np.diff(v[:, 1])
-    n = np.hypot(dx, dy)
-    # edge e joins vertices e and e + 1; the last vertex of each curve starts no edge
-    edge = np.ones(len(dx), dtype=bool)
-    edge[at[1:-1] - 1] = False
-    owner = np.repeat(np.arange(m), np.diff(at))[:-1] if len(v) else np.zeros(0, np.intp)
-    pair = edge[:-1] & edge[1:]  # edges e and e + 1 of one curve
-    e = np.flatnonzero(pair)
+    # edge e joins vertices e and e + 1; the last vertex of each curve starts no edge, so
+    # the pairs (e, e + 1) that straddle two curves are left out
+    behind = dx[:-1] * dx[1:] + dy[:-1] * dy[1:] < 0  # turning back at all: few, tested further
+    straddle = np.concatenate([at[1:-1] - 2, at[1:-1] - 1])
+    behind[straddle[(straddle >= 0) & (straddle < len(behind))]] = False
+    e = np.flatnonzero(behind)
     count = np.diff(at)
     ring = np.flatnonzero(closed & (count >= 2))
     # around a closed curve: its last edge and its first
     e0, e1 = np.concatenate([e, at[ring + 1] - 2]), np.concatenate([e + 1, at[ring]])
-    back = (np.abs(dx[e0] * dy[e1] - dy[e0] * dx[e1]) <= 1e-12 * (n[e0] * n[e1])) & (
-        dx[e0] * dx[e1] + dy[e0] * dy[e1] < 0
+    back = (dx[e0] * dx[e1] + dy[e0] * dy[e1] < 0) & (
+        np.abs(dx[e0] * dy[e1] - dy[e0] * dx[e1])
+        <= 1e-12 * (np.hypot(dx[e0], dy[e0]) * np.hypot(dx[e1], dy[e1]))
     )
+    owner = np.searchsorted(at, e0, side="right") - 1
     out: NDArray[np.bool_] = np.zeros(m, dtype=bool)
-    out[owner[e0[back]]] = True
+    out[owner[back]] = True
     return out
