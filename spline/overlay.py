@@ -184,11 +184,26 @@ def marked_points(curve: Curve) -> tuple[Array, Array]:
     >>> bends.round(12).tolist(), crossings.shape
     ([[1.5, 0.5]], (0, 2))
     """
-    from .report import report
+    return marked_points_each([_curve(curve)])[0]
 
-    r = report(_curve(curve))
-    bends = np.array([q["point"] for q in r.inflections], dtype=np.float64).reshape(-1, 2)
-    return bends, np.array(r.self_intersections, dtype=np.float64).reshape(-1, 2)
+
+def marked_points_each(curves: Sequence[Curve]) -> list[tuple[Array, Array]]:
+    """:func:`marked_points` of each curve, from one report of the set
+    (:func:`spline.report.reports`).
+
+    >>> from spline import build
+    >>> two = [build([[0, 0], [1, 0], [2, 1], [3, 1]]), build([[0, 0], [1, 1]])]
+    >>> found = marked_points_each(two)
+    >>> [(len(b), len(x)) for b, x in found]
+    [(1, 0), (0, 0)]
+    """
+    from .report import reports
+
+    out = []
+    for r in reports([_curve(c) for c in curves]):
+        bends = r.located[0].point.reshape(-1, 2).astype(np.float64)
+        out.append((bends, np.array(r.self_intersections, dtype=np.float64).reshape(-1, 2)))
+    return out
 
 
 def bounds(points: ArrayLike) -> tuple[float, float, float, float]:

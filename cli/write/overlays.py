@@ -278,7 +278,7 @@ def overlay_layers(
     width = format_number(looks["line"], precision + 2)
     marked = {"inflections", "intersections"} & set(names)
     # the report, once per curve, for both mark overlays
-    marks = [overlay.marked_points(c) if marked else None for c in curves]
+    marks = overlay.marked_points_each(curves) if marked else [None] * len(curves)
     layers = []
     for name in names:
         stroke, fill = STYLES[name]
