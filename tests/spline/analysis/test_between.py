@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given, settings
+import shapely.ops
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from spline import build
@@ -22,6 +23,8 @@ def dense(curve) -> shapely.LineString:
     st.lists(st.tuples(st.floats(0, 10), st.floats(0, 10)), min_size=3, max_size=7),
     st.lists(st.tuples(st.floats(0, 10), st.floats(0, 10)), min_size=3, max_size=7),
 )
+@example(p=[(0.0, 1.0), (0.0, 4.0), (2.0, 0.0)],  # two curves grazing near (-0.065, 4.018)
+         q=[(0.0, 1.0), (1.192092896e-07, 4.0), (2.0, 0.0)])  # fmt: skip
 def test_pairs_and_points_are_those_of_dense_flattenings(p, q):
     assume(len(set(p)) == len(p) and len(set(q)) == len(q))
     a, b = build(np.array(p), bias="none"), build(np.array(q), bias="none")
@@ -43,7 +46,15 @@ def test_pairs_and_points_are_those_of_dense_flattenings(p, q):
     for x in f.points:  # every reported point is on both curves
         assert la.distance(shapely.Point(x)) < 1e-4 and lb.distance(shapely.Point(x)) < 1e-4
     for x in want:  # every crossing of the dense lines is reported
-        assert np.min(np.hypot(*(f.points - x).T)) < 1e-3
+        near = np.hypot(*(f.points - x).T)
+        if near.min() < 1e-3:
+            continue
+        # or it lies on a stretch where the curves graze, within sampling error of each
+        # other all the way to a reported point: one touch, placed anywhere along it
+        y = f.points[np.argmin(near)]
+        ends = sorted((la.project(shapely.Point(x)), la.project(shapely.Point(y))))
+        stretch = shapely.get_coordinates(shapely.ops.substring(la, *ends))
+        assert lb.distance(shapely.points(stretch)).max() < 1e-5
 
 
 def test_far_curves_are_not_paired_and_points_are_exact():
