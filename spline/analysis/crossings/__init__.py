@@ -74,7 +74,7 @@ touches itself there.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -102,6 +102,7 @@ __all__ = [
 _QUERY = 1 << 10  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
 _VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
+_SLAB = 1 << 18  # pieces asked of one box tree: more go slab by slab (bounded memory)
 
 Mask = NDArray[np.bool_]
 Progress = Callable[[float], None] | None
@@ -154,24 +155,33 @@ class Search(NamedTuple):
     tree: tuple[Any, Any, Mask] | None  # the pieces' tree, its pieces, segments changed since
 
 
-def _boxes(g: Pieces, eps: Array, shift: Array | None = None) -> Any:
-    """The boxes of the pieces' capsules, grown by ``eps / 2`` (each piece's): as the
-    diagonals from ``lo`` to ``hi`` (the tree sees envelopes only; two points weigh less than
-    a polygon).
+def _corners(g: Pieces, eps: Array, shift: Array | None = None) -> tuple[Array, Array]:
+    """The boxes ``(lo, hi)`` of the pieces' capsules, grown by ``eps / 2`` (each piece's).
 
     ``shift`` ``(q, 2)``: each piece's curve's first point, for the boxes of a set of curves,
     which must meet only where their curves do (the pieces are relative to their own
     curve's first point); the boxes then grow by a few units in the last place of the shift
     as well, so that the pairs the tree gives include all those of each curve alone.
     """
-    import shapely
-
     grow = (g.e + 0.5 * eps)[:, None]
     lo, hi = np.minimum(g.p0, g.p1) - grow, np.maximum(g.p0, g.p1) + grow
     if shift is not None:
         slack = 8.0 * np.spacing(np.abs(shift) + np.abs(lo) + np.abs(hi))
         lo, hi = lo + shift - slack, hi + shift + slack
+    return lo, hi
+
+
+def _boxes(g: Pieces, eps: Array, shift: Array | None = None) -> Any:
+    """:func:`_corners` as the diagonals from ``lo`` to ``hi`` (the tree sees envelopes
+    only; two points weigh less than a polygon)."""
+    import shapely
+
+    lo, hi = _corners(g, eps, shift)
     return shapely.linestrings(np.stack([lo, hi], axis=1))
+
+
+def _take(g: Pieces, at: Index) -> Pieces:
+    return Pieces(g.i[at], g.s0[at], g.s1[at], g.p0[at], g.p1[at], g.e[at])
 
 
 def _tree(boxes: Any) -> Any:
@@ -205,7 +215,9 @@ class _Lines(NamedTuple):
 def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     import shapely
 
-    line, at = outlines(sh.x - origin[:, 0], sh.y - origin[:, 1], lay.tol[lay.curve], offsets)
+    line, at = outlines(
+        sh.x - origin[:, 0], sh.y - origin[:, 1], lay.tol[lay.curve], offsets, where=False
+    )
     count = np.diff(at)
     simple = np.ones(len(count), dtype=bool)
     some = np.flatnonzero(count >= 2)
@@ -277,21 +289,65 @@ def _search(
         g = pieces_of(relative, a, coarse_counts(relative, a, lay.tol[lay.curve]), used & hard)
         at_piece = lay.curve[g.i]
         shift = origin[at_piece] if len(lay.start) > 1 else None
-        boxes = _boxes(g, lay.eps[at_piece], shift)
-        tree = _tree(boxes)
-        every, none = np.arange(len(g.i)), np.zeros(len(g.i), dtype=bool)
-        for first in range(0, len(every), _ASK):  # a slice of the pieces at a time: bounded memory
-            q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, lay)
-            keep = q < r  # each pair asked from both ends
-            found_starts.append(starts(a, relative, lay, ordered(g, q[keep], g, r[keep])))
-            if progress is not None:
-                progress(0.9 * min(first + _ASK, len(every)) / len(every))
-        index = (tree, g, np.zeros(len(segments), dtype=bool))
+        eps = lay.eps[at_piece]
+        n = len(g.i)
+        if n <= _SLAB:  # one tree, kept for search_again
+            boxes = _boxes(g, eps, shift)
+            tree = _tree(boxes)
+            every, none = np.arange(n), np.zeros(n, dtype=bool)
+            for first in range(0, n, _ASK):  # a slice of the pieces at a time: bounded memory
+                q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, lay)
+                keep = q < r  # each pair asked from both ends
+                found_starts.append(starts(a, relative, lay, ordered(g, q[keep], g, r[keep])))
+                if progress is not None:
+                    progress(0.9 * min(first + _ASK, n) / n)
+            index = (tree, g, np.zeros(len(segments), dtype=bool))
+        else:
+            for q, r in _slabs(g, eps, shift, lay, progress):
+                found_starts.append(starts(a, relative, lay, ordered(g, q, g, r)))
+            del g  # nothing to keep for search_again: free the pieces before Newton
     found = _finish(relative, lay, lines, sh, used, joined(found_starts))
     if progress is not None:
         progress(1.0)
     point = found.point + origin[found.curve]
     return _Found(found._replace(point=point), used, joined(found_starts), index)
+
+
+def _slabs(
+    g: Pieces, eps: Array, shift: Array | None, lay: Layout, progress: Progress
+) -> Iterator[tuple[Index, Index]]:
+    """The near pairs ``(q, r)``, ``q < r``, of the pieces ``g``, found slab by slab.
+
+    The pieces are sorted by the left side ``x0`` of their boxes and asked
+    ``_SLAB`` at a time; a slab's tree holds the pieces whose ``x0`` lies
+    within the widest box of the slab's range, which are all the pieces whose
+    boxes can meet the slab's.  The boxes are those of one tree over all
+    pieces, so the pairs are the same; only a slab's boxes exist at a time.
+    """
+    lo, hi = _corners(g, eps, shift)
+    wide = float(np.max(hi[:, 0] - lo[:, 0], initial=0.0)) * (1.0 + 1e-9)
+    order = np.argsort(lo[:, 0], kind="stable")
+    xs = lo[order, 0]
+    del lo, hi  # a slab's boxes are made again from its own pieces
+    n = len(order)
+    for first in range(0, n, _SLAB):
+        last = min(first + _SLAB, n)
+        m0 = int(np.searchsorted(xs, xs[first] - wide, "left"))
+        m1 = int(np.searchsorted(xs, xs[last - 1] + wide, "right"))
+        members = order[m0:m1]
+        sub = _take(g, members)
+        boxes = _boxes(sub, eps[members], None if shift is None else shift[members])
+        tree = _tree(boxes)
+        none = np.zeros(len(members), dtype=bool)
+        ask = np.arange(first - m0, last - m0)
+        for at in range(0, len(ask), _ASK):
+            q, r = _query(tree, sub, boxes, ask[at : at + _ASK], sub, none, lay)
+            q, r = members[q], members[r]
+            keep = q < r  # each pair asked from both ends (from its two slabs, or twice in one)
+            yield q[keep], r[keep]
+        del boxes, tree
+        if progress is not None:
+            progress(0.9 * last / n)
 
 
 def search_set(

@@ -25,6 +25,7 @@ from ...points import Array, Index
 from ...sample import MAX_POINTS, flatten
 
 _BLOCK = 1 << 16  # vertices per block of the Bernstein sums
+_SEGMENTS = 1 << 15  # segments per block of the flattening
 
 
 class Outline(NamedTuple):
@@ -71,10 +72,16 @@ def outline(x: Array, y: Array, tol: float) -> Outline:
     return outlines(x, y, tol, np.array([0, x.shape[1]]))[0]
 
 
-def outlines(x: Array, y: Array, tol: float | Array, offsets: Index) -> tuple[Outline, Index]:
+def outlines(
+    x: Array, y: Array, tol: float | Array, offsets: Index, *, where: bool = True
+) -> tuple[Outline, Index]:
     """The :func:`outline` of each curve of a set, one after the other, and the ragged offsets
     ``(m + 1,)`` of its vertices: curve ``c`` owns segments ``offsets[c]:offsets[c + 1]``
-    (at least one) and ``tol`` is each segment's (or one for all).
+    (at least one) and ``tol`` is each segment's (or one for all).  ``where=False`` leaves
+    the vertices' ``segment`` and ``s`` out (empty), for a caller that needs the points only.
+
+    The vertices are made ``_SEGMENTS`` segments at a time, so that only the output
+    is as long as the flattening.
 
     >>> x = np.array([[0.0, 4.0], [1.0, 5.0], [2.0, 6.0], [3.0, 7.0]])
     >>> line, at = outlines(x, np.zeros((4, 2)), 0.2, np.array([0, 1, 2]))
@@ -85,20 +92,57 @@ def outlines(x: Array, y: Array, tol: float | Array, offsets: Index) -> tuple[Ou
     m = piece_counts(x, y, np.asarray(tol, dtype=np.float64))
     each = np.add.reduceat(m, offsets[:-1]) + 1.0
     for c in np.flatnonzero(~(each <= MAX_POINTS)):  # too many points: flatten says so
-        own = slice(int(offsets[c]), int(offsets[c + 1]))
-        flatten(np.stack([x[:, own].T, y[:, own].T], axis=-1), float(np.min(tol)))
+        span = slice(int(offsets[c]), int(offsets[c + 1]))
+        flatten(np.stack([x[:, span].T, y[:, span].T], axis=-1), float(np.min(tol)))
     mi = m.astype(np.intp)
-    last = np.asarray(offsets[1:], dtype=np.intp) - 1
     counts = mi.copy()
-    counts[last] += 1  # each curve's end point, after its last segment's pieces
-    index = np.repeat(np.arange(k), counts)
-    first = np.cumsum(counts) - counts
-    rank = np.arange(len(index)) - first[index]
-    s = rank / m[index]
-    end = rank == mi[index]
-    px, py = x[0, index], y[0, index]
-    inner = np.flatnonzero((s > 0.0) & ~end)
-    for lo in range(0, len(inner), _BLOCK):  # the Bernstein sums, a cache-sized block at a time
+    counts[np.asarray(offsets[1:], dtype=np.intp) - 1] += 1  # each curve's end point, last
+    opens = np.zeros(k, dtype=bool)
+    opens[np.asarray(offsets[:-1], dtype=np.intp)] = True  # segments that begin a curve
+    points, segment, params, kept = [], [], [], np.zeros(k, dtype=np.intp)
+    before = None  # the last vertex of the block before
+    for lo in range(0, k, _SEGMENTS):
+        hi = min(lo + _SEGMENTS, k)
+        own = counts[lo:hi]
+        index = np.repeat(np.arange(lo, hi), own)
+        first = np.cumsum(own) - own
+        rank = np.arange(len(index)) - first[index - lo]
+        s = rank / m[index]
+        end = rank == mi[index]
+        px, py = x[0, index], y[0, index]
+        _bernstein_sums(x, y, index, s, np.flatnonzero((s > 0.0) & ~end), px, py)
+        px[end], py[end] = x[3, index[end]], y[3, index[end]]
+        fresh = np.ones(len(px), dtype=bool)
+        fresh[1:] = (px[1:] != px[:-1]) | (py[1:] != py[:-1])
+        if before is not None:  # the same test across the blocks' seam
+            fresh[0] = (px[0] != before[0]) | (py[0] != before[1])
+        fresh[first[opens[lo:hi]]] = True  # a curve's first vertex is never another's repeat
+        before = (px[-1], py[-1])
+        block = np.empty((int(np.count_nonzero(fresh)), 2))
+        block[:, 0], block[:, 1] = px[fresh], py[fresh]
+        points.append(block)
+        if where:
+            segment.append(index[fresh])
+            params.append(s[fresh])
+        kept[lo:hi] = np.add.reduceat(fresh, first)  # kept vertices per segment
+    total = np.zeros(k + 1, dtype=np.intp)
+    np.cumsum(kept, out=total[1:])
+    at = total[np.asarray(offsets, dtype=np.intp)]
+    at[-1] = total[-1]
+    none = np.zeros(0, dtype=np.intp), np.zeros(0)
+    line = Outline(
+        np.concatenate(points) if len(points) > 1 else points[0],
+        np.concatenate(segment) if where else none[0],
+        np.concatenate(params) if where else none[1],
+    )
+    return line, at
+
+
+def _bernstein_sums(
+    x: Array, y: Array, index: Index, s: Array, inner: Index, px: Array, py: Array
+) -> None:
+    """``px``, ``py`` at ``inner`` set to the Bernstein sums of segments ``index`` at ``s``."""
+    for lo in range(0, len(inner), _BLOCK):  # a cache-sized block at a time
         at = inner[lo : lo + _BLOCK]
         si, idx = s[at], index[at]
         u = 1.0 - si
@@ -109,17 +153,6 @@ def outlines(x: Array, y: Array, tol: float | Array, offsets: Index) -> tuple[Ou
             for j in (1, 2, 3):
                 value += w[j] * row[j].take(idx)
             out[at] = value
-    px[end], py[end] = x[3, index[end]], y[3, index[end]]
-    fresh = np.ones(len(px), dtype=bool)
-    fresh[1:] = (px[1:] != px[:-1]) | (py[1:] != py[:-1])
-    starts = first[np.asarray(offsets[:-1], dtype=np.intp)]
-    fresh[starts] = True  # a curve's first vertex is never a repeat of another curve's
-    points = np.empty((int(np.count_nonzero(fresh)), 2))
-    points[:, 0], points[:, 1] = px[fresh], py[fresh]
-    kept = np.zeros(len(px) + 1, dtype=np.intp)
-    np.cumsum(fresh, out=kept[1:])
-    at = kept[np.append(starts, len(px))]
-    return Outline(points, index[fresh], s[fresh]), at
 
 
 def turns_back(v: Array, closed: bool) -> bool:

@@ -40,10 +40,18 @@ class Pieces(NamedTuple):
     e: Array
 
 
+_BLOCK = 1 << 16  # pieces whose bounds are computed together: bounded temporaries
+
+
 def pieces_of(segments: Array, a: Array, count: Index, want: Mask) -> Pieces:
     """``count`` equal pieces of each segment in ``want`` (``a`` its power coefficients)."""
     i, s0, s1 = split(np.where(want, count, 0))
-    return Pieces(i, s0, s1, *bounds(a, i, s0, s1, segments))
+    n = len(i)
+    p0, p1, e = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
+    for lo in range(0, n, _BLOCK):
+        at = slice(lo, lo + _BLOCK)
+        p0[at], p1[at], e[at] = bounds(a, i[at], s0[at], s1[at], segments)
+    return Pieces(i, s0, s1, p0, p1, e)
 
 
 def _beside(a0: Array, a1: Array, b0: Array, b1: Array, reach: Array) -> Mask:

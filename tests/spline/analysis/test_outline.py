@@ -78,3 +78,34 @@ def test_outline_refuses_too_many_points_as_flatten_does():
 )
 def test_turns_back(v, closed, back):
     assert turns_back(np.array(v, dtype=float), closed) is back
+
+
+@pytest.mark.parametrize("block", [1, 2, 5])
+def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block):
+    import spline.analysis.crossings.outline as module
+    from spline.analysis.crossings.outline import outlines, turns_back_each
+
+    rng = np.random.default_rng(5)
+    sets = [spline.build(p, closed=c) for p, c in curves()[:4]]
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 0.0], [2.0, 1.0]])
+    sets.append(spline.build(pts))  # repeated points: vertices repeated across segments
+    sets.append(spline.build(rng.normal(size=(9, 2)), closed=True))
+    seg = np.concatenate([c.segments for c in sets])
+    offsets = np.cumsum([0] + [len(c.segments) for c in sets])
+    sh = shape_of(seg)
+    tol = np.concatenate([np.full(len(c.segments), 1e-3 * (i + 1)) for i, c in enumerate(sets)])
+    monkeypatch.setattr(module, "_SEGMENTS", block)
+    line, at = outlines(sh.x, sh.y, tol, offsets)
+    for i, c in enumerate(sets):  # sample.flatten's points, curve by curve
+        points, segment, s = flattened(c.segments, 1e-3 * (i + 1))
+        part = slice(at[i], at[i + 1])
+        assert np.array_equal(line.points[part], points)
+        assert np.array_equal(line.segment[part] - offsets[i], segment)
+        assert np.array_equal(line.s[part], s)
+    closed = np.array([c.closed for c in sets])
+    each = turns_back_each(line.points, at, closed)
+    for i in range(len(sets)):
+        assert each[i] == turns_back(line.points[at[i] : at[i + 1]], bool(closed[i]))
+    points_only, same = outlines(sh.x, sh.y, tol, offsets, where=False)
+    assert np.array_equal(points_only.points, line.points) and np.array_equal(same, at)
+    assert len(points_only.segment) == 0

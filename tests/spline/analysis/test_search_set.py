@@ -114,3 +114,17 @@ def test_reports_refuse_what_report_refuses():
     with pytest.raises(spline.SplineError, match="tolerance"):
         reports([spline.build([[0, 0], [1, 1]])], tolerance=-1.0)
     assert reports([]) == []
+
+
+def test_slab_by_slab_is_one_tree(monkeypatch):
+    import spline.analysis.crossings as crossings
+
+    curves = list(scribbles(30, seed=11))
+    curves.append(spline.build(np.array([[0.0, 0.0], [1.0, 0.0]] * 40)))  # a stretch retraced
+    seg, offsets, closed, tol, size = _set_of(curves)
+    whole = search_set(seg, offsets, closed, tol, size)
+    monkeypatch.setattr(crossings, "_SLAB", 64)  # many slabs, and pieces wider than a slab
+    slabs = search_set(seg, offsets, closed, tol, size)
+    assert len(whole.point) > 20
+    for a, b in zip(whole, slabs, strict=True):
+        assert np.array_equal(a, b)
