@@ -87,7 +87,7 @@ from ..shape import Shape, as_shape
 from .layout import Layout, layout, one
 from .loops import loops
 from .merge import merged
-from .outline import Outline, outlines, turns_back_each
+from .outline import outlines, turns_back_each
 from .pairs import Pieces, near_pairs, ordered, pieces_of
 from .pieces import coarse_counts
 from .refine import NEAR, osculating, refine, refine_in, trivial
@@ -180,10 +180,6 @@ def _boxes(g: Pieces, eps: Array, shift: Array | None = None) -> Any:
     return shapely.linestrings(np.stack([lo, hi], axis=1))
 
 
-def _take(g: Pieces, at: Index) -> Pieces:
-    return Pieces(g.i[at], g.s0[at], g.s1[at], g.p0[at], g.p1[at], g.e[at])
-
-
 def _tree(boxes: Any) -> Any:
     import shapely
 
@@ -204,12 +200,11 @@ def _query(
 
 
 class _Lines(NamedTuple):
-    """The curves' flattenings (relative to each curve's first point), their vertex offsets,
-    and which of them GEOS calls simple."""
+    """Of the curves' flattenings (relative to each curve's first point): which GEOS calls
+    simple, and which turn back over themselves (:func:`.outline.turns_back`)."""
 
-    outline: Outline
-    at: Index
     simple: Mask
+    turned: Mask
 
 
 def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
@@ -229,7 +224,7 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
         rows = np.flatnonzero(count[owner] >= 2)
         which = np.repeat(np.arange(len(some)), count[some])  # numbered without gaps
         simple[some] = shapely.is_simple(shapely.linestrings(line.points[rows], indices=which))
-    return _Lines(line, at, simple)
+    return _Lines(simple, turns_back_each(line.points, at, lay.closed))
 
 
 def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
@@ -247,7 +242,7 @@ def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
     overlap[lay.curve[i[(~ok & st.parallel[order]) | (keep & same)]]] = True
     keep &= ~same
     overlap[lay.curve[reversals(sh) | ~used]] = True
-    overlap |= turns_back_each(lines.outline.points, lines.at, lay.closed)
+    overlap |= lines.turned
     li, ls, lu = loops(sh)
     parts = [(li, ls, li, lu), (i[keep], si[keep], j[keep], uj[keep])]
     last = lay.start + lay.k - 1
@@ -286,13 +281,13 @@ def _search(
     if hard.any():
         used[hard] = ~duplicates(relative[hard], lay.curve[hard])
         a = power(relative)
-        g = pieces_of(relative, a, coarse_counts(relative, a, lay.tol[lay.curve]), used & hard)
-        at_piece = lay.curve[g.i]
-        shift = origin[at_piece] if len(lay.start) > 1 else None
-        eps = lay.eps[at_piece]
-        n = len(g.i)
+        count = np.where(used & hard, coarse_counts(relative, a, lay.tol[lay.curve]), 0)
+        shift = at if len(lay.start) > 1 else None  # each segment's curve's first point
+        n = int(count.sum())
         if n <= _SLAB:  # one tree, kept for search_again
-            boxes = _boxes(g, eps, shift)
+            g = pieces_of(relative, a, count, count > 0)
+            eps = lay.eps[lay.curve[g.i]]
+            boxes = _boxes(g, eps, None if shift is None else shift[g.i])
             tree = _tree(boxes)
             every, none = np.arange(n), np.zeros(n, dtype=bool)
             for first in range(0, n, _ASK):  # a slice of the pieces at a time: bounded memory
@@ -303,9 +298,8 @@ def _search(
                     progress(0.9 * min(first + _ASK, n) / n)
             index = (tree, g, np.zeros(len(segments), dtype=bool))
         else:
-            for q, r in _slabs(g, eps, shift, lay, progress):
-                found_starts.append(starts(a, relative, lay, ordered(g, q, g, r)))
-            del g  # nothing to keep for search_again: free the pieces before Newton
+            for sub, q, r in _slabs(relative, a, count, shift, lay, progress):
+                found_starts.append(starts(a, relative, lay, ordered(sub, q, sub, r)))
     found = _finish(relative, lay, lines, sh, used, joined(found_starts))
     if progress is not None:
         progress(1.0)
@@ -314,40 +308,61 @@ def _search(
 
 
 def _slabs(
-    g: Pieces, eps: Array, shift: Array | None, lay: Layout, progress: Progress
-) -> Iterator[tuple[Index, Index]]:
-    """The near pairs ``(q, r)``, ``q < r``, of the pieces ``g``, found slab by slab.
+    relative: Array, a: Array, count: Index, shift: Array | None, lay: Layout, progress: Progress
+) -> Iterator[tuple[Pieces, Index, Index]]:
+    """The near pairs ``(q, r)`` of the ``count`` pieces of each segment, found slab by slab:
+    pieces ``sub`` and indices into it, each pair once.
 
-    The pieces are sorted by the left side ``x0`` of their boxes and asked
-    ``_SLAB`` at a time; a slab's tree holds the pieces whose ``x0`` lies
-    within the widest box of the slab's range, which are all the pieces whose
-    boxes can meet the slab's.  The boxes are those of one tree over all
-    pieces, so the pairs are the same; only a slab's boxes exist at a time.
+    Every piece's box lies in its segment's control-point box grown by twice the pieces'
+    bound and the slack (a piece's chord has its ends on the segment, which stays in its
+    control points' hull).  The segments are sorted by the left side ``x0`` of those boxes
+    and asked about ``_SLAB`` pieces at a time; a slab's tree holds the pieces of the
+    segments whose ``x0`` lies within the widest box of the slab's range, which are all
+    the pieces whose boxes can meet the slab's.  The boxes are those one tree over all
+    pieces would hold, so the pairs are its pairs, each kept once by the order of the
+    pieces along the curve (as there); only a slab's pieces and boxes exist at a time.
     """
-    lo, hi = _corners(g, eps, shift)
-    wide = float(np.max(hi[:, 0] - lo[:, 0], initial=0.0)) * (1.0 + 1e-9)
-    order = np.argsort(lo[:, 0], kind="stable")
-    xs = lo[order, 0]
-    del lo, hi  # a slab's boxes are made again from its own pieces
-    n = len(order)
-    for first in range(0, n, _SLAB):
-        last = min(first + _SLAB, n)
-        m0 = int(np.searchsorted(xs, xs[first] - wide, "left"))
-        m1 = int(np.searchsorted(xs, xs[last - 1] + wide, "right"))
-        members = order[m0:m1]
-        sub = _take(g, members)
-        boxes = _boxes(sub, eps[members], None if shift is None else shift[members])
+    k = len(count)
+    x = relative[:, :, 0]
+    top = np.maximum(np.hypot(*(2.0 * a[:, 2]).T), np.hypot(*(2.0 * a[:, 2] + 6.0 * a[:, 3]).T))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        bound = np.nan_to_num(2.0 * top / (8.0 * np.maximum(count, 1) ** 2), posinf=np.inf)
+    eps = lay.eps[lay.curve]
+    lo, hi = x.min(axis=1), x.max(axis=1)
+    if shift is not None:
+        lo, hi = lo + shift[:, 0], hi + shift[:, 0]
+    pad = bound + eps + 1e-12 * (np.abs(lo) + np.abs(hi))
+    lo, hi = lo - pad, hi + pad
+    want = np.flatnonzero(count > 0)
+    order = want[np.argsort(lo[want], kind="stable")]
+    xs = lo[order]
+    wide = float(np.max(hi[want] - lo[want])) * (1.0 + 1e-9)
+    first_piece = np.cumsum(count) - count  # each piece's place along the curve
+    along = np.cumsum(count[order])
+    cuts = np.unique(np.searchsorted(along, np.arange(_SLAB, int(along[-1]), _SLAB), "right"))
+    ends = np.concatenate([[0], cuts[cuts < len(order)], [len(order)]])
+    for f, e in zip(ends[:-1].tolist(), ends[1:].tolist(), strict=True):
+        m0 = int(np.searchsorted(xs, xs[f] - wide, "left"))
+        m1 = int(np.searchsorted(xs, xs[e - 1] + wide, "right"))
+        member = np.zeros(k, dtype=bool)
+        member[order[m0:m1]] = True
+        sub = pieces_of(relative, a, count, member)
+        asked = np.zeros(k, dtype=bool)
+        asked[order[f:e]] = True
+        ask = np.flatnonzero(asked[sub.i])
+        boxes = _boxes(sub, eps[sub.i], None if shift is None else shift[sub.i])
         tree = _tree(boxes)
-        none = np.zeros(len(members), dtype=bool)
-        ask = np.arange(first - m0, last - m0)
+        starts_of = np.flatnonzero(np.concatenate([[True], sub.i[1:] != sub.i[:-1]]))
+        rank = np.arange(len(sub.i)) - np.repeat(starts_of, count[sub.i[starts_of]])
+        place = first_piece[sub.i] + rank
+        none = np.zeros(len(sub.i), dtype=bool)
         for at in range(0, len(ask), _ASK):
             q, r = _query(tree, sub, boxes, ask[at : at + _ASK], sub, none, lay)
-            q, r = members[q], members[r]
-            keep = q < r  # each pair asked from both ends (from its two slabs, or twice in one)
-            yield q[keep], r[keep]
+            keep = place[q] < place[r]  # each pair asked from both ends
+            yield sub, q[keep], r[keep]
         del boxes, tree
         if progress is not None:
-            progress(0.9 * last / n)
+            progress(0.9 * e / len(order))
 
 
 def search_set(
