@@ -14,6 +14,8 @@ notes of :mod:`spline.analysis.crossings` give the rules.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -56,12 +58,30 @@ def refine(
     return refine_in(segments, one(len(segments), closed, 1.0, extent, NEAR), i, s, j, u)
 
 
+BLOCK = 1 << 16  # pairs refined together: bounded temporaries, the same answers
+
+
 def refine_in(
     segments: Array, lay: Layout, i: Index, s: Array, j: Index, u: Array
 ) -> tuple[Index, Array, Index, Array, NDArray[np.bool_]]:
-    """:func:`refine` of pairs of segments of the curves of ``lay``, each its curve's."""
-    i, j, s, u = i.copy(), j.copy(), s.astype(float), u.astype(float)
+    """:func:`refine` of pairs of segments of the curves of ``lay``, each its curve's,
+    ``BLOCK`` pairs at a time (each pair's iteration is its own)."""
     a = power(segments)
+    if len(i) <= BLOCK:
+        return _refine(a, lay, i, s, j, u)
+    parts = [_refine(a, lay, i[lo : lo + BLOCK], s[lo : lo + BLOCK], j[lo : lo + BLOCK],
+                     u[lo : lo + BLOCK]) for lo in range(0, len(i), BLOCK)]  # fmt: skip
+
+    def cat(n: int) -> Any:
+        return np.concatenate([p[n] for p in parts])
+
+    return cat(0), cat(1), cat(2), cat(3), cat(4)
+
+
+def _refine(
+    a: Array, lay: Layout, i: Index, s: Array, j: Index, u: Array
+) -> tuple[Index, Array, Index, Array, NDArray[np.bool_]]:
+    i, j, s, u = i.copy(), j.copy(), s.astype(float), u.astype(float)
     extent = lay.extent[lay.curve[i]]
     live = np.arange(len(i))
     for _ in range(ITERATIONS):

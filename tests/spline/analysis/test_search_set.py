@@ -128,3 +128,17 @@ def test_slab_by_slab_is_one_tree(monkeypatch):
     assert len(whole.point) > 20
     for a, b in zip(whole, slabs, strict=True):
         assert np.array_equal(a, b)
+
+
+def test_newton_in_blocks_is_newton_at_once(monkeypatch):
+    import importlib
+
+    refine = importlib.import_module("spline.analysis.crossings.refine")  # not the function
+    curves = list(scribbles(30, seed=13))
+    seg, offsets, closed, tol, size = _set_of(curves)
+    whole = search_set(seg, offsets, closed, tol, size)
+    monkeypatch.setattr(refine, "BLOCK", 7)
+    blocks = search_set(seg, offsets, closed, tol, size)
+    assert len(whole.point) > 20
+    for a, b in zip(whole, blocks, strict=True):
+        assert np.array_equal(a, b)
