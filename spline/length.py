@@ -69,7 +69,7 @@ def shape_length(sh: Shape) -> float:
     >>> round(shape_length(shape_of(np.array([[[0, 0], [1, 1], [0, 1], [1, 0]]], float))), 12)
     1.828427124746
     """
-    return float(np.cumsum(_lengths(*hodograph(sh.x, sh.y)).segment)[-1])
+    return float(np.cumsum(_each(*hodograph(sh.x, sh.y)))[-1])
 
 
 _RANKS = 64  # curves of at most this many segments are summed together, a rank at a time
@@ -85,7 +85,7 @@ def shape_lengths(sh: Shape, offsets: Index) -> Array:
     >>> shape_lengths(shape_of(seg), np.array([0, 1, 2])).round(12).tolist()
     [3.0, 4.0]
     """
-    seg = _lengths(*hodograph(sh.x, sh.y)).segment
+    seg = _each(*hodograph(sh.x, sh.y))
     start = np.asarray(offsets[:-1], dtype=np.intp)
     count = np.diff(offsets)
     out = np.zeros(len(start))
@@ -109,6 +109,23 @@ class _Lengths(NamedTuple):
     lo: Array
     hi: Array
     piece: Array
+
+
+_SEGMENTS = 1 << 14  # segments whose lengths are integrated together: bounded temporaries
+
+
+def _each(v: Array, scale: Index) -> Array:
+    """The segment lengths of :func:`_lengths`, ``_SEGMENTS`` segments at a time (each
+    segment's length is its own: the same numbers, without the pieces of every segment
+    at once; a scribble of a million points has ten million)."""
+    k = v.shape[1]
+    if k <= _SEGMENTS:
+        return _lengths(v, scale).segment
+    out = np.empty(k)
+    for lo in range(0, k, _SEGMENTS):
+        hi = min(lo + _SEGMENTS, k)
+        out[lo:hi] = _lengths(np.ascontiguousarray(v[:, lo:hi]), scale[lo:hi]).segment
+    return out
 
 
 def _lengths(v: Array, scale: Index) -> _Lengths:

@@ -300,3 +300,16 @@ def test_shape_length_is_length():
     c = spline.build(np.random.default_rng(2).normal(size=(500, 2)), closed=True)
     assert L.shape_length(shape_of(c.segments)) == L.length(c.segments)
     assert L.length(c.segments) == L.cumulative(c.segments)[-1]
+
+
+def test_lengths_in_blocks_are_the_lengths_at_once(monkeypatch):
+    import spline.length as module
+    from spline.analysis.shape import shape_of
+
+    rng = np.random.default_rng(4)
+    c = spline.build(np.cumsum(rng.normal(size=(200, 2)), axis=0), closed=True, tension=3.0)
+    sh = shape_of(c.segments)
+    whole = module.shape_length(sh), module.shape_lengths(sh, np.array([0, 50, 199]))
+    monkeypatch.setattr(module, "_SEGMENTS", 7)
+    blocks = module.shape_length(sh), module.shape_lengths(sh, np.array([0, 50, 199]))
+    assert whole[0] == blocks[0] and np.array_equal(whole[1], blocks[1])
