@@ -172,20 +172,26 @@ def turns_back_each(v: Array, at: Index, closed: NDArray[np.bool_]) -> NDArray[n
     [True, False]
     """
     m = len(at) - 1
-    dx, dy = np.diff(v[:, 0]), np.diff(v[:, 1])
-    # edge e joins vertices e and e + 1; the last vertex of each curve starts no edge, so
-    # the pairs (e, e + 1) that straddle two curves are left out
-    behind = dx[:-1] * dx[1:] + dy[:-1] * dy[1:] < 0  # turning back at all: few, tested further
+    # edge e joins vertices e and e + 1; pairs (e, e + 1) turning back at all are few:
+    # found a block of edges at a time, then tested exactly
+    pairs = max(len(v) - 2, 0)
+    found = [np.zeros(0, dtype=np.intp)]
+    for lo in range(0, pairs, _BLOCK):
+        hi = min(lo + _BLOCK, pairs)
+        dx, dy = np.diff(v[lo : hi + 2, 0]), np.diff(v[lo : hi + 2, 1])
+        found.append(lo + np.flatnonzero(dx[:-1] * dx[1:] + dy[:-1] * dy[1:] < 0))
+    e = np.concatenate(found)
+    # the last vertex of each curve starts no edge: pairs that straddle two curves are out
     straddle = np.concatenate([at[1:-1] - 2, at[1:-1] - 1])
-    behind[straddle[(straddle >= 0) & (straddle < len(behind))]] = False
-    e = np.flatnonzero(behind)
+    e = e[~np.isin(e, straddle)]
     count = np.diff(at)
     ring = np.flatnonzero(closed & (count >= 2))
     # around a closed curve: its last edge and its first
     e0, e1 = np.concatenate([e, at[ring + 1] - 2]), np.concatenate([e + 1, at[ring]])
-    back = (dx[e0] * dx[e1] + dy[e0] * dy[e1] < 0) & (
-        np.abs(dx[e0] * dy[e1] - dy[e0] * dx[e1])
-        <= 1e-12 * (np.hypot(dx[e0], dy[e0]) * np.hypot(dx[e1], dy[e1]))
+    dx0, dy0 = v[e0 + 1, 0] - v[e0, 0], v[e0 + 1, 1] - v[e0, 1]
+    dx1, dy1 = v[e1 + 1, 0] - v[e1, 0], v[e1 + 1, 1] - v[e1, 1]
+    back = (dx0 * dx1 + dy0 * dy1 < 0) & (
+        np.abs(dx0 * dy1 - dy0 * dx1) <= 1e-12 * (np.hypot(dx0, dy0) * np.hypot(dx1, dy1))
     )
     owner = np.searchsorted(at, e0, side="right") - 1
     out: NDArray[np.bool_] = np.zeros(m, dtype=bool)

@@ -80,6 +80,18 @@ def test_turns_back(v, closed, back):
     assert turns_back(np.array(v, dtype=float), closed) is back
 
 
+def turned(v, closed):
+    """Two consecutive edges antiparallel (within 1e-12), as written out (test reference)."""
+    d = np.diff(v, axis=0)
+    pairs = [(a, a + 1) for a in range(len(d) - 1)] + ([(len(d) - 1, 0)] if closed else [])
+    for a, b in pairs:
+        cross = d[a, 0] * d[b, 1] - d[a, 1] * d[b, 0]
+        n = np.hypot(*d[a]) * np.hypot(*d[b])
+        if abs(cross) <= 1e-12 * n and d[a] @ d[b] < 0:
+            return True
+    return False
+
+
 @pytest.mark.parametrize("block", [1, 2, 5])
 def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block):
     import spline.analysis.crossings.outline as module
@@ -95,6 +107,7 @@ def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block):
     sh = shape_of(seg)
     tol = np.concatenate([np.full(len(c.segments), 1e-3 * (i + 1)) for i, c in enumerate(sets)])
     monkeypatch.setattr(module, "_SEGMENTS", block)
+    monkeypatch.setattr(module, "_BLOCK", block + 1)  # the Bernstein sums and turn-backs too
     line, at = outlines(sh.x, sh.y, tol, offsets)
     for i, c in enumerate(sets):  # sample.flatten's points, curve by curve
         points, segment, s = flattened(c.segments, 1e-3 * (i + 1))
@@ -105,7 +118,12 @@ def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block):
     closed = np.array([c.closed for c in sets])
     each = turns_back_each(line.points, at, closed)
     for i in range(len(sets)):
-        assert each[i] == turns_back(line.points[at[i] : at[i + 1]], bool(closed[i]))
+        assert each[i] == turned(line.points[at[i] : at[i + 1]], bool(closed[i]))
+    back = np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [5.0, 5.0], [6.0, 5.0], [7.0, 6.0]])
+    for cut in (1, 2, 3):  # a turn-back on either side of a block's seam, and between curves
+        monkeypatch.setattr(module, "_BLOCK", cut)
+        assert turns_back_each(back, np.array([0, 3, 6]), np.array([False, False])).tolist() == [
+            True, False]  # fmt: skip
     points_only, same = outlines(sh.x, sh.y, tol, offsets, where=False)
     assert np.array_equal(points_only.points, line.points) and np.array_equal(same, at)
     assert len(points_only.segment) == 0
