@@ -300,11 +300,12 @@ def _search(
         else:
             for sub, q, r in _slabs(relative, a, count, shift, lay, progress):
                 found_starts.append(starts(a, relative, lay, ordered(sub, q, sub, r)))
-    found = _finish(relative, lay, lines, sh, used, joined(found_starts))
+    st = joined(found_starts)
+    found = _finish(relative, lay, lines, sh, used, st)
     if progress is not None:
         progress(1.0)
     point = found.point + origin[found.curve]
-    return _Found(found._replace(point=point), used, joined(found_starts), index)
+    return _Found(found._replace(point=point), used, st, index)
 
 
 def _slabs(
