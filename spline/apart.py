@@ -46,17 +46,11 @@ PASSES = 6  # set rounds, then each curve on its own again, at most this many ti
 
 
 def _rings(curves: Sequence[Curve], tol: float) -> list[Array | None]:
-    from .analysis.crossings.outline import outline
-    from .analysis.shape import as_shape
+    from .analysis.crossings.outline import outline_each
 
-    out: list[Array | None] = []
-    for c in curves:
-        if not c.closed:
-            out.append(None)
-            continue
-        sh = as_shape(c.segments)
-        out.append(outline(sh.x, sh.y, tol).points)
-    return out
+    closed = [c for c in curves if c.closed]
+    flat = iter(outline_each([c.segments for c in closed], tol))
+    return [next(flat) if c.closed else None for c in curves]
 
 
 def _nearest_segment(curve: Curve, q: Array) -> int:

@@ -451,11 +451,7 @@ def polygon_problem(
     'Hole lies outside shell'
     """
     from .analysis.crossings.between import polygon_problem as judged
-    from .analysis.crossings.outline import outline
+    from .analysis.crossings.outline import outline_each
 
     tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
-    rings = []
-    for c in curves:
-        sh = shape_of(c.segments)
-        rings.append(outline(sh.x, sh.y, tol).points)
-    return judged(rings, parts, exterior)
+    return judged(outline_each([c.segments for c in curves], tol), parts, exterior)

@@ -40,13 +40,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ...points import Array, Index
+from ...points import Array, Index, offsets_of
 from ..shape import as_shape
+from .merge import MERGE  # points of one pair closer than this times E are one
 from .outline import Outline
 from .outline import outlines as flattened
 from .refine import refine
-
-MERGE = 1e-9  # points of one pair closer than this times E are one
 
 
 class Between(NamedTuple):
@@ -91,8 +90,7 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
     if not len(curves):
         return []
     sizes = [len(seg) for seg in curves]
-    offsets = np.zeros(len(sizes) + 1, dtype=np.intp)
-    np.cumsum(sizes, out=offsets[1:])
+    offsets = offsets_of(sizes)
     sh = as_shape(np.concatenate(curves))
     every, at = flattened(sh.x, sh.y, tolerance, offsets)  # every curve's in one pass
     owner = np.repeat(np.arange(len(sizes)), np.diff(at))

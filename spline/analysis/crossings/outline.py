@@ -16,12 +16,13 @@ dropped (shapely counts a zero-length edge as a self-touch).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ...points import Array, Index
+from ...points import Array, Index, offsets_of
 from ...sample import MAX_POINTS, flatten
 
 _BLOCK = 1 << 16  # vertices per block of the Bernstein sums
@@ -136,6 +137,23 @@ def outlines(
         np.concatenate(params) if where else none[1],
     )
     return line, at
+
+
+def outline_each(curves: Sequence[Array], tol: float) -> list[Array]:
+    """The points of the :func:`outline` within ``tol`` of each curve (segments
+    ``(k, 4, 2)`` each), flattened in one pass.
+
+    >>> one = np.array([[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]])
+    >>> [p.tolist() for p in outline_each([one, one + 5.0], 0.1)]
+    [[[0.0, 0.0], [3.0, 0.0]], [[5.0, 5.0], [8.0, 5.0]]]
+    """
+    from ..shape import as_shape
+
+    if not len(curves):
+        return []
+    sh = as_shape(np.concatenate(curves))
+    line, at = outlines(sh.x, sh.y, tol, offsets_of([len(c) for c in curves]), where=False)
+    return [line.points[a:b] for a, b in zip(at[:-1].tolist(), at[1:].tolist(), strict=True)]
 
 
 def _bernstein_sums(
