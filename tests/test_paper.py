@@ -426,6 +426,8 @@ def test_s_shape_distance_to_the_chord_segment_is_not_symmetric() -> None:
 
 @settings(max_examples=50, deadline=None)
 @given(s_segments(), tension_between(F(0), F(10)))
+@example(((F(-4), F(-3)), (F(12), F(8)), (F(-3327, 3016), F(-1179, 1508)), (F(19, 8), F(13, 8)),
+          (F(-7), F(-5))), F(1))  # B'(1/2) 0.15 long from terms near 30: rounding  # fmt: skip
 def test_s_shape_tangent_at_crossing_perpendicular_at_6_not_3(data: tuple, t: Fraction) -> None:
     # B'(1/2) = 3/2 d - (m0 + m1)/4 and (m0 + m1).d = t |d|^2, so
     # B'(1/2).d = |d|^2 (3/2 - t/4): zero at t = 6; at t = 3 it is 3/4 |d|^2.
@@ -437,7 +439,12 @@ def test_s_shape_tangent_at_crossing_perpendicular_at_6_not_3(data: tuple, t: Fr
     e = engine_segment(p0, p1, m0, m1, 6).segments
     v = bernstein_derivative(e, np.array([0.5]))[0, 0]
     dv = np.array([float(d[0]), float(d[1])])
-    assert abs(v @ dv) <= 1e-12 * np.hypot(*v) * np.hypot(*dv)
+    # B'(1/2) = 3/2 d - (m0 + m1)/4 in floats: rounding is relative to the larger of the
+    # terms, not to their difference (long tangents cancelling to a short B'(1/2))
+    terms = max(
+        np.hypot(*v), 1.5 * np.hypot(*dv), *(float(np.hypot(*map(float, m))) for m in (m0, m1))
+    )
+    assert abs(v @ dv) <= 1e-12 * terms * np.hypot(*dv)
     assert np.hypot(*v) > 0
 
 
