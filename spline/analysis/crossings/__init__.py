@@ -102,7 +102,7 @@ __all__ = [
 _QUERY = 1 << 10  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
 _VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
-_SLAB = 1 << 18  # pieces asked of one box tree: more go slab by slab (bounded memory)
+_SLAB = 1 << 17  # pieces asked of one box tree: more go slab by slab (bounded memory)
 
 Mask = NDArray[np.bool_]
 Progress = Callable[[float], None] | None
@@ -171,13 +171,17 @@ def _corners(g: Pieces, eps: Array, shift: Array | None = None) -> tuple[Array, 
     return lo, hi
 
 
-def _boxes(g: Pieces, eps: Array, shift: Array | None = None) -> Any:
-    """:func:`_corners` as the diagonals from ``lo`` to ``hi`` (the tree sees envelopes
-    only; two points weigh less than a polygon)."""
+def _diagonals(lo: Array, hi: Array) -> Any:
+    """Boxes as the diagonals from ``lo`` to ``hi`` (the tree sees envelopes only; two
+    points weigh less than a polygon)."""
     import shapely
 
-    lo, hi = _corners(g, eps, shift)
     return shapely.linestrings(np.stack([lo, hi], axis=1))
+
+
+def _boxes(g: Pieces, eps: Array, shift: Array | None = None) -> Any:
+    """:func:`_corners` as :func:`_diagonals`."""
+    return _diagonals(*_corners(g, eps, shift))
 
 
 def _tree(boxes: Any) -> Any:
@@ -213,18 +217,25 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     line, at = outlines(
         sh.x - origin[:, 0], sh.y - origin[:, 1], lay.tol[lay.curve], offsets, where=False
     )
+    turned = turns_back_each(line.points, at, lay.closed)
     count = np.diff(at)
     simple = np.ones(len(count), dtype=bool)
     some = np.flatnonzero(count >= 2)
+    # GEOS holds its own copy of the vertices: ours are let go before it tests them
     if len(some) == 1:  # one curve: no copy of its vertices into a ragged array
         c = int(some[0])
-        simple[c] = shapely.LineString(line.points[at[c] : at[c + 1]]).is_simple
+        geometry = shapely.LineString(line.points[at[c] : at[c + 1]])
+        del line
+        simple[c] = geometry.is_simple
     elif len(some):
         owner = np.repeat(np.arange(len(count)), count)
         rows = np.flatnonzero(count[owner] >= 2)
+        del owner
         which = np.repeat(np.arange(len(some)), count[some])  # numbered without gaps
-        simple[some] = shapely.is_simple(shapely.linestrings(line.points[rows], indices=which))
-    return _Lines(simple, turns_back_each(line.points, at, lay.closed))
+        geometries = shapely.linestrings(line.points[rows], indices=which)
+        del line, rows, which
+        simple[some] = shapely.is_simple(geometries)
+    return _Lines(simple, turned)
 
 
 def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
@@ -317,11 +328,13 @@ def _slabs(
     Every piece's box lies in its segment's control-point box grown by twice the pieces'
     bound and the slack (a piece's chord has its ends on the segment, which stays in its
     control points' hull).  The segments are sorted by the left side ``x0`` of those boxes
-    and asked about ``_SLAB`` pieces at a time; a slab's tree holds the pieces of the
-    segments whose ``x0`` lies within the widest box of the slab's range, which are all
-    the pieces whose boxes can meet the slab's.  The boxes are those one tree over all
-    pieces would hold, so the pairs are its pairs, each kept once by the order of the
-    pieces along the curve (as there); only a slab's pieces and boxes exist at a time.
+    and cut into slabs of about ``_SLAB`` pieces.  A slab's tree holds its own pieces'
+    boxes; its members are the segments whose boxes overlap the slab's span of ``x``
+    (found among those sorted by ``x0`` within the widest box before it), which own all
+    the pieces whose boxes can meet the slab's, and each member's pieces ask the tree,
+    ``_QUERY`` boxes at a time.  The boxes are those one tree over all pieces would hold,
+    so the pairs are its pairs, each kept once by the order of the pieces along the curve
+    (as there); only a slab's pieces exist at a time, and only its own boxes' geometry.
     """
     k = len(count)
     x = relative[:, :, 0]
@@ -341,27 +354,34 @@ def _slabs(
     first_piece = np.cumsum(count) - count  # each piece's place along the curve
     along = np.cumsum(count[order])
     cuts = np.unique(np.searchsorted(along, np.arange(_SLAB, int(along[-1]), _SLAB), "right"))
-    ends = np.concatenate([[0], cuts[cuts < len(order)], [len(order)]])
+    ends = np.unique(np.concatenate([[0], cuts[cuts < len(order)], [len(order)]]))
     for f, e in zip(ends[:-1].tolist(), ends[1:].tolist(), strict=True):
         m0 = int(np.searchsorted(xs, xs[f] - wide, "left"))
-        m1 = int(np.searchsorted(xs, xs[e - 1] + wide, "right"))
+        m1 = int(np.searchsorted(xs, np.max(hi[order[f:e]]), "right"))
+        near = order[m0:m1]
         member = np.zeros(k, dtype=bool)
-        member[order[m0:m1]] = True
+        member[near[hi[near] >= xs[f]]] = True  # the segments across the slab's span of x
         sub = pieces_of(relative, a, count, member)
         asked = np.zeros(k, dtype=bool)
         asked[order[f:e]] = True
         ask = np.flatnonzero(asked[sub.i])
-        boxes = _boxes(sub, eps[sub.i], None if shift is None else shift[sub.i])
-        tree = _tree(boxes)
+        lo_box, hi_box = _corners(sub, eps[sub.i], None if shift is None else shift[sub.i])
+        # the tree holds the slab's own pieces; every member asks it, a block at a time
+        tree = _tree(_diagonals(lo_box[ask], hi_box[ask]))
         starts_of = np.flatnonzero(np.concatenate([[True], sub.i[1:] != sub.i[:-1]]))
         rank = np.arange(len(sub.i)) - np.repeat(starts_of, count[sub.i[starts_of]])
         place = first_piece[sub.i] + rank
         none = np.zeros(len(sub.i), dtype=bool)
-        for at in range(0, len(ask), _ASK):
-            q, r = _query(tree, sub, boxes, ask[at : at + _ASK], sub, none, lay)
-            keep = place[q] < place[r]  # each pair asked from both ends
-            yield sub, q[keep], r[keep]
-        del boxes, tree
+        for at in range(0, len(sub.i), _ASK):
+            found = [(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))]
+            for first in range(at, min(at + _ASK, len(sub.i)), _QUERY):
+                chunk = slice(first, min(first + _QUERY, at + _ASK, len(sub.i)))
+                r, q = tree.query(_diagonals(lo_box[chunk], hi_box[chunk]))
+                r, q = r + first, ask[q]
+                keep = place[q] < place[r]  # a pair of two of the slab's pieces is seen twice
+                found.append(near_pairs(sub, q[keep], sub, r[keep], none, lay))
+            yield sub, np.concatenate([p[0] for p in found]), np.concatenate([p[1] for p in found])
+        del tree
         if progress is not None:
             progress(0.9 * e / len(order))
 

@@ -26,7 +26,8 @@ from ...points import Array, Index, offsets_of
 from ...sample import MAX_POINTS, flatten
 
 _BLOCK = 1 << 16  # vertices per block of the Bernstein sums
-_SEGMENTS = 1 << 15  # segments per block of the flattening
+_SEGMENTS = 1 << 15  # segments per block of the flattening, at most
+_VERTICES = 1 << 18  # vertices per block of the flattening, about (a segment is not cut)
 
 
 class Outline(NamedTuple):
@@ -81,7 +82,8 @@ def outlines(
     (at least one) and ``tol`` is each segment's (or one for all).  ``where=False`` leaves
     the vertices' ``segment`` and ``s`` out (empty), for a caller that needs the points only.
 
-    The vertices are made ``_SEGMENTS`` segments at a time, so that only the output
+    The vertices are made a block of at most ``_SEGMENTS`` segments and about
+    ``_VERTICES`` vertices at a time, so that only the output
     is as long as the flattening.
 
     >>> x = np.array([[0.0, 4.0], [1.0, 5.0], [2.0, 6.0], [3.0, 7.0]])
@@ -100,10 +102,17 @@ def outlines(
     counts[np.asarray(offsets[1:], dtype=np.intp) - 1] += 1  # each curve's end point, last
     opens = np.zeros(k, dtype=bool)
     opens[np.asarray(offsets[:-1], dtype=np.intp)] = True  # segments that begin a curve
-    points, segment, params, kept = [], [], [], np.zeros(k, dtype=np.intp)
+    total_in = int(counts.sum())  # at most this many vertices: one buffer, filled in order
+    points = np.empty((total_in, 2))
+    segment = np.empty(total_in if where else 0, dtype=np.intp)
+    params = np.empty(total_in if where else 0)
+    kept, filled = np.zeros(k, dtype=np.intp), 0
     before = None  # the last vertex of the block before
-    for lo in range(0, k, _SEGMENTS):
-        hi = min(lo + _SEGMENTS, k)
+    ends = np.cumsum(counts)
+    lo = 0
+    while lo < k:
+        reach = int(np.searchsorted(ends, ends[lo] - counts[lo] + _VERTICES, "right"))
+        hi = min(max(reach, lo + 1), lo + _SEGMENTS, k)
         own = counts[lo:hi]
         index = np.repeat(np.arange(lo, hi), own)
         first = np.cumsum(own) - own
@@ -119,24 +128,22 @@ def outlines(
             fresh[0] = (px[0] != before[0]) | (py[0] != before[1])
         fresh[first[opens[lo:hi]]] = True  # a curve's first vertex is never another's repeat
         before = (px[-1], py[-1])
-        block = np.empty((int(np.count_nonzero(fresh)), 2))
-        block[:, 0], block[:, 1] = px[fresh], py[fresh]
-        points.append(block)
+        n = int(np.count_nonzero(fresh))
+        points[filled : filled + n, 0], points[filled : filled + n, 1] = px[fresh], py[fresh]
         if where:
-            segment.append(index[fresh])
-            params.append(s[fresh])
+            segment[filled : filled + n], params[filled : filled + n] = index[fresh], s[fresh]
+        filled += n
         kept[lo:hi] = np.add.reduceat(fresh, first)  # kept vertices per segment
+        lo = hi
     total = np.zeros(k + 1, dtype=np.intp)
     np.cumsum(kept, out=total[1:])
     at = total[np.asarray(offsets, dtype=np.intp)]
     at[-1] = total[-1]
-    none = np.zeros(0, dtype=np.intp), np.zeros(0)
-    line = Outline(
-        np.concatenate(points) if len(points) > 1 else points[0],
-        np.concatenate(segment) if where else none[0],
-        np.concatenate(params) if where else none[1],
-    )
-    return line, at
+    points.resize((filled, 2), refcheck=False)  # in place: no second copy of the vertices
+    if where:
+        segment.resize(filled, refcheck=False)
+        params.resize(filled, refcheck=False)
+    return Outline(points, segment, params), at
 
 
 def outline_each(curves: Sequence[Array], tol: float) -> list[Array]:

@@ -92,8 +92,9 @@ def turned(v, closed):
     return False
 
 
-@pytest.mark.parametrize("block", [1, 2, 5])
-def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block):
+@pytest.mark.parametrize(("block", "vertices"), [(1, 1 << 18), (2, 1 << 18), (5, 1 << 18),
+                                                 (1000, 1), (1000, 7), (1000, 40)])  # fmt: skip
+def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block, vertices):
     import spline.analysis.crossings.outline as module
     from spline.analysis.crossings.outline import outlines, turns_back_each
 
@@ -107,7 +108,8 @@ def test_a_set_in_blocks_is_each_curve_alone(monkeypatch, block):
     sh = shape_of(seg)
     tol = np.concatenate([np.full(len(c.segments), 1e-3 * (i + 1)) for i, c in enumerate(sets)])
     monkeypatch.setattr(module, "_SEGMENTS", block)
-    monkeypatch.setattr(module, "_BLOCK", block + 1)  # the Bernstein sums and turn-backs too
+    monkeypatch.setattr(module, "_VERTICES", vertices)  # blocks cut by vertex count as well
+    monkeypatch.setattr(module, "_BLOCK", min(block, vertices) + 1)  # Bernstein sums, turn-backs
     line, at = outlines(sh.x, sh.y, tol, offsets)
     for i, c in enumerate(sets):  # sample.flatten's points, curve by curve
         points, segment, s = flattened(c.segments, 1e-3 * (i + 1))

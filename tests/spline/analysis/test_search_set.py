@@ -116,14 +116,17 @@ def test_reports_refuse_what_report_refuses():
     assert reports([]) == []
 
 
-def test_slab_by_slab_is_one_tree(monkeypatch):
+@pytest.mark.parametrize(("slab", "ask", "query"), [(64, 1 << 15, 1 << 10), (500, 2000, 37)])
+def test_slab_by_slab_is_one_tree(monkeypatch, slab, ask, query):
     import spline.analysis.crossings as crossings
 
     curves = list(scribbles(30, seed=11))
     curves.append(spline.build(np.array([[0.0, 0.0], [1.0, 0.0]] * 40)))  # a stretch retraced
     seg, offsets, closed, tol, size = _set_of(curves)
     whole = search_set(seg, offsets, closed, tol, size)
-    monkeypatch.setattr(crossings, "_SLAB", 64)  # many slabs, and pieces wider than a slab
+    monkeypatch.setattr(crossings, "_SLAB", slab)  # many slabs, and pieces wider than a slab
+    monkeypatch.setattr(crossings, "_ASK", ask)  # and the members' pieces asked in blocks
+    monkeypatch.setattr(crossings, "_QUERY", query)
     slabs = search_set(seg, offsets, closed, tol, size)
     assert len(whole.point) > 20
     for a, b in zip(whole, slabs, strict=True):
