@@ -24,8 +24,7 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    a side test, then the exact distance of the chords);
 6. those pairs are halved until they are apart, one monotone arc through a
    joint, transversal with meeting chords (at most one crossing, one Newton
-   start), or within ``tol`` with meeting capsules (one start at the chords'
-   closest points, whether or not the chords cross)
+   start), or within ``tol`` with meeting chords (as the flattening sees them)
    (:mod:`spline.analysis.crossings.subdivide`);
 7. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
    (:mod:`spline.analysis.crossings.refine`: vectorised; a branch leaving its segment moves to
@@ -56,13 +55,10 @@ closer than ``MERGE * E`` merge (a triple point is one point), and so do two
 closer than how well they are placed (:mod:`spline.analysis.crossings.merge`).
 
 Limits: a loop through a joint is found when the pieces, halved to ``tol``
-(``tol / 4`` for neighbouring segments), come within their bounds there; loops
-inside a segment are found at any size.  A crossing at any angle is started
-from every pair of pieces within ``tol`` whose capsules meet there, so it
-does not depend on where the pieces are cut (a grazing lens, two crossings
-closer than a piece, gives both).  A tangential touch is found when Newton's
-method converges there from such a start (linearly); a near miss closer
-than ``tol`` is rejected by Newton.  A crossing at
+(``tol / 4`` for neighbouring segments), cross there; loops inside a segment
+are found at any size.  A tangential touch is found when the pieces within
+``tol`` touch or cross there (Newton then converges linearly); a near miss
+closer than ``tol`` whose pieces cross is rejected by Newton.  A crossing at
 a grazing angle ``a`` is placed only to about ``RESIDUAL * E / a`` along the
 branches.  An overlap (a stretch traced twice: a segment repeated, a straight
 segment turning back, collinear pieces, branches meeting with the same

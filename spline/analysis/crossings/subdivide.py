@@ -18,13 +18,9 @@ Each round every pair is judged:
   both cones), and Newton starts from the chords' closest points;
 - fine: both pieces within ``tol`` of their chords (what the flattening
   would see; ``FINE tol`` for pieces of neighbouring segments, whose small
-  loops through their joint come in pairs), not adjacent, capsules meeting:
-  a start at the chords' closest points, whether or not the chords meet
-  (two arcs crossing at a grazing angle near the pieces' ends, or twice
-  within a lens thinner than the capsules, need not have crossing chords;
-  Newton's method then tells a crossing from a near miss).  Starting only
-  where chords crossed made the answer depend on where the pieces happened
-  to be cut;
+  loops through their joint come in pairs): a start where the chords meet
+  (within ``eps``) and the pieces are not adjacent, as the former search
+  started one where two non-adjacent edges of the flattening crossed;
 - otherwise the piece with the larger bound is halved.
 
 Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
@@ -140,14 +136,13 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # neighbouring segments go on below the tolerance: two small loops through a joint
     bar = np.where((p.j - p.i == 1) | (closed & (p.j - p.i == k - 1)), FINE * tol, tol)
     fine = near & ~(across & meet) & (((ea <= bar) & (eb <= bar)) | last)
-    # fine pieces whose capsules meet start Newton even where their chords miss (notes)
-    start = (across & meet) | (fine & ~(next_to | wrap))
+    start = (across & meet) | (fine & ~(next_to | wrap) & meet)
     found = Starts(
         p.i[start],
         p.a0[start] + lam[start] * (p.a1[start] - p.a0[start]),
         p.j[start],
         p.b0[start] + mu[start] * (p.b1[start] - p.b0[start]),
-        (parallel & meet & ~across)[start],
+        parallel[start] & ~(across & meet)[start],
     )
     more = near & ~(across & meet) & ~fine
     halve_a = ea >= eb
