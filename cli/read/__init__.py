@@ -24,9 +24,14 @@ Decisions shared by every format:
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..names import quote
 from .finish import finish
-from .model import FORMATS, Curves, InputCurve, InputError, ReadOptions
+from .model import FORMATS, Curves, Feature, InputCurve, InputError, Raw, ReadOptions
+
+if TYPE_CHECKING:
+    from . import json
 
 __all__ = ["Curves", "InputCurve", "InputError", "ReadOptions", "read_input"]
 
@@ -72,15 +77,33 @@ def read_input(source: str, data: bytes, options: ReadOptions) -> Curves:
 
         raws = csv.read(source, data, text, options)
     else:
-        from . import geojson, json
+        from . import json
 
         if options.x is not None or options.y is not None:
             flag = "--x" if options.x is not None else "--y"
             raise InputError(source, None, f"{flag} names a CSV column; this input is JSON")
         doc = json.parse(source, data, text, fast=fmt == "json")
-        geo = fmt == "geojson" or (options.input_format == "auto" and geojson.is_geojson(doc.value))
-        if geo:
-            raws, features = geojson.read(doc, options)
-            return finish(source, raws, options, features)
-        raws = json.read(doc, options)
+        try:
+            raws, features = _read_json(doc, fmt, options)
+            again = doc.unread()
+        except InputError:
+            if doc.lists is None:
+                raise
+            again = True
+        if again:  # a position list parsed at once stood where a reader took none, or a
+            # reader failed: read again as json.loads gives it, for what it is and says
+            doc = json.parse(source, data, text, fast=False, at_once=False)
+            raws, features = _read_json(doc, fmt, options)
+        return finish(source, raws, options, features)
     return finish(source, raws, options)
+
+
+def _read_json(
+    doc: json.Doc, fmt: str, options: ReadOptions
+) -> tuple[list[Raw], list[Feature] | None]:
+    """The curves of a parsed JSON input, and its features when it is GeoJSON."""
+    from . import geojson, json
+
+    if fmt == "geojson" or (options.input_format == "auto" and geojson.is_geojson(doc.value)):
+        return geojson.read(doc, options)
+    return json.read(doc, options), None

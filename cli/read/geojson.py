@@ -32,6 +32,7 @@ import json
 import numpy as np
 
 from ..names import quote
+from .coordinates import Parsed
 from .json import Doc, describe, fail, positions
 from .model import EXTERIOR, INTERIOR, Feature, Geometry, Raw, ReadOptions
 
@@ -134,6 +135,12 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
         what = "no type" if kind is None else f"type {_text(kind)}"
         fail(doc, path, f"expected a GeoJSON geometry, got {what}")
     where = f"{path}.coordinates"
+    coords = g.get("coordinates")
+    if isinstance(coords, Parsed):  # parsed at once: positions, so a LineString's
+        if kind != "LineString":
+            fail(doc, where, f"expected the coordinates of a {kind}")  # read again: said exactly
+        out.append(Raw(positions(doc, coords, where, None), where, name))
+        return Geometry(kind, len(out) - 1)
     coords = _member(doc, g, "coordinates", path)
     if not coords:  # an empty geometry: no curve (cli.read.finish)
         out.append(Raw(np.zeros((0, 2)), where, name, absent=f"a {kind} with no coordinates"))

@@ -28,8 +28,11 @@ from dataclasses import dataclass
 from typing import NoReturn
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..names import quote
+from . import coordinates
+from .coordinates import Parsed
 from .model import MAX_DEPTH, MAX_LINES, Array, InputError, Raw, ReadOptions
 
 _WS = b" \t\n\r"
@@ -43,8 +46,6 @@ _IS_E = np.zeros(256, dtype=bool)
 _IS_E[list(b"eE")] = True
 _CLASS = np.zeros(256, dtype=np.uint8)
 _CLASS[list(b",.0+")] = [1, 2, 3, 4]
-_STEP = np.zeros(256, dtype=np.int8)
-_STEP[list(b"[{")], _STEP[list(b"]}")], _STEP[ord('"')] = 1, -1, 2
 
 
 class NonFinite(str):
@@ -53,11 +54,21 @@ class NonFinite(str):
 
 @dataclass(frozen=True)
 class Doc:
-    """A parsed input: ``value`` is the JSON, or the fast path's ``(n, 2)`` array."""
+    """A parsed input: ``value`` is the JSON, or the fast path's ``(n, 2)`` array.
+
+    ``lists`` are the position lists parsed at once, standing in ``value`` as
+    :class:`~cli.read.coordinates.Parsed` (:func:`parse`); the readers take
+    them where they take positions.
+    """
 
     source: str
     value: object
     has_bool: bool
+    lists: list[Parsed] | None = None
+
+    def unread(self) -> bool:
+        """Whether a list parsed at once stood where no reader took positions."""
+        return self.lists is not None and not all(p.read for p in self.lists)
 
 
 def fail(doc: Doc, path: str, message: str) -> NoReturn:
@@ -77,8 +88,9 @@ def describe(value: object) -> str:
     return "an array" if isinstance(value, list) else "an object"
 
 
-def parse(source: str, data: bytes, text: str, fast: bool) -> Doc:
-    """Parse the input; ``fast`` allows the bare ``[[x, y], ...]`` fast path."""
+def parse(source: str, data: bytes, text: str, fast: bool, at_once: bool = True) -> Doc:
+    """Parse the input; ``fast`` allows the bare ``[[x, y], ...]`` fast path, ``at_once``
+    the position lists parsed at once (:mod:`cli.read.coordinates`)."""
     arrays = data.count(b"[")
     if arrays > MAX_LINES:
         raise InputError(source, None, f"{arrays} JSON arrays, more than the limit of {MAX_LINES}")
@@ -86,11 +98,20 @@ def parse(source: str, data: bytes, text: str, fast: bool) -> Doc:
         p = _fast_points(data)
         if p is not None:
             return Doc(source, p, False)
-    deep = _too_deep(data)
+    pos, step = coordinates.structure(data)
+    deep = _too_deep(pos, step)
     if deep is not None:
         line = data.count(b"\n", 0, deep) + 1
         col = len(data[data.rfind(b"\n", 0, deep) + 1 : deep].decode("utf-8")) + 1
         raise InputError(source, f"{line}:{col}", f"nested deeper than {MAX_DEPTH} levels")
+    has_bool = b"true" in data or b"false" in data
+    skeleton = coordinates.split(data, pos) if at_once else None
+    if skeleton is not None:
+        try:
+            value = json.loads(skeleton[0], parse_constant=coordinates.hook(skeleton[1], NonFinite))
+        except ValueError:  # said as json.loads of the whole text says it
+            return parse(source, data, text, False, at_once=False)
+        return Doc(source, value, has_bool, skeleton[1])
     try:
         value = json.loads(text, parse_constant=NonFinite)
     except json.JSONDecodeError as exc:
@@ -102,7 +123,7 @@ def parse(source: str, data: bytes, text: str, fast: bool) -> Doc:
         raise InputError(
             source, None, f"invalid JSON: an integer of more than {limit} digits"
         ) from None
-    return Doc(source, value, b"true" in data or b"false" in data)
+    return Doc(source, value, has_bool)
 
 
 def _fast_points(data: bytes) -> Array | None:
@@ -142,22 +163,8 @@ def _fast_points(data: bytes) -> Array | None:
     return p if np.isfinite(p).all() else None
 
 
-def _too_deep(data: bytes) -> int | None:
+def _too_deep(pos: NDArray[np.int64], step: NDArray[np.int8]) -> int | None:
     """Byte offset of the first bracket nested deeper than ``MAX_DEPTH``."""
-    a = np.frombuffer(data, dtype=np.uint8)
-    pos = np.flatnonzero(_STEP[a])
-    step = _STEP[a[pos]]
-    quotes = pos[step == 2]
-    if len(quotes):
-        escaped = np.zeros(len(quotes), dtype=bool)
-        for i in np.flatnonzero(a[np.maximum(quotes - 1, 0)] == ord("\\")):
-            j = int(quotes[i]) - 1
-            while j >= 0 and a[j] == ord("\\"):
-                j -= 1
-            escaped[i] = (quotes[i] - 1 - j) % 2 == 1
-        quotes = quotes[~escaped]
-        outside = np.searchsorted(quotes, pos) % 2 == 0
-        pos, step = pos[outside & (step != 2)], step[outside & (step != 2)]
     depth = np.cumsum(step, dtype=np.int64)
     over = np.flatnonzero(depth > MAX_DEPTH)
     return int(pos[over[0]]) if len(over) else None
@@ -195,6 +202,11 @@ def _plain(doc: Doc, value: list[object]) -> np.ndarray | None:
 
 def positions(doc: Doc, value: object, path: str, most: int | None = 2) -> Array:
     """``(n, 2)`` from ``[[x, y, ...], ...]``: 2 to ``most`` numbers each, x, y kept."""
+    if isinstance(value, Parsed):
+        value.read = True
+        if not 2 <= value.array.shape[1] <= (most or value.array.shape[1]):
+            fail(doc, path, "expected points [x, y]")  # read again without lists: said exactly
+        return value.array if value.array.shape[1] == 2 else value.array[:, :2].copy()
     if not isinstance(value, list):
         fail(doc, path, f"expected an array of points, got {describe(value)}")
     arr = _plain(doc, value) if value else np.empty((0, 2))
@@ -240,7 +252,7 @@ def read(doc: Doc, options: ReadOptions) -> list[Raw]:
         return [_curve(doc, v, "$", options)]
     if isinstance(v, list) and v and isinstance(v[0], dict):
         return [_curve(doc, c, f"$[{i}]", options) for i, c in enumerate(v)]
-    if isinstance(v, np.ndarray | list):
+    if isinstance(v, np.ndarray | list | Parsed):
         if options.need_tangents:
             fail(doc, "$", 'given tangents need curve objects with "tangents"')
         p = v if isinstance(v, np.ndarray) else positions(doc, v, "$")
