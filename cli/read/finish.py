@@ -59,6 +59,7 @@ def finish(
     gone: set[int] = set()  # the outer rings left out
     first: InputError | None = None
     k = 0
+    counts = _counted(raws, options.closed)
     for j, raw in enumerate(raws):
         if raw.hole is not None:
             base = f"{names[raw.hole[0]]}-hole-{raw.hole[1]}"
@@ -73,7 +74,7 @@ def finish(
         try:
             if raw.absent is not None:
                 raise InputError(source, raw.where, raw.absent)
-            by_raw[j] = _curve(source, raw, names[-1], options)
+            by_raw[j] = _curve(source, raw, names[-1], counts[j])
         except InputError as exc:
             if not several:
                 raise
@@ -140,30 +141,47 @@ def _shape_roles(raws: list[Raw], members: list[int], by_raw: list[InputCurve | 
             c.role, c.part = INTERIOR, int(part[parent[k]])
 
 
-def _distinct(p: Array, closed: bool) -> int:
-    """Distinct points as :func:`spline.build` keeps them."""
-    if len(p) == 0:
-        return 0
-    step = (p[1:, 0] != p[:-1, 0]) | (p[1:, 1] != p[:-1, 1])
-    if not closed:
-        return 1 + int(np.count_nonzero(step))
-    kept = p[np.concatenate([[True], step])]
-    return 1 + int(np.count_nonzero((kept[1:, 0] != kept[0, 0]) | (kept[1:, 1] != kept[0, 1])))
+def _counted(raws: list[Raw], forced: bool | None) -> list[tuple[bool, bool, int]]:
+    """Per curve: whether it is closed, whether it ends where it starts, and its distinct
+    points as :func:`spline.build` keeps them (repeats dropped, wrap-around included).
+
+    All curves at once: points side by side, sums over offsets.
+    """
+    if not raws:
+        return []
+    n = np.array([len(r.points) for r in raws], dtype=np.int64)
+    p = np.concatenate([r.points for r in raws]) if n.sum() else np.zeros((0, 2))
+    o = np.concatenate([[0], np.cumsum(n)])
+    first, last = o[:-1], np.maximum(o[1:] - 1, 0)
+    loops = n >= 2
+    if len(p):
+        loops &= (p[last] == p[np.minimum(first, len(p) - 1)]).all(axis=1)
+    said = [forced if forced is not None else r.closed for r in raws]
+    closed = np.array([x if x is not None else bool(lo) for x, lo in zip(said, loops, strict=True)])
+    kept = n - (closed & loops)  # a closed curve loses its closing duplicate
+    start = np.repeat(first, n)  # each point's curve's first point
+    step = np.ones(len(p), dtype=bool)  # differs from the point before it in its curve
+    step[1:] = (p[1:] != p[:-1]).any(axis=1)
+    step[first[n > 0]] = False
+    other = (p != p[start]).any(axis=1)  # differs from its curve's first point
+    live = np.arange(len(p)) < np.repeat(first + kept, n)  # not a dropped closing duplicate
+    closed_at = np.repeat(closed, n)
+    counted = step & live & (other | ~closed_at)
+    total = np.concatenate([[0], np.cumsum(counted)])
+    k = np.where(kept > 0, 1 + total[o[1:]] - total[first], 0)
+    return list(zip(closed.tolist(), loops.tolist(), k.tolist(), strict=True))
 
 
 def _drop_last(a: Array | None) -> Array | None:
     return None if a is None else a[:-1]
 
 
-def _curve(source: str, raw: Raw, name: str, options: ReadOptions) -> InputCurve:
+def _curve(source: str, raw: Raw, name: str, counted: tuple[bool, bool, int]) -> InputCurve:
     p, m, t, b = raw.points, raw.tangents, raw.tension, raw.bias
-    loops = len(p) >= 2 and bool(np.all(p[-1] == p[0]))
-    closed = options.closed if options.closed is not None else raw.closed
-    closed = loops if closed is None else closed
+    closed, loops, k = counted
     if closed and loops:
         p, m, t, b = p[:-1], _drop_last(m), _drop_last(t), _drop_last(b)
     need = 3 if closed else 2
-    k = _distinct(p, closed)
     if k < need:
         kind = "a closed" if closed else "an open"
         plural = "" if k == 1 else "s"

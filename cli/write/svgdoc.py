@@ -57,6 +57,7 @@ LENGTH_RANGE = (Fraction(1, 10**9), Fraction(10**15))  # any real drawing's size
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
 _MARK = b'<path d="'
 _PLACEHOLDER = "M0,0"
+_INSIDE = "(the curves)"  # the curves' place in the document's text
 _CLASS = re.compile(r"[a-z][a-z0-9-]*(?: [a-z][a-z0-9-]*)*")
 LAYER_ATTRIBUTES = frozenset(
     {
@@ -237,8 +238,9 @@ def svg_document(
         group["transform"] = frame.transform
     ids = curve_ids([c.name for c in curves])
     used = Unique(ids)  # part ids come after every curve id: a split never renames a curve
-    for curve, cid in zip(curves, ids, strict=True):
-        group.add(_element(drawing, curve, cid, used))
+    inside = "".join(
+        _element_text(drawing, c, cid, used) for c, cid in zip(curves, ids, strict=True)
+    )
     drawing.add(group)
     for layer in layers:
         element = _layer_element(drawing, layer)
@@ -246,7 +248,7 @@ def svg_document(
             element["transform"] = frame.transform
         drawing.add(element)
     chunks = [d for c in curves for d in c.chunks] + [d for x in layers for d in _layer_paths(x)]
-    return _spliced(_serialised(drawing), chunks)
+    return _spliced(_serialised(drawing, inside), chunks)
 
 
 def _layer_element(drawing: svgwrite.Drawing, layer: Layer) -> Any:
@@ -302,6 +304,21 @@ def _check_layer(layer: Layer) -> None:
         _check_layer(child)
 
 
+def _element_text(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique) -> str:
+    """:func:`_element` as ElementTree writes it, one element a line; a curve in one
+    ``<path>`` (nearly all) written here, without an element object per curve."""
+    if len(curve.chunks) > 1:
+        element = _element(drawing, curve, cid, used).get_xml()  # type: ignore[attr-defined]
+        for e in element.iter():
+            if e.tag in ("g", "path"):
+                e.tail = "\n"
+        return ElementTree.tostring(element, encoding="unicode")
+    title = _NOT_XML.sub("\ufffd", curve.name)
+    title = title.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    rule = ' fill-rule="evenodd"' if curve.evenodd else ""  # attributes in name order
+    return f'<path d="{_PLACEHOLDER}"{rule} id="{cid}"><title>{title}</title></path>\n'
+
+
 def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique) -> object:
     """A ``<path>`` (or a ``<g>`` of them when split) with the name as its title."""
     if len(curve.chunks) == 1:
@@ -353,7 +370,8 @@ def _check_curve(curve: DrawnCurve, fill: str) -> None:
         raise ValueError(f"curve {quote(curve.name)}: bbox must be finite (xmin, ymin, xmax, ymax)")
 
 
-def _serialised(drawing: svgwrite.Drawing) -> bytes:
+def _serialised(drawing: svgwrite.Drawing, inside: str) -> bytes:
+    """The document, ``inside`` (the curves' elements, as text) in its first group."""
     root = drawing.get_xml()
     for child in list(root):
         if child.tag == "defs" and len(child) == 0:
@@ -361,8 +379,10 @@ def _serialised(drawing: svgwrite.Drawing) -> bytes:
     for element in root.iter():
         if element.tag in ("g", "path"):
             element.tail = "\n"  # one element a line: readable, diffable
-    root[0].text = "\n"
+    root[0].text = "\n" + _INSIDE
     text = ElementTree.tostring(root, encoding="unicode")
+    # the first: before it, only the root's attributes (numbers) and the group's
+    text = text.replace(_INSIDE, inside, 1)
     return ('<?xml version="1.0" encoding="utf-8"?>\n' + text + "\n").encode("utf-8")
 
 
@@ -392,8 +412,9 @@ class _Frame:
         opts: SvgOptions,
         extra: Sequence[tuple[float, float, float, float]] = (),
     ) -> _Frame:
-        x0, y0 = (min(Fraction(b[i]) for b in boxes) for i in (0, 1))
-        x1, y1 = (max(Fraction(b[i]) for b in boxes) for i in (2, 3))
+        # floats compare exactly: the least float is the least Fraction
+        x0, y0 = (Fraction(min(b[i] for b in boxes)) for i in (0, 1))
+        x1, y1 = (Fraction(max(b[i] for b in boxes)) for i in (2, 3))
         side = max(x1 - x0, y1 - y0) or Fraction(1)  # a single point: a unit box
         if extra:  # layers widen the view, not the side that sets widths and margins
             x0, y0 = (min(v, *(Fraction(b[i]) for b in extra)) for v, i in ((x0, 0), (y0, 1)))

@@ -259,19 +259,20 @@ def build_set(
     index_all = np.flatnonzero(keep) - np.repeat(starts[:-1], np.diff(starts))[keep]
     numbers = np.arange(int(counts.max()) if m else 0)  # each curve's `start` is a view of it
     curves = []
-    for j in range(m):
-        lo, hi = seg_off[j], seg_off[j + 1]
-        plo, phi = o[j], o[j + 1]
+    seg_at, pt_at, closed_at = seg_off.tolist(), o.tolist(), shut.tolist()  # ints: fast slices
+    for j, (lo, hi, plo, phi, size) in enumerate(
+        zip(seg_at[:-1], seg_at[1:], pt_at[:-1], pt_at[1:], sizes.tolist(), strict=True)
+    ):
         idx = index_all[plo:phi]
         dropped: tuple[int, ...] = ()
-        if phi - plo != sizes[j]:
-            gone = np.ones(sizes[j], dtype=bool)
+        if phi - plo != size:
+            gone = np.ones(size, dtype=bool)
             gone[idx] = False
             dropped = tuple(int(i) for i in np.flatnonzero(gone))
         view = Drawing(drawing.case[lo:hi], drawing.quadratic[lo:hi], drawing.apex[lo:hi],
                        drawing.scale[lo:hi])  # fmt: skip
-        start = numbers[: phi - plo] if shut[j] else numbers[: phi - plo - 1]
-        curves.append(Curve(points=q[plo:phi], index=idx, closed=bool(shut[j]),
+        start = numbers[: phi - plo] if closed_at[j] else numbers[: phi - plo - 1]
+        curves.append(Curve(points=q[plo:phi], index=idx, closed=closed_at[j],
                             segments=segments[lo:hi], start=start, tension=t[plo:phi],
                             mode=mode, heuristic=heuristic, drawing=view, dropped=dropped,
                             ends=ends, given=None, bound=bound_value))  # fmt: skip
