@@ -126,8 +126,8 @@ def features_of(inputs: list[Input]) -> list[Out]:
             source = by_raw[j]
             return None if source is None else of.get(id(source))
 
+        _writable(built.features, built)
         for f in built.features:
-            _writable(f, built)
             if f.geometry is None:
                 out.append(Out(f.members, "", None))
                 continue
@@ -138,11 +138,12 @@ def features_of(inputs: list[Input]) -> list[Out]:
     return out
 
 
-def _writable(f: Any, built: Input) -> None:
+def _writable(features: list[Any], built: Input) -> None:
     """Refuse, before anything is written, a feature whose members JSON cannot hold (a NaN,
-    an Infinity, a number beyond the doubles such as 1e999): they were read, not checked."""
-    if f.members is None:
-        return
+    an Infinity, a number beyond the doubles such as 1e999): they were read, not checked.
+
+    All features in one ``json.dumps``; one by one only to find the first bad one.
+    """
     import json
 
     from ..read.json import NonFinite
@@ -155,15 +156,24 @@ def _writable(f: Any, built: Input) -> None:
             return any(literal(v) for v in value)
         return isinstance(value, NonFinite)
 
-    try:
-        json.dumps(f.members, allow_nan=False)
-        bad = literal(f.members)
-    except (TypeError, ValueError):
-        bad = True
-    if bad:
-        source = built[0].source.source if built else "<input>"
-        raise InputError(source, f.where, "a member that is not a finite number (NaN, "
-                         "Infinity, 1e999) cannot be written back as JSON") from None  # fmt: skip
+    def bad(members: Any) -> bool:
+        try:
+            text = json.dumps(members, allow_nan=False)
+        except (TypeError, ValueError):
+            return True
+        # a literal is written as the string of its name: only then look for one
+        return any(f'"{x}"' in text for x in _LITERALS) and literal(members)
+
+    members = [f.members for f in features if f.members is not None]
+    if not bad(members):
+        return
+    first = next(f for f in features if f.members is not None and bad(f.members))
+    source = built[0].source.source if built else "<input>"
+    raise InputError(source, first.where, "a member that is not a finite number (NaN, "
+                     "Infinity, 1e999) cannot be written back as JSON") from None  # fmt: skip
+
+
+_LITERALS = ("NaN", "Infinity", "-Infinity")
 
 
 def curves_in(node: Node | None) -> list[Built]:

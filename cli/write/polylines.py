@@ -529,11 +529,14 @@ def _members(f: Any, tables: Tables, extra: list[str]) -> Iterator[bytes | bytea
         yield (", " if k else "").encode() + json.dumps(key).encode() + b": "
         if key == "properties" and columns:
             props = {name: v for name, v in value.items() if name not in extra}
-            yield json.dumps(props, allow_nan=False)[:-1].encode()
+            yield _STRICT(props)[:-1].encode()
             yield from _columns(f.geometry, tables, extra, first=not props)
             yield b"}"
         else:
-            yield json.dumps(value, allow_nan=False).encode()
+            yield _STRICT(value).encode()
+
+
+_STRICT = json.JSONEncoder(allow_nan=False).encode  # json.dumps(value, allow_nan=False), made once
 
 
 def _geojson(features: list[Any], tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
