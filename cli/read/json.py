@@ -16,7 +16,9 @@ Decisions:
 * Numbers: booleans are not numbers; NaN, Infinity and overflow are errors.
 * Nesting deeper than ``MAX_DEPTH`` is refused before parsing.
 * Speed: a plain ``[[x, y], ...]`` is checked and converted with bytes and
-  numpy operations; anything else goes through ``json.loads``.
+  numpy operations; anything else goes through ``json.loads``, with its
+  position lists parsed at once (:mod:`cli.read.coordinates`), unless the
+  text must be read as ``json.loads`` alone gives it.
 """
 
 from __future__ import annotations
