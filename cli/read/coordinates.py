@@ -11,14 +11,16 @@ the skeleton becomes, in document order, the :class:`Parsed` of its list.
 
 Decisions:
 
-* Sound or nothing: a list is replaced only when its text is JSON that
+* Sound or nothing: lists are replaced only when their text is JSON that
   ``json.loads`` reads as the same floats: the JSON number grammar (no ``.5``,
   ``5.``, ``05``, ``+5``; no space inside a number), finite, no field longer
   than :data:`_LONGEST` bytes (Python refuses integers of thousands of
   digits), and ``-0`` read as 0 (an integer, as ``json.loads`` reads it).  A
-  list that is not is left in the skeleton, for ``json.loads``.  A text with
-  ``NaN`` anywhere, or a number the table parser does not read exactly,
-  gives None: the caller parses it all with ``json.loads``.
+  list with anything but numbers in it (a string, ``true``) or positions of
+  different lengths is left in the skeleton, for ``json.loads``; a text with
+  ``NaN`` anywhere, or with any list of numbers that breaks those rules,
+  gives None: the caller parses it all with ``json.loads`` (a valid
+  collection keeps its fast path; a broken one is the slow path's to report).
 * Where a list stands is not known here: a :class:`Parsed` left unread by the
   readers (a position list among a Feature's properties, say), or any error
   of a reader, makes the caller read the input again without :func:`split`
@@ -126,9 +128,9 @@ def split(data: bytes, pos: NDArray[np.int64]) -> tuple[bytes, list[Parsed]] | N
         return None
     kept = sorted(arrays)
     pieces, at = [], 0
-    for r in kept:
-        pieces.append(data[at : lo[r]])
-        at = int(hi[r]) + 1
+    for s, e in zip(lo[kept].tolist(), hi[kept].tolist(), strict=True):
+        pieces.append(data[at:s])
+        at = e + 1
     pieces.append(data[at:])
     return _PLACE.join(pieces), [Parsed(arrays[r]) for r in kept]
 

@@ -9,6 +9,7 @@ segments (:mod:`spline.builder.hermite`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -113,6 +114,14 @@ class Curve:
     ends: str = "parabola"
     given: Array | None = field(default=None, repr=False)
     bound: float | None = None
+
+    @classmethod
+    def of_set(cls, **fields: Any) -> Curve:
+        """A curve of every field, as the set builder has made them: without the frozen
+        ``__init__``'s ``object.__setattr__`` per field, most of a small curve's cost."""
+        curve = object.__new__(cls)
+        curve.__dict__.update(fields)
+        return curve
 
     @property
     def directions(self) -> Array:

@@ -272,10 +272,11 @@ def build_set(
         view = Drawing(drawing.case[lo:hi], drawing.quadratic[lo:hi], drawing.apex[lo:hi],
                        drawing.scale[lo:hi])  # fmt: skip
         start = numbers[: phi - plo] if closed_at[j] else numbers[: phi - plo - 1]
-        curves.append(Curve(points=q[plo:phi], index=idx, closed=closed_at[j],
-                            segments=segments[lo:hi], start=start, tension=t[plo:phi],
-                            mode=mode, heuristic=heuristic, drawing=view, dropped=dropped,
-                            ends=ends, given=None, bound=bound_value))  # fmt: skip
+        curves.append(Curve.of_set(points=q[plo:phi], index=idx, closed=closed_at[j],
+                                   segments=segments[lo:hi], start=start, tension=t[plo:phi],
+                                   mode=mode, heuristic=heuristic, drawing=view,
+                                   dropped=dropped, ends=ends, given=None,
+                                   bound=bound_value))  # fmt: skip
     return CurveSet(segments, seg_off, shut, curves)
 
 

@@ -22,6 +22,11 @@ def same(a, b) -> None:
     assert a.quadratic.tolist() == b.quadratic.tolist() and a.case.tolist() == b.case.tolist()
     assert np.array_equal(a.apex, b.apex, equal_nan=True)
     assert a.drawing.scale.tobytes() == b.drawing.scale.tobytes() and a.bound == b.bound
+    assert type(a) is type(b) and sorted(vars(a)) == sorted(vars(b))  # every field, set too
+    for name in ("points", "start", "given"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert (x is None and y is None) or x.tobytes() == y.tobytes(), name
+    assert (a.mode, a.heuristic, a.ends) == (b.mode, b.heuristic, b.ends)
 
 
 def alone(points, closed, **kwargs):
