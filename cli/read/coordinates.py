@@ -111,10 +111,13 @@ def split(data: bytes, pos: NDArray[np.int64]) -> tuple[bytes, list[Parsed]] | N
     a = np.frombuffer(data, dtype=np.uint8)
     start, end = _candidates(a, pos)
     lo, hi = pos[start], pos[end]
-    if len(_joined(data, lo, hi).translate(None, _ALLOWED)) > max(len(lo) - 1, 0):
-        bad = np.flatnonzero(_classes(data, _ALLOWED_NOT))  # a quote, a letter: not numbers
-        ok = np.searchsorted(bad, lo) == np.searchsorted(bad, hi)
+    spans = b" ".join([data[s : e + 1] for s, e in zip(lo.tolist(), hi.tolist(), strict=True)])
+    if spans.translate(None, _ALLOWED):  # a quote, a letter: a list of more than numbers
+        bad = _classes(spans, _ALLOWED_NOT).view(bool)  # a byte per byte of the lists only
+        at = np.concatenate([[0], np.cumsum(hi - lo + 2)[:-1]])
+        ok = ~np.logical_or.reduceat(bad, at) if len(at) else np.zeros(0, dtype=bool)
         start, end, lo, hi = start[ok], end[ok], lo[ok], hi[ok]
+    del spans
     counts = _counts(a, pos, start, end)
     k = (end - start - 1) // 2
     arrays: dict[int, Array] = {}

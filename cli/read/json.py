@@ -110,7 +110,11 @@ def parse(source: str, data: bytes, text: str, fast: bool, at_once: bool = True)
     skeleton = coordinates.split(data, pos) if at_once else None
     if skeleton is not None:
         try:
-            value = json.loads(skeleton[0], parse_constant=coordinates.hook(skeleton[1], NonFinite))
+            # as text, as below: json.loads of bytes would drop a byte order mark
+            value = json.loads(
+                skeleton[0].decode("utf-8"),
+                parse_constant=coordinates.hook(skeleton[1], NonFinite),
+            )
         except ValueError:  # said as json.loads of the whole text says it
             return parse(source, data, text, False, at_once=False)
         return Doc(source, value, has_bool, skeleton[1])

@@ -232,3 +232,26 @@ def test_many_curves_are_parsed_at_once_into_one_list_each() -> None:
     for got, want in zip(doc.lists, lines, strict=True):
         assert (got.array.view(np.uint64) == want.view(np.uint64)).all()
     assert outcome(text, True) == outcome(text, False)
+
+
+@pytest.mark.parametrize("fmt", ["auto", "json", "geojson"])
+def test_a_byte_order_mark_left_in_the_text_is_refused_as_json_loads_refuses_it(fmt: str) -> None:
+    """One mark is the file's and dropped; a second is text, and json.loads refuses text
+    that starts with one (json.loads of bytes would drop it: the skeleton is parsed as text)."""
+    for body in (b"[[0,0],[1,1]]", b'{"type":"LineString","coordinates":[[0,0],[1,1],[2,0]]}'):
+        data = b"\xef\xbb\xbf\xef\xbb\xbf" + body
+        text = data.decode("utf-8")
+        assert outcome(text, True, input_format=fmt) == outcome(text, False, input_format=fmt)
+        with pytest.raises(InputError, match="BOM"):
+            read_json.parse("t.json", data[3:], text[1:], fast=False)
+
+
+def test_a_list_holding_a_string_is_left_and_the_others_are_still_taken() -> None:
+    text = json.dumps(
+        {"type": "Feature", "properties": {"p": [[1, "a"]], "q": [[2, True]], "name": "x" * 1000},
+         "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]}}
+    )  # fmt: skip
+    doc = parsed(text)
+    assert doc.lists is not None and len(doc.lists) == 1  # the geometry's: taken
+    same_value(doc.value, slow(text))
+    assert outcome(text, True) == outcome(text, False)
