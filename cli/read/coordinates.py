@@ -114,8 +114,8 @@ def split(data: bytes, pos: NDArray[np.int64]) -> tuple[bytes, list[Parsed]] | N
     spans = b" ".join([data[s : e + 1] for s, e in zip(lo.tolist(), hi.tolist(), strict=True)])
     if spans.translate(None, _ALLOWED):  # a quote, a letter: a list of more than numbers
         bad = _classes(spans, _ALLOWED_NOT).view(bool)  # a byte per byte of the lists only
-        at = np.concatenate([[0], np.cumsum(hi - lo + 2)[:-1]])
-        ok = ~np.logical_or.reduceat(bad, at) if len(at) else np.zeros(0, dtype=bool)
+        heads = np.concatenate([[0], np.cumsum(hi - lo + 2)[:-1]])  # each list's first byte
+        ok = ~np.logical_or.reduceat(bad, heads) if len(heads) else np.zeros(0, dtype=bool)
         start, end, lo, hi = start[ok], end[ok], lo[ok], hi[ok]
     del spans
     counts = _counts(a, pos, start, end)
