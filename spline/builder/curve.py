@@ -118,7 +118,9 @@ class Curve:
     @classmethod
     def of_set(cls, **fields: Any) -> Curve:
         """A curve of every field, as the set builder has made them: without the frozen
-        ``__init__``'s ``object.__setattr__`` per field, most of a small curve's cost."""
+        ``__init__``'s ``object.__setattr__`` per field, most of a small curve's cost.
+        ``_set`` (the set's :class:`~spline.builder.natural.SetSolve` and the curve's
+        number in it) is where its natural records come from."""
         curve = object.__new__(cls)
         curve.__dict__.update(fields)
         return curve

@@ -46,6 +46,7 @@ from .curve import (
     build,
     kernel,
 )
+from .natural import SetSolve
 from .tangents import HEURISTICS
 
 
@@ -254,12 +255,13 @@ def build_set(
         return a[last_pt[lo:hi]] if np.ndim(a) else a
 
     b = np.zeros(len(q))
-    segments, drawing = kernel(q, Tangents(leaving, arriving, first, last), k, mode, t, b,
-                               bound_value)  # fmt: skip
+    tg = Tangents(leaving, arriving, first, last)
+    segments, drawing = kernel(q, tg, k, mode, t, b, bound_value)
     index_all = np.flatnonzero(keep) - np.repeat(starts[:-1], np.diff(starts))[keep]
     numbers = np.arange(int(counts.max()) if m else 0)  # each curve's `start` is a view of it
     curves = []
     seg_at, pt_at, closed_at = seg_off.tolist(), o.tolist(), shut.tolist()  # ints: fast slices
+    solve = SetSolve(q, tg, seg_at)  # the natural records of all curves, when one asks
     for j, (lo, hi, plo, phi, size) in enumerate(
         zip(seg_at[:-1], seg_at[1:], pt_at[:-1], pt_at[1:], sizes.tolist(), strict=True)
     ):
@@ -276,7 +278,7 @@ def build_set(
                                    segments=segments[lo:hi], start=start, tension=t[plo:phi],
                                    mode=mode, heuristic=heuristic, drawing=view,
                                    dropped=dropped, ends=ends, given=None,
-                                   bound=bound_value))  # fmt: skip
+                                   bound=bound_value, _set=(solve, j)))  # fmt: skip
     return CurveSet(segments, seg_off, shut, curves)
 
 

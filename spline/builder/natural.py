@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ..points import Array
 from . import bias as _bias
-from .blocks import base_tangents, each, solved
+from .blocks import Tangents, base_tangents, each, solved
 
 if TYPE_CHECKING:
     from .curve import Curve
@@ -43,6 +43,9 @@ _LOCK = threading.Lock()
 def natural_records(curve: Curve) -> NaturalRecords:
     """The natural-bias records of ``curve``: solved once per curve, then kept.
 
+    A curve of a set (:func:`spline.build_set`) takes its rows of one solve of
+    the whole set, made when the first of its curves asks (:class:`SetSolve`).
+
     >>> from spline import build
     >>> natural_records(build([[0, 0], [1, 1], [2, 0]])).natural[0].round(6).tolist()
     [1.118034, 0.5]
@@ -50,15 +53,40 @@ def natural_records(curve: Curve) -> NaturalRecords:
     with _LOCK:
         kept = _KEPT.get(curve)
     if kept is None:
-        kept = _solved(curve)
+        of_set = curve.__dict__.get("_set")
+        if of_set is not None:
+            kept = of_set[0].rows(of_set[1])
+        else:
+            tg = base_tangents(curve.points, curve.closed, curve.heuristic, curve.ends,
+                               curve.given)  # fmt: skip
+            kept = _solved(curve.points, tg, len(curve.segments))
         with _LOCK:
             kept = _KEPT.setdefault(curve, kept)
     return kept
 
 
-def _solved(c: Curve) -> NaturalRecords:
-    """The same solve as the build's, every block's records written in place."""
-    k = len(c.segments)
+class SetSolve:
+    """A set's kept points and base tangents (as :func:`spline.build_set` gave them to the
+    build), held by its curves: the first curve that asks solves the whole set, and each
+    takes its rows (``offsets``: curve ``j`` owns segments ``offsets[j]:offsets[j + 1]``)."""
+
+    def __init__(self, p: Array, tg: Tangents, offsets: list[int]) -> None:
+        self.p, self.tg, self.offsets = p, tg, offsets
+        self._all: NaturalRecords | None = None
+        self._lock = threading.Lock()
+
+    def rows(self, j: int) -> NaturalRecords:
+        """Curve ``j``'s records: views of the set's."""
+        with self._lock:
+            if self._all is None:
+                self._all = _solved(self.p, self.tg, self.offsets[-1])
+        lo, hi, a = self.offsets[j], self.offsets[j + 1], self._all
+        return NaturalRecords(a.directions[lo:hi], a.kind[lo:hi], a.natural[lo:hi], a.xy[lo:hi])
+
+
+def _solved(p: Array, tg: Tangents, k: int) -> NaturalRecords:
+    """The same solve as the build's over ``k`` segments, every block's records written in
+    place."""
     out = NaturalRecords(
         np.empty((k, 2, 2)),
         np.empty(k, dtype=np.int8),
@@ -66,10 +94,8 @@ def _solved(c: Curve) -> NaturalRecords:
         np.empty((k, 2)),
     )
 
-    tg = base_tangents(c.points, c.closed, c.heuristic, c.ends, c.given)
-
     def one(lo: int, hi: int) -> None:
-        _, _, r = solved(c.points, tg, lo, hi)
+        _, _, r = solved(p, tg, lo, hi)
         a0, a1 = _bias.natural_magnitudes(r)
         rec = _bias.records(r, a0, a1)
         e = out.directions[lo:hi]

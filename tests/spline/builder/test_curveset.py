@@ -22,7 +22,11 @@ def same(a, b) -> None:
     assert a.quadratic.tolist() == b.quadratic.tolist() and a.case.tolist() == b.case.tolist()
     assert np.array_equal(a.apex, b.apex, equal_nan=True)
     assert a.drawing.scale.tobytes() == b.drawing.scale.tobytes() and a.bound == b.bound
-    assert type(a) is type(b) and sorted(vars(a)) == sorted(vars(b))  # every field, set too
+    fields = [sorted(k for k in vars(c) if not k.startswith("_")) for c in (a, b)]
+    assert type(a) is type(b) and fields[0] == fields[1]  # every field, of a set's curve too
+    # the natural records: one solve of the whole set, each curve its rows
+    assert a.directions.tobytes() == b.directions.tobytes() and a.kind.tolist() == b.kind.tolist()
+    assert a.natural.tobytes() == b.natural.tobytes() and a.xy.tobytes() == b.xy.tobytes()
     for name in ("points", "start", "given"):
         x, y = getattr(a, name), getattr(b, name)
         assert (x is None and y is None) or x.tobytes() == y.tobytes(), name
