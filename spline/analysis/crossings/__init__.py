@@ -24,7 +24,8 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    a side test, then the exact distance of the chords);
 6. those pairs are halved until they are apart, one monotone arc through a
    joint, transversal with meeting chords (at most one crossing, one Newton
-   start), or within ``tol`` with meeting chords (as the flattening sees them)
+   start), or within ``GRAZE tol`` with meeting chords (parallel meeting
+   chords, an overlap: within ``tol``)
    (:mod:`spline.analysis.crossings.subdivide`);
 7. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
    (:mod:`spline.analysis.crossings.refine`: vectorised; a branch leaving its segment moves to
@@ -59,13 +60,15 @@ Limits: a loop through a joint is found when the pieces, halved to ``tol``
 are found at any size.  A tangential touch is found when the pieces within
 ``tol`` touch or cross there (Newton then converges linearly); a near miss
 closer than ``tol`` whose pieces cross is rejected by Newton.  A crossing at
-a grazing angle ``a`` is placed only to about ``RESIDUAL * E / a`` along the
-branches.  An overlap (a stretch traced twice: a segment repeated, a straight
-segment turning back, collinear pieces, branches meeting with the same
-tangent and curvature) gives ``overlap=True`` and no points for it; when two
+a grazing angle is found however the pieces are cut (two in a lens shorter
+than a piece too: the pieces go on to ``GRAZE tol``), and is placed only to
+about ``RESIDUAL * E / a`` along the branches at an angle ``a``.  An overlap
+(a stretch traced twice: a segment repeated, a straight segment turning
+back, collinear pieces, branches meeting with the same tangent and
+curvature) gives ``overlap=True`` and no points for it; when two curved
 stretches overlap without being equal segments their pieces are halved to
-``tol`` all along, which costs their length over ``tol``.  The pairs are
-found by boxes: where many long pieces run nearly parallel closer than their
+``GRAZE tol`` all along, which costs their length over the square root of
+that.  The pairs are found by boxes: where many long pieces run nearly parallel closer than their
 length (a dense hatch), the boxes meet far more often than the curve crosses
 (the count is about the hatch's length over its spacing), and so does the
 work.  An open curve whose end returns to its start (within ``1e-9 E``)

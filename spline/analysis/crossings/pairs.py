@@ -8,9 +8,9 @@ flattening tolerance, ``eps`` the slack ``1e-9 E`` (both the pair's curve's:
 
 Two pieces can cross only if their capsules meet: chords within
 ``e_q + e_r + eps``.  Two pieces already as fine as :mod:`spline.analysis.crossings.subdivide`
-halves them (``e <= tol``, ``FINE tol`` for neighbouring segments) start
-Newton's method only where their chords meet, so for them ``reach`` is
-``eps``.  The cheap test goes first: a chord wholly on one side of the other's
+halves them at most (``e <= GRAZE tol``; ``GRAZE FINE tol`` for neighbouring
+segments) start Newton's method only where their chords meet, so for them
+``reach`` is ``eps``.  The cheap test goes first: a chord wholly on one side of the other's
 line, farther than ``reach``; then the exact distance of the chords.
 """
 
@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from ...points import Array, Index
 from .layout import Layout
 from .pieces import bounds, chord_gap, split
-from .subdivide import FINE
+from .subdivide import FINE, GRAZE
 
 Mask = NDArray[np.bool_]
 
@@ -87,9 +87,9 @@ def near_pairs(
     apart = np.abs(h.i[q] - g.i[r])
     wrap = lay.closed[c] & (apart == lay.k[c] - 1)
     bar = np.where((apart == 1) | wrap, FINE, 1.0) * lay.tol[c]
-    fine = (ae <= bar) & (be <= bar)
+    finest = np.maximum(ae, be) <= GRAZE * bar  # halved no more: they start only if they meet
     eps = lay.eps[c]
-    reach = np.where(fine, eps, ae + be + eps)
+    reach = np.where(finest, eps, ae + be + eps)
     keep = ~_beside(ap0, ap1, bp0, bp1, reach) & ~_beside(bp0, bp1, ap0, ap1, reach)
     q, r, reach = q[keep], r[keep], reach[keep]
     keep = chord_gap(ap0[keep], ap1[keep], bp0[keep], bp1[keep])[0] <= reach

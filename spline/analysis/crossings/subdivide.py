@@ -18,9 +18,16 @@ Each round every pair is judged:
   both cones), and Newton starts from the chords' closest points;
 - fine: both pieces within ``tol`` of their chords (what the flattening
   would see; ``FINE tol`` for pieces of neighbouring segments, whose small
-  loops through their joint come in pairs): a start where the chords meet
-  (within ``eps``) and the pieces are not adjacent, as the former search
-  started one where two non-adjacent edges of the flattening crossed;
+  loops through their joint come in pairs), not adjacent, and not
+  transversal: halved on until both are within ``GRAZE`` of that bound,
+  then a start where the chords meet (within ``eps``).  Starting at ``tol``
+  made the answer depend on where the pieces were cut: two arcs crossing
+  at a grazing angle near a piece's end need not have meeting chords, and
+  two crossings in a lens shorter than the pieces have chords meeting once
+  (a 1-degree lens on a 20-point walk gave 0, 1 or 2 of its crossings as
+  ``FLAT`` changed).  Below ``tol`` such pairs part after a halving or two
+  unless they cross or touch.  Pieces with parallel meeting chords (an
+  overlap) start at ``tol``, as before;
 - otherwise the piece with the larger bound is halved.
 
 Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
@@ -44,6 +51,7 @@ Mask = NDArray[np.bool_]
 SPREAD = 1.0
 MARGIN = 0.02
 FINE = 1.0 / 4.0
+GRAZE = 1.0 / 256.0
 BLOCK = 1 << 17
 ROUNDS = 64
 
@@ -136,7 +144,13 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # neighbouring segments go on below the tolerance: two small loops through a joint
     bar = np.where((p.j - p.i == 1) | (closed & (p.j - p.i == k - 1)), FINE * tol, tol)
     fine = near & ~(across & meet) & (((ea <= bar) & (eb <= bar)) | last)
-    start = (across & meet) | (fine & ~(next_to | wrap) & meet)
+    # fine pieces that do not cross transversally: halved on (each error bound down to
+    # GRAZE of the tolerance) before they start, unless their chords are parallel (an
+    # overlap): a grazing crossing may sit near a piece's end, where the chords miss,
+    # and two may sit in a lens shorter than the pieces, where the chords meet once
+    graze = fine & ~(next_to | wrap) & ~(meet & parallel) & (not last)
+    graze &= np.maximum(ea, eb) > GRAZE * bar
+    start = (across & meet) | (fine & ~(next_to | wrap) & meet & ~graze)
     found = Starts(
         p.i[start],
         p.a0[start] + lam[start] * (p.a1[start] - p.a0[start]),
@@ -144,7 +158,7 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
         p.b0[start] + mu[start] * (p.b1[start] - p.b0[start]),
         parallel[start] & ~(across & meet)[start],
     )
-    more = near & ~(across & meet) & ~fine
+    more = (near & ~(across & meet) & ~fine) | graze
     halve_a = ea >= eb
     q = _take(p, more)
     ha = halve_a[more]

@@ -253,3 +253,34 @@ def test_same_crossings_as_a_fine_flattening(points, t, closed):
     for i, s, j, u in zip(hit.first, hit.s, hit.second, hit.u, strict=True):
         p, q = bezier(c.segments[i], [s])[0], bezier(c.segments[j], [u])[0]
         assert np.hypot(*(p - q)) <= 1e-10 * size
+
+
+# a random walk of GPS-like fixes whose segments 7 and 13 cross twice 1.5e-4 apart, at a
+# grazing angle of about 1 degree (a lens 2.7e-6 = 6.5 tol wide): the pieces' chords
+# there need not cross, and chords meeting once can hide the second crossing, however the
+# segments happen to be cut (the search gave 0, 1 or 2 of them as FLAT changed)
+LENS = [[15.97608, 72.51953], [16.01476, 72.41012], [15.98681, 72.39288], [16.00487, 72.34119],
+        [16.04471, 72.4528], [16.0294, 72.47714], [16.09767, 72.46564], [16.08693, 72.38327],
+        [16.00309, 72.36406], [16.00455, 72.27183], [16.05989, 72.24321], [16.06886, 72.24999],
+        [16.05301, 72.31757], [16.09238, 72.37356], [16.04441, 72.33983], [15.98437, 72.2292],
+        [15.9433, 72.2094], [15.99787, 72.15846], [16.05015, 72.14858],
+        [16.06484, 72.1478]]  # fmt: skip
+
+
+@pytest.mark.parametrize("flat", [0.01, 0.02, 0.04, 0.1])
+def test_a_grazing_lens_is_two_crossings_however_the_pieces_fall(monkeypatch, flat):
+    import spline.analysis.crossings.pieces as pieces
+
+    c = spline.build(LENS)
+    # the lens on fine polylines of the two segments, by shapely (independent of the search)
+    s, u = np.linspace(0.0, 0.2, 200_001), np.linspace(0.35, 0.55, 200_001)
+    meet = shapely.LineString(bezier(c.segments[7], s)).intersection(
+        shapely.LineString(bezier(c.segments[13], u)))  # fmt: skip
+    lens = shapely.get_coordinates(meet)
+    assert len(lens) == 2 and 1e-4 < np.hypot(*(lens[1] - lens[0])) < 2e-4
+    monkeypatch.setattr(pieces, "FLAT", flat)
+    hit = found(c)
+    pair = (hit.first == 7) & (hit.second == 13)
+    assert np.count_nonzero(pair) == 2
+    got = hit.point[pair][np.argsort(hit.point[pair][:, 0])]
+    np.testing.assert_allclose(got, lens[np.argsort(lens[:, 0])], atol=1e-8)
