@@ -111,15 +111,16 @@ def split(data: bytes, pos: NDArray[np.int64]) -> tuple[bytes, list[Parsed]] | N
     a = np.frombuffer(data, dtype=np.uint8)
     start, end = _candidates(a, pos)
     lo, hi = pos[start], pos[end]
-    spans = b" ".join([data[s : e + 1] for s, e in zip(lo.tolist(), hi.tolist(), strict=True)])
-    if spans.translate(None, _ALLOWED):  # a quote, a letter: a list of more than numbers
-        bad = _classes(spans, _ALLOWED_NOT).view(bool)  # a byte per byte of the lists only
+    spans = _joined(data, lo, hi)
+    if len(spans.translate(None, _ALLOWED)) > max(len(lo) - 1, 0):  # more than the cuts:
+        # a quote, a letter: a list of more than numbers (a byte per byte of the lists only)
+        bad = _classes(spans, _ALLOWED_NOT).view(bool)
         heads = np.concatenate([[0], np.cumsum(hi - lo + 2)[:-1]])  # each list's first byte
-        ok = ~np.logical_or.reduceat(bad, heads) if len(heads) else np.zeros(0, dtype=bool)
+        ok = ~np.logical_or.reduceat(bad, heads)
         start, end, lo, hi = start[ok], end[ok], lo[ok], hi[ok]
     del spans
-    counts = _counts(a, pos, start, end)
-    k = (end - start - 1) // 2
+    k = (end - start - 1) // 2  # positions per list, at events start + 1, start + 3, ...
+    counts = _counts(a, pos, start, k)
     arrays: dict[int, Array] = {}
     for c in np.unique(counts[counts >= 2]).tolist():
         members = np.flatnonzero(counts == c)
@@ -159,12 +160,12 @@ def _candidates(
 
 
 def _counts(
-    a: NDArray[np.uint8], pos: NDArray[np.int64], start: NDArray[np.int64], end: NDArray[np.int64]
+    a: NDArray[np.uint8], pos: NDArray[np.int64], start: NDArray[np.int64], k: NDArray[np.int64]
 ) -> NDArray[np.int64]:
-    """Numbers per position of each list (commas + 1), or 0 where its positions differ."""
+    """Numbers per position of each list of ``k`` positions (commas + 1), or 0 where its
+    positions differ."""
     if not len(start):
         return np.zeros(0, dtype=np.int64)
-    k = (end - start - 1) // 2  # positions per list, at events start + 1, start + 3, ...
     offsets = np.concatenate([[0], np.cumsum(k)])
     o = np.repeat(start + 1 - 2 * offsets[:-1], k) + 2 * np.arange(offsets[-1])
     commas = np.flatnonzero(a == _COMMA)
@@ -273,4 +274,5 @@ def _rules() -> tuple[bytes, NDArray[np.bool_], NDArray[np.bool_]]:
 
 
 _PAIRS, _STARTS, _DIGIT = _rules()
-_ALLOWED_NOT = _translation({bytes(sorted(set(range(256)) - set(_ALLOWED))): 1})
+_OTHER = bytes(sorted(set(range(256)) - set(_ALLOWED + b"|")))  # "|" cuts the lists apart
+_ALLOWED_NOT = _translation({_OTHER: 1})
