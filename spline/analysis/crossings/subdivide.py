@@ -15,7 +15,11 @@ Each round every pair is judged:
 - transversal: both tangent cones narrower than ``SPREAD`` and apart as lines
   by more than the sum of their half-angles plus ``MARGIN``: they cross at most
   once (a second crossing would put the chord between the two crossings in
-  both cones), and Newton starts from the chords' closest points;
+  both cones), and Newton starts from the chords' closest points once both
+  pieces are within ``STRAIGHT`` of their chords' length (before, such a
+  pair is halved on: from coarser pieces, a whole segment turning 50
+  degrees, Newton's first step could leave the pair, and a crossing at 85
+  degrees was lost);
 - fine: both pieces within ``tol`` of their chords (what the flattening
   would see; ``FINE tol`` for pieces of neighbouring segments, whose small
   loops through their joint come in pairs), not adjacent, and not
@@ -52,6 +56,7 @@ SPREAD = 1.0
 MARGIN = 0.02
 FINE = 1.0 / 4.0
 GRAZE = 1.0 / 256.0
+STRAIGHT = 0.02
 BLOCK = 1 << 17
 ROUNDS = 64
 
@@ -140,6 +145,8 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     turn = np.abs((angle_a - angle_b + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
     narrow = (spread_a < SPREAD) & (spread_b < SPREAD)
     across = near & ~(next_to | wrap) & narrow & (turn > spread_a + spread_b + MARGIN)
+    la, lb = np.hypot(*(pa1 - pa0).T), np.hypot(*(pb1 - pb0).T)
+    across &= (ea <= STRAIGHT * la) & (eb <= STRAIGHT * lb)
     meet = gap <= eps
     # neighbouring segments go on below the tolerance: two small loops through a joint
     bar = np.where((p.j - p.i == 1) | (closed & (p.j - p.i == k - 1)), FINE * tol, tol)

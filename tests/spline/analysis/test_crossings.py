@@ -284,3 +284,35 @@ def test_a_grazing_lens_is_two_crossings_however_the_pieces_fall(monkeypatch, fl
     assert np.count_nonzero(pair) == 2
     got = hit.point[pair][np.argsort(hit.point[pair][:, 0])]
     np.testing.assert_allclose(got, lens[np.argsort(lens[:, 0])], atol=1e-8)
+
+
+# a random walk whose segments 3 and 13 cross at about 85 degrees, at u = 0.97 of 13:
+# cut into few coarse pieces (segment 3 whole), the pair is transversal with meeting
+# chords, but Newton's method from where those chords meet leaves segment 13 and is lost;
+# transversal pairs start only once both pieces are straight (STRAIGHT) however coarse
+# the pieces began
+STEEP = [[48.8148, 74.82207], [48.85345, 74.79122], [48.7991, 74.80394], [48.74109, 74.87417],
+         [48.74131, 74.95142], [48.80863, 74.95808], [48.7051, 75.00045], [48.68146, 74.97367],
+         [48.73059, 74.91666], [48.71843, 74.91419], [48.67965, 74.92543], [48.64719, 74.85481],
+         [48.74284, 74.85653], [48.76499, 74.94392], [48.72816, 74.92856], [48.72929, 74.95482],
+         [48.73876, 74.99018], [48.73649, 74.92153], [48.75997, 74.87051],
+         [48.81015, 74.81006]]  # fmt: skip
+
+
+@pytest.mark.parametrize("flat", [0.01, 0.04, 0.16, 0.3])
+def test_a_steep_crossing_near_a_segment_end_is_found_from_coarse_pieces(monkeypatch, flat):
+    import spline.analysis.crossings.pieces as pieces
+
+    c = spline.build(STEEP)
+    # the crossing on fine polylines of the two segments, by shapely
+    t = np.linspace(0.0, 1.0, 200_001)
+    meet = shapely.LineString(bezier(c.segments[3], t)).intersection(
+        shapely.LineString(bezier(c.segments[13], t)))  # fmt: skip
+    expected = shapely.get_coordinates(meet)
+    assert len(expected) == 1
+    monkeypatch.setattr(pieces, "FLAT", flat)
+    hit = found(c)
+    pair = (hit.first == 3) & (hit.second == 13)
+    assert np.count_nonzero(pair) == 1
+    assert len(hit.point) == 8  # the walk's crossings at the default cut, all of them
+    np.testing.assert_allclose(hit.point[pair], expected, atol=1e-8)
