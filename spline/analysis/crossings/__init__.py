@@ -15,8 +15,9 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    are left out of the pairs (:mod:`.retrace`): a stretch traced ``r`` times
    costs what it costs once; a straight segment turning back, and two edges
    of the flattening running back over each other, are overlaps too;
-4. every other segment is cut into coarse pieces, each within ``FLAT`` of its
-   arc and no finer than the flattening (:func:`spline.analysis.crossings.pieces.coarse_counts`),
+4. every other segment is cut into coarse pieces, as straight as the curve about
+   it is crowded, no finer than the flattening
+   (:func:`spline.analysis.crossings.pieces.coarse_counts`),
    each with the exact bound ``e`` of its distance from its chord: the piece
    lies in the capsule of radius ``e`` about its chord;
 5. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
@@ -155,7 +156,8 @@ class Search(NamedTuple):
     extent: float
     used: Mask
     starts: Starts
-    tree: tuple[Any, Any, Mask] | None  # the pieces' tree, its pieces, segments changed since
+    # the pieces' tree, its pieces, segments changed since, and each segment's count of pieces
+    tree: tuple[Any, Any, Mask, Index] | None
 
 
 def _corners(g: Pieces, eps: Array, shift: Array | None = None) -> tuple[Array, Array]:
@@ -275,7 +277,7 @@ class _Found(NamedTuple):
     crossings: SetCrossings
     used: Mask
     starts: Starts
-    tree: tuple[Any, Any, Mask] | None
+    tree: tuple[Any, Any, Mask, Index] | None
 
 
 def _search(
@@ -295,7 +297,8 @@ def _search(
     if hard.any():
         used[hard] = ~duplicates(relative[hard], lay.curve[hard])
         a = power(relative)
-        count = np.where(used & hard, coarse_counts(relative, a, lay.tol[lay.curve]), 0)
+        counts = coarse_counts(relative, a, lay.tol[lay.curve], lay.curve)
+        count = np.where(used & hard, counts, 0)
         shift = at if len(lay.start) > 1 else None  # each segment's curve's first point
         n = int(count.sum())
         if n <= _SLAB:  # one tree, kept for search_again
@@ -310,7 +313,7 @@ def _search(
                 found_starts.append(starts(a, relative, lay, ordered(g, q[keep], g, r[keep])))
                 if progress is not None:
                     progress(0.9 * min(first + _ASK, n) / n)
-            index = (tree, g, np.zeros(len(segments), dtype=bool))
+            index = (tree, g, np.zeros(len(segments), dtype=bool), counts)
         else:
             for sub, q, r in _slabs(relative, a, count, shift, lay, progress):
                 found_starts.append(starts(a, relative, lay, ordered(sub, q, sub, r)))
@@ -508,15 +511,15 @@ def search_again(
         return Search(crossings, segments, closed, tolerance, extent, used, st, None)
     dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
     a = power(relative)
-    if tolerance != previous.tolerance:
-        was = coarse_counts(relative, a, previous.tolerance)
-        dirty |= coarse_counts(relative, a, tolerance) != was
-    tree, g, stale = previous.tree
+    tree, g, stale, was = previous.tree
+    # a segment's pieces change with the tolerance and with the crowd about it
+    counts = coarse_counts(relative, a, tolerance)
+    dirty |= counts != was
     stale = stale | dirty  # segments whose pieces in the tree are out of date
     if np.count_nonzero(stale) > len(stale) // 4:
         return search(segments, closed, tolerance, extent, shape)
     eps = NEAR * extent
-    h = pieces_of(relative, a, coarse_counts(relative, a, tolerance), stale & used)
+    h = pieces_of(relative, a, counts, stale & used)
     ask = np.flatnonzero(dirty[h.i])
     boxes = _boxes(h, np.full(len(h.i), 3.0 * eps))  # the tree's grew by the former extent's
     q, r = _query(tree, g, boxes, ask, h, stale[g.i], lay)
@@ -529,7 +532,7 @@ def search_again(
     st = joined([kept, *(starts(a, relative, lay, p) for p in pairs)])
     found = _finish(relative, lay, lines, sh, used, st).one(0)
     crossings = found._replace(point=found.point + origin)
-    index = (tree, g, stale)
+    index = (tree, g, stale, counts)
     return Search(crossings, segments, closed, tolerance, extent, used, st, index)
 
 

@@ -69,26 +69,80 @@ def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]
     return v, angle, spread
 
 
-def coarse_counts(segments: Array, a: Array, tol: float | Array) -> Index:
-    """Pieces per segment: each within ``FLAT`` of its arc, none finer than ``tol`` needs.
+def coarse_counts(
+    segments: Array, a: Array, tol: float | Array, curve: Index | None = None
+) -> Index:
+    """Pieces per segment: as straight as the segment's surroundings are crowded.
 
-    ``m = ceil(max|B''| / (8 FLAT L))``, ``L`` the mean of the chord and the
-    control polygon's length, at most the ``ceil(sqrt(max|B''| / (8 tol)))``
-    pieces of the flattening.
+    Each segment is cut into ``m`` equal pieces, ``M = max|B''|`` on it, ``L``
+    the mean of its chord and control polygon's length:
+
+    - at most ``ceil(M / (8 FLAT L))``, pieces within ``FLAT`` of their arc,
+      and the ``ceil(sqrt(M / (8 tol)))`` pieces of the flattening;
+    - at least ``ceil(M / (8 COARSE L))``, and ``ceil(sqrt(M / (8 SPACE d)))``,
+      pieces within ``SPACE d`` of their chords, where ``d`` is the spacing of
+      the curve about the segment: a grid of cells of twice its curve's mean
+      ``L``, ``d`` the cell's area over the length ``L`` of the curve's
+      segments whose control points' centre lies in it.
+
+    Fine pieces keep the pairs few where many strokes run side by side
+    (a scribble: a box tree pairs boxes, and a coarse piece's box meets many
+    strokes it does not come near); coarse ones keep the pieces few where the
+    curve has room about it (10,000 random walks of 20 points: 6.5 million
+    pieces at ``FLAT`` everywhere, 0.45 million so).  The answer does not
+    depend on the cut (:mod:`spline.analysis.crossings.subdivide` halves on
+    to the same rules); ``curve`` ``(k,)`` names each segment's curve (one
+    curve without it), whose segments alone set its spacing.
 
     >>> seg = np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float)
     >>> a = np.array([[[0, 0], [3, 3], [0, -3], [0, 0]]], dtype=float)
-    >>> coarse_counts(seg, a, 1e-6).tolist()  # ceil(6 / (8 FLAT (3 + 2 sqrt 2 + 1) / 2))
-    [22]
+    >>> L = (3 + 2 * np.sqrt(2) + 1) / 2  # alone in a cell of side 2 L: d = 4 L
+    >>> m = max(np.ceil(6 / (8 * COARSE * L)), np.ceil(np.sqrt(6 / (8 * SPACE * 4 * L))))
+    >>> coarse_counts(seg, a, 1e-6).tolist() == [m], int(m)
+    (True, 1)
+    >>> crowd = seg + np.arange(40)[:, None, None] * [0.0, 0.01]  # 40 side by side: d = L / 10
+    >>> m = np.ceil(np.sqrt(6 / (8 * SPACE * L / 10)))
+    >>> coarse_counts(crowd, np.repeat(a, 40, axis=0), 1e-6)[:3].tolist(), int(m)
+    ([5, 5, 5], 5)
     """
     top = np.maximum(np.hypot(*(2.0 * a[:, 2]).T), np.hypot(*(2.0 * a[:, 2] + 6.0 * a[:, 3]).T))
     legs = np.hypot(*np.diff(segments, axis=1).transpose(2, 0, 1)).sum(axis=1)
     arc = 0.5 * (legs + np.hypot(*(segments[:, 3] - segments[:, 0]).T))
+    spacing = _spacing(segments, arc, np.zeros(len(arc), dtype=np.intp) if curve is None else curve)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        m = np.ceil(top / (8.0 * FLAT * arc))
-        fine = np.ceil(np.sqrt(top / (8.0 * tol)))
-    m = np.minimum(np.nan_to_num(m, nan=1.0, posinf=1.0), np.nan_to_num(fine, nan=1.0))
-    out: Index = np.maximum(m, 1.0).astype(np.intp)
+        finest = np.minimum(_whole(np.ceil(top / (8.0 * FLAT * arc))),
+                            _whole(np.ceil(np.sqrt(top / (8.0 * tol)))))  # fmt: skip
+        coarsest = np.maximum(_whole(np.ceil(top / (8.0 * COARSE * arc))),
+                              _whole(np.ceil(np.sqrt(top / (8.0 * SPACE * spacing)))))  # fmt: skip
+    out: Index = np.maximum(np.minimum(finest, coarsest), 1.0).astype(np.intp)
+    return out
+
+
+COARSE = 0.3  # coarse pieces: error bound never above this fraction of their arc
+SPACE = 0.1  # nor above this fraction of the spacing of the curve about them
+
+
+def _whole(m: Array) -> Array:
+    """Counts of pieces, a degenerate segment's (0/0, x/0) one."""
+    return np.nan_to_num(m, nan=1.0, posinf=1.0)
+
+
+def _spacing(segments: Array, arc: Array, curve: Index) -> Array:
+    """Each segment's spacing ``d`` (:func:`coarse_counts`): the area of its grid cell over
+    the length of its curve's segments there."""
+    m = int(curve.max()) + 1 if len(curve) else 0
+    n = np.bincount(curve, minlength=m)
+    side = 2.0 * np.bincount(curve, arc, minlength=m) / np.maximum(n, 1)
+    side = np.where(side > 0, side, 1.0)[curve]
+    cell = np.floor(segments.mean(axis=1) / side[:, None])
+    order = np.lexsort((cell[:, 1], cell[:, 0], curve))
+    key = np.column_stack([curve, cell])[order]
+    first = np.concatenate([[True], np.any(key[1:] != key[:-1], axis=1)])
+    group = np.cumsum(first) - 1
+    length = np.empty(len(arc))
+    length[order] = np.bincount(group, arc[order])[group]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out: Array = side * side / length
     return out
 
 

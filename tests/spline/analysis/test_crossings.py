@@ -278,7 +278,8 @@ def test_a_grazing_lens_is_two_crossings_however_the_pieces_fall(monkeypatch, fl
         shapely.LineString(bezier(c.segments[13], u)))  # fmt: skip
     lens = shapely.get_coordinates(meet)
     assert len(lens) == 2 and 1e-4 < np.hypot(*(lens[1] - lens[0])) < 2e-4
-    monkeypatch.setattr(pieces, "FLAT", flat)
+    monkeypatch.setattr(pieces, "FLAT", flat)  # every piece within flat of its arc
+    monkeypatch.setattr(pieces, "COARSE", flat)
     hit = found(c)
     pair = (hit.first == 7) & (hit.second == 13)
     assert np.count_nonzero(pair) == 2
@@ -310,7 +311,8 @@ def test_a_steep_crossing_near_a_segment_end_is_found_from_coarse_pieces(monkeyp
         shapely.LineString(bezier(c.segments[13], t)))  # fmt: skip
     expected = shapely.get_coordinates(meet)
     assert len(expected) == 1
-    monkeypatch.setattr(pieces, "FLAT", flat)
+    monkeypatch.setattr(pieces, "FLAT", flat)  # every piece within flat of its arc
+    monkeypatch.setattr(pieces, "COARSE", flat)
     hit = found(c)
     pair = (hit.first == 3) & (hit.second == 13)
     assert np.count_nonzero(pair) == 1
