@@ -33,14 +33,27 @@ def bounds(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> tuple[A
     >>> p1.tolist(), e.tolist()
     ([[3.0, 3.0]], [0.75])
     """
-    ai, h = a[i], s1 - s0
+    ai = a[i]
+    return end(ai, segments, i, s0, 0), end(ai, segments, i, s1, 1), errors(ai, s0, s1)
+
+
+def end(ai: Array, segments: Array, i: Index, s: Array, side: int) -> Array:
+    """The point at ``s`` of segments ``i`` (``ai`` their power coefficients) as a piece's
+    first (``side`` 0) or last (1) end: a segment's own end is its control point there, as
+    in the flattening."""
+    out: Array = np.where((s == float(side))[:, None], segments[i, 3 * side], horner(ai, s))
+    return out
+
+
+def errors(ai: Array, s0: Array, s1: Array) -> Array:
+    """The error bounds ``e`` of pieces ``[s0, s1]`` of segments with power coefficients
+    ``ai`` ``(q, 4, 2)``."""
+    h = s1 - s0
     d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
     d1 = d0 + 6.0 * h[:, None] * ai[:, 3]
     top = np.sqrt(np.maximum(np.einsum("qd,qd->q", d0, d0), np.einsum("qd,qd->q", d1, d1)))
-    # the ends of segments are their control points, as in the flattening
-    p0 = np.where((s0 == 0.0)[:, None], segments[i, 0], horner(ai, s0))
-    p1 = np.where((s1 == 1.0)[:, None], segments[i, 3], horner(ai, s1))
-    return p0, p1, h * h / 8.0 * top
+    out: Array = h * h / 8.0 * top
+    return out
 
 
 def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]:
@@ -59,13 +72,16 @@ def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]
     v = np.stack([v0, v0 + 0.5 * h[:, None] * d0, v2], axis=1)
     norm = np.hypot(v[..., 0], v[..., 1])
     with np.errstate(invalid="ignore", divide="ignore"):
-        unit = np.nan_to_num(v / norm[..., None])
-    mean = unit.sum(axis=1)
+        unit = v / norm[..., None]
+    np.copyto(unit, 0.0, where=np.isnan(unit))  # a zero vector (|v| bounds each part: no inf)
+    mean = unit[:, 0] + unit[:, 1] + unit[:, 2]
     angle = np.arctan2(mean[:, 1], mean[:, 0])
     off = np.arctan2(unit[..., 1], unit[..., 0]) - angle[:, None]
     off = np.abs((off + np.pi) % (2.0 * np.pi) - np.pi)
-    spread = np.where(norm > 0, off, 0.0).max(axis=1)
-    spread = np.where((spread < 0.5 * np.pi) & (norm.max(axis=1) > 0), spread, np.pi)
+    off = np.where(norm > 0, off, 0.0)
+    spread = np.maximum(np.maximum(off[:, 0], off[:, 1]), off[:, 2])
+    some = (norm[:, 0] > 0) | (norm[:, 1] > 0) | (norm[:, 2] > 0)
+    spread = np.where((spread < 0.5 * np.pi) & some, spread, np.pi)
     return v, angle, spread
 
 
@@ -181,7 +197,8 @@ def chord_gap(
     for ends, base, d, nd, flip in ((p0, q0, dq, nq, 0), (p1, q0, dq, nq, 1),
                                     (q0, p0, dp, np_, 2), (q1, p0, dp, np_, 3)):  # fmt: skip
         with np.errstate(invalid="ignore", divide="ignore"):
-            t = np.clip(np.nan_to_num(np.einsum("qd,qd->q", ends - base, d) / nd), 0.0, 1.0)
+            t = np.einsum("qd,qd->q", ends - base, d) / nd
+        t = np.fmin(np.fmax(t, 0.0), 1.0)  # a point chord's 0/0: 0
         gap = ends - base - t[:, None] * d
         dist = np.hypot(gap[:, 0], gap[:, 1])
         better = dist < best

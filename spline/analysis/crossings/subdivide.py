@@ -46,9 +46,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ...bezier import horner
 from ...points import Array, Index
 from .layout import Layout
-from .pieces import bounds, chord_gap, cone
+from .pieces import chord_gap, cone, end, errors
 
 Mask = NDArray[np.bool_]
 
@@ -72,16 +73,20 @@ class Starts(NamedTuple):
 
 
 class _Pairs(NamedTuple):
+    """Pairs of pieces ``(i, a0, a1)``, ``(j, b0, b1)`` and their chords' ends ``(q, 4, 2)``:
+    ``A(a0), A(a1), B(b0), B(b1)`` (a halved pair's children share three of them)."""
+
     i: Index
     a0: Array
     a1: Array
     j: Index
     b0: Array
     b1: Array
+    ends: Array
 
 
 def _take(p: _Pairs, at: Index | Mask | slice) -> _Pairs:
-    return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at])
+    return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at], p.ends[at])
 
 
 def _joined(parts: list[_Pairs]) -> _Pairs:
@@ -90,7 +95,19 @@ def _joined(parts: list[_Pairs]) -> _Pairs:
         return out
 
     i, j = cat(0).astype(np.intp), cat(3).astype(np.intp)
-    return _Pairs(i, cat(1), cat(2), j, cat(4), cat(5))
+    return _Pairs(i, cat(1), cat(2), j, cat(4), cat(5), cat(6).reshape(-1, 4, 2))
+
+
+def _paired(
+    a: Array, seg: Array, pairs: tuple[Index, Array, Array, Index, Array, Array], at: slice
+) -> _Pairs:
+    """The pairs ``(i, a0, a1, j, b0, b1)`` at ``at`` with their chords' ends."""
+    i, a0, a1 = pairs[0][at], pairs[1][at], pairs[2][at]
+    j, b0, b1 = pairs[3][at], pairs[4][at], pairs[5][at]
+    ai, aj = a[i], a[j]
+    ends = np.stack([end(ai, seg, i, a0, 0), end(ai, seg, i, a1, 1),
+                     end(aj, seg, j, b0, 0), end(aj, seg, j, b1, 1)], axis=1)  # fmt: skip
+    return _Pairs(i, a0, a1, j, b0, b1, ends.reshape(-1, 4, 2))
 
 
 def joined(parts: list[Starts]) -> Starts:
@@ -115,10 +132,8 @@ def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: A
 
 def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_Pairs, Starts]:
     """One round of judgement (module notes): the pairs to halve again, and the starts."""
-    (pa0, pa1, ea), (pb0, pb1, eb) = (
-        bounds(a, p.i, p.a0, p.a1, seg),
-        bounds(a, p.j, p.b0, p.b1, seg),
-    )
+    ea, eb = errors(a[p.i], p.a0, p.a1), errors(a[p.j], p.b0, p.b1)
+    pa0, pa1, pb0, pb1 = p.ends[:, 0], p.ends[:, 1], p.ends[:, 2], p.ends[:, 3]
     eps = lay.eps[lay.curve[p.i]]
     grow = (ea + eb + eps)[:, None]  # boxes first: cheap, and most halves are far apart
     box = np.all((np.minimum(pa0, pa1) <= np.maximum(pb0, pb1) + grow)
@@ -170,8 +185,20 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     q = _take(p, more)
     ha = halve_a[more]
     ma, mb = 0.5 * (q.a0 + q.a1), 0.5 * (q.b0 + q.b1)
-    left = _Pairs(q.i, q.a0, np.where(ha, ma, q.a1), q.j, q.b0, np.where(ha, q.b1, mb))
-    right = _Pairs(q.i, np.where(ha, ma, q.a0), q.a1, q.j, np.where(ha, q.b0, mb), q.b1)
+    # the halved piece's new end: the children's one new chord end
+    which, m = np.where(ha, q.i, q.j), np.where(ha, ma, mb)
+    aw = a[which]
+    inner = np.flatnonzero(ha), np.flatnonzero(~ha)
+    left_ends, right_ends = q.ends.copy(), q.ends.copy()
+    point = horner(aw, m)
+    for side, rows in ((0, inner[0]), (2, inner[1])):
+        w, at = which[rows], m[rows, None]
+        left_ends[rows, side + 1] = np.where(at == 1.0, seg[w, 3], point[rows])  # as end()
+        right_ends[rows, side] = np.where(at == 0.0, seg[w, 0], point[rows])
+    left = _Pairs(q.i, q.a0, np.where(ha, ma, q.a1), q.j, q.b0, np.where(ha, q.b1, mb),
+                  left_ends)  # fmt: skip
+    right = _Pairs(q.i, np.where(ha, ma, q.a0), q.a1, q.j, np.where(ha, q.b0, mb), q.b1,
+                   right_ends)  # fmt: skip
     return _joined([left, right]), found
 
 
@@ -201,16 +228,22 @@ def starts(
     total = len(pairs[0])
     out: list[Starts] = []
     for first in range(0, total, BLOCK):
-        p = _take(_Pairs(*pairs), slice(first, first + BLOCK))
-        for rounds in range(ROUNDS):
-            while len(p.i) > BLOCK:  # a crowd of pairs: finish a block of it first
-                head = _take(p, slice(0, BLOCK))
-                out.append(starts(a, seg, lay, head))
-                p = _take(p, slice(BLOCK, None))
-            p, found = _round(a, seg, lay, p, rounds == ROUNDS - 1)
-            out.append(found)
-            if not len(p.i):
-                break
+        block = _paired(a, seg, pairs, slice(first, first + BLOCK))
+        out.append(_halved(a, seg, lay, block))
         if progress is not None:
             progress(min(first + BLOCK, total) / max(total, 1))
+    return joined(out)
+
+
+def _halved(a: Array, seg: Array, lay: Layout, p: _Pairs) -> Starts:
+    """The starts of the pairs ``p``, judged and halved round after round."""
+    out: list[Starts] = []
+    for rounds in range(ROUNDS):
+        while len(p.i) > BLOCK:  # a crowd of pairs: finish a block of it first
+            out.append(_halved(a, seg, lay, _take(p, slice(0, BLOCK))))
+            p = _take(p, slice(BLOCK, None))
+        p, found = _round(a, seg, lay, p, rounds == ROUNDS - 1)
+        out.append(found)
+        if not len(p.i):
+            break
     return joined(out)
