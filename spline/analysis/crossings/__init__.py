@@ -233,12 +233,14 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
         del line
         simple[c] = geometry.is_simple
     elif len(some):
-        owner = np.repeat(np.arange(len(count)), count)
-        rows = np.flatnonzero(count[owner] >= 2)
-        del owner
-        which = np.repeat(np.arange(len(some)), count[some])  # numbered without gaps
-        geometries = shapely.linestrings(line.points[rows], indices=which)
-        del line, rows, which
+        points = line.points
+        if len(some) < len(count):  # the vertices of curves of one vertex left out
+            owner = np.repeat(np.arange(len(count)), count)
+            points = points[count[owner] >= 2]
+            del owner
+        ends = np.concatenate([[0], np.cumsum(count[some])])
+        geometries = shapely.from_ragged_array(shapely.GeometryType.LINESTRING, points, (ends,))
+        del line, points
         simple[some] = shapely.is_simple(geometries)
     return _Lines(simple, turned)
 

@@ -25,9 +25,9 @@ from numpy.typing import NDArray
 from ...points import Array, Index, offsets_of
 from ...sample import MAX_POINTS, flatten
 
-_BLOCK = 1 << 16  # vertices per block of the Bernstein sums
+_BLOCK = 1 << 16  # edges per block of the test for edges turning back
 _SEGMENTS = 1 << 15  # segments per block of the flattening, at most
-_VERTICES = 1 << 18  # vertices per block of the flattening, about (a segment is not cut)
+_VERTICES = 1 << 14  # vertices per block of the flattening, about (a segment is not cut): in cache
 
 
 class Outline(NamedTuple):
@@ -114,14 +114,17 @@ def outlines(
         reach = int(np.searchsorted(ends, ends[lo] - counts[lo] + _VERTICES, "right"))
         hi = min(max(reach, lo + 1), lo + _SEGMENTS, k)
         own = counts[lo:hi]
-        index = np.repeat(np.arange(lo, hi), own)
         first = np.cumsum(own) - own
-        rank = np.arange(len(index)) - first[index - lo]
-        s = rank / m[index]
-        end = rank == mi[index]
-        px, py = x[0, index], y[0, index]
-        _bernstein_sums(x, y, index, s, np.flatnonzero((s > 0.0) & ~end), px, py)
-        px[end], py[end] = x[3, index[end]], y[3, index[end]]
+        rank = np.arange(int(first[-1] + own[-1])) - np.repeat(first, own)
+        s = rank / np.repeat(m[lo:hi], own)
+        px, py = _bernstein_sums(x, lo, hi, own, s), _bernstein_sums(y, lo, hi, own, s)
+        # s = 0: the segment's first control point; a curve's end: its last
+        px[first], py[first] = x[0, lo:hi], y[0, lo:hi]
+        last = lo + np.flatnonzero(own > mi[lo:hi])
+        tail = first[last - lo] + mi[last]
+        px[tail], py[tail] = x[3, last], y[3, last]
+        if where:
+            index = np.repeat(np.arange(lo, hi), own)
         fresh = np.ones(len(px), dtype=bool)
         fresh[1:] = (px[1:] != px[:-1]) | (py[1:] != py[:-1])
         if before is not None:  # the same test across the blocks' seam
@@ -163,21 +166,17 @@ def outline_each(curves: Sequence[Array], tol: float) -> list[Array]:
     return [line.points[a:b] for a, b in zip(at[:-1].tolist(), at[1:].tolist(), strict=True)]
 
 
-def _bernstein_sums(
-    x: Array, y: Array, index: Index, s: Array, inner: Index, px: Array, py: Array
-) -> None:
-    """``px``, ``py`` at ``inner`` set to the Bernstein sums of segments ``index`` at ``s``."""
-    for lo in range(0, len(inner), _BLOCK):  # a cache-sized block at a time
-        at = inner[lo : lo + _BLOCK]
-        si, idx = s[at], index[at]
-        u = 1.0 - si
-        # bezier.bernstein's weights, as four rows: the same products, the same bits
-        w = (u * u * u, 3.0 * u * u * si, 3.0 * u * si * si, si * si * si)
-        for row, out in ((x, px), (y, py)):
-            value = w[0] * row[0].take(idx)
-            for j in (1, 2, 3):
-                value += w[j] * row[j].take(idx)
-            out[at] = value
+def _bernstein_sums(row: Array, lo: int, hi: int, own: Index, s: Array) -> Array:
+    """The Bernstein sums of control row ``row`` ``(4, k)`` at ``s``: ``own[c]`` values of
+    segment ``lo + c`` after one another, for the segments ``lo`` to ``hi``."""
+    u = 1.0 - s
+    # bezier.bernstein's weights, as four rows: the same products, the same bits
+    w = (u * u * u, 3.0 * u * u * s, 3.0 * u * s * s, s * s * s)
+    value = w[0] * np.repeat(row[0, lo:hi], own)
+    for j in (1, 2, 3):
+        value += w[j] * np.repeat(row[j, lo:hi], own)
+    out: Array = value
+    return out
 
 
 def turns_back(v: Array, closed: bool) -> bool:
