@@ -36,7 +36,7 @@ position (within ``tol``).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -45,7 +45,6 @@ from ..shape import as_shape
 from .merge import MERGE  # points of one pair closer than this times E are one
 from .outline import Outline
 from .outline import outlines as flattened
-from .refine import refine
 
 
 class Between(NamedTuple):
@@ -59,25 +58,11 @@ class Between(NamedTuple):
     on_second: Index
 
 
-def _located(line: Outline, lengths: Array, at: Array) -> tuple[Index, Array]:
-    """Segment and parameter on the curve of the points ``at`` along the flattening."""
-    v = np.clip(np.searchsorted(lengths, at, side="right") - 1, 0, len(lengths) - 2)
-    span = lengths[v + 1] - lengths[v]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        f = np.nan_to_num(np.clip((at - lengths[v]) / span, 0.0, 1.0))
-    seg, s0 = line.segment[v], line.s[v]
-    nxt = line.segment[v + 1]
-    s1 = np.where(nxt == seg, line.s[v + 1], 1.0)  # the next vertex opens the next segment
-    return seg.astype(np.intp), s0 + f * (s1 - s0)
-
-
-def _lengths(points: Array) -> Array:
-    d = np.hypot(np.diff(points[:, 0]), np.diff(points[:, 1]))
-    return np.concatenate([[0.0], np.cumsum(d)])
-
-
 def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Between]:
     """The pairs of curves (segments ``(k, 4, 2)`` each) that cross or touch (module notes).
+
+    Every step runs over all pairs at once; only the placing of points along a curve's
+    flattening goes curve by curve (each curve's own lengths).
 
     >>> a = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]]], dtype=float)
     >>> b = np.array([[[1, -1], [1, 0], [1, 1], [1, 2]]], dtype=float)
@@ -89,71 +74,114 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
 
     if not len(curves):
         return []
-    sizes = [len(seg) for seg in curves]
+    sizes = np.array([len(seg) for seg in curves], dtype=np.intp)
     offsets = offsets_of(sizes)
-    sh = as_shape(np.concatenate(curves))
+    segments = np.concatenate(curves)
+    sh = as_shape(segments)
     every, at = flattened(sh.x, sh.y, tolerance, offsets)  # every curve's in one pass
     owner = np.repeat(np.arange(len(sizes)), np.diff(at))
     geoms = shapely.linestrings(every.points, indices=owner)
-    outlines = [
-        Outline(every.points[a:b], every.segment[a:b] - offsets[c], every.s[a:b])
-        for c, (a, b) in enumerate(zip(at[:-1].tolist(), at[1:].tolist(), strict=True))
-    ]
     tree = shapely.STRtree(geoms)
     a, b = tree.query(geoms, predicate="dwithin", distance=2.0 * tolerance)
     keep = a < b
     a, b = a[keep], b[keep]
+    points, pair = _meeting(geoms[a], geoms[b])
+    if not len(pair):
+        return []
+    first, second = a[pair], b[pair]
+    where = shapely.points(points)
+    i, s = _located(every, at, offsets, first, shapely.line_locate_point(geoms[first], where))
+    j, u = _located(every, at, offsets, second, shapely.line_locate_point(geoms[second], where))
+    x, si, sj = _refined(segments, offsets, a, b, pair, points, i, s, j, u, extent)
+    kept = _merged(x, pair, MERGE * extent)
+    ends = np.searchsorted(pair[kept], np.arange(len(a) + 1))
     out = []
-    for i, j in zip(a.tolist(), b.tolist(), strict=True):
-        points = _meeting(geoms[i], geoms[j])
-        if len(points) == 0:
-            continue
-        x, si, sj = _refined(curves[i], curves[j], outlines[i], outlines[j], geoms[i], geoms[j],
-                             points, extent)  # fmt: skip
-        keep = _merged(x, MERGE * extent)
-        out.append(Between(i, j, x[keep], si[keep], sj[keep]))
+    for t in np.flatnonzero(np.diff(ends)).tolist():
+        rows = kept[ends[t] : ends[t + 1]]
+        out.append(Between(int(a[t]), int(b[t]), x[rows], si[rows], sj[rows]))
     return out
 
 
-def _meeting(g: object, h: object) -> Array:
-    """Where two flattenings meet: their intersection's vertices, else the middle of their
-    shortest line (they are within ``2 tol``)."""
+def _meeting(g: Any, h: Any) -> tuple[Array, Index]:
+    """Where the flattenings of each pair meet: their intersection's vertices, else the
+    middle of their shortest line (they are within ``2 tol``); each point's pair."""
     import shapely
 
     meet = shapely.intersection(g, h)
-    if not shapely.is_empty(meet):
-        return np.asarray(shapely.get_coordinates(meet), dtype=np.float64)
-    link = np.asarray(shapely.get_coordinates(shapely.shortest_line(g, h)), dtype=np.float64)
-    middle: Array = link.mean(axis=0, keepdims=True)
-    return middle
+    empty = shapely.is_empty(meet)
+    crossing, pair = shapely.get_coordinates(meet[~empty], return_index=True)
+    link = shapely.get_coordinates(shapely.shortest_line(g[empty], h[empty])).reshape(-1, 2, 2)
+    middle = (link[:, 0] + link[:, 1]) / 2.0
+    points = np.concatenate([np.asarray(crossing, dtype=np.float64), middle])
+    pairs = np.concatenate([np.flatnonzero(~empty)[pair], np.flatnonzero(empty)])
+    order = np.argsort(pairs, kind="stable")  # pair after pair, each in GEOS's order
+    return points[order], pairs[order].astype(np.intp)
+
+
+def _located(
+    line: Outline, at: Index, offsets: Index, curve: Index, along: Array
+) -> tuple[Index, Array]:
+    """Segment (within its curve) and parameter of the points ``along`` the flattening of
+    their ``curve``; ``line`` holds every curve's flattening, curve ``c`` its vertices
+    ``at[c]:at[c + 1]``."""
+    seg, par = np.zeros(len(curve), dtype=np.intp), np.zeros(len(curve))
+    order = np.argsort(curve, kind="stable")
+    cuts = np.searchsorted(curve[order], np.unique(curve), side="right")
+    for rows in np.split(order, cuts[:-1]):
+        c = int(curve[rows[0]])
+        lo, hi = int(at[c]), int(at[c + 1])
+        v = line.points[lo:hi]
+        d = np.hypot(np.diff(v[:, 0]), np.diff(v[:, 1]))
+        lengths = np.concatenate([[0.0], np.cumsum(d)])
+        k = np.clip(np.searchsorted(lengths, along[rows], side="right") - 1, 0, len(lengths) - 2)
+        span = lengths[k + 1] - lengths[k]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            f = np.nan_to_num(np.clip((along[rows] - lengths[k]) / span, 0.0, 1.0))
+        own, s0 = line.segment[lo:hi][k], line.s[lo:hi][k]
+        nxt = line.segment[lo:hi][k + 1]
+        s1 = np.where(nxt == own, line.s[lo:hi][k + 1], 1.0)  # the next vertex opens the next
+        seg[rows], par[rows] = own - offsets[c], s0 + f * (s1 - s0)
+    return seg, par
 
 
 def _refined(
-    p: Array, q: Array, lp: Outline, lq: Outline, gp: object, gq: object, at: Array, extent: float
-) -> tuple[Array, Index, Index]:
-    """The points ``at`` refined onto both curves by Newton (unrefined where it fails), and
-    their segments on each curve."""
-    import shapely
+    segments: Array, offsets: Index, a: Index, b: Index, pair: Index, at: Array,
+    i: Index, s: Array, j: Index, u: Array, extent: float,
+) -> tuple[Array, Index, Index]:  # fmt: skip
+    """The points ``at`` refined onto both curves of their pair by Newton (unrefined where it
+    fails), and their segments on each curve.
 
-    where = shapely.points(at)
-    i, s = _located(lp, _lengths(lp.points), shapely.line_locate_point(gp, where))
-    j, u = _located(lq, _lengths(lq.points), shapely.line_locate_point(gq, where))
-    both = np.concatenate([p, q])  # one array: refine's segment numbers index it
-    k = len(p)
-    i2, s2, j2, u2, ok = refine(both, False, i, s, j + k, u, extent)
-    ok &= (i2 < k) & (j2 >= k)  # each branch still on its own curve
+    Each pair's two curves are one row of segments, the first's then the second's, as
+    if one open curve (a branch stepping past the first's end goes on into the second,
+    and is then not taken): every pair's Newton runs at once, each its own."""
     from ...sample import positions
+    from .layout import layout
+    from .refine import NEAR, refine_in
 
+    ka, kb = np.diff(offsets)[a], np.diff(offsets)[b]
+    base = offsets_of(ka + kb)  # pair t's row of segments
+    rows = np.concatenate([np.arange(offsets[p], offsets[p + 1]) for p in np.ravel(
+        np.column_stack([a, b])).tolist()])  # fmt: skip
+    both = segments[rows]
+    n = len(a)
+    lay = layout(base, np.zeros(n, dtype=bool), np.ones(n), np.full(n, extent), NEAR)
+    mid = base[pair] + ka[pair]  # where the second curve begins
+    i2, s2, j2, u2, ok = refine_in(both, lay, base[pair] + i, s, mid + j, u)
+    ok &= (i2 < mid) & (j2 >= mid)  # each branch still on its own curve
     found = positions(both, i2, s2)
-    return np.where(ok[:, None], found, at), np.where(ok, i2, i), np.where(ok, j2 - k, j)
+    x = np.where(ok[:, None], found, at)
+    return x, np.where(ok, i2 - base[pair], i), np.where(ok, j2 - mid, j)
 
 
-def _merged(points: Array, eps: float) -> Index:
-    """The rows of the points without repeats (equal on a grid of ``eps``), in order."""
-    if len(points) < 2 or eps <= 0.0:
+def _merged(points: Array, pair: Index, eps: float) -> Index:
+    """The rows of the points without repeats within their pair (equal on a grid of
+    ``eps``), in order."""
+    if eps <= 0.0:
         return np.arange(len(points))
-    _, first = np.unique(np.round(points / eps), axis=0, return_index=True)
-    return np.sort(first)
+    cells = np.column_stack([pair.astype(np.float64), np.round(points / eps)])
+    _, first = np.unique(cells, axis=0, return_index=True)
+    out: Index = np.sort(first)
+    return out
 
 
 def meeting(lines: Sequence[Array], closed: Sequence[bool]) -> set[tuple[int, int]]:
