@@ -130,6 +130,18 @@ def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: A
     return out
 
 
+def _cones(a: Array, p: _Pairs, need: Mask) -> tuple[tuple[Array, Array, Array], ...]:
+    """:func:`.pieces.cone` of both pieces of the pairs ``need``; elsewhere zero hodographs
+    and cones wider than a right angle."""
+    n, at = len(p.i), np.flatnonzero(need)
+    out = []
+    for i, s0, s1 in ((p.i, p.a0, p.a1), (p.j, p.b0, p.b1)):
+        v, angle, spread = np.zeros((n, 3, 2)), np.zeros(n), np.full(n, np.pi)
+        v[at], angle[at], spread[at] = cone(a, i[at], s0[at], s1[at])
+        out.append((v, angle, spread))
+    return tuple(out)
+
+
 def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_Pairs, Starts]:
     """One round of judgement (module notes): the pairs to halve again, and the starts."""
     ea, eb = errors(a[p.i], p.a0, p.a1), errors(a[p.j], p.b0, p.b1)
@@ -145,23 +157,22 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     at = np.flatnonzero(gap <= ea + eb + eps)
     p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
     gap, lam, mu, parallel, eps = gap[at], lam[at], mu[at], parallel[at], eps[at]
-    (va, angle_a, spread_a), (vb, angle_b, spread_b) = (
-        cone(a, p.i, p.a0, p.a1),
-        cone(a, p.j, p.b0, p.b1),
-    )
     c = lay.curve[p.i]
     closed, k, tol = lay.closed[c], lay.k[c], lay.tol[c]
     follows, around = lay.neighbours(p.i, p.j)
     next_to = follows & (p.a1 == 1.0) & (p.b0 == 0.0)
     wrap = around & (p.a0 == 0.0) & (p.b1 == 1.0)
     adjacent = next_to ^ wrap  # both: two segments making the whole closed curve
+    la, lb = np.hypot(*(pa1 - pa0).T), np.hypot(*(pb1 - pb0).T)
+    straight = (ea <= STRAIGHT * la) & (eb <= STRAIGHT * lb)
+    # the cones judge the pieces of a joint (monotone) and straight ones (transversal) only
+    (va, angle_a, spread_a), (vb, angle_b, spread_b) = _cones(a, p, adjacent | straight)
     ends = (np.stack([pa0, pa1]), np.stack([pb0, pb1]))
     near = ~_monotone(adjacent, wrap & ~next_to, va, vb, *ends)
     turn = np.abs((angle_a - angle_b + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
     narrow = (spread_a < SPREAD) & (spread_b < SPREAD)
     across = near & ~(next_to | wrap) & narrow & (turn > spread_a + spread_b + MARGIN)
-    la, lb = np.hypot(*(pa1 - pa0).T), np.hypot(*(pb1 - pb0).T)
-    across &= (ea <= STRAIGHT * la) & (eb <= STRAIGHT * lb)
+    across &= straight
     meet = gap <= eps
     # neighbouring segments go on below the tolerance: two small loops through a joint
     bar = np.where((p.j - p.i == 1) | (closed & (p.j - p.i == k - 1)), FINE * tol, tol)
