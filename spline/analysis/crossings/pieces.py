@@ -21,7 +21,9 @@ from numpy.typing import NDArray
 from ...bezier import horner
 from ...points import Array, Index
 
-FLAT = 0.01  # coarse pieces: error bound at most this fraction of their arc
+FLAT = 0.01  # coarse pieces are never cut finer than within this fraction of their arc
+COARSE = 0.3  # nor coarser than within this fraction of their arc
+SPACE = 0.1  # and within this fraction of the spacing of the curve about them, FLAT allowing
 
 
 def bounds(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> tuple[Array, Array, Array]:
@@ -132,10 +134,6 @@ def coarse_counts(
                               _whole(np.ceil(np.sqrt(top / (8.0 * SPACE * spacing)))))  # fmt: skip
     out: Index = np.maximum(np.minimum(finest, coarsest), 1.0).astype(np.intp)
     return out
-
-
-COARSE = 0.3  # coarse pieces: error bound never above this fraction of their arc
-SPACE = 0.1  # nor above this fraction of the spacing of the curve about them
 
 
 def _whole(m: Array) -> Array:

@@ -161,3 +161,28 @@ def test_progress_rises_to_one_and_changes_nothing():
     assert len(seen) >= 2
     for x, y in zip(with_hook[:5], without[:5], strict=True):
         np.testing.assert_array_equal(x, y)
+
+
+@pytest.mark.parametrize("cut", [0.01, 0.16])
+def test_the_crowded_cut_finds_what_one_cut_for_all_finds(monkeypatch, cut):
+    """Pieces cut as each segment's crowd needs (the default) and one cut for every
+    segment (``FLAT = COARSE``) give the same crossings, on scribbles of every kind."""
+    import spline.analysis.crossings.pieces as pieces
+
+    curves = [c for c in scribbles(60, seed=11) if extent(c.segments) > 0]
+    default = [self_intersections(c.segments, c.closed, 1e-6 * extent(c.segments),
+                                  extent(c.segments)) for c in curves]  # fmt: skip
+    monkeypatch.setattr(pieces, "FLAT", cut)
+    monkeypatch.setattr(pieces, "COARSE", cut)
+    crossed = 0
+    for c, d in zip(curves, default, strict=True):
+        size = extent(c.segments)
+        u = self_intersections(c.segments, c.closed, 1e-6 * size, size)
+        assert u.overlap == d.overlap and len(u.point) == len(d.point)
+        if len(d.point):
+            # within the tolerance: a touch or a grazing crossing is placed only to about
+            # RESIDUAL E over its angle (module notes), from wherever Newton started
+            gap = np.hypot(*(u.point[:, None] - d.point[None]).transpose(2, 0, 1))
+            assert gap.min(axis=0).max() <= 1e-6 * size and gap.min(axis=1).max() <= 1e-6 * size
+            crossed += 1
+    assert crossed >= 20  # the scribbles do cross
