@@ -483,11 +483,12 @@ def search_again(
     """The :func:`search` of ``segments``, reusing ``previous`` where segments did not change.
 
     Starts of pairs of unchanged segments are kept; pairs with a changed
-    segment (or one whose coarse pieces change with ``tolerance``) are
-    searched again; Newton's method and the rest run on everything.  At the
-    same ``tolerance`` and ``extent`` the result is the whole search's (the
-    starts of two segments depend on those two, ``tolerance`` and ``extent``
-    only); when they changed, the kept starts are those of the former ones,
+    segment, or one whose coarse pieces changed (with ``tolerance``, or with
+    the crowd about it: :func:`.pieces.coarse_counts`), are searched again;
+    Newton's method and the rest run on everything.  At the same
+    ``tolerance`` and ``extent`` the result is the whole search's (the starts
+    of two segments depend on those two, their pieces, ``tolerance`` and
+    ``extent`` only); when they changed, the kept starts are those of the former ones,
     which differs from a whole search only where a crossing of two unchanged
     segments comes and goes with the tolerance (a touch within it).  Another
     first point or number of segments searches everything again.

@@ -18,7 +18,7 @@ Method:
    vertices;
 4. each point is placed on both curves (segment and parameter, from its
    position along the flattening) and refined by Newton's method on
-   ``B_a(s) - B_b(u) = 0`` (:func:`.refine.refine`); where Newton does not
+   ``B_a(s) - B_b(u) = 0`` (:func:`.refine.refine_in`); where Newton does not
    converge (a tangential touch, an overlap), the flattening's point stays;
 5. points closer than ``MERGE * E`` are one.
 
@@ -46,6 +46,8 @@ from .merge import MERGE  # points of one pair closer than this times E are one
 from .outline import Outline
 from .outline import outlines as flattened
 
+_SEGMENTS = 1 << 16  # segments of the pairs' rows refined together
+
 
 class Between(NamedTuple):
     """Two curves of a set (their indices, ``first < second``) that cross or touch, where,
@@ -61,8 +63,9 @@ class Between(NamedTuple):
 def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Between]:
     """The pairs of curves (segments ``(k, 4, 2)`` each) that cross or touch (module notes).
 
-    Every step runs over all pairs at once; only the placing of points along a curve's
-    flattening goes curve by curve (each curve's own lengths).
+    Every step runs over all pairs at once, but for the placing of points along a curve's
+    flattening (curve by curve: each curve's own lengths) and Newton's method (a group of
+    pairs at a time: bounded memory).
 
     >>> a = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]]], dtype=float)
     >>> b = np.array([[[1, -1], [1, 0], [1, 1], [1, 2]]], dtype=float)
@@ -153,24 +156,36 @@ def _refined(
 
     Each pair's two curves are one row of segments, the first's then the second's, as
     if one open curve (a branch stepping past the first's end goes on into the second,
-    and is then not taken): every pair's Newton runs at once, each its own."""
+    and is then not taken): the pairs' Newton runs a group of rows at a time, each
+    pair's its own."""
     from ...sample import positions
     from .layout import layout
     from .refine import NEAR, refine_in
 
-    ka, kb = np.diff(offsets)[a], np.diff(offsets)[b]
-    base = offsets_of(ka + kb)  # pair t's row of segments
-    rows = np.concatenate([np.arange(offsets[p], offsets[p + 1]) for p in np.ravel(
-        np.column_stack([a, b])).tolist()])  # fmt: skip
-    both = segments[rows]
-    n = len(a)
-    lay = layout(base, np.zeros(n, dtype=bool), np.ones(n), np.full(n, extent), NEAR)
-    mid = base[pair] + ka[pair]  # where the second curve begins
-    i2, s2, j2, u2, ok = refine_in(both, lay, base[pair] + i, s, mid + j, u)
-    ok &= (i2 < mid) & (j2 >= mid)  # each branch still on its own curve
-    found = positions(both, i2, s2)
-    x = np.where(ok[:, None], found, at)
-    return x, np.where(ok, i2 - base[pair], i), np.where(ok, j2 - mid, j)
+    x, si, sj = at.copy(), i.copy(), j.copy()
+    sizes = np.diff(offsets)
+    # pairs a group at a time, about _SEGMENTS segments of rows each: bounded memory
+    group = np.cumsum(sizes[a] + sizes[b]) // _SEGMENTS
+    cuts = np.flatnonzero(np.diff(group)) + 1
+    for t in np.split(np.arange(len(a)), cuts):
+        ka, kb = sizes[a[t]], sizes[b[t]]
+        base = offsets_of(ka + kb)  # each pair's row of segments
+        ends = np.ravel(np.column_stack([a[t], b[t]]))
+        rows = np.concatenate([np.arange(offsets[c], offsets[c + 1]) for c in ends.tolist()])
+        both = segments[rows]
+        n = len(t)
+        lay = layout(base, np.zeros(n, dtype=bool), np.ones(n), np.full(n, extent), NEAR)
+        at_t = np.flatnonzero((pair >= t[0]) & (pair <= t[-1]))  # the group's points
+        local = pair[at_t] - t[0]
+        mid = base[local] + ka[local]  # where the second curve begins
+        i2, s2, j2, u2, ok = refine_in(both, lay, base[local] + i[at_t], s[at_t],
+                                       mid + j[at_t], u[at_t])  # fmt: skip
+        ok &= (i2 < mid) & (j2 >= mid)  # each branch still on its own curve
+        found = positions(both, i2, s2)
+        x[at_t] = np.where(ok[:, None], found, at[at_t])
+        si[at_t] = np.where(ok, i2 - base[local], i[at_t])
+        sj[at_t] = np.where(ok, j2 - mid, j[at_t])
+    return x, si, sj
 
 
 def _merged(points: Array, pair: Index, eps: float) -> Index:

@@ -22,7 +22,7 @@ from ...bezier import horner
 from ...points import Array, Index
 
 FLAT = 0.01  # coarse pieces are never cut finer than within this fraction of their arc
-COARSE = 0.3  # nor coarser than within this fraction of their arc
+COARSE = 0.3  # nor coarser than this (the flattening's pieces are the finest, though)
 SPACE = 0.1  # and within this fraction of the spacing of the curve about them, FLAT allowing
 
 
@@ -99,9 +99,10 @@ def coarse_counts(
       and the ``ceil(sqrt(M / (8 tol)))`` pieces of the flattening;
     - at least ``ceil(M / (8 COARSE L))``, and ``ceil(sqrt(M / (8 SPACE d)))``,
       pieces within ``SPACE d`` of their chords, where ``d`` is the spacing of
-      the curve about the segment: a grid of cells of twice its curve's mean
-      ``L``, ``d`` the cell's area over the length ``L`` of the curve's
-      segments whose control points' centre lies in it.
+      the curve about the segment: a grid of square cells of about twice its
+      curve's mean ``L`` (the nearest power of two), ``d`` the cell's area over
+      the length ``L`` of the curve's segments whose control points' centre
+      lies in it.
 
     Fine pieces keep the pairs few where many strokes run side by side
     (a scribble: a box tree pairs boxes, and a coarse piece's box meets many
@@ -114,14 +115,14 @@ def coarse_counts(
 
     >>> seg = np.array([[[0, 0], [1, 1], [2, 1], [3, 0]]], dtype=float)
     >>> a = np.array([[[0, 0], [3, 3], [0, -3], [0, 0]]], dtype=float)
-    >>> L = (3 + 2 * np.sqrt(2) + 1) / 2  # alone in a cell of side 2 L: d = 4 L
-    >>> m = max(np.ceil(6 / (8 * COARSE * L)), np.ceil(np.sqrt(6 / (8 * SPACE * 4 * L))))
+    >>> L = (3 + 2 * np.sqrt(2) + 1) / 2  # alone in a cell of side 8 (2 L is 6.8)
+    >>> m = max(np.ceil(6 / (8 * COARSE * L)), np.ceil(np.sqrt(6 / (8 * SPACE * 64 / L))))
     >>> coarse_counts(seg, a, 1e-6).tolist() == [m], int(m)
     (True, 1)
-    >>> crowd = seg + np.arange(40)[:, None, None] * [0.0, 0.01]  # 40 side by side: d = L / 10
-    >>> m = np.ceil(np.sqrt(6 / (8 * SPACE * L / 10)))
-    >>> coarse_counts(crowd, np.repeat(a, 40, axis=0), 1e-6)[:3].tolist(), int(m)
-    ([5, 5, 5], 5)
+    >>> crowd = seg + np.arange(30)[:, None, None] * [0.0, 0.01]  # 30 side by side
+    >>> m = np.ceil(np.sqrt(6 / (8 * SPACE * 64 / (30 * L))))
+    >>> coarse_counts(crowd, np.repeat(a, 30, axis=0), 1e-6)[:3].tolist(), int(m)
+    ([4, 4, 4], 4)
     """
     top = np.maximum(np.hypot(*(2.0 * a[:, 2]).T), np.hypot(*(2.0 * a[:, 2] + 6.0 * a[:, 3]).T))
     legs = np.hypot(*np.diff(segments, axis=1).transpose(2, 0, 1)).sum(axis=1)
@@ -144,10 +145,15 @@ def _whole(m: Array) -> Array:
 def _spacing(segments: Array, arc: Array, curve: Index) -> Array:
     """Each segment's spacing ``d`` (:func:`coarse_counts`): the area of its grid cell over
     the length of its curve's segments there."""
-    m = int(curve.max()) + 1 if len(curve) else 0
+    if not len(curve):
+        return np.zeros(0)
+    m = int(curve.max()) + 1
     n = np.bincount(curve, minlength=m)
-    side = 2.0 * np.bincount(curve, arc, minlength=m) / np.maximum(n, 1)
-    side = np.where(side > 0, side, 1.0)[curve]
+    mean = np.bincount(curve, arc, minlength=m) / np.maximum(n, 1)
+    # a power of two: an edit that moves the mean a little leaves the grid where it was
+    with np.errstate(divide="ignore", invalid="ignore"):
+        side = np.exp2(np.round(np.log2(2.0 * mean)))
+    side = np.where((side > 0) & np.isfinite(side), side, 1.0)[curve]
     cell = np.floor(segments.mean(axis=1) / side[:, None])
     order = np.lexsort((cell[:, 1], cell[:, 0], curve))
     key = np.column_stack([curve, cell])[order]
