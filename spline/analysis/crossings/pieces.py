@@ -108,7 +108,7 @@ def coarse_counts(
     (a scribble: a box tree pairs boxes, and a coarse piece's box meets many
     strokes it does not come near); coarse ones keep the pieces few where the
     curve has room about it (10,000 random walks of 20 points: 6.5 million
-    pieces at ``FLAT`` everywhere, 0.45 million so).  The answer does not
+    pieces at ``FLAT`` everywhere, 0.48 million so).  The answer does not
     depend on the cut (:mod:`spline.analysis.crossings.subdivide` halves on
     to the same rules); ``curve`` ``(k,)`` names each segment's curve (one
     curve without it), whose segments alone set its spacing.
