@@ -90,10 +90,12 @@ def near_pairs(
     finest = np.maximum(ae, be) <= GRAZE * bar  # halved no more: they start only if they meet
     eps = lay.eps[c]
     reach = np.where(finest, eps, ae + be + eps)
-    keep = ~_beside(ap0, ap1, bp0, bp1, reach) & ~_beside(bp0, bp1, ap0, ap1, reach)
-    q, r, reach = q[keep], r[keep], reach[keep]
-    keep = chord_gap(ap0[keep], ap1[keep], bp0[keep], bp1[keep])[0] <= reach
-    return q[keep], r[keep]
+    at = np.flatnonzero(~_beside(ap0, ap1, bp0, bp1, reach))  # each test on what is left
+    ap0, ap1, bp0, bp1, reach = ap0[at], ap1[at], bp0[at], bp1[at], reach[at]
+    keep = ~_beside(bp0, bp1, ap0, ap1, reach)
+    at = at[keep]
+    keep = chord_gap(ap0[keep], ap1[keep], bp0[keep], bp1[keep])[0] <= reach[keep]
+    return q[at[keep]], r[at[keep]]
 
 
 def ordered(

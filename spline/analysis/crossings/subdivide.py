@@ -122,11 +122,15 @@ def joined(parts: list[Starts]) -> Starts:
     return Starts(i, s, j, u, np.concatenate([q.parallel for q in parts]).astype(bool))
 
 
-def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, pa: Array, pb: Array) -> Mask:
-    """Adjacent pairs whose union is monotone along its chord (``A`` then ``B``, or wrapped)."""
-    d = np.where(wrap[:, None], pa[1] - pb[0], pb[1] - pa[0])
-    dots = np.concatenate([np.einsum("qkd,qd->qk", v, d) for v in (va, vb)], axis=1)
-    out: Mask = adjacent & (dots > 0).all(axis=1)
+def _monotone(adjacent: Mask, wrap: Mask, va: Array, vb: Array, ends: Array) -> Mask:
+    """Adjacent pairs whose union is monotone along its chord (``A`` then ``B``, or wrapped;
+    ``ends`` the pairs' chord ends ``(q, 4, 2)``)."""
+    at = np.flatnonzero(adjacent)
+    e = ends[at]
+    d = np.where(wrap[at, None], e[:, 1] - e[:, 2], e[:, 3] - e[:, 0])
+    dots = np.concatenate([np.einsum("qkd,qd->qk", v[at], d) for v in (va, vb)], axis=1)
+    out: Mask = np.zeros(len(adjacent), dtype=bool)
+    out[at] = (dots > 0).all(axis=1)
     return out
 
 
@@ -167,8 +171,7 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     straight = (ea <= STRAIGHT * la) & (eb <= STRAIGHT * lb)
     # the cones judge the pieces of a joint (monotone) and straight ones (transversal) only
     (va, angle_a, spread_a), (vb, angle_b, spread_b) = _cones(a, p, adjacent | straight)
-    ends = (np.stack([pa0, pa1]), np.stack([pb0, pb1]))
-    near = ~_monotone(adjacent, wrap & ~next_to, va, vb, *ends)
+    near = ~_monotone(adjacent, wrap & ~next_to, va, vb, p.ends)
     turn = np.abs((angle_a - angle_b + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
     narrow = (spread_a < SPREAD) & (spread_b < SPREAD)
     across = near & ~(next_to | wrap) & narrow & (turn > spread_a + spread_b + MARGIN)
