@@ -305,6 +305,8 @@ def test_a_steep_crossing_near_a_segment_end_is_found_from_coarse_pieces(monkeyp
     import spline.analysis.crossings.pieces as pieces
 
     c = spline.build(STEEP)
+    size = extent(c.segments)
+    every = fine_crossings(c, 1e-6 * size)  # the walk's crossings, by shapely alone
     # the crossing on fine polylines of the two segments, by shapely
     t = np.linspace(0.0, 1.0, 200_001)
     meet = shapely.LineString(bezier(c.segments[3], t)).intersection(
@@ -316,5 +318,9 @@ def test_a_steep_crossing_near_a_segment_end_is_found_from_coarse_pieces(monkeyp
     hit = found(c)
     pair = (hit.first == 3) & (hit.second == 13)
     assert np.count_nonzero(pair) == 1
-    assert len(hit.point) == 8  # the walk's crossings at the default cut, all of them
+    assert len(hit.point) == len(every) == 8  # all of the walk's crossings
+    # each near one of the flattening's (at an angle a within about 2 tol / sin a: 1e-4
+    # leaves room for 1 degree, and the walk's crossings are 2e-3 of its size apart)
+    gap = np.hypot(*(hit.point[:, None] - every[None]).transpose(2, 0, 1))
+    assert gap.min(axis=0).max() <= 1e-4 * size and gap.min(axis=1).max() <= 1e-4 * size
     np.testing.assert_allclose(hit.point[pair], expected, atol=1e-8)
