@@ -7,11 +7,13 @@ means for its output.
 
 from __future__ import annotations
 
+import gc
 import io
 import os
 import stat
 import sys
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, cast
@@ -205,11 +207,12 @@ def curves_of(source: str, options: CurveOptions) -> Input:
     left out goes with its holes.
     """
     data = read_bytes(source, hint=options.warn)
-    items = read_input(shown(source), data, options.read)
-    left_out = list(items.left_out)
-    several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
-    several = several and not options.read.strict
-    built = _built_together(items, options) or []
+    with _made_at_once():
+        items = read_input(shown(source), data, options.read)
+        left_out = list(items.left_out)
+        several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
+        several = several and not options.read.strict
+        built = _built_together(items, options) or []
     failed: set[tuple[int, int]] = set()  # (unit, part) whose exterior ring is left out
     for item in items if not built else []:
         try:
@@ -217,7 +220,7 @@ def curves_of(source: str, options: CurveOptions) -> Input:
         except InputError as exc:
             if not several:
                 raise
-            left_out.append(exc)
+            left_out.append(exc.with_traceback(None))  # kept: not its frames (a cycle)
             if item.role == EXTERIOR:
                 failed.add((id(item.unit), item.part))
     if failed:
@@ -232,6 +235,27 @@ def curves_of(source: str, options: CurveOptions) -> Input:
         for problem in left_out:
             say(f"warning: {_left_out(problem)}")
     return Input(built, items)
+
+
+@contextmanager
+def _made_at_once() -> Iterator[None]:
+    """Python's cycle collector paused while an input's objects are made, and those
+    objects then left out of its later passes (:func:`gc.freeze`).
+
+    A collection of 10,000 features makes about a million objects (the parsed
+    document, a curve and its views per feature), none of them in a cycle, so
+    every pass of the collector over them is wasted: about 0.15 s of the 1.4 s
+    of ``path`` on 10,000 LineStrings.  Frozen objects are still freed when the
+    last reference goes (reference counting); only a cycle among them would
+    outlive its input, and reading and building make none (a test)."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        if was:
+            gc.enable()
 
 
 def _built_together(items: list[InputCurve], options: CurveOptions) -> list[Built] | None:

@@ -78,6 +78,7 @@ def finish(
         except InputError as exc:
             if not several:
                 raise
+            exc.with_traceback(None)  # kept: without its frames, which would hold it in a cycle
             first = first or exc
             problem = exc
             if raw.absent is not None:  # the warning names the curve, as the others do

@@ -84,3 +84,37 @@ def test_a_curve_the_library_refuses_is_left_out_too():
         and "curve 'b'" in run.err[0]
         and run.err[0].endswith("left out (--strict makes it an error)")
     )
+
+
+def test_reading_and_building_a_collection_make_no_reference_cycles(tmp_path):
+    """The reader pauses the cycle collector and freezes what it made (cli.pipeline):
+    that is sound only while reading and building make no cycles, which would then
+    outlive their input in a batch."""
+    import gc
+
+    from cli.pipeline import curves_of
+    from cli.requests import CurveOptions
+
+    ring = [[0, 0], [9, 0], [9, 9], [0, 9], [0, 0]]
+    hole = [[3, 3], [3, 6], [6, 6], [6, 3], [3, 3]]
+    features = [
+        {"type": "Feature", "id": 7, "properties": {"name": "a", "k": [1, 2]},
+         "geometry": {"type": "Polygon", "coordinates": [ring, hole]}},
+        {"type": "Feature", "properties": None,
+         "geometry": {"type": "MultiPolygon", "coordinates": [[ring], [hole]]}},
+        {"type": "Feature", "properties": {}, "geometry": None},
+        {"type": "Feature", "properties": {},
+         "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 2], [3, 1]]}},
+    ]  # fmt: skip
+    path = tmp_path / "c.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": features}))
+    for options in (CurveOptions(warn=False), CurveOptions(warn=False, tension=0.5)):
+        curves_of(str(path), options)  # the modules it imports: their garbage made once
+        gc.unfreeze()
+        gc.collect()
+        built = curves_of(str(path), options)
+        assert len(built) == 5  # two rings, two polygons, a line; the null left out
+        assert gc.isenabled()
+        gc.unfreeze()  # what the reader froze, back where the collector looks
+        del built
+        assert gc.collect() == 0
