@@ -244,7 +244,7 @@ def _made_at_once() -> Iterator[None]:
 
     A collection of 10,000 features makes about a million objects (the parsed
     document, a curve and its views per feature), none of them in a cycle, so
-    every pass of the collector over them is wasted: about 0.15 s of the 1.4 s
+    every pass of the collector over them is wasted: about 0.3 s of the 1.6 s
     of ``path`` on 10,000 LineStrings.  Frozen objects are still freed when the
     last reference goes (reference counting); only a cycle among them would
     outlive its input, and reading and building make none (a test)."""
