@@ -39,6 +39,28 @@ class Built:
     simplified: spline.simplify.Simplified | None = None
     """What ``--simplify`` kept (None without it)."""
 
+    @classmethod
+    def of_set(cls, source: InputCurve, done: spline.CurveSet, j: int, box: Any) -> Built:
+        """Curve ``j`` of a set built at once, with its box: the curve itself is made on
+        first use (:attr:`member`), as drawing a whole set needs none of them."""
+        item = object.__new__(cls)
+        item.__dict__.update(source=source, relaxed=None, simplified=None, bbox=box,
+                             _member=(done, j))  # fmt: skip
+        return item
+
+    def __getattr__(self, name: str) -> Any:  # only what __dict__ lacks: a member's curve
+        member = self.__dict__.get("_member")
+        if name != "curve" or member is None:
+            raise AttributeError(name)
+        curve = self.__dict__["curve"] = member[0].curves[member[1]]
+        return curve
+
+    @property
+    def member(self) -> tuple[spline.CurveSet, int] | None:
+        """The set the curve was built in and its number there (None: built alone)."""
+        member: tuple[spline.CurveSet, int] | None = self.__dict__.get("_member")
+        return member
+
     @property
     def name(self) -> str:
         return self.source.name
@@ -282,13 +304,11 @@ def _built_together(items: list[InputCurve], options: CurveOptions) -> list[Buil
     seg = done.segments
     if not (-LARGEST <= seg.min() and seg.max() <= LARGEST):  # NaN too: curve by curve
         return None
-    boxes = bboxes(seg, done.offsets)
-    out = []
-    for item, curve, box in zip(items, done.curves, boxes, strict=True):
-        b = Built(item, curve)
-        b.__dict__["bbox"] = np.ascontiguousarray(box)  # the cached property, filled
-        out.append(b)
-    return out
+    boxes = np.ascontiguousarray(bboxes(seg, done.offsets))
+    return [
+        Built.of_set(item, done, j, box)
+        for j, (item, box) in enumerate(zip(items, boxes, strict=True))
+    ]
 
 
 _PER_CURVE = ("closed", "tension", "bias_value", "given_tangents")

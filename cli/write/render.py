@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from ..pipeline import Built
 from .pathdata import MAX_ATTRIBUTE_BYTES, drawn_bbox, path_data, split_path
 
@@ -63,16 +65,19 @@ def paths_of(
     """The whole ``d`` of every curve (by ``id`` of its Built): the small curves of a set
     formatted in one pass (:func:`cli.write.pathdata.set_path_data`), a large one alone
     (:func:`path_bytes`; left out without ``large``, for the caller to stream)."""
+    from .pathdata import set_path_data
+
+    done = _whole_set(built)
+    if done is not None and int(np.diff(done.offsets).max()) <= _SET_SEGMENTS:
+        texts = set_path_data(done.segments, done.drawing.quadratic, done.drawing.apex,
+                              done.offsets, done.closed, precision, y_down)  # fmt: skip
+        return {id(b): d for b, d in zip(built, texts, strict=True)}
     small = [b for b in built if len(b.curve.segments) <= _SET_SEGMENTS]
     alone = [b for b in built if len(b.curve.segments) > _SET_SEGMENTS] if large else []
     out = {id(b): path_bytes(b, precision, y_down) for b in alone}
     if len(small) < 2:
         return out | {id(b): path_bytes(b, precision, y_down) for b in small}
-    import numpy as np
-
     from spline.points import offsets_of
-
-    from .pathdata import set_path_data
 
     curves = [b.curve for b in small]
     sizes = [len(c.segments) for c in curves]
@@ -87,6 +92,22 @@ def paths_of(
         y_down,
     )
     return out | {id(b): d for b, d in zip(small, texts, strict=True)}
+
+
+def _whole_set(built: list[Built]) -> Any:
+    """The set that ``built`` is, every curve of it in order (:meth:`Built.of_set`); else
+    None.  Its arrays are then drawn as they are, and no curve of it is made."""
+    member = built[0].member if len(built) > 1 else None
+    if member is None:
+        return None
+    done = member[0]
+    if len(done) != len(built):
+        return None
+    for j, b in enumerate(built):
+        m = b.member
+        if m is None or m[0] is not done or m[1] != j:
+            return None
+    return done
 
 
 _SET_SEGMENTS = 1 << 14  # a curve of more segments is formatted alone (streamed, not held twice)

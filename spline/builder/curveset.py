@@ -25,9 +25,9 @@ curves, not views of one array; the first refusal names its curve).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,16 +55,53 @@ class CurveSet:
     """Curves built together: ``segments`` ``(K, 4, 2)`` and ``offsets`` ``(m + 1,)``.
 
     ``curves[j]`` is curve ``j`` as :func:`spline.build` gives it; built in one
-    pass, its arrays are views of the set's (``segments[offsets[j]:offsets[j + 1]]``, ...).
+    pass, its arrays are views of the set's (``segments[offsets[j]:offsets[j + 1]]``, ...),
+    each curve made on first use.  ``drawing`` holds the build's by-products of
+    every segment (:class:`~spline.builder.curve.Drawing`), so that what draws a
+    whole set needs no curve of it.
     """
 
     segments: Array
     offsets: Index
     closed: NDArray[np.bool_]
-    curves: list[Curve]
+    curves: Sequence[Curve]
+    drawing: Drawing
 
     def __len__(self) -> int:
         return len(self.curves)
+
+
+class _Views(Sequence[Curve]):
+    """The curves of a set built in one pass, each made on first use and kept.
+
+    Making a curve's views costs about 10 us, more than building its 20
+    segments; a command that draws the set from its arrays never pays it."""
+
+    def __init__(self, make: Any, m: int) -> None:
+        self._make = make
+        self._made: list[Curve | None] = [None] * m
+
+    def __len__(self) -> int:
+        return len(self._made)
+
+    @overload
+    def __getitem__(self, j: int) -> Curve: ...
+
+    @overload
+    def __getitem__(self, j: slice) -> list[Curve]: ...
+
+    def __getitem__(self, j: int | slice) -> Curve | list[Curve]:
+        if isinstance(j, slice):
+            return [self[i] for i in range(*j.indices(len(self)))]
+        made = self._made
+        curve = made[j]  # an int, or IndexError as a list says it
+        if curve is None:
+            curve = made[j] = self._make(j % len(made))
+        return curve
+
+    def __iter__(self) -> Iterator[Curve]:
+        for j in range(len(self._made)):
+            yield self[j]
 
 
 def _ragged(points: Any, offsets: ArrayLike | None) -> tuple[Array, Index]:
@@ -259,12 +296,12 @@ def build_set(
     segments, drawing = kernel(q, tg, k, mode, t, b, bound_value)
     index_all = np.flatnonzero(keep) - np.repeat(starts[:-1], np.diff(starts))[keep]
     numbers = np.arange(int(counts.max()) if m else 0)  # each curve's `start` is a view of it
-    curves = []
     seg_at, pt_at, closed_at = seg_off.tolist(), o.tolist(), shut.tolist()  # ints: fast slices
+    size_at = sizes.tolist()
     solve = SetSolve(q, tg, seg_at)  # the natural records of all curves, when one asks
-    for j, (lo, hi, plo, phi, size) in enumerate(
-        zip(seg_at[:-1], seg_at[1:], pt_at[:-1], pt_at[1:], sizes.tolist(), strict=True)
-    ):
+
+    def curve(j: int) -> Curve:
+        lo, hi, plo, phi, size = seg_at[j], seg_at[j + 1], pt_at[j], pt_at[j + 1], size_at[j]
         idx = index_all[plo:phi]
         dropped: tuple[int, ...] = ()
         if phi - plo != size:
@@ -274,12 +311,13 @@ def build_set(
         view = Drawing(drawing.case[lo:hi], drawing.quadratic[lo:hi], drawing.apex[lo:hi],
                        drawing.scale[lo:hi])  # fmt: skip
         start = numbers[: phi - plo] if closed_at[j] else numbers[: phi - plo - 1]
-        curves.append(Curve.of_set(points=q[plo:phi], index=idx, closed=closed_at[j],
-                                   segments=segments[lo:hi], start=start, tension=t[plo:phi],
-                                   mode=mode, heuristic=heuristic, drawing=view,
-                                   dropped=dropped, ends=ends, given=None,
-                                   bound=bound_value, _set=(solve, j)))  # fmt: skip
-    return CurveSet(segments, seg_off, shut, curves)
+        return Curve.of_set(points=q[plo:phi], index=idx, closed=closed_at[j],
+                            segments=segments[lo:hi], start=start, tension=t[plo:phi],
+                            mode=mode, heuristic=heuristic, drawing=view, dropped=dropped,
+                            ends=ends, given=None, bound=bound_value,
+                            _set=(solve, j))  # fmt: skip
+
+    return CurveSet(segments, seg_off, shut, _Views(curve, m), drawing)
 
 
 def _checked_bound(bound: object) -> float:
@@ -309,4 +347,15 @@ def _one_by_one(
     segments = np.concatenate([c.segments for c in curves]) if curves else np.zeros((0, 4, 2))
     sizes = [len(c.segments) for c in curves]
     offsets = offsets_of(sizes)
-    return CurveSet(segments, offsets, shut, curves)
+    parts = [c.drawing for c in curves]
+    drawing = Drawing(*(np.concatenate([getattr(d, f) for d in parts]) if parts else empty
+                        for f, empty in _NO_DRAWING.items()))  # fmt: skip
+    return CurveSet(segments, offsets, shut, curves, drawing)
+
+
+_NO_DRAWING = {  # a Drawing's fields, and each one of no segments
+    "case": np.zeros(0, dtype=np.int8),
+    "quadratic": np.zeros(0, dtype=bool),
+    "apex": np.zeros((0, 2)),
+    "scale": np.zeros(0),
+}
