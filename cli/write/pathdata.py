@@ -307,5 +307,12 @@ def set_path_data(
         hi = min(n, lo + PIECE)
         table = _drawn([a[lo:hi], b[lo:hi], c[lo:hi]], y_down)
         parts.append(rows.text(table, letter[lo:hi, None], keep[lo:hi]))
-    pieces = b"".join(parts).split(b"M")[1:]
-    return [b"M" + d + b"Z" if z else b"M" + d for d, z in zip(pieces, shut.tolist(), strict=True)]
+    text = b"".join(parts)
+    del parts  # the text is held once while it is cut, then once in its pieces
+    out, at = [], 0
+    for z in shut.tolist():  # every curve's text starts at its M (no other row holds one)
+        end = text.find(b"M", at + 1)
+        end = len(text) if end < 0 else end
+        out.append(text[at:end] + b"Z" if z else text[at:end])
+        at = end
+    return out

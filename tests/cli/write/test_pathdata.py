@@ -262,3 +262,32 @@ def test_a_set_formatted_at_once_is_each_curves_path_data(curves, precision, y_d
     want = [path_data(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
             for c in built.curves]  # fmt: skip
     assert got == want
+
+
+@pytest.mark.parametrize("long", [False, True])
+def test_a_whole_set_is_drawn_from_its_arrays_as_curve_by_curve(long):
+    """cli.write.render.paths_of: the curves of a set, every one in order, are formatted from
+    the set's arrays (no curve of it made); a part of a set, or a set with a curve too long
+    to format with the rest, curve by curve: the same bytes."""
+    from cli.pipeline import Built
+    from cli.read.model import InputCurve
+    from cli.write.render import _SET_SEGMENTS, paths_of
+    from spline import build, build_set
+
+    rng = np.random.default_rng(3)
+    points = [rng.normal(size=(int(n), 2)).cumsum(axis=0) for n in rng.integers(2, 30, 40)]
+    if long:
+        points[5] = rng.normal(size=(_SET_SEGMENTS + 9, 2)).cumsum(axis=0)
+    closed = [len(p) > 3 and j % 3 == 0 for j, p in enumerate(points)]
+    done = build_set(points, closed=closed)
+    items = [InputCurve(f"c{j}", p, c, None, None, None, "-", "$")
+             for j, (p, c) in enumerate(zip(points, closed, strict=True))]  # fmt: skip
+    members = [Built.of_set(item, done, j, None) for j, item in enumerate(items)]
+    alone = [Built(item, build(item.points, closed=item.closed)) for item in items]
+    for precision, y_down in ((3, False), (0, True)):
+        got = paths_of(members, precision, y_down)
+        want = paths_of(alone, precision, y_down)
+        assert [got[id(b)] for b in members] == [want[id(b)] for b in alone]
+        part = paths_of(members[1:], precision, y_down)  # not the whole set
+        assert [part[id(b)] for b in members[1:]] == [want[id(b)] for b in alone[1:]]
+    assert ("curve" in vars(members[0])) == long  # made only where a curve was needed

@@ -63,6 +63,14 @@ def test_each_curve_of_a_set_is_the_curve_alone(curves, bias, tension, bound):
     sizes = [len(s.segments) for s in singles]
     assert got.offsets.tolist() == np.concatenate([[0], np.cumsum(sizes)]).tolist()
     assert got.segments.tobytes() == np.concatenate([s.segments for s in singles]).tobytes()
+    same_drawing(got, singles)
+
+
+def same_drawing(got, singles) -> None:
+    """The set's drawing is its curves' drawings one after the other."""
+    for name in ("case", "quadratic", "apex", "scale"):
+        theirs = np.concatenate([getattr(s.drawing, name) for s in singles])
+        assert getattr(got.drawing, name).tobytes() == theirs.tobytes(), name
 
 
 @pytest.mark.parametrize("tangents", ["centripetal", "chordal", "bisector"])
@@ -70,8 +78,27 @@ def test_other_heuristics_and_paper_ends_build_curve_by_curve(tangents):
     rng = np.random.default_rng(4)
     points = [rng.normal(size=(9, 2)).cumsum(axis=0) for _ in range(5)]
     got = build_set(points, tangents=tangents, ends="paper")
-    for mine, p in zip(got.curves, points, strict=True):
-        same(mine, build(p, tangents=tangents, ends="paper"))
+    singles = [build(p, tangents=tangents, ends="paper") for p in points]
+    for mine, theirs in zip(got.curves, singles, strict=True):
+        same(mine, theirs)
+    same_drawing(got, singles)
+
+
+def test_a_sets_curves_are_a_sequence_made_on_first_use():
+    points = [[[0, 0], [1, 1], [2, 0]], [[5, 5], [6, 5], [6, 6]], [[0, 9], [3, 9]]]
+    got = build_set(points)
+    curves = got.curves
+    assert len(curves) == 3 and curves[0] is curves[0]  # made once, then kept
+    assert curves[-1] is curves[2] and curves[-3] is curves[0]
+    assert curves[1:] == [curves[1], curves[2]] and curves[::-2] == [curves[2], curves[0]]
+    assert list(curves) == [curves[0], curves[1], curves[2]]
+    for j in (3, -4):
+        with pytest.raises(IndexError):
+            curves[j]
+    with pytest.raises(TypeError):
+        curves["1"]
+    same(curves[-1], build(points[2]))
+    assert curves.index(curves[1]) == 1 and curves[2] in curves
 
 
 def test_ragged_points_with_offsets_and_per_curve_tension():
