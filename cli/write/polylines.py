@@ -312,12 +312,15 @@ _WINDOW = 1 << 16  # rows formatted together
 
 class Tables(dict[int, tuple[Any, list[int]]]):
     """id of a Built -> its table and decimals; and the coordinates' text of many small
-    tables formatted together, a window of consecutive tables at a time.
+    tables formatted together, a window of tables at a time.
 
     A formatter pass costs about as much for 20 rows as for thousands, so the
     tables of a collection are formatted :data:`_WINDOW` rows at a time, each
     table's first row marked, and the text cut at the marks: the same bytes as
-    one table at a time.  Only the window being written is held.
+    one table at a time.  A window holds tables of one number of decimals, the
+    next ones in order that have it, so that a collection whose curves have
+    two precisions, mixed, is still formatted in windows of thousands of rows.
+    Only one window per kind and precision is held.
     """
 
     def __init__(self, blocks: list[Any]) -> None:
@@ -325,18 +328,27 @@ class Tables(dict[int, tuple[Any, list[int]]]):
         self.order = [(table, digits) for _, table, digits in blocks]
         self.at = {id(table): j for j, (table, _) in enumerate(self.order)}
         self.texts: dict[tuple[str, int], bytes] = {}
+        self.windows: dict[tuple[str, tuple[int, ...]], list[int]] = {}
 
     def _window(self, kind: str, first: int) -> None:
-        """Format the tables from ``first`` on, up to :data:`_WINDOW` rows, as ``kind``."""
-        self.texts.clear()
-        j, rows, digits = first, 0, self.order[first][1][:2]
-        while j < len(self.order) and (rows < _WINDOW or j == first):
-            table, d = self.order[j]
-            if d[:2] != digits or (j > first and len(table) > _WINDOW):
+        """Format, as ``kind``, the table ``first`` and the next ones of its decimals, up to
+        :data:`_WINDOW` rows; the last window of that kind and those decimals is dropped."""
+        digits = self.order[first][1][:2]
+        key = (kind, tuple(digits))
+        for j in self.windows.pop(key, []):
+            self.texts.pop((kind, j), None)
+        members, rows = [], 0
+        for j in range(first, len(self.order)):
+            if rows >= _WINDOW:
                 break
+            table, d = self.order[j]
+            if j > first and (d[:2] != digits or len(table) == 0):
+                continue  # another window's, or no text
+            if j > first and len(table) > _WINDOW:
+                break  # streamed alone
+            members.append(j)
             rows += len(table)
-            j += 1
-        group = [t[:, :2] for t, _ in self.order[first:j]]
+        group = [self.order[j][0][:, :2] for j in members]
         prefix = np.full((rows, 1), ord(" ") if kind == "wkt" else ord("["), dtype=np.uint8)
         if kind != "wkt":
             prefix = np.concatenate([np.full((rows, 1), ord(" "), dtype=np.uint8), prefix], 1)
@@ -344,8 +356,9 @@ class Tables(dict[int, tuple[Any, list[int]]]):
         prefix[starts, 0] = _MARK[0]
         seps = [b" ", b","] if kind == "wkt" else [b", ", b"],"]
         text = b"".join(row_chunks(np.concatenate(group), digits, seps, prefix))
-        for k, piece in enumerate(text.split(_MARK)[1:]):
-            self.texts[(kind, first + k)] = piece[:-1]  # the last row's comma
+        for j, piece in zip(members, text.split(_MARK)[1:], strict=True):
+            self.texts[(kind, j)] = piece[:-1]  # the last row's comma
+        self.windows[key] = members
 
     def rows(self, kind: str, table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
         """The rows of ``table`` as ``kind`` (``"json"``: ``[x, y], [x, y]``; ``"wkt"``:

@@ -640,3 +640,34 @@ def test_refusals_come_before_the_first_piece(monkeypatch):
     monkeypatch.setattr(spline.sample, "per_segment_set", the_set_refuses)
     with pytest.raises(InputError, match="wave.*too many points"):
         sample_chunks(named, ("per_segment", 5), request("", "csv"))
+
+
+@pytest.mark.parametrize("fmt", ["geojson", "wkt"])
+def test_curves_of_two_precisions_mixed_are_written_as_one_at_a_time(fmt, monkeypatch):
+    """cli.write.polylines.Tables formats many small tables in windows of one precision: a
+    collection whose tiny curves get more decimals than its large ones (mixed, with rings
+    written backwards) comes out as each table formatted alone (a window of at most one row
+    streams every table alone)."""
+    import cli.write.polylines as polylines
+
+    rng = np.random.default_rng(5)
+    features = []
+    for j in range(60):
+        scale = 1e-3 if j % 3 == 1 else 100.0
+        p = (rng.normal(size=(int(rng.integers(3, 9)), 2)).cumsum(axis=0) * scale).round(6)
+        if j % 4 == 3:  # a ring: closed, and wound as RFC 7946 says
+            geometry = {"type": "Polygon", "coordinates": [[*p.tolist(), p[0].tolist()]]}
+        else:
+            geometry = {"type": "LineString", "coordinates": p.tolist()}
+        features.append({"type": "Feature", "properties": {"k": j}, "geometry": geometry})
+    doc = json.dumps({"type": "FeatureCollection", "features": features})
+    args = ["sample", "--format", fmt, "--per-segment", "3", "-"]
+    texts = []
+    for window in (1, 7, 40, 1 << 16):
+        monkeypatch.setattr(polylines, "_WINDOW", window)
+        run = invoke(args, doc)
+        assert run.code == 0, run.err
+        texts.append(run.out)
+    assert len(set(texts)) == 1
+    digits = {len(x.split(b".")[1]) for x in re.findall(rb"-?\d+\.\d+", texts[0])}
+    assert len(digits) > 1  # two precisions at least, or the test tests nothing
