@@ -59,7 +59,7 @@ __all__ = [
 DEFAULT_TOLERANCE = 1e-6
 KEYS = (
     "closed", "points", "segments", "dropped", "convex", "simple", "self_intersections",
-    "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
+    "overlap", "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
     "tolerance", "segment_info",
 )  # fmt: skip
 
@@ -78,7 +78,8 @@ class Report:
 
     ``points`` and ``segments`` are counts; ``dropped`` the input indices of
     dropped repeated points; ``simple`` is False at a crossing, a touch or an
-    overlap (a stretch traced twice, which lists no point); ``inflections``
+    overlap; ``overlap`` is True where a stretch is traced more than once (it
+    lists no point: there is a stretch of them); ``inflections``
     and ``cusps`` give ``segment``, ``s`` and ``point``; ``contains_polygon``,
     ``area`` and ``orientation`` are None for an open curve; ``bbox`` is
     ``(xmin, ymin, xmax, ymax)``; ``tolerance`` the flattening's used for the
@@ -94,6 +95,7 @@ class Report:
     convex: bool
     simple: bool
     self_intersections: list[tuple[float, float]]
+    overlap: bool
     contains_polygon: bool | None
     length: float
     area: float | None
@@ -269,6 +271,7 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
         convex=convex(sh, closed, special),
         simple=simple,
         self_intersections=[(x, y) for x, y in found.point.tolist()],
+        overlap=bool(found.overlap),
         contains_polygon=contains,
         length=length,
         area=None if area is None else abs(area),
@@ -377,6 +380,7 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
             convex=convex(rows, curve.closed, located),
             simple=simple,
             self_intersections=[(x, y) for x, y in own.point.tolist()],
+            overlap=bool(own.overlap),
             contains_polygon=contains,
             length=float(length[c]),
             area=None if area is None else abs(area),

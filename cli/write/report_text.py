@@ -163,6 +163,7 @@ def _text(c: Checked) -> str:
         f"  simple              {_yes(r.simple)}",
         f"  contains polygon    {_yes(r.contains_polygon)}",
         f"  self-intersections  {_points(r.self_intersections, len(r.self_intersections))}",
+        *(["  overlap             yes (a stretch traced more than once)"] if r.overlap else []),
         f"  inflections         {_points(bends.point[:8].tolist(), len(bends.s))}",
         f"  cusps               {_points(stops.point[:8].tolist(), len(stops.s))}",
         f"  length              {r.length:.9g}",

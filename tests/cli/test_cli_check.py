@@ -30,6 +30,7 @@ KEYS = {
     "convex": bool,
     "simple": bool,
     "self_intersections": list,
+    "overlap": bool,
     "inflections": list,
     "cusps": list,
     "contains_polygon": (bool, type(None)),
@@ -431,3 +432,22 @@ def test_triangle_areas_by_hand(cli):
     curves = by_name(report(cli, "--bound", "none", str(SAMPLES / "triangles.json")))
     assert curves["wide"]["area"] == pytest.approx(9.0, rel=1e-12)
     assert curves["tall"]["area"] == pytest.approx(7.5, rel=1e-12)  # 2.5 + 3 * 2/3 * 2.5
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_a_stretch_traced_more_than_once_is_reported_as_an_overlap(cli, closed):
+    """A line back and forth over one stretch (or a ring traced back on itself) crosses
+    nowhere, so it lists no point; it is not simple, and the report says why."""
+    rows = "x,y\n" + "0,0\n1,0\n" * 20 + ("0.5,0.000001\n" if closed else "")
+    args = ["--closed"] if closed else ["--open"]
+    (r,) = report(cli, *args, "-", stdin=rows)
+    assert (r["simple"], r["overlap"]) == (False, True)
+    text = cli("check", *args, "-", stdin=rows).text.splitlines()
+    assert "  simple              no" in text
+    assert "  overlap             yes (a stretch traced more than once)" in text
+    (r,) = report(cli, "-", stdin="x,y\n0,0\n1,0\n1,1\n")  # a plain curve: no overlap
+    assert (r["simple"], r["overlap"]) == (True, False)
+    assert not any(
+        line.startswith("  overlap")
+        for line in cli("check", "-", stdin="x,y\n0,0\n1,0\n1,1\n").text.splitlines()
+    )

@@ -33,7 +33,7 @@ def ring(n, phase=0.0):
 
 KEYS = {
     "closed", "points", "segments", "dropped", "convex", "simple", "self_intersections",
-    "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
+    "overlap", "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
     "tolerance", "segment_info",
 }  # fmt: skip
 
@@ -216,7 +216,7 @@ def test_records_are_built_on_first_use_from_the_arrays():
 
 KEYS_IN_ORDER = (
     "closed", "points", "segments", "dropped", "convex", "simple", "self_intersections",
-    "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
+    "overlap", "inflections", "cusps", "contains_polygon", "length", "area", "orientation", "bbox",
     "tolerance", "segment_info",
 )  # fmt: skip
 
