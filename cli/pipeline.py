@@ -325,12 +325,14 @@ def _kept_apart(built: list[Built], options: CurveOptions) -> list[Built]:
 
     from .errors import user_terms
 
-    fixed = [b.simplified is not None or b.relaxed is None for b in built]
     per_curve = []
     for b in built:
         kwargs = _build_kwargs(b.source, options)
         kwargs.pop("closed")
         per_curve.append(kwargs)
+    if all(b.simplified is not None for b in built):  # --simplify: points go back too
+        return _simplified_apart(built, per_curve)
+    fixed = [b.simplified is not None or b.relaxed is None for b in built]
     relaxed = [b.relaxed for b in built]
     try:
         done = keep_apart(
@@ -350,6 +352,28 @@ def _kept_apart(built: list[Built], options: CurveOptions) -> list[Built]:
     for b, r, f in zip(built, done, fixed, strict=True):
         out.append(b if f or r is b.relaxed else _in_range(Built(b.source, r.curve, r)))
     return out
+
+
+def _simplified_apart(built: list[Built], per_curve: list[dict[str, Any]]) -> list[Built]:
+    """``--keep-simple`` on a set of ``--simplify``d curves
+    (:func:`spline.simplify.together.simplified_apart`): the set keeps its inputs'
+    arrangement, with points put back where the kept points' polylines do not, and every
+    input point stays within the tolerance."""
+    import spline
+    from spline.simplify.together import simplified_apart
+
+    from .errors import user_terms
+
+    found = [b.simplified for b in built if b.simplified is not None]
+    inputs = [b.source.points for b in built]
+    closed = [b.curve.closed for b in built]
+    try:
+        done = simplified_apart(inputs, found, closed=closed, per_curve=per_curve)
+    except spline.SplineError as exc:
+        first = built[0].source
+        raise InputError(first.source, None, user_terms(str(exc))) from None
+    return [b if s is f else _in_range(Built(b.source, s.curve, s.relaxed, s))
+            for b, s, f in zip(built, done, found, strict=True)]  # fmt: skip
 
 
 def _left_out(problem: InputError) -> str:

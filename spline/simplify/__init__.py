@@ -46,7 +46,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..builder.curve import Curve, build
 from ..errors import SplineError
-from ..points import Array, Index, per_point, per_point_vectors, positive, prepare_points
+from ..points import (
+    Array,
+    Index,
+    Prepared,
+    per_point,
+    per_point_vectors,
+    positive,
+    prepare_points,
+)
 from .prune import pruned
 from .refine import refined
 from .start import polyline_start
@@ -125,13 +133,7 @@ def simplify(
     prep = prepare_points(points, closed)
     p = prep.p
     kwargs = dict(build_kwargs)
-    per: dict[str, Array] = {}
-    for key in ("tension", "bias_value"):
-        value = kwargs.get(key)
-        if value is not None and np.ndim(value) > 0:
-            per[key] = per_point(value, key, prep)
-    if kwargs.get("given_tangents") is not None:
-        per["given_tangents"] = per_point_vectors(kwargs["given_tangents"], "given_tangents", prep)
+    per = per_point_kwargs(prep, kwargs)
     relax_of: Callable[..., Any] | None = None
     simple_input = True
     if keep_simple:
@@ -160,6 +162,29 @@ def simplify(
     assert best is not None
     keep = pruned(best[0], p, closed, tol, curve_of)
     keep, curve, relaxed, dev = refined(keep, p, closed, tol, curve_of)  # measures it all
+    return result(points, prep, closed, keep, curve, relaxed, dev, tol, keep_simple)
+
+
+def per_point_kwargs(prep: Prepared, build_kwargs: dict[str, Any]) -> dict[str, Array]:
+    """The per-point values among ``build_kwargs`` (given per input point), per distinct point."""
+    per: dict[str, Array] = {}
+    for key in ("tension", "bias_value"):
+        value = build_kwargs.get(key)
+        if value is not None and np.ndim(value) > 0:
+            per[key] = per_point(value, key, prep)
+    if build_kwargs.get("given_tangents") is not None:
+        per["given_tangents"] = per_point_vectors(build_kwargs["given_tangents"], "given_tangents",
+                                                  prep)  # fmt: skip
+    return per
+
+
+def result(
+    points: ArrayLike, prep: Prepared, closed: bool, keep: NDArray[np.bool_], curve: Curve,
+    relaxed: Any, dev: Array, tol: float, keep_simple: bool,
+) -> Simplified:  # fmt: skip
+    """The :class:`Simplified` of the distinct points ``keep`` kept, the ``curve`` through
+    them (``relaxed``: what keep_simple did on them) and the points' deviations ``dev``:
+    indices made input indices."""
     idx = np.flatnonzero(keep)
     kept = prep.index[idx]
     if not closed:  # an open curve ends at its last input row, even a repeat
@@ -170,7 +195,7 @@ def simplify(
     if closed:  # the trailing input rows equal to the first point close the ring
         tail = np.arange(prep.index[-1] + 1, prep.n_input)
         raw = np.asarray(points, dtype=np.float64)
-        copies = tail[(raw[tail] == p[0]).all(axis=1)]
+        copies = tail[(raw[tail] == prep.p[0]).all(axis=1)]
     deviation = _per_input(dev, prep.index, prep.n_input, copies)
     if relaxed is not None:
         relaxed = _relaxed_per_input(relaxed, kept, prep.n_input)

@@ -146,3 +146,44 @@ def test_svg_show_relaxed_marks_every_relaxed_point():
     plain = ElementTree.fromstring(invoke(["svg", "--show", "relaxed", source]).out)
     group = [g for g in plain.iter(f"{svg}g") if g.get("class") == "overlay-relaxed"]
     assert sum(p.get("d").count("M") for g in group for p in g.iter(f"{svg}path")) == 0
+
+
+def _features(*named):
+    features = [{"type": "Feature", "properties": {"name": n}, "geometry": g} for n, g in named]
+    return json.dumps({"type": "FeatureCollection", "features": features})
+
+
+def test_simplified_curves_of_a_set_are_kept_apart_too():
+    """Two zigzags whose polylines keep 0.1 apart cross once smoothed; --simplify made each
+    an obstacle that nothing relaxed, and the set crossed.  Expected by hand: they keep
+    apart, and every point within the tolerance."""
+    z1 = [[i, i % 2] for i in range(8)]
+    z2 = [[i + 0.5, 0.6 + i % 2] for i in range(8)]
+    doc = _features(("z1", {"type": "LineString", "coordinates": z1}),
+                    ("z2", {"type": "LineString", "coordinates": z2}))  # fmt: skip
+    base = ["check", "--simplify", "0.01", "--require", "disjoint", "-"]
+    assert invoke(base, doc).code == 1  # the case: smoothed, they cross
+    run = invoke([*base[:1], "--keep-simple", *base[1:], "--format", "json"], doc)
+    assert run.code == 0, run.err
+    curves = json.loads(run.out)["curves"]
+    assert [c["max_deviation"] <= 0.01 for c in curves] == [True, True]
+    assert json.loads(run.out)["intersections"] == []
+
+
+def test_a_simplified_coast_leaves_an_island_out():
+    """A hexagon (its six points kept) bulges over an island off one side, outside the
+    input hexagon: with --keep-simple and --simplify the island stays out (shapely)."""
+    import shapely.geometry
+
+    a = np.pi / 3 * np.arange(7)
+    hexagon = np.column_stack([10 * np.cos(a), 10 * np.sin(a)]).tolist()
+    c = 9.3 * np.array([np.cos(np.pi / 6), np.sin(np.pi / 6)])
+    island = (c + 0.1 * np.array([[0, 0], [1, 0], [0.5, 0.8], [0, 0]])).tolist()
+    doc = _features(("coast", {"type": "Polygon", "coordinates": [hexagon]}),
+                    ("island", {"type": "Polygon", "coordinates": [island]}))  # fmt: skip
+    for extra, apart in (([], False), (["--keep-simple"], True)):
+        run = invoke(["sample", "--simplify", "0.01", *extra, "--format", "geojson", "-"], doc)
+        assert run.code == 0, run.err
+        coast, isle = (shapely.geometry.shape(f["geometry"])
+                       for f in json.loads(run.out)["features"])  # fmt: skip
+        assert (not coast.intersects(isle)) == apart

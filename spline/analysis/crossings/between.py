@@ -210,6 +210,43 @@ def meeting(lines: Sequence[Array], closed: Sequence[bool]) -> set[tuple[int, in
     return {(i, j) for i, j in zip(a.tolist(), b.tolist(), strict=True) if i < j}
 
 
+def meeting_edges(
+    lines: Sequence[Array], closed: Sequence[bool], apart: set[tuple[int, int]]
+) -> set[tuple[int, int]]:
+    """``(curve, edge)`` of every edge of the polylines ``lines`` (points ``(n, 2)``;
+    ``closed`` ones join their last point to their first; edge ``e`` leaves point ``e``)
+    that meets another polyline, but for the pairs ``(a, b)``, ``a < b``, in ``apart``.
+
+    >>> a = np.array([[0, 0], [1, 0], [2, 0]], float)
+    >>> b = np.array([[1.5, -1], [1.5, 1]], float)
+    >>> sorted(meeting_edges([a, b, b + 5], [False, False, False], set()))
+    [(0, 1), (1, 0)]
+    >>> meeting_edges([a, b], [False, False], {(0, 1)})
+    set()
+    """
+    import shapely
+
+    a_pts, b_pts, owner, number = [], [], [], []
+    for j, (q, c) in enumerate(zip(lines, closed, strict=True)):
+        nxt = np.roll(q, -1, axis=0) if c else q[1:]
+        a_pts.append(q[: len(nxt)])
+        b_pts.append(nxt)
+        owner.append(np.full(len(nxt), j))
+        number.append(np.arange(len(nxt)))
+    a, b = np.concatenate(a_pts), np.concatenate(b_pts)
+    who, edge = np.concatenate(owner), np.concatenate(number)
+    geoms = shapely.linestrings(np.stack([a, b], axis=1))
+    i, k = shapely.STRtree(geoms).query(geoms, predicate="intersects")
+    other = who[i] != who[k]
+    i, k = i[other], k[other]
+    out: set[tuple[int, int]] = set()
+    for x, y in zip(i.tolist(), k.tolist(), strict=True):
+        one, two = int(who[x]), int(who[y])
+        if (min(one, two), max(one, two)) not in apart:
+            out.add((one, int(edge[x])))
+    return out
+
+
 def inside(rings: Sequence[Array | None], probes: Array) -> set[tuple[int, int]]:
     """The pairs ``(a, j)``, ``a != j``: probe ``j`` ``(m, 2)`` lies inside ring ``a`` (its
     points ``(n, 2)``, closing implied; None: not a ring)."""
