@@ -55,8 +55,14 @@ def sampling_of(request: SampleRequest) -> tuple[str, float]:
     return chosen[0] if chosen else ("per_segment", 16)
 
 
-def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
-    """The library's polyline; its refusals (too many points) name the file and curve."""
+def _polyline(item: Built, how: tuple[str, float], precision: int, quiet: bool = False) -> Any:
+    """The library's polyline; its refusals (too many points) name the file and curve.
+
+    A curve too short for ``--spacing D`` to give it a line (2 points) or a ring
+    (3 and the closing one: a ring shorter than 2 D) is written through its own
+    points, its segments' ends, with a warning: an islet beside a continent
+    sampled at the continent's spacing stays a ring.
+    """
     from spline import SplineError, sample
 
     kind, value = how
@@ -66,7 +72,17 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
         if kind == "per_segment":
             return sample.per_segment(seg, int(value))
         if kind == "spacing":
-            return sample.by_spacing(seg, value)
+            line = sample.by_spacing(seg, value)
+            if len(line.points) >= (4 if item.curve.closed else 2):
+                return line
+            if not quiet:
+                from ..errors import say
+
+                source = item.source
+                say(f"warning: {source.source}: curve {quote(item.name)}: --spacing {value:g} "
+                    f"leaves it {len(line.points)} point{'' if len(line.points) == 1 else 's'}; "
+                    f"written through its {len(item.curve.points)} points")  # fmt: skip
+            return sample.per_segment(seg, 1)
         return sample.flatten(seg, flat)
     except SplineError as exc:
         from ..errors import user_terms
@@ -78,7 +94,9 @@ def _polyline(item: Built, how: tuple[str, float], precision: int) -> Any:
         raise InputError(where.source, where.place, message) from None
 
 
-def _polylines(named: list[tuple[Built, int]], how: tuple[str, float]) -> list[Any]:
+def _polylines(
+    named: list[tuple[Built, int]], how: tuple[str, float], quiet: bool = False
+) -> list[Any]:
     """Every curve's polyline: ``--per-segment`` of a collection in one product
     (:func:`spline.sample.per_segment_set`), else (and for a refusal) curve by curve."""
     from spline import SplineError
@@ -86,7 +104,7 @@ def _polylines(named: list[tuple[Built, int]], how: tuple[str, float]) -> list[A
 
     kind, value = how
     if kind != "per_segment" or len(named) < 2:
-        return [_polyline(item, how, precision) for item, precision in named]
+        return [_polyline(item, how, precision, quiet) for item, precision in named]
     segments = [item.curve.segments for item, _ in named]
     sizes = np.array([len(s) for s in segments])
     if int(sizes.sum()) * int(value) + len(sizes) <= MAX_POINTS:
@@ -95,7 +113,7 @@ def _polylines(named: list[tuple[Built, int]], how: tuple[str, float]) -> list[A
             return per_segment_set(np.concatenate(segments), offsets, int(value))
         except SplineError:
             pass
-    return [_polyline(item, how, precision) for item, precision in named]
+    return [_polyline(item, how, precision, quiet) for item, precision in named]
 
 
 def _blocks(
@@ -231,7 +249,7 @@ def sample_chunks(
     extra = [c for c in request.columns.split(",") if c]
     fmt = request.fmt
     fixed = request.precision is not None
-    lines = _polylines(named, how)
+    lines = _polylines(named, how, request.quiet)
     blocks = _blocks(named, lines, extra, fixed)
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)

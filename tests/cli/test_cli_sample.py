@@ -671,3 +671,24 @@ def test_curves_of_two_precisions_mixed_are_written_as_one_at_a_time(fmt, monkey
     assert len(set(texts)) == 1
     digits = {len(x.split(b".")[1]) for x in re.findall(rb"-?\d+\.\d+", texts[0])}
     assert len(digits) > 1  # two precisions at least, or the test tests nothing
+
+
+def test_a_ring_too_short_for_the_spacing_is_written_through_its_own_points():
+    """A unit octagon (perimeter about 6.1) at --spacing 7 or 4 has too few points at that
+    spacing for a ring (3 and the closing one): it is written through its 8 points, with
+    one warning; at --spacing 3 it has 3 (a triangle), and no warning."""
+    import shapely.geometry
+
+    a = 2 * np.pi * np.arange(9) / 8
+    ring = np.column_stack([np.cos(a), np.sin(a)]).round(12).tolist()
+    doc = json.dumps({"type": "Polygon", "coordinates": [ring]})
+    for spacing, count, warned in (("7", 9, True), ("4", 9, True), ("3", 4, False)):
+        run = invoke(["sample", "--spacing", spacing, "--format", "geojson", "-"], doc)
+        assert run.code == 0, run.err
+        shape = shapely.geometry.shape(json.loads(run.out)["features"][0]["geometry"])
+        assert shape.is_valid and len(shape.exterior.coords) == count
+        want = [f"cardinal: warning: <stdin>: curve 'stdin': --spacing {spacing} leaves it "
+                f"{2 if spacing == '7' else 3} points; written through its 8 points"]  # fmt: skip
+        assert run.err == (want if warned else [])
+        if warned:
+            assert invoke(["sample", "-q", "--spacing", spacing, "-"], doc).err == []
