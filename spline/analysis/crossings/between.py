@@ -14,8 +14,9 @@ Method:
 3. the flattenings of each such pair are intersected by GEOS; a pair whose
    flattenings do not meet but come within ``2 tol`` touches, at the middle
    of their shortest line (a touch is what the flattening can see: within
-   ``2 tol``); two flattenings that share a stretch give that stretch's
-   vertices;
+   ``2 tol``); two flattenings that share a stretch (the same vertices: one
+   curve drawn twice) give that stretch's two ends, a shared ring one point
+   of it;
 4. each point is placed on both curves (segment and parameter, from its
    position along the flattening) and refined by Newton's method on
    ``B_a(s) - B_b(u) = 0`` (:func:`.refine.refine_in`); where Newton does not
@@ -25,8 +26,13 @@ Method:
 Cost: the flattenings (linear in the segments), the tree, and GEOS on the
 pairs that come close; curves that stay apart are never looked at twice.
 
-Limits: where two flattenings cross, a touch of the same two curves
-elsewhere (within ``2 tol``, not crossing) is not reported; where they do not
+Limits: two curves that run together without the same flattening vertices
+(a shared border of two rings, one of them wound the other way) meet at
+every vertex in the last bits, and every one of those points is listed; and
+where a shared stretch is given by its ends, a third branch crossing it is
+not listed there (the pair is, by the stretch).  Where two flattenings
+cross, a touch of the same two curves elsewhere (within ``2 tol``, not
+crossing) is not reported; where they do not
 cross, one touch point is reported for the pair.  Newton runs on the two
 curves' segments side by side, so a branch that would step past a closed
 curve's last segment stops there, and such a point keeps the flattening's
@@ -106,19 +112,42 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
 
 
 def _meeting(g: Any, h: Any) -> tuple[Array, Index]:
-    """Where the flattenings of each pair meet: their intersection's vertices, else the
-    middle of their shortest line (they are within ``2 tol``); each point's pair."""
+    """Where the flattenings of each pair meet: their intersection's points and the two
+    ends of every stretch they share, else the middle of their shortest line (they are
+    within ``2 tol``); each point's pair."""
     import shapely
 
     meet = shapely.intersection(g, h)
     empty = shapely.is_empty(meet)
-    crossing, pair = shapely.get_coordinates(meet[~empty], return_index=True)
+    crossing, pair = _ends(meet[~empty])
     link = shapely.get_coordinates(shapely.shortest_line(g[empty], h[empty])).reshape(-1, 2, 2)
     middle = (link[:, 0] + link[:, 1]) / 2.0
     points = np.concatenate([np.asarray(crossing, dtype=np.float64), middle])
     pairs = np.concatenate([np.flatnonzero(~empty)[pair], np.flatnonzero(empty)])
     order = np.argsort(pairs, kind="stable")  # pair after pair, each in GEOS's order
     return points[order], pairs[order].astype(np.intp)
+
+
+def _ends(meet: Any) -> tuple[Array, Index]:
+    """The points of intersections (one per pair), a shared stretch given by its two ends:
+    GEOS gives it as a piece per edge of the flattenings, merged here into stretches."""
+    import shapely
+
+    parts, of = shapely.get_parts(meet, return_index=True)
+    line = shapely.get_type_id(parts) == shapely.GeometryType.LINESTRING
+    dots, dot_of = shapely.get_coordinates(parts[~line], return_index=True)
+    dot_of = of[~line][dot_of]
+    if not line.any():
+        return dots, dot_of
+    shared, compact = np.unique(of[line], return_inverse=True)  # parts are in pair order
+    merged = shapely.line_merge(shapely.multilinestrings(parts[line], indices=compact))
+    stretches, which = shapely.get_parts(merged, return_index=True)
+    ends = np.stack([shapely.get_coordinates(shapely.get_point(stretches, k)) for k in (0, -1)],
+                    axis=1)  # fmt: skip
+    ring = (ends[:, 0] == ends[:, 1]).all(axis=1)  # a shared ring: one point of it
+    points = np.concatenate([dots, ends[~ring].reshape(-1, 2), ends[ring, 0]])
+    owner = np.concatenate([dot_of, np.repeat(shared[which[~ring]], 2), shared[which[ring]]])
+    return points, owner
 
 
 def _located(

@@ -72,3 +72,25 @@ def test_a_set_of_one_has_no_pairs_and_bad_input_is_refused():
     assert between([build([[0, 0], [1, 1]])]) == []
     with pytest.raises(SplineError):
         between([np.zeros((1, 4, 2))])  # type: ignore[list-item]
+
+
+def test_a_shared_stretch_is_given_by_its_two_ends():
+    """Two curves that share a stretch (a border of two countries, a line drawn twice) meet
+    along it: the pair lists where the stretch begins and ends, not every vertex of the
+    flattenings along it (over a thousand for these).  Expected by hand: a curve and its
+    copy share all of it, from its first point to its last; a ring and its copy share a
+    ring, one point of it (a copy wound the other way has other vertices: the module's
+    limits); the third pair shares the first segment of the wave and then
+    parts, its ends (0, 0) and (1, 1) shared and Newton refining nothing along it."""
+    wave = np.array([[0, 0], [1, 1], [2, 0], [3, 1]], float)
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    (same,) = between([build(wave, bias="none"), build(wave, bias="none")])
+    assert sorted(same.points.round(9).tolist()) == [[0, 0], [3, 1]]
+    (ring,) = between([build(square, closed=True), build(square, closed=True)])
+    assert len(ring.points) == 1
+    on = dense(build(square, closed=True))
+    assert on.distance(shapely.Point(ring.points[0])) < 1e-9
+    line = build(np.array([[0, 0], [1, 1]], float), bias="none")
+    straight = build(np.array([[0, 0], [1, 1], [2, 2]], float), bias="none")
+    (part,) = between([line, straight])
+    assert sorted(part.points.round(6).tolist()) == [[0, 0], [1, 1]]  # within the grid
