@@ -377,12 +377,9 @@ def _simplified_apart(built: list[Built], per_curve: list[dict[str, Any]]) -> li
 
 
 def _left_out(problem: InputError) -> str:
-    """The warning of a curve left out: the file first, as every warning of an input."""
-    where = problem.place
-    if where is not None and not where.startswith("$"):
-        where = f"line {where}"
-    place = "" if where is None else f"{where}: "
-    return f"{problem.source}: {place}{problem.message}; left out (--strict makes it an error)"
+    """The warning of a curve left out: its error's own line (file, place, message), and
+    what became of it."""
+    return f"{problem}; left out (--strict makes it an error)"
 
 
 def _doing(source: str, options: CurveOptions) -> str:

@@ -72,18 +72,15 @@ def finish(
         if raw.hole is not None and raw.hole[0] in gone:
             continue  # its polygon is left out, and said so
         try:
-            if raw.absent is not None:
-                raise InputError(source, raw.where, raw.absent)
+            if raw.absent is not None:  # named, as every curve's problem is
+                raise InputError(source, raw.where, f"curve {quote(names[-1])}: {raw.absent}")
             by_raw[j] = _curve(source, raw, names[-1], counts[j])
         except InputError as exc:
             if not several:
                 raise
             exc.with_traceback(None)  # kept: without its frames, which would hold it in a cycle
             first = first or exc
-            problem = exc
-            if raw.absent is not None:  # the warning names the curve, as the others do
-                problem = InputError(source, raw.where, f"curve {quote(names[-1])}: {raw.absent}")
-            left_out.append(problem)
+            left_out.append(exc)
             gone.add(j)
     _units(raws, by_raw)
     curves = [c for c in by_raw if c is not None]
@@ -116,7 +113,10 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
             continue
         head = raws[members[0]]
         name = head.unit_name if how == "unit" else head.shape
-        kind = head.unit_kind or ("Polygon" if all(c.part == 0 for c in rings) else "MultiPolygon")
+        # a GeoJSON unit is what it says, whatever is left out; a shape is one polygon
+        # when its rings left make one
+        one = len({c.part for c in rings}) == 1
+        kind = head.unit_kind or ("Polygon" if one else "MultiPolygon")
         unit = Unit(distinct(clean_name(name) if name else rings[0].name), kind)
         for c in rings:
             c.unit = unit

@@ -190,6 +190,7 @@ def _polygon(
                 hole=hole,
                 unit=unit,
                 unit_name=name,
+                unit_kind=kind,
                 role=role,
                 part=part,
             )  # fmt: skip

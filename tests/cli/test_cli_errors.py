@@ -185,13 +185,13 @@ BAD_INPUTS = [
         "map.geojson",
         b'{"type": "LineString", "coordinates": []}',
         [],
-        "map.geojson: $.coordinates: a LineString with no coordinates",
+        "map.geojson: $.coordinates: curve 'map': a LineString with no coordinates",
     ),
     (
         "map.geojson",
         b'{"type": "Feature", "geometry": null}',
         [],
-        "map.geojson: $.geometry: no geometry (null), so no coordinates",
+        "map.geojson: $.geometry: curve 'map': no geometry (null), so no coordinates",
     ),
     (
         "map.geojson",

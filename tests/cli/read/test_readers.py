@@ -698,11 +698,11 @@ def test_a_collection_with_nothing_to_build_fails_with_its_first_problem() -> No
     text = '{"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": null},'
     text += ' {"type": "Feature", "geometry": null}]}'
     assert error(text, "n.geojson") == (
-        "n.geojson: $.features[0].geometry: no geometry (null), so no coordinates"
+        "n.geojson: $.features[0].geometry: curve 'n-1': no geometry (null), so no coordinates"
     )
     alone = '{"type": "Feature", "properties": {}, "geometry": null}'
     assert error(alone, "f.geojson") == (
-        "f.geojson: $.geometry: no geometry (null), so no coordinates"
+        "f.geojson: $.geometry: curve 'f': no geometry (null), so no coordinates"
     )
 
 
@@ -892,7 +892,7 @@ def test_geojson_is_detected_only_by_a_geojson_type() -> None:
         ({"type": "LineString"}, 'map.geojson: $: expected "coordinates" to be an array, got null'),
         (
             {"type": "LineString", "coordinates": []},
-            "map.geojson: $.coordinates: a LineString with no coordinates",
+            "map.geojson: $.coordinates: curve 'map': a LineString with no coordinates",
         ),
         (
             {"type": "Polygon", "coordinates": [[]]},
@@ -905,7 +905,7 @@ def test_geojson_is_detected_only_by_a_geojson_type() -> None:
         ),
         (
             {"type": "Feature", "geometry": None},
-            "map.geojson: $.geometry: no geometry (null), so no coordinates",
+            "map.geojson: $.geometry: curve 'map': no geometry (null), so no coordinates",
         ),
         (
             {"type": "FeatureCollection", "features": {}},
@@ -1020,7 +1020,9 @@ def test_empty_and_missing_geometries() -> None:
         "coordinates"
     ]
     alone = '{"type": "LineString", "coordinates": []}'
-    assert error(alone, "a.geojson") == "a.geojson: $.coordinates: a LineString with no coordinates"
+    assert error(alone, "a.geojson") == (
+        "a.geojson: $.coordinates: curve 'a': a LineString with no coordinates"
+    )
     # a Feature without a geometry member is invalid GeoJSON: an error, collection or not
     missing = f'{{"type": "FeatureCollection", "features": [{line}, {{"type": "Feature"}}]}}'
     assert error(missing, "m.geojson") == (
