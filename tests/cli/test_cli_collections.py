@@ -118,3 +118,20 @@ def test_reading_and_building_a_collection_make_no_reference_cycles(tmp_path):
         gc.unfreeze()  # what the reader froze, back where the collector looks
         del built
         assert gc.collect() == 0
+
+
+def test_a_polygon_keeps_its_type_when_a_part_is_left_out():
+    """A MultiPolygon whose second part is a ring of two distinct points: that part is left
+    out, and check still calls the shape a MultiPolygon, as sample writes it."""
+    square = [[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]
+    islet = [[5, 5], [6, 5], [5, 5], [5, 5]]
+    hole = [[1, 1], [1, 2], [2, 2], [2, 1], [1, 1]]
+    doc = json.dumps({"type": "Feature", "properties": {"name": "m"},
+                      "geometry": {"type": "MultiPolygon",
+                                   "coordinates": [[square, hole], [islet]]}})  # fmt: skip
+    run = invoke(["check", "--format", "json", "-q", "-"], doc)
+    assert run.code == 0, run.err
+    (polygon,) = json.loads(run.out)["polygons"]
+    assert polygon["type"] == "MultiPolygon"
+    written = json.loads(invoke(["sample", "--format", "geojson", "-q", "-"], doc).out)
+    assert written["features"][0]["geometry"]["type"] == "MultiPolygon"
