@@ -30,8 +30,8 @@ def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
     if quiet:
         return
     for item in built:
-        dropped = item.curve.dropped
-        if dropped:
+        if item.dropping:
+            dropped = item.curve.dropped
             say(
                 f"warning: {shown(source)}: curve {quote(item.name)}: dropped {len(dropped)} "
                 "repeated point(s)"

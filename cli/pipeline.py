@@ -62,6 +62,13 @@ class Built:
         return member
 
     @property
+    def dropping(self) -> bool:
+        """Whether the build dropped input points (repeats, a closing duplicate): from the
+        set for a member, so that asking makes no curve."""
+        member = self.member
+        return bool(member[0].dropping[member[1]]) if member else bool(self.curve.dropped)
+
+    @property
     def name(self) -> str:
         return self.source.name
 

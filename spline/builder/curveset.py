@@ -66,6 +66,8 @@ class CurveSet:
     closed: NDArray[np.bool_]
     curves: Sequence[Curve]
     drawing: Drawing
+    dropping: NDArray[np.bool_]
+    """``(m,)``: the curves that dropped input points (``curves[j].dropped`` not empty)."""
 
     def __len__(self) -> int:
         return len(self.curves)
@@ -317,7 +319,7 @@ def build_set(
                             ends=ends, given=None, bound=bound_value,
                             _set=(solve, j))  # fmt: skip
 
-    return CurveSet(segments, seg_off, shut, _Views(curve, m), drawing)
+    return CurveSet(segments, seg_off, shut, _Views(curve, m), drawing, counts != sizes)
 
 
 def _checked_bound(bound: object) -> float:
@@ -350,7 +352,8 @@ def _one_by_one(
     parts = [c.drawing for c in curves]
     drawing = Drawing(*(np.concatenate([getattr(d, f) for d in parts]) if parts else empty
                         for f, empty in _NO_DRAWING.items()))  # fmt: skip
-    return CurveSet(segments, offsets, shut, curves, drawing)
+    dropping = np.array([bool(c.dropped) for c in curves], dtype=bool)
+    return CurveSet(segments, offsets, shut, curves, drawing, dropping)
 
 
 _NO_DRAWING = {  # a Drawing's fields, and each one of no segments

@@ -15,7 +15,9 @@ tolerance from input points it stands for.  So the set goes round:
    first point inside another's kept ring and not inside its input ring (or
    the other way round) gives that ring the middle point of its span nearest
    it.  A span without a point inside cannot be split: when no span can, the
-   curves involved get every point back, whose polylines are the inputs;
+   curves involved get every point back, whose polylines are the inputs; and
+   a kept polygon that crosses itself (its input does not) gets points back
+   in the crossing spans, as in :func:`spline.simplify.simplify`;
 2. once the kept polylines are arranged as the inputs, ``keep_apart`` relaxes
    the set (each curve also made simple on its own, as ``keep_simple`` does);
 3. every point is measured against its relaxed curve, on the Bezier segments,
@@ -35,11 +37,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..analysis.crossings import polygon_simple
 from ..analysis.crossings.between import inside, meeting, meeting_edges
 from ..errors import SplineError
 from ..points import Array, Index, Prepared, prepare_points
 from . import Simplified, per_point_kwargs, result
-from .refine import deviations
+from .refine import deviations, uncrossed
 from .start import segment_distances, separated, spans, splits
 
 Mask = NDArray[np.bool_]
@@ -101,11 +104,18 @@ def simplified_apart(
     apart = meeting(lines, shut)  # pairs whose inputs meet: left as they are
     probes = np.array([p[0] for p in lines])
     held = inside([p if c else None for p, c in zip(lines, shut, strict=True)], probes)
+    simple = [polygon_simple(p, c) for p, c in zip(lines, shut, strict=True)]
     done: list[Any] = [None] * m
     devs: list[Array] = [np.zeros(0)] * m
     while True:
         if _arranged(lines, keeps, shut, apart, probes, held):
             continue  # points went back: the kept polylines again
+        crossed = [j for j in range(m) if simple[j] and not polygon_simple(lines[j][keeps[j]],
+                                                                           shut[j])]  # fmt: skip
+        for j in crossed:  # points back where a kept polygon crosses itself, as simplify does
+            keeps[j] = uncrossed(keeps[j], lines[j], shut[j])
+        if crossed:
+            continue
         kw = [{**s, **{k: v[keep] for k, v in p.items()}}
               for s, p, keep in zip(scalar, per, keeps, strict=True)]  # fmt: skip
         done = keep_apart([p[keep] for p, keep in zip(lines, keeps, strict=True)], closed=shut,

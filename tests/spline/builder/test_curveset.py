@@ -64,6 +64,7 @@ def test_each_curve_of_a_set_is_the_curve_alone(curves, bias, tension, bound):
     assert got.offsets.tolist() == np.concatenate([[0], np.cumsum(sizes)]).tolist()
     assert got.segments.tobytes() == np.concatenate([s.segments for s in singles]).tobytes()
     same_drawing(got, singles)
+    assert got.dropping.tolist() == [bool(s.dropped) for s in singles]
 
 
 def same_drawing(got, singles) -> None:
@@ -82,6 +83,7 @@ def test_other_heuristics_and_paper_ends_build_curve_by_curve(tangents):
     for mine, theirs in zip(got.curves, singles, strict=True):
         same(mine, theirs)
     same_drawing(got, singles)
+    assert got.dropping.tolist() == [bool(s.dropped) for s in singles]
 
 
 def test_a_sets_curves_are_a_sequence_made_on_first_use():
@@ -138,3 +140,13 @@ def test_what_build_refuses_the_set_refuses_naming_the_curve(kwargs, message):
         build_set([[["a", "b"]]])
     with pytest.raises(SplineError, match="^`bound` must be"):  # one for the set: no curve
         build_set([[[0, 0], [1, 1], [2, 0]]] * 2, bound=-2.0)
+
+
+def test_dropping_says_which_curves_dropped_points():
+    """By hand: a repeat, a closing duplicate, and a curve with neither."""
+    points = [[[0, 0], [0, 0], [1, 1]], [[0, 0], [1, 0], [1, 1], [0, 0]], [[0, 0], [1, 0]]]
+    got = build_set(points, closed=[False, True, False])
+    assert got.dropping.tolist() == [True, True, False]
+    assert [c.dropped for c in got.curves] == [(1,), (3,), ()]
+    by_one = build_set(points, closed=[False, True, False], tangents="chordal")  # one by one
+    assert by_one.dropping.tolist() == [True, True, False]
