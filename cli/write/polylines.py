@@ -119,37 +119,44 @@ def _polylines(
 def _blocks(
     named: list[tuple[Built, int]], lines: list[Any], extra: list[str], fixed: bool
 ) -> list[tuple[Built, Any, list[int]]]:
-    """:func:`_distinct` of every curve; the repeats of many curves with the same precision
-    and no columns found in one pass (the same rows)."""
+    """:func:`_distinct` of every curve; the repeats of all curves of one precision found
+    in one pass when there are no columns (the same rows), wherever in the input they are."""
     from ..numtext.formatter import repeated_rows
 
-    out: list[tuple[Built, Any, list[int]]] = []
-    j = 0
-    while j < len(named):
-        precision = named[j][1]
-        end = j + 1
-        while end < len(named) and named[end][1] == precision and not extra:
-            end += 1
-        if end - j < 2:
-            out.append((named[j][0], *_distinct(named[j][0], lines[j], extra, precision, fixed)))
-            j = end
+    out: list[Any] = [None] * len(named)
+    refused: dict[int, InputError] = {}  # the first curve's refusal is the one raised
+
+    def alone(j: int, precision: int) -> None:
+        try:
+            out[j] = (named[j][0], *_distinct(named[j][0], lines[j], extra, precision, fixed))
+        except InputError as exc:
+            refused[j] = exc.with_traceback(None)
+
+    groups: dict[int, list[int]] = {}
+    for j, (_, precision) in enumerate(named):
+        groups.setdefault(precision, []).append(j)
+    for precision, members in groups.items():
+        if len(members) < 2 or extra:
+            for j in members:
+                alone(j, precision)
             continue
-        points = [lines[i].points for i in range(j, end)]
+        points = [lines[i].points for i in members]
         sizes = np.array([len(p) for p in points])
         starts = offsets_of(sizes)
         repeated = repeated_rows(np.concatenate(points), precision)
         repeated[starts[:-1]] = False  # a curve's first row repeats nothing
         kept = sizes - np.add.reduceat(repeated, starts[:-1])
-        for k, i in enumerate(range(j, end)):
+        for k, i in enumerate(members):
             item = named[i][0]
             least = 4 if item.curve.closed else 2
             if kept[k] < least:  # more decimals, or its refusal: as one curve
-                out.append((item, *_distinct(item, lines[i], extra, precision, fixed)))
+                alone(i, precision)
                 continue
             drop = repeated[starts[k] : starts[k + 1]]
             table = points[k] if kept[k] == sizes[k] else points[k][~drop]
-            out.append((item, table, [precision, precision]))
-        j = end
+            out[i] = (item, table, [precision, precision])
+    if refused:
+        raise refused[min(refused)]
     return out
 
 
