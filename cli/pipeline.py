@@ -236,7 +236,7 @@ def curves_of(source: str, options: CurveOptions) -> Input:
     left out goes with its holes.
     """
     data = read_bytes(source, hint=options.warn)
-    with _made_at_once():
+    with _made_at_once(len(data) >= _LARGE_INPUT):
         items = read_input(shown(source), data, options.read)
         left_out = list(items.left_out)
         several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
@@ -266,8 +266,11 @@ def curves_of(source: str, options: CurveOptions) -> Input:
     return Input(built, items)
 
 
+_LARGE_INPUT = 1 << 20  # bytes: an input this large pauses the collector while it is made
+
+
 @contextmanager
-def _made_at_once() -> Iterator[None]:
+def _made_at_once(large: bool) -> Iterator[None]:
     """Python's cycle collector paused while an input's objects are made, and those
     objects then left out of its later passes (:func:`gc.freeze`).
 
@@ -276,8 +279,17 @@ def _made_at_once() -> Iterator[None]:
     every pass of the collector over them is wasted: about 0.3 s of the 1.6 s
     of ``path`` on 10,000 LineStrings.  Frozen objects are still freed when the
     last reference goes (reference counting); only a cycle among them would
-    outlive its input, and reading and building make none (a test)."""
+    outlive its input, and reading and building make none (a test).  What is
+    already garbage is collected first, while the collector has little to look
+    at (what an earlier input made is frozen): a cycle left by other code (a run
+    before, in one process) is not frozen with it (a test).  A small input
+    (below :data:`_LARGE_INPUT`) is made as any code is: that first collection
+    would cost more than the collector's passes over it."""
+    if not large:
+        yield
+        return
     was = gc.isenabled()
+    gc.collect()
     gc.disable()
     try:
         yield

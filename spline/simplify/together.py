@@ -93,6 +93,8 @@ def simplified_apart(
     shut = [bool(c) for c in closed]
     if not (len(found) == len(shut) == len(extra) == m):
         raise SplineError("`found`, `closed` and `per_curve` need one entry per curve")
+    if m < 2:
+        return list(found)  # nothing to keep apart
     from ..apart import keep_apart
 
     preps = [prepare_points(p, c) for p, c in zip(points, shut, strict=True)]

@@ -11,7 +11,7 @@ import json
 
 import pytest
 import shapely
-from conftest import invoke
+from conftest import SAMPLES, invoke
 
 RECTANGLE = [[[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]]
 COLLECTION = json.dumps(
@@ -86,13 +86,16 @@ def test_a_curve_the_library_refuses_is_left_out_too():
     )
 
 
-def test_reading_and_building_a_collection_make_no_reference_cycles(tmp_path):
+def test_reading_and_building_a_collection_make_no_reference_cycles(tmp_path, monkeypatch):
     """The reader pauses the cycle collector and freezes what it made (cli.pipeline):
     that is sound only while reading and building make no cycles, which would then
     outlive their input in a batch."""
     import gc
 
+    from cli import pipeline
     from cli.pipeline import curves_of
+
+    monkeypatch.setattr(pipeline, "_LARGE_INPUT", 0)  # every input: as a large one
     from cli.requests import CurveOptions
 
     ring = [[0, 0], [9, 0], [9, 9], [0, 9], [0, 0]]
@@ -135,3 +138,33 @@ def test_a_polygon_keeps_its_type_when_a_part_is_left_out():
     assert polygon["type"] == "MultiPolygon"
     written = json.loads(invoke(["sample", "--format", "geojson", "-q", "-"], doc).out)
     assert written["features"][0]["geometry"]["type"] == "MultiPolygon"
+
+
+def test_garbage_made_before_an_input_is_not_kept_by_its_freeze(monkeypatch):
+    """The reader freezes what it made (cli.pipeline): a cycle that other code left as
+    garbage just before (a run before, in one process) is collected first, not frozen.
+    A small input freezes nothing."""
+    import gc
+    import weakref
+
+    from cli import pipeline
+    from cli.pipeline import curves_of
+    from cli.requests import CurveOptions
+
+    frozen = gc.get_freeze_count()
+    curves_of(str(SAMPLES / "several.csv"), CurveOptions(warn=False))
+    assert gc.get_freeze_count() == frozen
+    monkeypatch.setattr(pipeline, "_LARGE_INPUT", 0)  # every input: as a large one
+
+    class Cycle:
+        def __init__(self) -> None:
+            self.me = self
+
+    source = str(SAMPLES / "several.csv")
+    curves_of(source, CurveOptions(warn=False))
+    left = Cycle()
+    gone = weakref.ref(left)
+    del left
+    curves_of(source, CurveOptions(warn=False))
+    gc.collect()  # what is frozen stays: the cycle must have gone before
+    assert gone() is None

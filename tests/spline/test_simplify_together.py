@@ -140,3 +140,10 @@ def test_one_entry_per_curve():
     alone = [simplify(p, 0.01) for p in inputs]
     with pytest.raises(SplineError, match="one entry per curve"):
         simplified_apart(inputs, alone[:1], closed=[False, False])
+
+
+def test_a_set_of_none_or_one_is_as_it_came():
+    one = simplify(zigzags()[0], 0.01)
+    assert simplified_apart([], [], closed=[]) == []
+    (same,) = simplified_apart([zigzags()[0]], [one], closed=[False])
+    assert same is one

@@ -255,6 +255,8 @@ def meeting_edges(
     """
     import shapely
 
+    if not len(lines):
+        return set()
     a_pts, b_pts, owner, number = [], [], [], []
     for j, (q, c) in enumerate(zip(lines, closed, strict=True)):
         nxt = np.roll(q, -1, axis=0) if c else q[1:]
