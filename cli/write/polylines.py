@@ -120,9 +120,8 @@ def _blocks(
     named: list[tuple[Built, int]], lines: list[Any], extra: list[str], fixed: bool
 ) -> list[tuple[Built, Any, list[int]]]:
     """:func:`_distinct` of every curve; the repeats of all curves of one precision found
-    in one pass when there are no columns (the same rows), wherever in the input they are."""
-    from ..numtext.formatter import repeated_rows
-
+    in one pass (a run of about :data:`_WINDOW` rows at a time) when there are no columns
+    (the same rows), wherever in the input they are."""
     out: list[Any] = [None] * len(named)
     refused: dict[int, InputError] = {}  # the first curve's refusal is the one raised
 
@@ -135,29 +134,55 @@ def _blocks(
     groups: dict[int, list[int]] = {}
     for j, (_, precision) in enumerate(named):
         groups.setdefault(precision, []).append(j)
-    for precision, members in groups.items():
-        if len(members) < 2 or extra:
-            for j in members:
+    for precision, everyone in groups.items():
+        if len(everyone) < 2 or extra:
+            for j in everyone:
                 alone(j, precision)
             continue
-        points = [lines[i].points for i in members]
-        sizes = np.array([len(p) for p in points])
-        starts = offsets_of(sizes)
-        repeated = repeated_rows(np.concatenate(points), precision)
-        repeated[starts[:-1]] = False  # a curve's first row repeats nothing
-        kept = sizes - np.add.reduceat(repeated, starts[:-1])
-        for k, i in enumerate(members):
-            item = named[i][0]
-            least = 4 if item.curve.closed else 2
-            if kept[k] < least:  # more decimals, or its refusal: as one curve
-                alone(i, precision)
-                continue
-            drop = repeated[starts[k] : starts[k + 1]]
-            table = points[k] if kept[k] == sizes[k] else points[k][~drop]
-            out[i] = (item, table, [precision, precision])
+        for members in _chunked(everyone, [len(lines[j].points) for j in everyone]):
+            _repeats_of(members, named, lines, precision, out, alone)
     if refused:
         raise refused[min(refused)]
     return out
+
+
+def _chunked(members: list[int], rows: list[int]) -> Iterator[list[int]]:
+    """``members`` in runs of about :data:`_WINDOW` rows (at least one each): the repeats of
+    a run found in one pass, without a copy of every curve's rows at once."""
+    run: list[int] = []
+    total = 0
+    for j, n in zip(members, rows, strict=True):
+        if run and total + n > _WINDOW:
+            yield run
+            run, total = [], 0
+        run.append(j)
+        total += n
+    if run:
+        yield run
+
+
+def _repeats_of(
+    members: list[int], named: list[tuple[Built, int]], lines: list[Any], precision: int,
+    out: list[Any], alone: Any,
+) -> None:  # fmt: skip
+    """:func:`_blocks` of the curves ``members``, of one precision, in one pass."""
+    from ..numtext.formatter import repeated_rows
+
+    points = [lines[i].points for i in members]
+    sizes = np.array([len(p) for p in points])
+    starts = offsets_of(sizes)
+    repeated = repeated_rows(np.concatenate(points), precision)
+    repeated[starts[:-1]] = False  # a curve's first row repeats nothing
+    kept = sizes - np.add.reduceat(repeated, starts[:-1])
+    for k, i in enumerate(members):
+        item = named[i][0]
+        least = 4 if item.curve.closed else 2
+        if kept[k] < least:  # more decimals, or its refusal: as one curve
+            alone(i, precision)
+            continue
+        drop = repeated[starts[k] : starts[k + 1]]
+        table = points[k] if kept[k] == sizes[k] else points[k][~drop]
+        out[i] = (item, table, [precision, precision])
 
 
 def _table(item: Built, line: Any, extra: list[str], precision: int) -> tuple[Any, list[int]]:
