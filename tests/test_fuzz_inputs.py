@@ -34,7 +34,9 @@ def assert_clean(args: Sequence[str], stdin: bytes | None, source: str = "<stdin
     assert not any("Traceback" in e or "internal error" in e for e in err), err
     if code == 0:
         assert out, "success writes something"
-        assert all(e.startswith(f"cardinal: warning: {source}: ") for e in err), err
+        # the source first, then its place as errors give it (a line: ``file:3:``) or none
+        named = re.compile(rf"cardinal: warning: {re.escape(source)}(:\d+(:\d+)?)?: ")
+        assert all(named.match(e) for e in err), err
     else:
         assert code == 2, (code, err)
         assert len(err) == 1, err
