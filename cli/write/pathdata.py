@@ -159,6 +159,23 @@ def drawn_bbox(bbox: ArrayLike, y_down: bool = False) -> tuple[float, float, flo
     return (x0, y0, x1, y1) if y_down else (x0, -y1, x1, -y0)
 
 
+def drawn_bboxes(
+    bboxes: ArrayLike, y_down: bool = False
+) -> list[tuple[float, float, float, float]]:
+    """:func:`drawn_bbox` of every row of ``bboxes`` ``(m, 4)``, in one pass.
+
+    >>> drawn_bboxes([[0.0, 1.0, 2.0, 3.0], [4.0, 5.0, 6.0, 7.0]], y_down=True)
+    [(0.0, 1.0, 2.0, 3.0), (4.0, 5.0, 6.0, 7.0)]
+    """
+    b = np.asarray(bboxes, dtype=np.float64)
+    if b.ndim != 2 or b.shape[1] != 4:
+        raise ValueError(f"`bboxes` must have shape (m, 4), got {b.shape}")
+    if not (np.isfinite(b).all() and (b[:, 0] <= b[:, 2]).all() and (b[:, 1] <= b[:, 3]).all()):
+        raise ValueError("every bbox must be finite (xmin, ymin, xmax, ymax)")
+    drawn = b if y_down else np.column_stack([b[:, 0], -b[:, 3], b[:, 2], -b[:, 1]])
+    return [(x0, y0, x1, y1) for x0, y0, x1, y1 in drawn.tolist()]
+
+
 def _flag(value: object, name: str) -> bool:
     if not isinstance(value, bool | np.bool_):
         raise ValueError(f"`{name}` must be a bool, got {value!r}")

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..pipeline import Built
-from .pathdata import MAX_ATTRIBUTE_BYTES, drawn_bbox, path_data, split_path
+from .pathdata import MAX_ATTRIBUTE_BYTES, drawn_bbox, drawn_bboxes, path_data, split_path
 
 if TYPE_CHECKING:
     from ..requests import SvgRequest
@@ -165,11 +165,12 @@ def svg_bytes(
     y_down = request.y_down
     drawn = []
     paths = paths_of(built, precision, y_down, large=False) if len(built) > 1 else {}
+    boxes = dict(zip(map(id, built), drawn_bboxes([b.bbox for b in built], y_down), strict=True))
     for rings in units_of(built):
         chunks = [d for item in rings for d in _whole_or_split(item, paths, precision, y_down)]
         if len(rings) > 1 and sum(map(len, chunks)) <= MAX_ATTRIBUTE_BYTES:
             chunks = [b"".join(chunks)]  # one <path>: the holes of its fill stay open
-        box = _union([drawn_bbox(item.bbox, y_down) for item in rings])
+        box = boxes[id(rings[0])] if len(rings) == 1 else _union([boxes[id(r)] for r in rings])
         unit = rings[0].source.unit is not None
         drawn.append(DrawnCurve(unit_name(rings), chunks, box, evenodd=unit))
     if settings.width is None and settings.height is None:

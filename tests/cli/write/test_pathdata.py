@@ -291,3 +291,19 @@ def test_a_whole_set_is_drawn_from_its_arrays_as_curve_by_curve(long):
         part = paths_of(members[1:], precision, y_down)  # not the whole set
         assert [part[id(b)] for b in members[1:]] == [want[id(b)] for b in alone[1:]]
     assert ("curve" in vars(members[0])) == long  # made only where a curve was needed
+
+
+def test_drawn_bboxes_are_each_drawn_bbox_and_refuse_what_it_refuses():
+    from cli.write.pathdata import drawn_bboxes
+
+    rng = np.random.default_rng(2)
+    low = rng.normal(size=(50, 2)) * 1e3
+    boxes = np.column_stack([low, low + rng.uniform(0, 5, size=(50, 2))])
+    boxes[3] = [0.0, 0.0, 0.0, 0.0]  # a point: -0.0 as drawn_bbox gives it
+    for y_down in (False, True):
+        got = drawn_bboxes(boxes, y_down)
+        want = [drawn_bbox(b, y_down) for b in boxes]
+        assert [tuple(map(repr, g)) for g in got] == [tuple(map(repr, w)) for w in want]
+    for bad in ([[0, 0, 1, np.nan]], [[2, 0, 1, 1]], [[0, 0, 1]]):
+        with pytest.raises(ValueError):
+            drawn_bboxes(bad)
