@@ -55,13 +55,17 @@ def sampling_of(request: SampleRequest) -> tuple[str, float]:
     return chosen[0] if chosen else ("per_segment", 16)
 
 
-def _polyline(item: Built, how: tuple[str, float], precision: int, quiet: bool = False) -> Any:
+def _polyline(
+    item: Built, how: tuple[str, float], precision: int, said: list[str] | None = None
+) -> Any:
     """The library's polyline; its refusals (too many points) name the file and curve.
 
     A curve too short for ``--spacing D`` to give it a line (2 points) or a ring
     (3 and the closing one: a ring shorter than 2 D) is written through its own
     points, its segments' ends, with a warning: an islet beside a continent
-    sampled at the continent's spacing stays a ring.
+    sampled at the continent's spacing stays a ring.  The warning goes to
+    ``said``, to be given once every curve is written (a run that then fails
+    says one line).
     """
     from spline import SplineError, sample
 
@@ -75,13 +79,12 @@ def _polyline(item: Built, how: tuple[str, float], precision: int, quiet: bool =
             line = sample.by_spacing(seg, value)
             if len(line.points) >= (4 if item.curve.closed else 2):
                 return line
-            if not quiet:
-                from ..errors import say
-
+            if said is not None:
                 source = item.source
-                say(f"warning: {source.source}: curve {quote(item.name)}: --spacing {value:g} "
-                    f"leaves it {len(line.points)} point{'' if len(line.points) == 1 else 's'}; "
-                    f"written through its {len(item.curve.points)} points")  # fmt: skip
+                said.append(f"warning: {source.source}: curve {quote(item.name)}: --spacing "
+                            f"{value:g} leaves it {len(line.points)} "
+                            f"point{'' if len(line.points) == 1 else 's'}; written through its "
+                            f"{len(item.curve.points)} points")  # fmt: skip
             return sample.per_segment(seg, 1)
         return sample.flatten(seg, flat)
     except SplineError as exc:
@@ -95,7 +98,7 @@ def _polyline(item: Built, how: tuple[str, float], precision: int, quiet: bool =
 
 
 def _polylines(
-    named: list[tuple[Built, int]], how: tuple[str, float], quiet: bool = False
+    named: list[tuple[Built, int]], how: tuple[str, float], said: list[str] | None = None
 ) -> list[Any]:
     """Every curve's polyline: ``--per-segment`` of a collection in one product
     (:func:`spline.sample.per_segment_set`), else (and for a refusal) curve by curve."""
@@ -104,7 +107,7 @@ def _polylines(
 
     kind, value = how
     if kind != "per_segment" or len(named) < 2:
-        return [_polyline(item, how, precision, quiet) for item, precision in named]
+        return [_polyline(item, how, precision, said) for item, precision in named]
     segments = [item.curve.segments for item, _ in named]
     sizes = np.array([len(s) for s in segments])
     if int(sizes.sum()) * int(value) + len(sizes) <= MAX_POINTS:
@@ -113,7 +116,7 @@ def _polylines(
             return per_segment_set(np.concatenate(segments), offsets, int(value))
         except SplineError:
             pass
-    return [_polyline(item, how, precision, quiet) for item, precision in named]
+    return [_polyline(item, how, precision, said) for item, precision in named]
 
 
 def _blocks(
@@ -281,8 +284,14 @@ def sample_chunks(
     extra = [c for c in request.columns.split(",") if c]
     fmt = request.fmt
     fixed = request.precision is not None
-    lines = _polylines(named, how, request.quiet)
+    said: list[str] = []
+    lines = _polylines(named, how, said)
     blocks = _blocks(named, lines, extra, fixed)
+    if not request.quiet:  # every refusal is past: the warnings of a run that succeeds
+        from ..errors import say
+
+        for warning in said:
+            say(warning)
     if fmt == "csv":
         return _csv(blocks, extra, several=len(named) > 1)
     if fmt == "json":

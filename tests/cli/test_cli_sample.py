@@ -692,3 +692,23 @@ def test_a_ring_too_short_for_the_spacing_is_written_through_its_own_points():
         assert run.err == (want if warned else [])
         if warned:
             assert invoke(["sample", "-q", "--spacing", spacing, "-"], doc).err == []
+
+
+def test_a_run_that_fails_says_one_line_not_its_warnings_too():
+    """The octagon's --spacing warning waits until every curve is written: when a tiny
+    line is then refused (one distinct point at the --precision given), stderr holds the
+    refusal alone."""
+    a = 2 * np.pi * np.arange(9) / 8
+    ring = np.column_stack([np.cos(a), np.sin(a)]).round(12).tolist()
+    features = [
+        {"type": "Feature", "properties": {"name": "ring"},
+         "geometry": {"type": "Polygon", "coordinates": [ring]}},
+        {"type": "Feature", "properties": {"name": "tiny"},
+         "geometry": {"type": "LineString", "coordinates": [[0, 0], [0.01, 0.01]]}},
+    ]  # fmt: skip
+    doc = json.dumps({"type": "FeatureCollection", "features": features})
+    run = invoke(["sample", "--spacing", "7", "--precision", "1", "-"], doc)
+    assert run.code == 2 and run.out == b""
+    assert len(run.err) == 1 and "curve 'tiny'" in run.err[0], run.err
+    run = invoke(["sample", "--spacing", "7", "--precision", "3", "-"], doc)
+    assert run.code == 0 and len(run.err) == 1 and "curve 'ring'" in run.err[0], run.err
