@@ -118,9 +118,8 @@ def run_path(sources: list[str], request: PathRequest) -> int:
             with about(source):
                 precision = _precision(built, request)
                 paths = paths_of(built, precision, request.y_down)
-                for rings in units_of(built):  # a curve's text as it is: not copied again
-                    one = len(rings) == 1
-                    lines += (paths[id(rings[0])] if one else unit_path_bytes(rings, paths), b"\n")
+                for rings in units_of(built):  # a unit's text and a newline: not copied again
+                    lines += (unit_path_bytes(rings, paths), b"\n")
         progress.writing()
         target.write(lines)
     return 0

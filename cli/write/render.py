@@ -12,7 +12,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..pipeline import Built
-from .pathdata import MAX_ATTRIBUTE_BYTES, drawn_bbox, drawn_bboxes, path_data, split_path
+from .pathdata import (
+    MAX_ATTRIBUTE_BYTES,
+    drawn_bbox,
+    drawn_bboxes,
+    path_data,
+    set_path_data,
+    split_path,
+)
 
 if TYPE_CHECKING:
     from ..requests import SvgRequest
@@ -65,8 +72,6 @@ def paths_of(
     """The whole ``d`` of every curve (by ``id`` of its Built): the small curves of a set
     formatted in one pass (:func:`cli.write.pathdata.set_path_data`), a large one alone
     (:func:`path_bytes`; left out without ``large``, for the caller to stream)."""
-    from .pathdata import set_path_data
-
     done = _whole_set(built)
     if done is not None and int(np.diff(done.offsets).max()) <= _SET_SEGMENTS:
         texts = set_path_data(done.segments, done.drawing.quadratic, done.drawing.apex,
