@@ -4,14 +4,19 @@ The kernels (the build, uniform sampling) cut their work into blocks that
 stay in cache and write disjoint slices of preallocated outputs, so the
 blocks may run in any order and at the same time: the result is the same
 bits as a serial run.  The report runs its independent parts (crossings,
-length, inflections) side by side the same way.
+length, inflections) side by side the same way, and the crossing search
+halves one batch of pairs while the next is found (:func:`pipelined`).
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
-from typing import Any
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+R = TypeVar("R")
 
 #: Threads for the blocks (at most 4: memory bandwidth, not cores, limits these
 #: kernels); 1 runs every block in the calling thread.
@@ -49,3 +54,34 @@ def concurrently(tasks: list[Callable[[], Any]], *, worth: bool = True) -> list[
     with ThreadPoolExecutor(min(THREADS, len(tasks))) as pool:
         futures = [pool.submit(task) for task in tasks]
         return [f.result() for f in futures]
+
+
+def pipelined(items: Iterable[T], work: Callable[[T], R], *, worth: bool = True) -> Iterator[R]:
+    """``work(item)`` of every item, in the items' order, with up to :data:`THREADS` of them
+    running in threads while the calling thread makes the next items.
+
+    For a producer and a consumer that are both numpy (or shapely) loops: the
+    producer's next item is made while the last ones are worked on.  At most
+    :data:`THREADS` items are waiting or running at a time, so memory stays
+    bounded; an exception in ``work`` is raised here, and the items not yet
+    worked on are dropped.  ``worth=False`` (or one thread) works each item in
+    the calling thread as it comes.
+    """
+    if THREADS < 2 or not worth:
+        for item in items:
+            yield work(item)
+        return
+    from concurrent.futures import Future, ThreadPoolExecutor
+
+    pending: deque[Future[R]] = deque()
+    with ThreadPoolExecutor(THREADS) as pool:
+        try:
+            for item in items:
+                pending.append(pool.submit(work, item))
+                while len(pending) >= THREADS:
+                    yield pending.popleft().result()
+            while pending:
+                yield pending.popleft().result()
+        finally:
+            for f in pending:
+                f.cancel()

@@ -78,3 +78,56 @@ def test_concurrently_keeps_the_order_and_raises(monkeypatch):
 
     with pytest.raises(KeyError, match="part"):
         parallel.concurrently([lambda: 1, bad])
+
+
+def test_pipelined_keeps_the_order_and_stays_close_behind(monkeypatch):
+    import threading
+
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    made, lock = [0], threading.Lock()
+
+    def items():
+        for n in range(40):
+            with lock:
+                made[0] += 1
+            yield n
+
+    seen = []
+    for n, result in enumerate(parallel.pipelined(items(), lambda k: k * k)):
+        assert result == n * n
+        # the items made run at most THREADS ahead of those handed back
+        assert made[0] <= n + 1 + parallel.THREADS
+        seen.append(result)
+    assert len(seen) == 40
+
+
+def test_pipelined_raises_in_the_caller(monkeypatch):
+    monkeypatch.setattr(parallel, "THREADS", 2)
+
+    def work(k: int) -> int:
+        if k == 5:
+            raise ValueError("item 5")
+        return k
+
+    with pytest.raises(ValueError, match="item 5"):
+        list(parallel.pipelined(range(10), work))
+
+
+@pytest.mark.parametrize("slab", [1 << 17, 300])
+def test_the_crossing_search_is_the_same_in_threads(monkeypatch, slab):
+    # many small batches of pairs, halved while the next ones are found: one tree, or slabs
+    from spline import analysis
+
+    search = analysis.crossings
+    monkeypatch.setattr(search, "_ASK", 64)
+    monkeypatch.setattr(search, "_SLAB", slab)
+    rng = np.random.default_rng(5)
+    c = spline.build(np.cumsum(rng.normal(size=(300, 2)), axis=0))
+    size = float(np.hypot(*np.ptp(c.segments.reshape(-1, 2), axis=0)))
+    monkeypatch.setattr(parallel, "THREADS", 1)
+    serial = search.self_intersections(c.segments, False, 1e-6 * size, size)
+    monkeypatch.setattr(parallel, "THREADS", 2)
+    threaded = search.self_intersections(c.segments, False, 1e-6 * size, size)
+    assert len(serial.point) > 20
+    for a, b in zip(serial, threaded, strict=True):
+        assert np.array_equal(a, b)

@@ -23,8 +23,8 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 5. one ``shapely.STRtree`` of the capsules' boxes, queried in blocks, gives
    the pairs of pieces of different segments whose capsules meet (boxes, then
    a side test, then the exact distance of the chords);
-6. those pairs are halved until they are apart, one monotone arc through a
-   joint, transversal with meeting chords and straight (at most one crossing,
+6. those pairs are halved until they are apart (their capsules, or their
+   control polygons, do not meet), on one monotone arc through a joint, transversal with meeting chords and straight (at most one crossing,
    one Newton start), or within ``GRAZE tol`` with meeting chords (parallel meeting
    chords, an overlap: within ``tol``)
    (:mod:`spline.analysis.crossings.subdivide`);
@@ -85,6 +85,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...bezier import power
+from ...parallel import pipelined
 from ...points import Array, Index
 from ..inflection import reversals
 from ..shape import Shape, as_shape
@@ -92,7 +93,7 @@ from .layout import Layout, layout, one
 from .loops import loops
 from .merge import merged
 from .outline import outlines, turns_back_each
-from .pairs import Pieces, near_pairs, ordered, pieces_of
+from .pairs import Pairs, Pieces, near_pairs, ordered, pieces_of
 from .pieces import coarse_counts
 from .refine import NEAR, osculating, refine, refine_in, trivial
 from .retrace import duplicates
@@ -303,22 +304,25 @@ def _search(
         count = np.where(used & hard, counts, 0)
         shift = at if len(lay.start) > 1 else None  # each segment's curve's first point
         n = int(count.sum())
+        batches: Iterator[tuple[Pairs, float]]
         if n <= _SLAB:  # one tree, kept for search_again
             g = pieces_of(relative, a, count, count > 0)
             eps = lay.eps[lay.curve[g.i]]
             boxes = _boxes(g, eps, None if shift is None else shift[g.i])
             tree = _tree(boxes)
-            every, none = np.arange(n), np.zeros(n, dtype=bool)
-            for first in range(0, n, _ASK):  # a slice of the pieces at a time: bounded memory
-                q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, lay)
-                keep = q < r  # each pair asked from both ends
-                found_starts.append(starts(a, relative, lay, ordered(g, q[keep], g, r[keep])))
-                if progress is not None:
-                    progress(0.9 * min(first + _ASK, n) / n)
+            batches = _asked(tree, g, boxes, lay)
             index = (tree, g, np.zeros(len(segments), dtype=bool), counts)
         else:
-            for sub, q, r in _slabs(relative, a, count, shift, lay, progress):
-                found_starts.append(starts(a, relative, lay, ordered(sub, q, sub, r)))
+            batches = _slabs(relative, a, count, shift, lay)
+
+        def halved(batch: tuple[Pairs, float]) -> tuple[Starts, float]:
+            return starts(a, relative, lay, batch[0]), batch[1]
+
+        # the next batch of pairs is found while the last ones are halved
+        for some, done in pipelined(batches, halved, worth=n > _ASK):
+            found_starts.append(some)
+            if progress is not None:
+                progress(0.9 * done)
     st = joined(found_starts)
     found = _finish(relative, lay, lines, sh, used, st)
     if progress is not None:
@@ -327,11 +331,22 @@ def _search(
     return _Found(found._replace(point=point), used, st, index)
 
 
+def _asked(tree: Any, g: Pieces, boxes: Any, lay: Layout) -> Iterator[tuple[Pairs, float]]:
+    """The near pairs of the pieces ``g`` in ``tree``, each once, :func:`.pairs.ordered`,
+    ``_ASK`` pieces asking at a time (bounded memory), with the fraction of them asked."""
+    n = len(g.i)
+    every, none = np.arange(n), np.zeros(n, dtype=bool)
+    for first in range(0, n, _ASK):
+        q, r = _query(tree, g, boxes, every[first : first + _ASK], g, none, lay)
+        keep = q < r  # each pair asked from both ends
+        yield ordered(g, q[keep], g, r[keep]), min(first + _ASK, n) / n
+
+
 def _slabs(
-    relative: Array, a: Array, count: Index, shift: Array | None, lay: Layout, progress: Progress
-) -> Iterator[tuple[Pieces, Index, Index]]:
-    """The near pairs ``(q, r)`` of the ``count`` pieces of each segment, found slab by slab:
-    pieces ``sub`` and indices into it, each pair once.
+    relative: Array, a: Array, count: Index, shift: Array | None, lay: Layout
+) -> Iterator[tuple[Pairs, float]]:
+    """The near pairs of the ``count`` pieces of each segment, found slab by slab, each
+    once, :func:`.pairs.ordered`, with the fraction of the slabs done.
 
     Every piece's box lies in its segment's control-point box grown by twice the pieces'
     bound and the slack (a piece's chord has its ends on the segment, which stays in its
@@ -388,10 +403,10 @@ def _slabs(
                 r, q = r + first, ask[q]
                 keep = place[q] < place[r]  # a pair of two of the slab's pieces is seen twice
                 found.append(near_pairs(sub, q[keep], sub, r[keep], none, lay))
-            yield sub, np.concatenate([p[0] for p in found]), np.concatenate([p[1] for p in found])
+            q, r = np.concatenate([p[0] for p in found]), np.concatenate([p[1] for p in found])
+            done = min(at + _ASK, len(sub.i)) / len(sub.i)
+            yield ordered(sub, q, sub, r), (f + done * (e - f)) / len(order)
         del tree
-        if progress is not None:
-            progress(0.9 * e / len(order))
 
 
 def search_set(

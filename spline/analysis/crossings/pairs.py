@@ -98,9 +98,10 @@ def near_pairs(
     return q[at[keep]], r[at[keep]]
 
 
-def ordered(
-    h: Pieces, q: Index, g: Pieces, r: Index
-) -> tuple[Index, Array, Array, Index, Array, Array]:
+Pairs = tuple[Index, Array, Array, Index, Array, Array]  # (i, a0, a1, j, b0, b1)
+
+
+def ordered(h: Pieces, q: Index, g: Pieces, r: Index) -> Pairs:
     """Piece pairs ``(i, a0, a1, j, b0, b1)`` with the lower segment first."""
     swap = h.i[q] > g.i[r]
     i, j = np.where(swap, g.i[r], h.i[q]), np.where(swap, h.i[q], g.i[r])

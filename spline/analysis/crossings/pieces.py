@@ -58,6 +58,65 @@ def errors(ai: Array, s0: Array, s1: Array) -> Array:
     return out
 
 
+def hodograph(ai: Array, s0: Array, s1: Array) -> Array:
+    """The control points ``V0, V1, V2`` ``(q, 3, 2)`` of ``B'`` on the pieces ``[s0, s1]`` of
+    segments with power coefficients ``ai`` ``(q, 4, 2)``: ``B'`` on the piece lies in
+    their hull.
+
+    >>> a = np.array([[[0.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.0, 0.0]]])  # (3s, 3s^2)
+    >>> hodograph(a, np.array([0.5]), np.array([1.0]))[0].tolist()
+    [[3.0, 3.0], [3.0, 4.5], [3.0, 6.0]]
+    """
+    h = s1 - s0
+    d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
+    s0c, s1c = s0[:, None], s1[:, None]
+    v0 = ai[:, 1] + s0c * (2.0 * ai[:, 2] + 3.0 * s0c * ai[:, 3])
+    v2 = ai[:, 1] + s1c * (2.0 * ai[:, 2] + 3.0 * s1c * ai[:, 3])
+    out: Array = np.stack([v0, v0 + 0.5 * h[:, None] * d0, v2], axis=1)
+    return out
+
+
+def controls(ai: Array, s0: Array, s1: Array, p0: Array, p1: Array) -> Array:
+    """The Bezier control points ``(q, 4, 2)`` of the pieces ``[s0, s1]`` with ends ``p0``,
+    ``p1`` (as :func:`end` gives them) of segments with power coefficients ``ai``: the piece
+    lies in their hull.
+
+    >>> a = np.array([[[0.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.0, 0.0]]])  # (3s, 3s^2)
+    >>> s0, s1 = np.array([0.0]), np.array([1.0])
+    >>> controls(a, s0, s1, np.array([[0.0, 0]]), np.array([[3.0, 3]]))[0].tolist()
+    [[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [3.0, 3.0]]
+    """
+    v = hodograph(ai, s0, s1)
+    third = ((s1 - s0) / 3.0)[:, None]
+    out: Array = np.stack([p0, p0 + third * v[:, 0], p1 - third * v[:, 2], p1], axis=1)
+    return out
+
+
+def hulls_apart(ca: Array, cb: Array, eps: Array) -> NDArray[np.bool_]:
+    """Pairs of pieces with control points ``ca``, ``cb`` ``(q, 4, 2)`` (:func:`controls`)
+    whose hulls lie on the two sides of a line along one of the chords, more than ``eps``
+    apart: the pieces do not meet.
+
+    Two nearly parallel pieces closer than their error bounds (the two strands of a
+    hairpin, neighbours in a hatch) are told apart so long before their capsules part.
+
+    >>> arc = np.array([[[0.0, 0], [1, 1], [2, 1], [3, 0]]])
+    >>> hulls_apart(arc, arc + [0.0, 0.9], np.array([1e-9])).tolist()
+    [False]
+    >>> hulls_apart(arc, arc[:, ::-1] + [0.0, 1.1], np.array([1e-9])).tolist()
+    [True]
+    """
+    out: NDArray[np.bool_] = np.zeros(len(ca), dtype=bool)
+    for c in (ca, cb):
+        d = c[:, 3] - c[:, 0]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            n = np.stack([-d[:, 1], d[:, 0]], axis=1) / np.hypot(d[:, 0], d[:, 1])[:, None]
+        da = np.einsum("qkd,qd->qk", ca, n)
+        db = np.einsum("qkd,qd->qk", cb, n)
+        out |= (da.max(axis=1) + eps < db.min(axis=1)) | (db.max(axis=1) + eps < da.min(axis=1))
+    return out
+
+
 def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]:
     """Hodograph ``v`` ``(q, 3, 2)`` and tangent cone ``angle`` +- ``spread`` of the pieces.
 
@@ -66,12 +125,7 @@ def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]
     >>> v[0].tolist(), spread.round(6).tolist()  # V0 at atan2(1.6, 2.15) from the mean
     ([[3.0, 0.0], [3.0, 3.0], [3.0, 6.0]], [0.639267])
     """
-    ai, h = a[i], s1 - s0
-    d0 = 2.0 * ai[:, 2] + 6.0 * s0[:, None] * ai[:, 3]
-    s0c, s1c = s0[:, None], s1[:, None]
-    v0 = ai[:, 1] + s0c * (2.0 * ai[:, 2] + 3.0 * s0c * ai[:, 3])
-    v2 = ai[:, 1] + s1c * (2.0 * ai[:, 2] + 3.0 * s1c * ai[:, 3])
-    v = np.stack([v0, v0 + 0.5 * h[:, None] * d0, v2], axis=1)
+    v = hodograph(a[i], s0, s1)
     norm = np.hypot(v[..., 0], v[..., 1])
     with np.errstate(invalid="ignore", divide="ignore"):
         unit = v / norm[..., None]

@@ -1,0 +1,115 @@
+"""The pair tests of the crossing search's subdivision (spline/analysis/crossings):
+control polygons of pieces, hulls told apart, and pieces on one monotone arc."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from spline.analysis.crossings.layout import one
+from spline.analysis.crossings.pieces import controls, end, hulls_apart
+from spline.analysis.crossings.subdivide import _monotone, _Pairs
+from spline.bezier import point, power
+
+
+def _piece(seg: np.ndarray, s0: float, s1: float) -> np.ndarray:
+    a = power(seg[None])
+    lo, hi = np.array([s0]), np.array([s1])
+    ends = [end(a, seg[None], np.array([0]), s, side) for side, s in ((0, lo), (1, hi))]
+    return controls(a, lo, hi, ends[0], ends[1])[0]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 10**6), st.floats(0.0, 0.9), st.floats(0.05, 1.0))
+def test_a_pieces_control_polygon_draws_that_piece(seed, s0, h):
+    seg = np.random.default_rng(seed).normal(size=(4, 2)) * 10
+    s1 = min(s0 + h, 1.0)
+    sub = _piece(seg, s0, s1)
+    t = np.linspace(0, 1, 9)
+    # the sub-piece at t is the segment at s0 + t (s1 - s0): de Casteljau by another road
+    assert np.allclose(point(sub[None], t), point(seg[None], s0 + t * (s1 - s0)), atol=1e-11)
+
+
+def _dense(c: np.ndarray) -> shapely.LineString:
+    return shapely.LineString(point(c[None], np.linspace(0, 1, 4001))[0])
+
+
+def test_hulls_told_apart_do_not_meet():
+    rng = np.random.default_rng(11)
+    told = met = 0
+    for offset in np.linspace(0.0, 2.0, 300):
+        a = np.cumsum(rng.normal(size=(4, 2)) * [1.0, 0.2], axis=0)
+        b = a[::-1] + [0.0, offset] + rng.normal(size=(4, 2)) * 0.1  # a near strand, back
+        apart = hulls_apart(a[None], b[None], np.array([1e-9]))[0]
+        meet = _dense(a).intersects(_dense(b))
+        if apart:  # the pieces themselves lie farther apart than the slack
+            assert _dense(a).distance(_dense(b)) > 1e-9
+        assert not (meet and apart)
+        told, met = told + apart, met + meet
+    assert told > 50 and met > 20  # both kinds were tried
+
+
+def test_two_strands_closer_than_their_capsules_are_apart():
+    # an arc bowed by 0.2025 (its capsule's radius, B'' being constant) and the arc run
+    # back 0.3 above it: the capsules meet (0.3 < 0.405), the control polygons do not
+    a = np.array([[0.0, 0.0], [1.0, 0.27], [2.0, 0.27], [3.0, 0.0]])
+    b = a[::-1] + [0.0, 0.3]
+    assert _dense(a).distance(_dense(b)) > 0.09
+    assert hulls_apart(a[None], b[None], np.array([1e-9])).tolist() == [True]
+    # nor do they 0.01 apart when the second one bows the other way
+    flipped = a * [1.0, -1.0] - [0.0, 0.01]
+    assert hulls_apart(a[None], flipped[None], np.array([1e-9])).tolist() == [True]
+    # crossing strands are never apart
+    across = a[::-1] * [1.0, -1.0] + [0.0, 0.1]
+    assert _dense(a).intersects(_dense(across))
+    assert hulls_apart(a[None], across[None], np.array([1e-9])).tolist() == [False]
+
+
+def _pairs(seg: np.ndarray, i: int, a0: float, a1: float, j: int, b0: float, b1: float) -> _Pairs:
+    a = power(seg)
+    ends = [end(a[[k]], seg, np.array([k]), np.array([s]), side)
+            for k, s, side in ((i, a0, 0), (i, a1, 1), (j, b0, 0), (j, b1, 1))]  # fmt: skip
+    return _Pairs(np.array([i]), np.array([a0]), np.array([a1]), np.array([j]), np.array([b0]),
+                  np.array([b1]), np.stack(ends, axis=1))  # fmt: skip
+
+
+def test_pieces_near_a_joint_on_a_monotone_arc_are_one_arc():
+    # two segments of one gentle arc: pieces near the joint, not ending at it
+    seg = np.array([[[0.0, 0.0], [1.0, 0.3], [2.0, 0.5], [3.0, 0.5]],
+                    [[3.0, 0.5], [4.0, 0.5], [5.0, 0.3], [6.0, 0.0]]])  # fmt: skip
+    lay = one(2, False, 1e-6, 6.0, 1e-9)
+    follows, around = lay.neighbours(np.array([0]), np.array([1]))
+    for a0, a1, b0, b1 in ((0.5, 0.9, 0.1, 0.5), (0.0, 0.2, 0.8, 1.0), (0.6, 1.0, 0.0, 0.3)):
+        p = _pairs(seg, 0, a0, a1, 1, b0, b1)
+        assert _monotone(power(seg), p, follows, around).tolist() == [True]
+
+
+def test_pieces_that_cross_are_not_one_monotone_arc():
+    # a U open along y (monotone there: its strands never meet), and one whose return
+    # strand comes back down across the outbound one
+    u = np.array([[[0.0, 0.0], [2.0, 0.0], [4.0, 0.0], [4.0, 0.5]],
+                  [[4.0, 0.5], [4.0, 1.0], [2.0, 1.0], [0.0, 1.0]]])  # fmt: skip
+    crossing = u.copy()
+    crossing[1, 2:] = [[2.0, -2.0], [0.0, -1.0]]
+    lay = one(2, False, 1e-6, 5.0, 1e-9)
+    follows, around = lay.neighbours(np.array([0]), np.array([1]))
+    for seg, expected in ((u, True), (crossing, False)):
+        p = _pairs(seg, 0, 0.5, 0.9, 1, 0.1, 0.5)
+        assert _monotone(power(seg), p, follows, around).tolist() == [expected]
+    line_a = shapely.LineString(point(crossing[:1], np.linspace(0.5, 0.9, 200))[0])
+    line_b = shapely.LineString(point(crossing[1:], np.linspace(0.1, 0.5, 200))[0])
+    assert line_a.intersects(line_b)  # the second one's pieces do cross
+
+
+def test_around_a_closed_curve_the_wrap_is_an_arc_too():
+    # a closed curve's last segment leads into its first: pieces near that joint
+    seg = np.array([[[0.0, 0.0], [1.0, 0.3], [2.0, 0.5], [3.0, 0.5]],
+                    [[3.0, 0.5], [3.0, 3.0], [-3.0, 3.0], [-3.0, 0.5]],
+                    [[-3.0, 0.5], [-2.0, 0.5], [-1.0, 0.3], [0.0, 0.0]]])  # fmt: skip
+    lay = one(3, True, 1e-6, 8.0, 1e-9)
+    follows, around = lay.neighbours(np.array([0]), np.array([2]))
+    assert follows.tolist() == [False] and around.tolist() == [True]
+    p = _pairs(seg, 0, 0.0, 0.3, 2, 0.7, 0.95)
+    assert _monotone(power(seg), p, follows, around).tolist() == [True]
