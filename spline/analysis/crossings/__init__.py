@@ -24,9 +24,10 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    the pairs of pieces of different segments whose capsules meet (boxes, then
    a side test, then the exact distance of the chords);
 6. those pairs are halved until they are apart (their capsules, or their
-   control polygons, do not meet), on one monotone arc through a joint, transversal with meeting chords and straight (at most one crossing,
-   one Newton start), or within ``GRAZE tol`` with meeting chords (parallel meeting
-   chords, an overlap: within ``tol``)
+   control polygons, do not meet), on one monotone arc through a joint,
+   transversal with meeting chords and straight (at most one crossing, one
+   Newton start), or within ``GRAZE tol`` with meeting chords (parallel
+   meeting chords, an overlap: within ``tol``)
    (:mod:`spline.analysis.crossings.subdivide`);
 7. Newton's method on ``B_i(s) - B_j(u) = 0`` from every start
    (:mod:`spline.analysis.crossings.refine`: vectorised; a branch leaving its segment moves to

@@ -86,9 +86,13 @@ def controls(ai: Array, s0: Array, s1: Array, p0: Array, p1: Array) -> Array:
     >>> controls(a, s0, s1, np.array([[0.0, 0]]), np.array([[3.0, 3]]))[0].tolist()
     [[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [3.0, 3.0]]
     """
-    v = hodograph(ai, s0, s1)
-    third = ((s1 - s0) / 3.0)[:, None]
-    out: Array = np.stack([p0, p0 + third * v[:, 0], p1 - third * v[:, 2], p1], axis=1)
+    out: Array = np.empty((len(s0), 4, 2))
+    third = (s1 - s0) / 3.0
+    for d in (0, 1):  # B'(s) = a1 + s (2 a2 + 3 s a3), a coordinate at a time
+        a1, a2, a3 = ai[:, 1, d], 2.0 * ai[:, 2, d], 3.0 * ai[:, 3, d]
+        out[:, 0, d], out[:, 3, d] = p0[:, d], p1[:, d]
+        out[:, 1, d] = p0[:, d] + third * (a1 + s0 * (a2 + s0 * a3))
+        out[:, 2, d] = p1[:, d] - third * (a1 + s1 * (a2 + s1 * a3))
     return out
 
 
@@ -99,6 +103,8 @@ def hulls_apart(ca: Array, cb: Array, eps: Array) -> NDArray[np.bool_]:
 
     Two nearly parallel pieces closer than their error bounds (the two strands of a
     hairpin, neighbours in a hatch) are told apart so long before their capsules part.
+    The distances from the line are cross products with the chord, not divided by its
+    length: ``eps`` is multiplied by it instead.
 
     >>> arc = np.array([[[0.0, 0], [1, 1], [2, 1], [3, 0]]])
     >>> hulls_apart(arc, arc + [0.0, 0.9], np.array([1e-9])).tolist()
@@ -106,14 +112,20 @@ def hulls_apart(ca: Array, cb: Array, eps: Array) -> NDArray[np.bool_]:
     >>> hulls_apart(arc, arc[:, ::-1] + [0.0, 1.1], np.array([1e-9])).tolist()
     [True]
     """
+    # coordinate rows (4, q): the passes below read them contiguously
+    (ax, ay), (bx, by) = (np.ascontiguousarray(c.transpose(2, 1, 0)) for c in (ca, cb))
     out: NDArray[np.bool_] = np.zeros(len(ca), dtype=bool)
-    for c in (ca, cb):
-        d = c[:, 3] - c[:, 0]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            n = np.stack([-d[:, 1], d[:, 0]], axis=1) / np.hypot(d[:, 0], d[:, 1])[:, None]
-        da = np.einsum("qkd,qd->qk", ca, n)
-        db = np.einsum("qkd,qd->qk", cb, n)
-        out |= (da.max(axis=1) + eps < db.min(axis=1)) | (db.max(axis=1) + eps < da.min(axis=1))
+    for (x, y), (ox, oy) in (((ax, ay), (bx, by)), ((bx, by), (ax, ay))):
+        dx, dy = x[3] - x[0], y[3] - y[0]
+        k = dx * y[0] - dy * x[0]
+        # the line's own piece: its ends are on the line (0), its inner points
+        c1, c2 = dx * y[1] - dy * x[1] - k, dx * y[2] - dy * x[2] - k
+        own_lo, own_hi = np.minimum(np.minimum(c1, c2), 0.0), np.maximum(np.maximum(c1, c2), 0.0)
+        c = [dx * oy[j] - dy * ox[j] - k for j in range(4)]
+        lo = np.minimum(np.minimum(c[0], c[1]), np.minimum(c[2], c[3]))
+        hi = np.maximum(np.maximum(c[0], c[1]), np.maximum(c[2], c[3]))
+        reach = eps * np.hypot(dx, dy)
+        out |= (own_hi + reach < lo) | (hi + reach < own_lo)
     return out
 
 
