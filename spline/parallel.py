@@ -65,7 +65,10 @@ def pipelined(items: Iterable[T], work: Callable[[T], R], *, worth: bool = True)
     :data:`THREADS` items are waiting or running at a time, so memory stays
     bounded; an exception in ``work`` is raised here, and the items not yet
     worked on are dropped.  ``worth=False`` (or one thread) works each item in
-    the calling thread as it comes.
+    the calling thread as it comes.  Memory: up to :data:`THREADS` items and
+    their work's temporaries at once, besides the one being made.  The
+    crossing search runs it inside :func:`concurrently`'s pool (the report):
+    two pools, more threads than cores for a while, which only shares the cores.
     """
     if THREADS < 2 or not worth:
         for item in items:

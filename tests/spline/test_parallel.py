@@ -82,6 +82,7 @@ def test_concurrently_keeps_the_order_and_raises(monkeypatch):
 
 def test_pipelined_keeps_the_order_and_stays_close_behind(monkeypatch):
     import threading
+    import time
 
     monkeypatch.setattr(parallel, "THREADS", 2)
     made, lock = [0], threading.Lock()
@@ -92,11 +93,15 @@ def test_pipelined_keeps_the_order_and_stays_close_behind(monkeypatch):
                 made[0] += 1
             yield n
 
+    def work(k: int) -> int:
+        time.sleep(0.002 * (k % 3 == 0))  # earlier items finishing later now and then
+        return k * k
+
     seen = []
-    for n, result in enumerate(parallel.pipelined(items(), lambda k: k * k)):
-        assert result == n * n
+    for n, result in enumerate(parallel.pipelined(items(), work)):
+        assert result == n * n  # in the items' order, not the order they finish in
         # the items made run at most THREADS ahead of those handed back
-        assert made[0] <= n + 1 + parallel.THREADS
+        assert made[0] <= n + parallel.THREADS
         seen.append(result)
     assert len(seen) == 40
 

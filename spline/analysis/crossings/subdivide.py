@@ -19,8 +19,9 @@ Each round every pair is judged:
   monotone along its chord (every hodograph vector has a positive component
   along it): the arc is simple, so the pieces meet at the joint only, and only
   when they end there: dropped.  Pieces near a joint but not ending at it are
-  dropped so at once, where waiting for their capsules to part cost most of
-  the rounds on a noisy curve (5.3 of 6.8 million pairs judged, 1e5 segments);
+  dropped so at once.  A touch closer than ``eps`` on such an arc (a hairpin
+  whose strands come within the slack without meeting) is therefore not a
+  start: the arc is simple, and whole-segment pieces were dropped so before;
 - transversal: both tangent cones narrower than ``SPREAD`` and apart as lines
   by more than the sum of their half-angles plus ``MARGIN``: they cross at most
   once (a second crossing would put the chord between the two crossings in

@@ -113,3 +113,30 @@ def test_around_a_closed_curve_the_wrap_is_an_arc_too():
     assert follows.tolist() == [False] and around.tolist() == [True]
     p = _pairs(seg, 0, 0.0, 0.3, 2, 0.7, 0.95)
     assert _monotone(power(seg), p, follows, around).tolist() == [True]
+
+
+def test_a_closed_curve_of_two_segments_is_no_monotone_arc_whole():
+    # each segment's whole piece: both routes run round the whole curve, back to the start
+    seg = np.array([[[0.0, 0.0], [1.0, 1.0], [2.0, 1.0], [3.0, 0.0]],
+                    [[3.0, 0.0], [2.0, -1.0], [1.0, -1.0], [0.0, 0.0]]])  # fmt: skip
+    lay = one(2, True, 1e-6, 3.0, 1e-9)
+    follows, around = lay.neighbours(np.array([0]), np.array([1]))
+    assert follows.tolist() == [True] and around.tolist() == [True]
+    whole = _pairs(seg, 0, 0.0, 1.0, 1, 0.0, 1.0)
+    assert _monotone(power(seg), whole, follows, around).tolist() == [False]
+    # a piece of each near one joint is one arc round it
+    near = _pairs(seg, 0, 0.7, 0.9, 1, 0.1, 0.3)
+    assert _monotone(power(seg), near, follows, around).tolist() == [True]
+
+
+def test_a_cusp_or_a_point_is_no_monotone_arc():
+    # a zero tangent at the joint (a cusp turning back) and a segment that is one point
+    cusp = np.array([[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 0.0]],
+                     [[2.0, 0.0], [2.0, 0.0], [1.0, 0.5], [0.0, 0.5]]])  # fmt: skip
+    point_ = np.array([[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]],
+                       [[3.0, 0.0], [3.0, 0.0], [3.0, 0.0], [3.0, 0.0]]])  # fmt: skip
+    lay = one(2, False, 1e-6, 3.0, 1e-9)
+    follows, around = lay.neighbours(np.array([0]), np.array([1]))
+    for seg in (cusp, point_):
+        p = _pairs(seg, 0, 0.5, 1.0, 1, 0.0, 0.5)
+        assert _monotone(power(seg), p, follows, around).tolist() == [False]
