@@ -155,15 +155,15 @@ def _monotone(a: Array, p: _Pairs, follows: Mask, around: Mask) -> Mask:
     return out
 
 
-def _cones(a: Array, p: _Pairs, need: Mask) -> tuple[tuple[Array, Array, Array], ...]:
-    """:func:`.pieces.cone` of both pieces of the pairs ``need``; elsewhere zero hodographs
-    and cones wider than a right angle."""
+def _cones(a: Array, p: _Pairs, need: Mask) -> tuple[tuple[Array, Array], ...]:
+    """The tangent cones ``(angle, spread)`` (:func:`.pieces.cone`) of both pieces of the
+    pairs ``need``; elsewhere cones wider than a right angle."""
     n, at = len(p.i), np.flatnonzero(need)
     out = []
     for i, s0, s1 in ((p.i, p.a0, p.a1), (p.j, p.b0, p.b1)):
-        v, angle, spread = np.zeros((n, 3, 2)), np.zeros(n), np.full(n, np.pi)
-        v[at], angle[at], spread[at] = cone(a, i[at], s0[at], s1[at])
-        out.append((v, angle, spread))
+        angle, spread = np.zeros(n), np.full(n, np.pi)
+        _, angle[at], spread[at] = cone(a, i[at], s0[at], s1[at])
+        out.append((angle, spread))
     return tuple(out)
 
 
@@ -196,7 +196,7 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     straight = (ea <= STRAIGHT * la) & (eb <= STRAIGHT * lb)
     near = ~_monotone(a, p, follows, around)
     # the cones judge straight pieces only (transversal)
-    (_, angle_a, spread_a), (_, angle_b, spread_b) = _cones(a, p, straight & near)
+    (angle_a, spread_a), (angle_b, spread_b) = _cones(a, p, straight & near)
     turn = np.abs((angle_a - angle_b + 0.5 * np.pi) % np.pi - 0.5 * np.pi)
     narrow = (spread_a < SPREAD) & (spread_b < SPREAD)
     across = near & ~(next_to | wrap) & narrow & (turn > spread_a + spread_b + MARGIN)
