@@ -239,28 +239,31 @@ def run_sample(sources: list[str], request: SampleRequest) -> int:
         good, errors = _gather(sources, request)
         if errors:
             return _fail(errors)
-        named = []
+        named: list[tuple[Built, int]] = []
         for source, built in good:  # the input's precision, and each curve's own (below)
             with about(source):
                 precision = sample_precision(_precision(built, request), request.precision, how)
-            named += [(item, _own_precision(item, precision, request)) for item in built]
+            named += zip(built, _own_precisions(built, precision, request), strict=True)
         # streamed: every polyline (and every refusal) is made before the first piece
         progress.writing()
         target.write(sample_chunks(named, how, request, [built for _, built in good]))
     return 0
 
 
-def _own_precision(item: Built, precision: int, request: SampleRequest) -> int:
+def _own_precisions(built: list[Built], precision: int, request: SampleRequest) -> list[int]:
     """A sampled curve keeps 1e-4 of its own size too (an islet beside a continent is
     not rounded away): the input's precision, raised for a curve much smaller than the
     drawing, unless ``--precision`` is given."""
-    if request.precision is not None:
-        return precision
-    from .numtext.formatter import default_precision
+    if request.precision is not None or not built:
+        return [precision] * len(built)
+    import numpy as np
 
-    box = item.bbox
-    size = max(float(box[2] - box[0]), float(box[3] - box[1]))
-    return max(precision, default_precision(size)) if size > 0 else precision
+    from .numtext.formatter import default_precisions
+
+    box = np.array([item.bbox for item in built], dtype=np.float64).reshape(-1, 4)
+    size = np.maximum(box[:, 2] - box[:, 0], box[:, 3] - box[:, 1])
+    own = np.where(size > 0, np.maximum(default_precisions(size), precision), precision)
+    return own.tolist()  # type: ignore[no-any-return]
 
 
 def run_check(sources: list[str], request: CheckRequest) -> int:

@@ -62,6 +62,13 @@ class Built:
         return member
 
     @property
+    def closed(self) -> bool:
+        """Whether the curve is closed: from the set for a member, so that asking makes no
+        curve."""
+        member = self.member
+        return bool(member[0].closed[member[1]]) if member else bool(self.curve.closed)
+
+    @property
     def dropping(self) -> bool:
         """Whether the build dropped input points (repeats, a closing duplicate): from the
         set for a member, so that asking makes no curve."""
@@ -78,6 +85,22 @@ class Built:
         from spline.analysis.bounds import bbox
 
         return bbox(self.curve.segments)
+
+
+def whole_set(built: list[Built]) -> spline.CurveSet | None:
+    """The set that ``built`` is, every curve of it in order (:meth:`Built.of_set`); else
+    None.  Its arrays are then drawn as they are, and no curve of it is made."""
+    member = built[0].member if len(built) > 1 else None
+    if member is None:
+        return None
+    done = member[0]
+    if len(done) != len(built):
+        return None
+    for j, b in enumerate(built):
+        m = b.member
+        if m is None or m[0] is not done or m[1] != j:
+            return None
+    return done
 
 
 def shown(source: str) -> str:

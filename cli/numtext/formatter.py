@@ -28,6 +28,7 @@ whole.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Sequence
 
 import numpy as np
@@ -67,12 +68,39 @@ def default_precision(size: float) -> int:
     """
     if not np.isfinite(size) or size < 0:
         raise ValueError(f"`size` must be a finite number >= 0, got {size!r}")
-    # the binary value exactly, as a ratio of integers (no fractions import)
-    num, den = float(size).as_integer_ratio()
-    for p in range(MAX_PRECISION + 1):
-        if num * 10**p >= 5000 * den:
+    for p, least in enumerate(_LEAST):
+        if size >= least:
             return p
     return MAX_PRECISION
+
+
+def default_precisions(sizes: ArrayLike) -> NDArray[np.intp]:
+    """:func:`default_precision` of every size at once (finite sizes >= 0, not checked).
+
+    >>> default_precisions([100.0, 0.5, 1e9, 0.0]).tolist()
+    [2, 4, 0, 17]
+    """
+    s = np.asarray(sizes, dtype=np.float64).reshape(-1, 1)
+    counts: NDArray[np.intp] = np.count_nonzero(s < np.array(_LEAST), axis=1)
+    return np.minimum(counts, MAX_PRECISION)
+
+
+def _least_sizes() -> tuple[float, ...]:
+    """``P``'s least size: the least double ``x`` with ``x 10^P >= 5000``, exactly.
+
+    ``size >= least[P]`` is then ``size 10^P >= 5000`` on the binary value, a
+    comparison of doubles in place of one of integers of 60 digits."""
+    out = []
+    for p in range(MAX_PRECISION + 1):
+        x = 5000 / 10**p  # correctly rounded: at most one step below
+        num, den = x.as_integer_ratio()
+        if num * 10**p < 5000 * den:
+            x = math.nextafter(x, math.inf)
+        out.append(x)
+    return tuple(out)
+
+
+_LEAST = _least_sizes()
 
 
 def equal_text(a: ArrayLike, b: ArrayLike, precision: int) -> Mask:

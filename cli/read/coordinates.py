@@ -193,7 +193,8 @@ def _group(
     if arr is None or len(arr) * c != len(seps):
         return None
     _zero_integers(t, seps, arr)
-    return np.split(arr, np.cumsum(k)[:-1])
+    ends = np.cumsum(k).tolist()  # views, as np.split gives them, at a tenth of its cost
+    return [arr[a:b] for a, b in zip([0, *ends[:-1]], ends, strict=True)]
 
 
 def _zero_integers(t: NDArray[np.uint8], seps: NDArray[np.int64], arr: Array) -> None:

@@ -24,7 +24,7 @@ from spline.points import offsets_of
 from ..errors import UsageProblem
 from ..names import quote
 from ..numtext.formatter import MAX_PRECISION, equal_text, row_chunks
-from ..pipeline import Built
+from ..pipeline import Built, whole_set
 from ..read.model import InputError
 from . import rounding
 
@@ -108,12 +108,15 @@ def _polylines(
     kind, value = how
     if kind != "per_segment" or len(named) < 2:
         return [_polyline(item, how, precision, said) for item, precision in named]
-    segments = [item.curve.segments for item, _ in named]
-    sizes = np.array([len(s) for s in segments])
-    if int(sizes.sum()) * int(value) + len(sizes) <= MAX_POINTS:
+    done = whole_set([item for item, _ in named])  # its arrays as they are: no curve made
+    if done is not None:
+        segments, offsets = done.segments, done.offsets
+    else:
+        parts = [item.curve.segments for item, _ in named]
+        segments, offsets = np.concatenate(parts), offsets_of([len(s) for s in parts])
+    if len(segments) * int(value) + len(named) <= MAX_POINTS:
         try:
-            offsets = offsets_of(sizes)
-            return per_segment_set(np.concatenate(segments), offsets, int(value))
+            return per_segment_set(segments, offsets, int(value))
         except SplineError:
             pass
     return [_polyline(item, how, precision, said) for item, precision in named]
@@ -179,7 +182,7 @@ def _repeats_of(
     kept = sizes - np.add.reduceat(repeated, starts[:-1])
     for k, i in enumerate(members):
         item = named[i][0]
-        least = 4 if item.curve.closed else 2
+        least = 4 if item.closed else 2
         if kept[k] < least:  # more decimals, or its refusal: as one curve
             alone(i, precision)
             continue
@@ -221,7 +224,7 @@ def _distinct(
     """
     from ..numtext.formatter import repeated_rows
 
-    least = 4 if item.curve.closed else 2
+    least = 4 if item.closed else 2
     while True:
         table, digits = _table(item, line, extra, precision)
         repeated = repeated_rows(table[:, :2], precision)
@@ -592,14 +595,17 @@ def _rings_in(node: Any) -> list[Any]:
 def _members(f: Any, tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
     """A GeoJSON input's feature up to its geometry: its members as they came, the
     columns added to its ``properties`` (where a property of that name is replaced)."""
-    members = dict(f.members)
     columns = bool(extra) and f.geometry is not None
-    if columns and not isinstance(members.get("properties"), dict):
+    if not columns:  # one encoding of them all: the text of one key after the other
+        yield _STRICT(f.members)[:-1].encode()
+        return
+    members = dict(f.members)
+    if not isinstance(members.get("properties"), dict):
         members["properties"] = {}
     yield b"{"
     for k, (key, value) in enumerate(members.items()):
         yield (", " if k else "").encode() + json.dumps(key).encode() + b": "
-        if key == "properties" and columns:
+        if key == "properties":
             props = {name: v for name, v in value.items() if name not in extra}
             yield _STRICT(props)[:-1].encode()
             yield from _columns(f.geometry, tables, extra, first=not props)

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..pipeline import Built
+from ..pipeline import Built, whole_set
 from .pathdata import (
     MAX_ATTRIBUTE_BYTES,
     drawn_bbox,
@@ -72,7 +72,7 @@ def paths_of(
     """The whole ``d`` of every curve (by ``id`` of its Built): the small curves of a set
     formatted in one pass (:func:`cli.write.pathdata.set_path_data`), a large one alone
     (:func:`path_bytes`; left out without ``large``, for the caller to stream)."""
-    done = _whole_set(built)
+    done = whole_set(built)
     if done is not None and int(np.diff(done.offsets).max()) <= _SET_SEGMENTS:
         texts = set_path_data(done.segments, done.drawing.quadratic, done.drawing.apex,
                               done.offsets, done.closed, precision, y_down)  # fmt: skip
@@ -97,22 +97,6 @@ def paths_of(
         y_down,
     )
     return out | {id(b): d for b, d in zip(small, texts, strict=True)}
-
-
-def _whole_set(built: list[Built]) -> Any:
-    """The set that ``built`` is, every curve of it in order (:meth:`Built.of_set`); else
-    None.  Its arrays are then drawn as they are, and no curve of it is made."""
-    member = built[0].member if len(built) > 1 else None
-    if member is None:
-        return None
-    done = member[0]
-    if len(done) != len(built):
-        return None
-    for j, b in enumerate(built):
-        m = b.member
-        if m is None or m[0] is not done or m[1] != j:
-            return None
-    return done
 
 
 _SET_SEGMENTS = 1 << 14  # a curve of more segments is formatted alone (streamed, not held twice)

@@ -1,5 +1,6 @@
 """cli.numtext.formatter: fixed-point text against Python's format and exact decimals."""
 
+import math
 from decimal import ROUND_HALF_EVEN, Decimal, localcontext
 from fractions import Fraction
 
@@ -12,6 +13,7 @@ from cli.numtext import formatter
 from cli.numtext.formatter import (
     Formatter,
     default_precision,
+    default_precisions,
     format_number,
     format_rows,
     row_chunks,
@@ -200,6 +202,23 @@ def test_default_precision_is_the_fewest_decimals(extent):
     fits = [Fraction(1, 2) / 10**q <= Fraction(1, 10**4) * Fraction(extent) for q in range(18)]
     assert fits[p]
     assert p == 0 or not fits[p - 1]
+
+
+def test_default_precisions_are_each_sizes_fewest_decimals():
+    # the oracle: exact rationals; the sizes: random, and each boundary with its neighbours
+    rng = np.random.default_rng(7)
+    sizes = (10.0 ** rng.uniform(-19, 12, 3000)).tolist() + [0.0, 5e-324, 1e308]
+    for q in range(18):
+        edge = float(Fraction(5000, 10**q))
+        sizes += [edge, math.nextafter(edge, 0.0), math.nextafter(edge, math.inf)]
+
+    def fewest(size):
+        fits = [Fraction(1, 2) / 10**q <= Fraction(1, 10**4) * Fraction(size) for q in range(18)]
+        return fits.index(True) if any(fits) else 17
+
+    expected = [fewest(x) for x in sizes]
+    assert default_precisions(sizes).tolist() == expected
+    assert [default_precision(x) for x in sizes] == expected
 
 
 @pytest.mark.parametrize("size", [-1.0, float("nan"), float("inf")])
