@@ -18,19 +18,31 @@ Method:
    curve drawn twice) give that stretch's two ends, a shared ring one point
    of it;
 4. each point is placed on both curves (segment and parameter, from its
-   position along the flattening) and refined by Newton's method on
-   ``B_a(s) - B_b(u) = 0`` (:func:`.refine.refine_in`); where Newton does not
-   converge (a tangential touch, an overlap), the flattening's point stays;
-5. points closer than ``MERGE * E`` are one.
+   position along the flattening);
+5. segments that the two curves share (the same end points exactly, as when
+   both are built through the same input points, and inner control points
+   within ``tol``, either way round: a border of two rings wound against each
+   other, a hole and the island that fills it) are found by sorting the
+   segments by their end points (:func:`_shared`).  Their flattenings differ
+   in the last bits and cross at nearly every vertex, so a point on a shared
+   segment of both curves is dropped, unless it lies within ``2 tol`` of a
+   segment of either curve that is not shared (a branch crossing the
+   stretch); each run of shared segments gives its two ends instead (a
+   closed curve shared whole: one point of it);
+6. each point is refined by Newton's method on ``B_a(s) - B_b(u) = 0``
+   (:func:`.refine.refine_in`); where Newton does not converge (a tangential
+   touch, an overlap), the flattening's point stays;
+7. points closer than ``MERGE * E`` are one.
 
 Cost: the flattenings (linear in the segments), the tree, and GEOS on the
 pairs that come close; curves that stay apart are never looked at twice.
 
-Limits: two curves that run together without the same flattening vertices
-(a shared border of two rings, one of them wound the other way) meet at
-every vertex in the last bits, and every one of those points is listed; and
-where a shared stretch is given by its ends, a third branch crossing it is
-not listed there (the pair is, by the stretch).  Where two flattenings
+Limits: two curves that run together without sharing segments (one built
+through other points, or apart by more than ``tol``) meet wherever their
+flattenings cross, and every one of those points is listed.  A point where a
+branch crosses a shared stretch keeps the flattening's place (Newton has two
+equal segments to choose from), and its segment on the branch's curve may be
+the stretch's.  Where two flattenings
 cross, a touch of the same two curves elsewhere (within ``2 tol``, not
 crossing) is not reported; where they do not
 cross, one touch point is reported for the pair.  Newton runs on the two
@@ -45,6 +57,7 @@ from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ...points import Array, Index, offsets_of
 from ..shape import as_shape
@@ -101,7 +114,21 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
     where = shapely.points(points)
     i, s = _located(every, at, offsets, first, shapely.line_locate_point(geoms[first], where))
     j, u = _located(every, at, offsets, second, shapely.line_locate_point(geoms[second], where))
+    one = _shared(segments, offsets, a, b, tolerance)
+    if len(one.pair):  # a shared stretch: its ends, not where its two flattenings cross
+        on = _on_shared(one, len(segments), pair, offsets[first] + i, offsets[second] + j)
+        if on.any():
+            on[on] = ~_near_the_rest(every, at, one, a, b, pair[on], points[on], 2.0 * tolerance,
+                                     len(segments))  # fmt: skip
+        pair, points, i, s, j, u = pair[~on], points[~on], i[~on], s[~on], j[~on], u[~on]
     x, si, sj = _refined(segments, offsets, a, b, pair, points, i, s, j, u, extent)
+    if len(one.pair):
+        stretch = _stretch_ends(one, segments, offsets, a, b)
+        x, si, sj = (np.concatenate([x, stretch[1]]), np.concatenate([si, stretch[2]]),
+                     np.concatenate([sj, stretch[3]]))  # fmt: skip
+        pair = np.concatenate([pair, stretch[0]])
+        order = np.argsort(pair, kind="stable")  # pair after pair, the crossings first
+        x, si, sj, pair = x[order], si[order], sj[order], pair[order]
     kept = _merged(x, pair, MERGE * extent)
     ends = np.searchsorted(pair[kept], np.arange(len(a) + 1))
     out = []
@@ -126,6 +153,176 @@ def _meeting(g: Any, h: Any) -> tuple[Array, Index]:
     pairs = np.concatenate([np.flatnonzero(~empty)[pair], np.flatnonzero(empty)])
     order = np.argsort(pairs, kind="stable")  # pair after pair, each in GEOS's order
     return points[order], pairs[order].astype(np.intp)
+
+
+class _Shared(NamedTuple):
+    """Segments that two curves of a candidate pair share: ``pair`` (into the candidates),
+    and the global numbers of the segment of its first curve and of its second."""
+
+    pair: Index
+    on_first: Index
+    on_second: Index
+
+
+def _shared(segments: Array, offsets: Index, a: Index, b: Index, eps: float) -> _Shared:
+    """The segments that curves ``a[t]`` and ``b[t]`` share: the same two end points, exactly
+    (both curves were built through those points), and inner control points within ``eps``,
+    either way round.
+
+    Such segments lie within ``eps`` of each other all along, so the two curves touch
+    along them; their flattenings, made each from its own segment, differ in the last
+    bits and would cross at every vertex.  Found by sorting the segments by their end
+    points, unordered: equal keys only are compared."""
+    m = len(offsets) - 1
+    curve = np.repeat(np.arange(m), np.diff(offsets))
+    involved = np.zeros(m, dtype=bool)
+    involved[a] = involved[b] = True
+    g = np.flatnonzero(involved[curve])
+    none = _Shared(*(np.zeros(0, dtype=np.intp),) * 3)
+    if len(g) < 2:
+        return none
+    p0, p3 = segments[g, 0] + 0.0, segments[g, 3] + 0.0  # -0.0 is 0.0
+    swap = (p0[:, 0] > p3[:, 0]) | ((p0[:, 0] == p3[:, 0]) & (p0[:, 1] > p3[:, 1]))
+    lo, hi = np.where(swap[:, None], p3, p0), np.where(swap[:, None], p0, p3)
+    order = np.lexsort((hi[:, 1], hi[:, 0], lo[:, 1], lo[:, 0]))
+    key = np.column_stack([lo, hi])[order]
+    equal = (key[1:] == key[:-1]).all(axis=1)
+    if not equal.any():
+        return none
+    group = np.concatenate([[0], np.cumsum(~equal)])  # equal keys: one group
+    size = np.bincount(group)
+    many = np.flatnonzero(size[group] > 1)  # the sorted rows of groups of two or more
+    rows, grp = order[many], group[many]
+    known = np.unique(a.astype(np.int64) * m + b)  # the candidate pairs, as keys
+    found_x, found_y = [], []
+    for d in range(1, int(size.max())):  # every two members of a group, d apart
+        x, y = rows[:-d], rows[d:]
+        same = grp[:-d] == grp[d:]
+        x, y = g[x[same]], g[y[same]]
+        cx, cy = curve[x], curve[y]
+        keep = cx != cy
+        x, y, cx, cy = x[keep], y[keep], cx[keep], cy[keep]
+        flip = cx > cy
+        x, y = np.where(flip, y, x), np.where(flip, x, y)  # x on the pair's first curve
+        cx, cy = np.minimum(cx, cy), np.maximum(cx, cy)
+        wanted = np.isin(cx.astype(np.int64) * m + cy, known)
+        x, y = x[wanted], y[wanted]
+        px, py = segments[x], segments[y]
+        ahead = (np.abs(px - py) <= eps).all(axis=(1, 2))
+        back = (np.abs(px - py[:, ::-1]) <= eps).all(axis=(1, 2))
+        hit = ahead | back
+        found_x.append(x[hit])
+        found_y.append(y[hit])
+    x, y = np.concatenate(found_x), np.concatenate(found_y)
+    if not len(x):
+        return none
+    pair_key = np.asarray(a, dtype=np.int64) * m + b
+    sort = np.argsort(pair_key, kind="stable")
+    t = sort[np.searchsorted(pair_key[sort], curve[x].astype(np.int64) * m + curve[y])]
+    return _Shared(t.astype(np.intp), x, y)
+
+
+def _on_shared(one: _Shared, k: int, pair: Index, gi: Index, gj: Index) -> NDArray[np.bool_]:
+    """Which points (of ``pair``, on the global segments ``gi`` and ``gj``) lie where their two
+    curves share segments: each point's segment on each curve is shared with the other."""
+    first = np.unique(one.pair.astype(np.int64) * k + one.on_first)
+    second = np.unique(one.pair.astype(np.int64) * k + one.on_second)
+    t = pair.astype(np.int64) * k
+    out: NDArray[np.bool_] = np.isin(t + gi, first) & np.isin(t + gj, second)
+    return out
+
+
+def _near_the_rest(
+    every: Outline,
+    at: Index,
+    one: _Shared,
+    a: Index,
+    b: Index,
+    pair: Index,
+    points: Array,
+    distance: float,
+    k: int,
+) -> NDArray[np.bool_]:
+    """Which points (of ``pair``) lie within ``distance`` of the segments of the pair's two
+    curves that are not shared: a branch crossing a shared stretch meets it there, and
+    such a point is listed (the stretch's flattenings cross everywhere else on it)."""
+    import shapely
+
+    pairs = np.unique(pair)
+    edges, owner = [], []
+    for q, t in enumerate(pairs.tolist()):  # owners in order, as shapely needs them
+        for side, (curves, shared) in enumerate(((a, one.on_first), (b, one.on_second))):
+            c = int(curves[t])
+            lo, hi = int(at[c]), int(at[c + 1])
+            mine = np.zeros(k, dtype=bool)
+            mine[shared[one.pair == t]] = True
+            seg = every.segment[lo : hi - 1]  # edge e leaves vertex e: its segment's
+            rest = np.flatnonzero(~mine[seg]) + lo
+            edges.append(np.stack([every.points[rest], every.points[rest + 1]], axis=1))
+            owner.append(np.full(len(rest), 2 * q + side))
+    e, o = np.concatenate(edges), np.concatenate(owner)
+    some, o = np.unique(o, return_inverse=True)
+    geoms = np.full(2 * len(pairs), shapely.MultiLineString(), dtype=object)
+    if len(e):  # an empty one for a curve shared whole
+        geoms[some] = shapely.multilinestrings(shapely.linestrings(e), indices=o)
+    shapely.prepare(geoms)
+    row = 2 * np.searchsorted(pairs, pair)  # each point's pair's two geometries
+    where = shapely.points(points)
+    near: NDArray[np.bool_] = shapely.dwithin(geoms[row], where, distance)
+    near |= shapely.dwithin(geoms[row + 1], where, distance)
+    return near
+
+
+def _stretch_ends(
+    one: _Shared, segments: Array, offsets: Index, a: Index, b: Index
+) -> tuple[Index, Array, Index, Index]:
+    """The two ends of every run of consecutive shared segments along the pair's first curve
+    (a closed curve's run through its wrap is one), one point of a closed curve shared
+    whole: their pairs, points, and segments on each curve."""
+    order = np.lexsort((one.on_first, one.pair))
+    t, gx, gy = one.pair[order], one.on_first[order], one.on_second[order]
+    keep = np.ones(len(t), dtype=bool)
+    keep[1:] = (t[1:] != t[:-1]) | (gx[1:] != gx[:-1])  # a segment shared twice: once
+    t, gx, gy = t[keep], gx[keep], gy[keep]
+    start = np.ones(len(t), dtype=bool)
+    start[1:] = (t[1:] != t[:-1]) | (gx[1:] != gx[:-1] + 1)
+    runs = np.flatnonzero(start)
+    last = np.concatenate([runs[1:], [len(t)]]) - 1
+    rt, r0, r1 = t[runs], gx[runs], gx[last]
+    lo, hi = offsets[a[rt]], offsets[a[rt] + 1]  # the first curve's segments
+    ring = (segments[hi - 1, 3] == segments[lo, 0]).all(axis=1)
+    whole = ring & (r0 == lo) & (r1 == hi - 1)
+    # a closed curve's run ending at its last segment goes on into its run from the first
+    wraps = ring & (r1 == hi - 1) & ~whole
+    heads = ring & (r0 == lo) & ~whole
+    joined = np.zeros(len(runs), dtype=bool)  # a run whose start is another's wrap
+    tail_of = np.full(len(runs), -1)
+    if wraps.any():
+        head_at = {int(rt[q]): q for q in np.flatnonzero(heads).tolist()}
+        for q in np.flatnonzero(wraps).tolist():
+            h = head_at.get(int(rt[q]))
+            if h is not None:
+                joined[h] = True
+                tail_of[q] = h
+    pts, pr, on_a, on_b = [], [], [], []
+    for q in range(len(runs)):
+        if joined[q]:
+            continue
+        pr.append(rt[q])
+        if whole[q]:
+            pts.append(segments[r0[q], 0])
+            on_a.append(r0[q] - lo[q])
+            on_b.append(gy[runs[q]] - offsets[b[rt[q]]])
+            continue
+        end_run = tail_of[q] if tail_of[q] >= 0 else q
+        end_seg, end_row = r1[end_run], last[end_run]
+        pts += [segments[r0[q], 0], segments[end_seg, 3]]
+        pr.append(rt[q])
+        on_a += [r0[q] - lo[q], end_seg - lo[q]]
+        base = offsets[b[rt[q]]]
+        on_b += [gy[runs[q]] - base, gy[end_row] - base]
+    return (np.array(pr, dtype=np.intp), np.array(pts, dtype=np.float64).reshape(-1, 2),
+            np.array(on_a, dtype=np.intp), np.array(on_b, dtype=np.intp))  # fmt: skip
 
 
 def _ends(meet: Any) -> tuple[Array, Index]:

@@ -79,8 +79,8 @@ def test_a_shared_stretch_is_given_by_its_two_ends():
     along it: the pair lists where the stretch begins and ends, not every vertex of the
     flattenings along it (over a thousand for these).  Expected by hand: a curve and its
     copy share all of it, from its first point to its last; a ring and its copy share a
-    ring, one point of it (a copy wound the other way has other vertices: the module's
-    limits); the third pair shares the first segment of the wave and then
+    ring, one point of it (a copy wound the other way: the test after this one); the
+    third pair shares the first segment of the wave and then
     parts, its ends (0, 0) and (1, 1) shared and Newton refining nothing along it."""
     wave = np.array([[0, 0], [1, 1], [2, 0], [3, 1]], float)
     square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
@@ -94,3 +94,61 @@ def test_a_shared_stretch_is_given_by_its_two_ends():
     straight = build(np.array([[0, 0], [1, 1], [2, 2]], float), bias="none")
     (part,) = between([line, straight])
     assert sorted(part.points.round(6).tolist()) == [[0, 0], [1, 1]]  # within the grid
+
+
+def test_a_copy_wound_the_other_way_shares_it_too():
+    """A curve and its reverse, a ring and its reverse (a hole and the island that fills
+    it, under RFC 7946's winding): built from the same points, their segments are one
+    within rounding, but their flattenings are not, and crossed at every vertex (412 and
+    407 points before).  Expected by hand: the two ends of the line, one point of the
+    ring."""
+    wave = np.array([[0, 0], [1, 1], [2, 0], [3, 1], [4, 0]], float)
+    (line,) = between([build(wave), build(wave[::-1])])
+    assert sorted(line.points.round(12).tolist()) == [[0, 0], [4, 0]]
+    square = np.array([[20, 0], [30, 0], [30, 10], [20, 10]], float)
+    (ring,) = between([build(square, closed=True), build(square[::-1], closed=True)])
+    assert len(ring.points) == 1
+    assert dense(build(square, closed=True)).distance(shapely.Point(ring.points[0])) < 1e-9
+
+
+def test_a_border_of_two_countries_is_given_by_where_they_part():
+    """Two rings that share a border of 60 points with float coordinates, wound against
+    each other.  A segment between border points i and i + 1 has the same tangents on
+    both rings when its four neighbours are border points (i = 1 to 57): the stretch they
+    share runs from border point 1 to border point 58, and the rings part on the border's
+    first and last segments.  So the points are those two, and where the parting segments
+    cross or touch; none lies inside the stretch (1,504 did, a crossing of the two
+    flattenings at nearly every vertex)."""
+    rng = np.random.default_rng(5)
+    t = np.linspace(0.0, 1.0, 60)
+    shift = np.array([123.456, 45.678])
+    border = np.column_stack([t * 10, np.sin(t * 7) + rng.normal(0, 0.05, 60)]) + shift
+    top = np.column_stack([np.linspace(10, 0, 20), 5 + rng.normal(0, 0.2, 20)]) + shift
+    bottom = np.column_stack([np.linspace(10, 0, 20), -5 + rng.normal(0, 0.2, 20)]) + shift
+    north = build(np.concatenate([border, top[1:-1]]), closed=True)
+    south = build(np.concatenate([border[::-1], bottom[::-1][1:-1]]), closed=True)
+    (f,) = between([north, south])
+    listed = f.points.tolist()
+    assert border[1].tolist() in listed and border[-2].tolist() in listed
+    assert not np.isin(f.on_first, np.arange(2, 57)).any()  # north's segment i: border i, i + 1
+    for x in f.points:  # and each is on both rings
+        for c in (north, south):
+            assert dense(c).distance(shapely.Point(x)) < 1e-6
+
+
+def test_a_branch_crossing_a_shared_stretch_is_listed():
+    """The second curve runs back along the first, then turns and crosses it: the stretch
+    is given by its ends, and the crossing of the turned branch with the stretch is
+    listed too (expected: where the dense flattening of the first curve meets that of the
+    branch alone, found by shapely)."""
+    a = np.array([[0, 0], [1, 1], [2, 0], [3, 1], [4, 0], [5, 1], [6, 0]], float)
+    b = np.concatenate([a[::-1], [[0, -1], [3.5, -1], [3.5, 3]]])
+    first, second = build(a), build(b)
+    (f,) = between([first, second])
+    tail = shapely.LineString(per_segment(second.segments[6:], 300).points)
+    meet = shapely.get_coordinates(dense(first).intersection(tail))
+    want = meet[np.hypot(*meet.T) > 1e-6]  # (0, 0) is the stretch's end: listed as one
+    assert len(want) == 1
+    assert np.hypot(*(f.points - want[0]).T).min() < 1e-4
+    assert [0.0, 0.0] in f.points.tolist() and [6.0, 0.0] in f.points.tolist()
+    assert len(f.points) == 3
