@@ -144,7 +144,8 @@ def _shape_roles(raws: list[Raw], members: list[int], by_raw: list[InputCurve | 
 
 def _counted(raws: list[Raw], forced: bool | None) -> list[tuple[bool, bool, int]]:
     """Per curve: whether it is closed, whether it ends where it starts, and its distinct
-    points as :func:`spline.build` keeps them (repeats dropped, wrap-around included).
+    points as :func:`spline.build` keeps them (repeats dropped, wrap-around included);
+    for a closed curve of at most two distinct points, wherever they repeat, that many.
 
     All curves at once: points side by side, sums over offsets.
     """
@@ -170,6 +171,17 @@ def _counted(raws: list[Raw], forced: bool | None) -> list[tuple[bool, bool, int
     counted = step & live & (other | ~closed_at)
     total = np.concatenate([[0], np.cumsum(counted)])
     k = np.where(kept > 0, 1 + total[o[1:]] - total[first], 0)
+    # a ring needs three distinct points, not three changes: A B A B has two (a GIS
+    # reader refuses it as a ring of no area); two points, the first and the first
+    # other, and is any point neither?
+    apart = np.flatnonzero(other & live)
+    at = np.searchsorted(apart, first)
+    second = apart[np.minimum(at, len(apart) - 1)] if len(apart) else first
+    has = (at < len(apart)) & (second < o[1:])
+    third = other & live & (p != p[np.repeat(np.where(has, second, first), n)]).any(axis=1)
+    thirds = np.concatenate([[0], np.cumsum(third)])
+    few = closed & (kept > 0) & (thirds[o[1:]] == thirds[first])  # at most two distinct
+    k = np.where(few, np.minimum(k, 1 + has), k)
     return list(zip(closed.tolist(), loops.tolist(), k.tolist(), strict=True))
 
 

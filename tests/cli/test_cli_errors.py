@@ -50,6 +50,19 @@ BAD_INPUTS = [
         ["--closed"],
         "pts.csv:1: curve 'pts' has 2 distinct points; a closed curve needs at least 3",
     ),
+    (  # two points, back and forth: a ring of no area, however often they repeat
+        "pts.csv",
+        b"0,0\n1,1\n0,0\n1,1\n0,0\n1,1\n",
+        ["--closed"],
+        "pts.csv:1: curve 'pts' has 2 distinct points; a closed curve needs at least 3",
+    ),
+    (
+        "ring.geojson",
+        b'{"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0, 0], [1, 0], [0, 0]]]}',
+        [],
+        "ring.geojson: $.coordinates[0]: curve 'ring' has 2 distinct points; a closed curve "
+        "needs at least 3",
+    ),
     ("pts.csv", b"x,y\n0,0\n1,abc\n", [], "pts.csv:3:2: not a number in column 'y': 'abc'"),
     ("pts.csv", b"0 0\n1 1 \n2 x\n", [], "pts.csv:3:2: not a number in column 2: 'x'"),
     ("pts.csv", b"x,y\n0,0\n1,nan\n", [], "pts.csv:3:2: not a finite number in column 'y': 'nan'"),
