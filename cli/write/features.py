@@ -113,8 +113,9 @@ def _unit(rings: list[Built]) -> Node:
     return Node("MultiPolygon", parts)
 
 
-def features_of(inputs: list[Input]) -> list[Out]:
-    """The features of every input, in input order (module notes)."""
+def features_of(inputs: list[Input], members: bool = True) -> list[Out]:
+    """The features of every input, in input order (module notes); ``members``: their
+    members are to be written, so each must be one JSON can hold."""
     out: list[Out] = []
     for built in inputs:
         if built.features is None:
@@ -126,7 +127,8 @@ def features_of(inputs: list[Input]) -> list[Out]:
             source = by_raw[j]
             return None if source is None else of.get(id(source))
 
-        _writable(built.features, built)
+        if members:
+            _writable(built.features, built)
         for f in built.features:
             if f.geometry is None:
                 out.append(Out(f.members, "", None))

@@ -307,7 +307,7 @@ def sample_chunks(
 
         inputs = [Input([item for item, _ in named], Curves([], []))]
     tables = Tables(blocks)
-    features = features_of(inputs)
+    features = features_of(inputs, members=fmt != "wkt")  # WKT writes no members
     if fmt == "wkt":
         return _wkts(features, tables)
     return _geojson(features, tables, extra)
@@ -576,8 +576,12 @@ def _columns(
         for k, item in enumerate(curves):
             ring = rings.get(id(item))
             table, digits = tables[id(item)] if ring is None else _table_of(ring, tables)
+            values = table[:, j]
+            if name == "curvature" and ring is not None and ring.backwards:
+                values = -values  # signed along the ring as written (0.0 stays 0.0: + 0.0)
+                values += 0.0
             yield b", " if k else b""
-            yield from _json_numbers(table[:, j], digits[j])
+            yield from _json_numbers(values, digits[j])
         yield b"" if len(curves) == 1 else b"]"
 
 

@@ -363,6 +363,20 @@ def test_columns_of_a_ring_in_a_geometry_collection_follow_its_written_order():
     assert f["properties"]["segment"] == [3, 3, 2, 1, 0]
 
 
+def test_the_curvature_of_a_ring_written_backwards_is_signed_as_written():
+    """A square given clockwise is written counterclockwise (RFC 7946): the same ring, point
+    for point, as the square given counterclockwise, so the same columns.  Expected by
+    hand: a counterclockwise ring turns left, its curvature positive all round."""
+    clockwise, anticlockwise = SQUARE[::-1], SQUARE
+    got = []
+    for ring in (clockwise, anticlockwise):
+        doc = collection(feature({"type": "Polygon", "coordinates": [ring]}, properties={}))
+        (f,) = sampled_geojson(doc, "--columns", "curvature")["features"]
+        got.append((f["geometry"], f["properties"]["curvature"]))
+    assert got[0] == got[1]
+    assert min(got[0][1]) > 0
+
+
 def test_a_ring_read_open_is_closed_once():
     doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE]}))
     text = run_ok(["sample", "--open", "--format", "wkt", "--per-segment", "1", "-"], doc).text
@@ -398,6 +412,8 @@ def test_a_property_json_cannot_hold_is_refused_before_anything_is_written():
     assert run.err == ["cardinal: <stdin>: $: a member that is not a finite number (NaN, "
                        "Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
     assert invoke(["path", "-"], doc).code == 0  # the other commands do not write it
+    wkt = invoke(["sample", "--format", "wkt", "-"], doc)  # nor does WKT: no members
+    assert wkt.code == 0 and shapely.wkt.loads(wkt.out.decode()).geom_type == "LineString"
 
 
 @pytest.mark.parametrize(
