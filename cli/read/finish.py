@@ -100,6 +100,7 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
         if key[1] is not None and (by_raw[j] is not None or key[0] == "shape"):
             units.setdefault(key, []).append(j)
     distinct = Unique()  # two features of one name are two shapes: X and X-2, as their rings
+    curve_names = {c.name for c in by_raw if c is not None}
     for (how, _), members in units.items():
         if how == "shape":
             _shape_roles(raws, members, by_raw)
@@ -117,7 +118,10 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
         # when its rings left make one
         one = len({c.part for c in rings}) == 1
         kind = head.unit_kind or ("Polygon" if one else "MultiPolygon")
-        unit = Unit(distinct(clean_name(name) if name else rings[0].name), kind)
+        base = clean_name(name) if name else rings[0].name
+        if base in curve_names and base not in {c.name for c in rings}:
+            base = rings[0].name  # a curve outside it has the name: its outline's, renamed
+        unit = Unit(distinct(base), kind)
         for c in rings:
             c.unit = unit
 

@@ -377,6 +377,19 @@ def test_the_curvature_of_a_ring_written_backwards_is_signed_as_written():
     assert min(got[0][1]) > 0
 
 
+def test_a_polygon_beside_a_line_of_its_feature_has_a_name_of_its_own():
+    """A GeometryCollection of a LineString and a Polygon, in a feature named ``gc``: the
+    line is ``gc``, the polygon's ring ``gc-2``, and the polygon is named as its ring, not
+    as the line (check's ``polygons`` would point at the wrong curve)."""
+    doc = collection(feature({"type": "GeometryCollection", "geometries": [
+        {"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]},
+        {"type": "Polygon", "coordinates": [SQUARE]}]}, properties={"name": "gc"}))  # fmt: skip
+    report = json.loads(run_ok(["check", "--format", "json", "-"], doc).text)
+    assert [c["name"] for c in report["curves"]] == ["gc", "gc-2"]
+    (polygon,) = report["polygons"]
+    assert polygon["name"] == "gc-2" and [r["name"] for r in polygon["rings"]] == ["gc-2"]
+
+
 def test_a_ring_read_open_is_closed_once():
     doc = collection(feature({"type": "Polygon", "coordinates": [SQUARE]}))
     text = run_ok(["sample", "--open", "--format", "wkt", "--per-segment", "1", "-"], doc).text

@@ -24,6 +24,8 @@ def reference(points: list[tuple[int, int]], said: bool | None) -> tuple[bool, b
     runs = [q for i, q in enumerate(points) if i == 0 or q != points[i - 1]]
     if not runs:
         return closed, loops, 0
+    if closed and len(set(runs)) <= 2:  # a ring of two points, back and forth: two
+        return closed, loops, len(set(runs))
     if closed:  # after the first, the run heads that are not the first point
         return closed, loops, 1 + sum(q != runs[0] for q in runs[1:])
     return closed, loops, len(runs)
