@@ -418,8 +418,9 @@ def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     """The pairs of ``curves`` that cross or touch each other, and where
     (:mod:`spline.analysis.crossings.between`).
 
-    ``tolerance`` is the flattening's (default :func:`set_tolerance`); curves
-    closer than twice it touch.
+    ``tolerance`` is the flattening's (default :func:`set_tolerance`); two curves
+    closer than twice it, scaled from the set's extent to the diagonal of the pair's own
+    boxes, touch.
 
     >>> from spline import build
     >>> a = build([[0, 0], [2, 0], [2, 2], [0, 2]], closed=True)

@@ -30,8 +30,14 @@ Method:
    stretch); each run of shared segments gives its two ends instead (a
    closed curve shared whole: one point of it);
 6. each point is refined by Newton's method on ``B_a(s) - B_b(u) = 0``
-   (:func:`.refine.refine_in`); where Newton does not converge (a tangential
-   touch, an overlap), the flattening's point stays;
+   (:func:`.refine.refine_in`); where Newton does not converge (no crossing
+   there: a touch, a near miss, an overlap), the two curves' nearest points
+   about it are found on the Béziers (:func:`_closest`), and the pair touches
+   there when they are within its *reach*: ``2 tol`` scaled from ``E`` to the
+   diagonal of the pair's own boxes (:func:`_reach`), so that whether two
+   curves touch does not depend on what else the set holds (two islets
+   beside a continent are judged at their own size); the point is then the
+   middle of the two nearest points, else it is dropped;
 7. points closer than ``MERGE * E`` are one.
 
 Cost: the flattenings (linear in the segments), the tree, and GEOS on the
@@ -121,7 +127,19 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
             on[on] = ~_near_the_rest(every, at, one, a, b, pair[on], points[on], 2.0 * tolerance,
                                      len(segments))  # fmt: skip
         pair, points, i, s, j, u = pair[~on], points[~on], i[~on], s[~on], j[~on], u[~on]
-    x, si, sj = _refined(segments, offsets, a, b, pair, points, i, s, j, u, extent)
+    x, si, sj, ok = _refined(segments, offsets, a, b, pair, points, i, s, j, u, extent)
+    if not ok.all():  # no crossing there: a touch when the curves come within the pair's reach
+        near = np.flatnonzero(~ok)
+        ca, cb = a[pair[near]], b[pair[near]]
+        gap, mid, gi, gj = _closest(segments, offsets, ca, cb, offsets[ca] + si[near],
+                                    offsets[cb] + sj[near], x[near])  # fmt: skip
+        touch = gap <= _reach(segments, offsets, a, b, tolerance, extent)[pair[near]]
+        x[near[touch]] = mid[touch]
+        si[near[touch]] = gi[touch] - offsets[ca[touch]]
+        sj[near[touch]] = gj[touch] - offsets[cb[touch]]
+        stays = np.ones(len(pair), dtype=bool)
+        stays[near[~touch]] = False
+        x, si, sj, pair = x[stays], si[stays], sj[stays], pair[stays]
     if len(one.pair):
         stretch = _stretch_ends(one, segments, offsets, a, b)
         x, si, sj = (np.concatenate([x, stretch[1]]), np.concatenate([si, stretch[2]]),
@@ -376,9 +394,9 @@ def _located(
 def _refined(
     segments: Array, offsets: Index, a: Index, b: Index, pair: Index, at: Array,
     i: Index, s: Array, j: Index, u: Array, extent: float,
-) -> tuple[Array, Index, Index]:  # fmt: skip
+) -> tuple[Array, Index, Index, NDArray[np.bool_]]:  # fmt: skip
     """The points ``at`` refined onto both curves of their pair by Newton (unrefined where it
-    fails), and their segments on each curve.
+    fails), their segments on each curve, and where it converged.
 
     Each pair's two curves are one row of segments, the first's then the second's, as
     if one open curve (a branch stepping past the first's end goes on into the second,
@@ -389,6 +407,7 @@ def _refined(
     from .refine import NEAR, refine_in
 
     x, si, sj = at.copy(), i.copy(), j.copy()
+    done = np.zeros(len(at), dtype=bool)  # where Newton converged, each on its own curve
     sizes = np.diff(offsets)
     # pairs a group at a time, about _SEGMENTS segments of rows each: bounded memory
     group = np.cumsum(sizes[a] + sizes[b]) // _SEGMENTS
@@ -411,7 +430,64 @@ def _refined(
         x[at_t] = np.where(ok[:, None], found, at[at_t])
         si[at_t] = np.where(ok, i2 - base[local], i[at_t])
         sj[at_t] = np.where(ok, j2 - mid, j[at_t])
-    return x, si, sj
+        done[at_t] = ok
+    return x, si, sj, done
+
+
+def _reach(
+    segments: Array, offsets: Index, a: Index, b: Index, tolerance: float, extent: float
+) -> Array:
+    """How close each pair's curves come to touch: twice the tolerance, scaled from the
+    set's extent to the pair's own (the diagonal of the union of the two curves' exact
+    boxes), so that whether two curves touch does not depend on what else the set holds."""
+    from ..bounds import bboxes
+
+    box = bboxes(segments, offsets)
+    lo = np.minimum(box[a, :2], box[b, :2])
+    hi = np.maximum(box[a, 2:], box[b, 2:])
+    own = np.hypot(*(hi - lo).T)
+    share = np.minimum(own / extent, 1.0) if extent > 0 else np.ones(len(own))
+    out: Array = 2.0 * tolerance * share
+    return out
+
+
+def _closest(
+    segments: Array,
+    offsets: Index,
+    ca: Index,
+    cb: Index,
+    gi: Index,
+    gj: Index,
+    x: Array,
+    rounds: int = 16,
+) -> tuple[Array, Array, Index, Index]:
+    """Near ``x``, the nearest points of curves ``ca`` and ``cb`` (about their global segments
+    ``gi``, ``gj``): their distance, its middle, and the two segments.
+
+    Each point is projected in turn onto the other curve (:func:`spline.nearest.distances`
+    on the segment and its two neighbours): the distance falls each round, to a local
+    least distance of the two curves (0 where they cross).  Every distance is one between
+    points of the two curves, never less than the curves' own."""
+    from ...nearest import distances
+    from ...sample import positions
+
+    def project(q: Array, c: Index, g: Index) -> tuple[Array, Index]:
+        lo, hi = offsets[c], offsets[c + 1] - 1
+        best_d, best_g, best_s = np.full(len(q), np.inf), g.copy(), np.zeros(len(q))
+        for step in (-1, 0, 1):
+            h = np.clip(g + step, lo, hi)
+            d, t = distances(segments[h], q)
+            nearer = d < best_d
+            best_d[nearer], best_g[nearer], best_s[nearer] = d[nearer], h[nearer], t[nearer]
+        return positions(segments, best_g, best_s), best_g
+
+    on_a, gi = project(x, ca, gi)
+    on_b, gj = project(on_a, cb, gj)
+    for _ in range(rounds):
+        on_a, gi = project(on_b, ca, gi)
+        on_b, gj = project(on_a, cb, gj)
+    gap = np.hypot(*(on_a - on_b).T)
+    return gap, (on_a + on_b) / 2.0, gi, gj
 
 
 def _merged(points: Array, pair: Index, eps: float) -> Index:

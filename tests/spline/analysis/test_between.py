@@ -152,3 +152,29 @@ def test_a_branch_crossing_a_shared_stretch_is_listed():
     assert np.hypot(*(f.points - want[0]).T).min() < 1e-4
     assert [0.0, 0.0] in f.points.tolist() and [6.0, 0.0] in f.points.tolist()
     assert len(f.points) == 3
+
+
+def test_whether_two_curves_touch_does_not_depend_on_the_rest_of_the_set():
+    """Two islets of side 1e-3 beside a coast 20 wide: 2e-5 apart they are apart (twice the
+    tolerance of the pair's own box is about 4e-9), with or without the coast in the set,
+    whose extent makes the flattening's tolerance about 3e-5 (they touched within it
+    before); 1e-10 apart they touch, with or without it."""
+    t = np.linspace(0.0, 2.0 * np.pi, 40)[:-1]
+    coast = build(np.column_stack([10 * np.cos(t), 10 * np.sin(t)]), closed=True)
+
+    def islet(x0):  # tension 0: the square itself
+        return build(np.array([[x0, 0], [x0 + 1e-3, 0], [x0 + 1e-3, 1e-3], [x0, 1e-3]]),
+                     closed=True, tension=0)  # fmt: skip
+
+    for gap, touch in ((2e-5, False), (1e-10, True)):
+        a, b = islet(20.0), islet(20.0 + 1e-3 + gap)
+        for curves in ([a, b], [a, b, coast], [coast, a, b]):
+            found = [
+                f
+                for f in between(curves)
+                if {f.first, f.second} == {curves.index(a), curves.index(b)}
+            ]
+            assert bool(found) == touch
+            if touch:  # on both squares' facing sides, x = 20.001 and 20.001 + 1e-10
+                (f,) = found
+                assert np.abs(f.points[:, 0] - (20.001 + gap / 2)).max() < 1e-9
