@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from functools import cached_property
 from numbers import Integral
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -157,8 +158,24 @@ def per_segment_set(segments: ArrayLike, offsets: ArrayLike, n: int) -> list[Pol
         return [per_segment(p[o[j] : o[j + 1]], n) for j in range(m)]
     basis = np.kron(bernstein(np.arange(n) / n).T, np.eye(2))
     rows = p.reshape(k, 8)
-    lines = []
-    for j in range(m):  # each curve's products as per_segment makes them: the same bits
+    sizes = np.diff(o)
+    lines: list[Polyline | None] = [None] * m
+    # the curves of one size, at most ROWS segments, in one batched product: per curve the
+    # (k, 8) times (8, 2n) product per_segment makes, the same bits (a test)
+    for size in np.unique(sizes[sizes <= ROWS]).tolist():
+        members = np.flatnonzero(sizes == size)
+        batch = max(1, _BATCH // size)
+        for cut in range(0, len(members), batch):
+            some = members[cut : cut + batch]
+            points = np.empty((len(some), size * n + 1, 2))
+            out = points[:, :-1].reshape(len(some), size, 2 * n)  # a view: rows of 2n
+            assert not out.flags.owndata
+            np.matmul(rows[o[some, None] + np.arange(size)], basis, out=out)
+            points[:, -1] = p[o[some] + size - 1, 3]
+            located = lambda kj=size: _uniform_located(kj, n)  # noqa: E731
+            for c, j in enumerate(some.tolist()):
+                lines[j] = Polyline(points[c], located=located)
+    for j in np.flatnonzero(sizes > ROWS).tolist():  # in blocks of ROWS, as per_segment
         lo, hi = int(o[j]), int(o[j + 1])
         points = np.empty(((hi - lo) * n + 1, 2))
         out = points[:-1].reshape(hi - lo, 2 * n)
@@ -166,8 +183,11 @@ def per_segment_set(segments: ArrayLike, offsets: ArrayLike, n: int) -> list[Pol
             b = min(a + ROWS, hi)
             np.matmul(rows[a:b], basis, out=out[a - lo : b - lo])
         points[-1] = p[hi - 1, 3]
-        lines.append(Polyline(points, located=lambda kj=hi - lo: _uniform_located(kj, n)))
-    return lines
+        lines[j] = Polyline(points, located=lambda kj=hi - lo: _uniform_located(kj, n))
+    return cast(list[Polyline], lines)
+
+
+_BATCH = 1 << 16  # segments of curves of one size sampled in one product: bounded temporaries
 
 
 def _uniform_located(k: int, n: int) -> tuple[Index, Array]:

@@ -276,13 +276,16 @@ def test_a_set_sampled_at_once_is_each_curve_sampled_alone():
     from spline.sample import per_segment, per_segment_set
 
     rng = np.random.default_rng(3)
+    # many curves of each size (sampled together, a size at a time), and some longer than
+    # a product's block of rows (sampled alone), in between
+    sizes = [*rng.integers(2, 30, 300).tolist(), 1500, 3000, *rng.integers(2, 5, 100).tolist()]
     built = build_set(
-        [rng.normal(size=(int(n), 2)).cumsum(axis=0) for n in rng.integers(2, 30, 50)]
+        [rng.normal(size=(int(n), 2)).cumsum(axis=0) * 10.0 ** rng.uniform(-3, 3) for n in sizes]
     )
     lines = per_segment_set(built.segments, built.offsets, 7)
     for line, c in zip(lines, built.curves, strict=True):
         alone = per_segment(c.segments, 7)
-        np.testing.assert_allclose(line.points, alone.points, rtol=0, atol=1e-12)
+        assert np.array_equal(line.points, alone.points)  # bit for bit
         assert (
             line.segment.tolist() == alone.segment.tolist() and line.s.tolist() == alone.s.tolist()
         )
