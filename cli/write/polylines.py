@@ -437,6 +437,15 @@ class Tables(dict[int, tuple[Any, list[int]]]):
             self._window(kind, j)
         yield self.texts[(kind, j)]
 
+    def held(self, kind: str, table: Any) -> bytes | None:
+        """:meth:`rows` of a table formatted in a window, at once; None for one streamed."""
+        j = self.at.get(id(table))
+        if j is None or len(table) == 0 or len(table) > _WINDOW:
+            return None
+        if (kind, j) not in self.texts:
+            self._window(kind, j)
+        return self.texts[(kind, j)]
+
 
 def _table_of(ring: Any, tables: Tables) -> tuple[Any, list[int]]:
     """A ring's table as written: closed, and backwards when RFC 7946 says so."""
@@ -621,6 +630,21 @@ def _members(f: Any, tables: Tables, extra: list[str]) -> Iterator[bytes | bytea
 _STRICT = json.JSONEncoder(allow_nan=False).encode  # json.dumps(value, allow_nan=False), made once
 
 
+def _small_line(f: Any, tables: Tables, extra: list[str]) -> bytes | None:
+    """A feature of one LineString held in a window, without columns, as one piece (what
+    :func:`_members` and :func:`_geometry` write); None for any other."""
+    node = f.geometry
+    if extra or node is None or node.kind != "LineString" or isinstance(node.parts, list):
+        return None
+    table, _ = tables[id(node.parts)]
+    rows = tables.held("json", table)
+    if rows is None:
+        return None
+    head = _STRICT(f.members)[:-1].encode()
+    return b"".join((head, b', "geometry": {"type": "LineString", "coordinates": [', rows,
+                     b"]}}"))  # fmt: skip
+
+
 def _geojson(features: list[Any], tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
     yield b'{"type": "FeatureCollection", "features": [\n'
     for k, f in enumerate(features):
@@ -632,6 +656,10 @@ def _geojson(features: list[Any], tables: Tables, extra: list[str]) -> Iterator[
                 yield from _columns(f.geometry, tables, extra)
             yield b"}"
         else:
+            line = _small_line(f, tables, extra)
+            if line is not None:  # nearly every feature of a large collection: one piece
+                yield line
+                continue
             yield from _members(f, tables, extra)
         yield b', "geometry": '
         if f.geometry is None:
