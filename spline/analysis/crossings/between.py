@@ -9,26 +9,24 @@ Method:
 1. each curve is flattened within ``tol`` (:func:`.outline.outline`, the
    vertices know their segment and parameter) and becomes one shapely
    LineString;
-2. one ``shapely.STRtree`` of those lines gives the pairs of curves closer
-   than ``2 tol`` (``dwithin``): curves far apart cost one box test;
-3. the flattenings of each such pair are intersected by GEOS; a pair whose
-   flattenings do not meet but come within ``2 tol`` touches, at the middle
-   of their shortest line (a touch is what the flattening can see: within
-   ``2 tol``); two flattenings that share a stretch (the same vertices: one
-   curve drawn twice) give that stretch's two ends, a shared ring one point
-   of it;
-4. each point is placed on both curves (segment and parameter, from its
+2. one ``shapely.STRtree`` of those lines gives the pairs of curves whose
+   flattenings come within ``4 tol`` (``dwithin``: curves within their reach,
+   step 6, at most ``2 tol``, have flattenings within ``4 tol``); curves far
+   apart cost one box test;
+3. segments that two curves of a pair share (the same end points exactly, as
+   when both are built through the same input points, and inner control
+   points within ``tol``, either way round: a border of two rings wound
+   against each other, a hole and the island that fills it) are found by
+   sorting the segments by their end points (:func:`_shared`); each run of
+   them gives its two ends (a closed curve shared whole: one point of it);
+4. the flattenings of each pair are intersected by GEOS, for a pair that
+   shares segments each curve's flattening without them against the other's
+   whole (:func:`_rests`: the shared flattenings, equal or not in the last
+   bits, would cross or overlap all along, and hide a branch crossing the
+   stretch); two flattenings that share a stretch give its two ends; a pair
+   whose flattenings do not meet gives the middle of their shortest line;
+5. each point is placed on both curves (segment and parameter, from its
    position along the flattening);
-5. segments that the two curves share (the same end points exactly, as when
-   both are built through the same input points, and inner control points
-   within ``tol``, either way round: a border of two rings wound against each
-   other, a hole and the island that fills it) are found by sorting the
-   segments by their end points (:func:`_shared`).  Their flattenings differ
-   in the last bits and cross at nearly every vertex, so a point on a shared
-   segment of both curves is dropped, unless it lies within ``2 tol`` of a
-   segment of either curve that is not shared (a branch crossing the
-   stretch); each run of shared segments gives its two ends instead (a
-   closed curve shared whole: one point of it);
 6. each point is refined by Newton's method on ``B_a(s) - B_b(u) = 0``
    (:func:`.refine.refine_in`); where Newton does not converge (no crossing
    there: a touch, a near miss, an overlap), the two curves' nearest points
@@ -110,43 +108,55 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
     owner = np.repeat(np.arange(len(sizes)), np.diff(at))
     geoms = shapely.linestrings(every.points, indices=owner)
     tree = shapely.STRtree(geoms)
-    a, b = tree.query(geoms, predicate="dwithin", distance=2.0 * tolerance)
+    # a flattening lies within tol of its curve: curves within their reach (at most 2 tol)
+    # have flattenings within 4 tol
+    a, b = tree.query(geoms, predicate="dwithin", distance=4.0 * tolerance)
     keep = a < b
     a, b = a[keep], b[keep]
-    points, pair = _meeting(geoms[a], geoms[b])
-    if not len(pair):
-        return []
-    first, second = a[pair], b[pair]
-    where = shapely.points(points)
-    i, s = _located(every, at, offsets, first, shapely.line_locate_point(geoms[first], where))
-    j, u = _located(every, at, offsets, second, shapely.line_locate_point(geoms[second], where))
     one = _shared(segments, offsets, a, b, tolerance)
-    if len(one.pair):  # a shared stretch: its ends, not where its two flattenings cross
-        on = _on_shared(one, len(segments), pair, offsets[first] + i, offsets[second] + j)
-        if on.any():
-            on[on] = ~_near_the_rest(every, at, one, a, b, pair[on], points[on], 2.0 * tolerance,
-                                     len(segments))  # fmt: skip
-        pair, points, i, s, j, u = pair[~on], points[~on], i[~on], s[~on], j[~on], u[~on]
-    x, si, sj, ok = _refined(segments, offsets, a, b, pair, points, i, s, j, u, extent)
-    if not ok.all():  # no crossing there: a touch when the curves come within the pair's reach
-        near = np.flatnonzero(~ok)
-        ca, cb = a[pair[near]], b[pair[near]]
-        gap, mid, gi, gj = _closest(segments, offsets, ca, cb, offsets[ca] + si[near],
-                                    offsets[cb] + sj[near], x[near])  # fmt: skip
-        touch = gap <= _reach(segments, offsets, a, b, tolerance, extent)[pair[near]]
-        x[near[touch]] = mid[touch]
-        si[near[touch]] = gi[touch] - offsets[ca[touch]]
-        sj[near[touch]] = gj[touch] - offsets[cb[touch]]
-        stays = np.ones(len(pair), dtype=bool)
-        stays[near[~touch]] = False
-        x, si, sj, pair = x[stays], si[stays], sj[stays], pair[stays]
-    if len(one.pair):
+    sharing = np.unique(one.pair)
+    plain = np.ones(len(a), dtype=bool)
+    plain[sharing] = False
+    rows = np.flatnonzero(plain)
+    points, pair = _meeting(geoms[a[rows]], geoms[b[rows]])
+    pair = rows[pair]
+    if len(sharing):  # a shared stretch: where the rest of each curve meets the other
+        rest_a, rest_b = _rests(every, at, one, a, b, sharing)
+        more = [_crossings(rest_a, geoms[b[sharing]]), _crossings(geoms[a[sharing]], rest_b)]
+        points = np.concatenate([points, *(m[0] for m in more)])
+        pair = np.concatenate([pair, *(sharing[m[1]] for m in more)])
+        order = np.argsort(pair, kind="stable")
+        points, pair = points[order], pair[order]
+    x = np.zeros((0, 2))
+    si = sj = np.zeros(0, dtype=np.intp)
+    if len(pair):
+        first, second = a[pair], b[pair]
+        where = shapely.points(points)
+        i, s = _located(every, at, offsets, first, shapely.line_locate_point(geoms[first], where))
+        j, u = _located(every, at, offsets, second,
+                        shapely.line_locate_point(geoms[second], where))  # fmt: skip
+        x, si, sj, ok = _refined(segments, offsets, a, b, pair, points, i, s, j, u, extent)
+        if not ok.all():  # no crossing there: a touch when the curves come within their reach
+            near = np.flatnonzero(~ok)
+            ca, cb = a[pair[near]], b[pair[near]]
+            gap, mid, gi, gj = _closest(segments, offsets, ca, cb, offsets[ca] + si[near],
+                                        offsets[cb] + sj[near], x[near])  # fmt: skip
+            touch = gap <= _reach(segments, offsets, a, b, tolerance, extent)[pair[near]]
+            x[near[touch]] = mid[touch]
+            si[near[touch]] = gi[touch] - offsets[ca[touch]]
+            sj[near[touch]] = gj[touch] - offsets[cb[touch]]
+            stays = np.ones(len(pair), dtype=bool)
+            stays[near[~touch]] = False
+            x, si, sj, pair = x[stays], si[stays], sj[stays], pair[stays]
+    if len(sharing):
         stretch = _stretch_ends(one, segments, offsets, a, b)
         x, si, sj = (np.concatenate([x, stretch[1]]), np.concatenate([si, stretch[2]]),
                      np.concatenate([sj, stretch[3]]))  # fmt: skip
         pair = np.concatenate([pair, stretch[0]])
         order = np.argsort(pair, kind="stable")  # pair after pair, the crossings first
         x, si, sj, pair = x[order], si[order], sj[order], pair[order]
+    if not len(pair):
+        return []
     kept = _merged(x, pair, MERGE * extent)
     ends = np.searchsorted(pair[kept], np.arange(len(a) + 1))
     out = []
@@ -240,55 +250,45 @@ def _shared(segments: Array, offsets: Index, a: Index, b: Index, eps: float) -> 
     return _Shared(t.astype(np.intp), x, y)
 
 
-def _on_shared(one: _Shared, k: int, pair: Index, gi: Index, gj: Index) -> NDArray[np.bool_]:
-    """Which points (of ``pair``, on the global segments ``gi`` and ``gj``) lie where their two
-    curves share segments: each point's segment on each curve is shared with the other."""
-    first = np.unique(one.pair.astype(np.int64) * k + one.on_first)
-    second = np.unique(one.pair.astype(np.int64) * k + one.on_second)
-    t = pair.astype(np.int64) * k
-    out: NDArray[np.bool_] = np.isin(t + gi, first) & np.isin(t + gj, second)
-    return out
-
-
-def _near_the_rest(
-    every: Outline,
-    at: Index,
-    one: _Shared,
-    a: Index,
-    b: Index,
-    pair: Index,
-    points: Array,
-    distance: float,
-    k: int,
-) -> NDArray[np.bool_]:
-    """Which points (of ``pair``) lie within ``distance`` of the segments of the pair's two
-    curves that are not shared: a branch crossing a shared stretch meets it there, and
-    such a point is listed (the stretch's flattenings cross everywhere else on it)."""
+def _rests(
+    every: Outline, at: Index, one: _Shared, a: Index, b: Index, sharing: Index
+) -> tuple[Any, Any]:
+    """For each pair of ``sharing``, the flattening of each of its two curves without the
+    edges of the segments it shares with the other: ``(len(sharing),)`` MultiLineStrings
+    each (empty for a curve shared whole)."""
     import shapely
 
-    pairs = np.unique(pair)
-    edges, owner = [], []
-    for q, t in enumerate(pairs.tolist()):  # owners in order, as shapely needs them
-        for side, (curves, shared) in enumerate(((a, one.on_first), (b, one.on_second))):
+    order = np.argsort(one.pair, kind="stable")
+    cuts = np.searchsorted(one.pair[order], sharing)
+    ends = np.searchsorted(one.pair[order], sharing, side="right")
+    out = []
+    for curves, shared in ((a, one.on_first), (b, one.on_second)):
+        edges, owner = [np.zeros((0, 2, 2))], [np.zeros(0, dtype=np.intp)]
+        for q, t in enumerate(sharing.tolist()):
             c = int(curves[t])
             lo, hi = int(at[c]), int(at[c + 1])
-            mine = np.zeros(k, dtype=bool)
-            mine[shared[one.pair == t]] = True
-            seg = every.segment[lo : hi - 1]  # edge e leaves vertex e: its segment's
-            rest = np.flatnonzero(~mine[seg]) + lo
+            mine = shared[order[cuts[q] : ends[q]]]
+            rest = lo + np.flatnonzero(~np.isin(every.segment[lo : hi - 1], mine))
             edges.append(np.stack([every.points[rest], every.points[rest + 1]], axis=1))
-            owner.append(np.full(len(rest), 2 * q + side))
-    e, o = np.concatenate(edges), np.concatenate(owner)
-    some, o = np.unique(o, return_inverse=True)
-    geoms = np.full(2 * len(pairs), shapely.MultiLineString(), dtype=object)
-    if len(e):  # an empty one for a curve shared whole
-        geoms[some] = shapely.multilinestrings(shapely.linestrings(e), indices=o)
-    shapely.prepare(geoms)
-    row = 2 * np.searchsorted(pairs, pair)  # each point's pair's two geometries
-    where = shapely.points(points)
-    near: NDArray[np.bool_] = shapely.dwithin(geoms[row], where, distance)
-    near |= shapely.dwithin(geoms[row + 1], where, distance)
-    return near
+            owner.append(np.full(len(rest), q))
+        e, o = np.concatenate(edges), np.concatenate(owner)
+        geoms = np.full(len(sharing), shapely.MultiLineString(), dtype=object)
+        if len(e):
+            some, o = np.unique(o, return_inverse=True)
+            geoms[some] = shapely.multilinestrings(shapely.linestrings(e), indices=o)
+        out.append(geoms)
+    return out[0], out[1]
+
+
+def _crossings(g: Any, h: Any) -> tuple[Array, Index]:
+    """Where the lines of each pair meet (points, the two ends of a stretch they share),
+    and each point's pair: :func:`_meeting` without the touches of lines apart."""
+    import shapely
+
+    meet = shapely.intersection(g, h)
+    full = np.flatnonzero(~shapely.is_empty(meet))
+    points, pair = _ends(meet[full])
+    return np.asarray(points, dtype=np.float64).reshape(-1, 2), full[pair].astype(np.intp)
 
 
 def _stretch_ends(
@@ -452,40 +452,71 @@ def _reach(
 
 
 def _closest(
-    segments: Array,
-    offsets: Index,
-    ca: Index,
-    cb: Index,
-    gi: Index,
-    gj: Index,
-    x: Array,
-    rounds: int = 16,
+    segments: Array, offsets: Index, ca: Index, cb: Index, gi: Index, gj: Index, x: Array
 ) -> tuple[Array, Array, Index, Index]:
     """Near ``x``, the nearest points of curves ``ca`` and ``cb`` (about their global segments
     ``gi``, ``gj``): their distance, its middle, and the two segments.
 
     Each point is projected in turn onto the other curve (:func:`spline.nearest.distances`
-    on the segment and its two neighbours): the distance falls each round, to a local
-    least distance of the two curves (0 where they cross).  Every distance is one between
-    points of the two curves, never less than the curves' own."""
+    on the segment and its two neighbours, round a closed curve's seam too), then
+    Newton's method on the gradient of half the squared distance, ``(A - B) . A' = 0``
+    and ``(A - B) . B' = 0``, takes the pair of parameters to the least distance, where
+    projecting alone crawls (two curves nearly parallel: a tangency); a step is kept
+    only where it brings the points nearer.  Every distance is one between points of
+    the two curves, never less than the curves' own."""
+    from ...bezier import power
     from ...nearest import distances
     from ...sample import positions
 
-    def project(q: Array, c: Index, g: Index) -> tuple[Array, Index]:
-        lo, hi = offsets[c], offsets[c + 1] - 1
+    lo_a, hi_a, lo_b, hi_b = offsets[ca], offsets[ca + 1] - 1, offsets[cb], offsets[cb + 1] - 1
+    ring_a = (segments[hi_a, 3] == segments[lo_a, 0]).all(axis=1)
+    ring_b = (segments[hi_b, 3] == segments[lo_b, 0]).all(axis=1)
+
+    def project(q: Array, g: Index, lo: Index, hi: Index, ring: Any) -> tuple[Index, Array]:
         best_d, best_g, best_s = np.full(len(q), np.inf), g.copy(), np.zeros(len(q))
         for step in (-1, 0, 1):
-            h = np.clip(g + step, lo, hi)
+            h = g + step
+            h = np.where(
+                h < lo, np.where(ring, hi, lo), np.where(h > hi, np.where(ring, lo, hi), h)
+            )
             d, t = distances(segments[h], q)
             nearer = d < best_d
             best_d[nearer], best_g[nearer], best_s[nearer] = d[nearer], h[nearer], t[nearer]
-        return positions(segments, best_g, best_s), best_g
+        return best_g, best_s
 
-    on_a, gi = project(x, ca, gi)
-    on_b, gj = project(on_a, cb, gj)
-    for _ in range(rounds):
-        on_a, gi = project(on_b, ca, gi)
-        on_b, gj = project(on_a, cb, gj)
+    gi, s = project(x, gi, lo_a, hi_a, ring_a)
+    gj, u = project(positions(segments, gi, s), gj, lo_b, hi_b, ring_b)
+    for _ in range(3):
+        gi, s = project(positions(segments, gj, u), gi, lo_a, hi_a, ring_a)
+        gj, u = project(positions(segments, gi, s), gj, lo_b, hi_b, ring_b)
+    pa, pb = power(segments[gi]), power(segments[gj])
+
+    def at(c: Array, t: Array) -> tuple[Array, Array, Array]:
+        t1 = t[:, None]
+        value = ((c[:, 3] * t1 + c[:, 2]) * t1 + c[:, 1]) * t1 + c[:, 0]
+        slope = (3.0 * c[:, 3] * t1 + 2.0 * c[:, 2]) * t1 + c[:, 1]
+        bend = 6.0 * c[:, 3] * t1 + 2.0 * c[:, 2]
+        return value, slope, bend
+
+    va, _, _ = at(pa, s)
+    vb, _, _ = at(pb, u)
+    gap = np.hypot(*(va - vb).T)
+    with np.errstate(all="ignore"):
+        for _ in range(12):
+            va, da, dda = at(pa, s)
+            vb, db, ddb = at(pb, u)
+            r = va - vb
+            fs, fu = (r * da).sum(axis=1), -(r * db).sum(axis=1)
+            hss = (da * da).sum(axis=1) + (r * dda).sum(axis=1)
+            huu = (db * db).sum(axis=1) - (r * ddb).sum(axis=1)
+            hsu = -(da * db).sum(axis=1)
+            det = hss * huu - hsu * hsu
+            s2 = np.clip(s - (huu * fs - hsu * fu) / det, 0.0, 1.0)
+            u2 = np.clip(u - (hss * fu - hsu * fs) / det, 0.0, 1.0)
+            new = np.hypot(*(at(pa, s2)[0] - at(pb, u2)[0]).T)
+            better = new < gap  # NaN (a singular step) is not
+            s, u, gap = np.where(better, s2, s), np.where(better, u2, u), np.where(better, new, gap)
+    on_a, on_b = positions(segments, gi, s), positions(segments, gj, u)
     gap = np.hypot(*(on_a - on_b).T)
     return gap, (on_a + on_b) / 2.0, gi, gj
 

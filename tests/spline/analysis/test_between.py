@@ -142,16 +142,18 @@ def test_a_branch_crossing_a_shared_stretch_is_listed():
     listed too (expected: where the dense flattening of the first curve meets that of the
     branch alone, found by shapely)."""
     a = np.array([[0, 0], [1, 1], [2, 0], [3, 1], [4, 0], [5, 1], [6, 0]], float)
-    b = np.concatenate([a[::-1], [[0, -1], [3.5, -1], [3.5, 3]]])
-    first, second = build(a), build(b)
-    (f,) = between([first, second])
-    tail = shapely.LineString(per_segment(second.segments[6:], 300).points)
-    meet = shapely.get_coordinates(dense(first).intersection(tail))
-    want = meet[np.hypot(*meet.T) > 1e-6]  # (0, 0) is the stretch's end: listed as one
-    assert len(want) == 1
-    assert np.hypot(*(f.points - want[0]).T).min() < 1e-4
-    assert [0.0, 0.0] in f.points.tolist() and [6.0, 0.0] in f.points.tolist()
-    assert len(f.points) == 3
+    back = np.concatenate([a[::-1], [[0, -1], [3.5, -1], [3.5, 3]]])  # a's flattening crosses
+    ahead = np.concatenate([a, [[6, -1], [3.5, -1], [3.5, 3]]])  # the same vertices: GEOS
+    for b, turn in ((back, [0.0, 0.0]), (ahead, [6.0, 0.0])):  # gives an overlap, no points
+        first, second = build(a), build(b)
+        (f,) = between([first, second])
+        tail = shapely.LineString(per_segment(second.segments[6:], 300).points)
+        meet = shapely.get_coordinates(dense(first).intersection(tail))
+        want = meet[np.hypot(*(meet - turn).T) > 1e-6]  # where it turns: the stretch's end
+        assert len(want) == 1
+        assert np.hypot(*(f.points - want[0]).T).min() < 1e-4
+        assert [0.0, 0.0] in f.points.tolist() and [6.0, 0.0] in f.points.tolist()
+        assert len(f.points) == 3
 
 
 def test_whether_two_curves_touch_does_not_depend_on_the_rest_of_the_set():
@@ -178,3 +180,26 @@ def test_whether_two_curves_touch_does_not_depend_on_the_rest_of_the_set():
             if touch:  # on both squares' facing sides, x = 20.001 and 20.001 + 1e-10
                 (f,) = found
                 assert np.abs(f.points[:, 0] - (20.001 + gap / 2)).max() < 1e-9
+
+
+def test_curves_nearly_tangent_touch_whatever_else_the_set_holds():
+    """Two circles of radius 1, 1.7e-7 apart at their nearest (outside each other, each of
+    8 points, their vertices at other angles), and a line far away that widens the set's
+    tolerance to about 1.5e-4: their reach (twice the tolerance at the pair's own size,
+    about 9e-6) holds them, alone or not.  Found by the nearest points of the Béziers:
+    projecting in turn alone crawls along two curves this parallel."""
+    t = np.linspace(0.0, 2.0 * np.pi, 9)[:-1]
+    left = build(np.column_stack([np.cos(t + np.pi / 8), np.sin(t + np.pi / 8)]), closed=True)
+    ring = np.column_stack([np.cos(t + 0.3), np.sin(t + 0.3)])
+    dense_left = shapely.LineString(per_segment(left.segments, 4000).points)
+    lo, hi = 1.9, 2.1  # the shift at which dense samplings of the two meet, by bisection
+    for _ in range(50):
+        mid = (lo + hi) / 2
+        moved = build(ring + [mid, 0.0], closed=True)
+        meets = dense_left.intersects(shapely.LineString(per_segment(moved.segments, 4000).points))
+        lo, hi = (mid, hi) if meets else (lo, mid)
+    right = build(ring + [hi + 1.7e-7, 0.0], closed=True)
+    far = build(np.array([[300.0, 0.0], [301.0, 1.0], [302.0, 0.0]]))
+    for curves in ([left, right], [left, right, far]):
+        found = [(f.first, f.second) for f in between(curves)]
+        assert found == [(0, 1)]
