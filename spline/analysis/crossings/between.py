@@ -220,13 +220,18 @@ def _shared(segments: Array, offsets: Index, a: Index, b: Index, eps: float) -> 
     group = np.concatenate([[0], np.cumsum(~equal)])  # equal keys: one group
     size = np.bincount(group)
     many = np.flatnonzero(size[group] > 1)  # the sorted rows of groups of two or more
-    rows, grp = order[many], group[many]
+    rows = order[many]
+    # rank of each row in its group, and how many of its group follow it: the rows with
+    # d or more behind them are, in that count's order, a prefix at every d
+    head = np.searchsorted(group[many], group[many])
+    behind = size[group[many]] - 1 - (np.arange(len(many)) - head)
+    by = np.argsort(-behind, kind="stable")
+    left = np.sort(behind)[::-1]
     known = np.unique(a.astype(np.int64) * m + b)  # the candidate pairs, as keys
     found_x, found_y = [], []
     for d in range(1, int(size.max())):  # every two members of a group, d apart
-        x, y = rows[:-d], rows[d:]
-        same = grp[:-d] == grp[d:]
-        x, y = g[x[same]], g[y[same]]
+        these = by[: int(np.searchsorted(-left, -d, side="right"))]
+        x, y = g[rows[these]], g[rows[these + d]]
         cx, cy = curve[x], curve[y]
         keep = cx != cy
         x, y, cx, cy = x[keep], y[keep], cx[keep], cy[keep]
