@@ -155,6 +155,30 @@ def _monotone(a: Array, p: _Pairs, follows: Mask, around: Mask) -> Mask:
     return out
 
 
+def _lined(ca: Array, cb: Array, eps: Array) -> Mask:
+    """Pairs of pieces (control points ``ca``, ``cb`` ``(q, 4, 2)``) that both lie within
+    ``eps`` of the line of the longer chord, and whose chords overlap along it by more than
+    ``eps``: each piece runs the whole of the common stretch of the chords, so the two trace
+    it twice (an overlap).  Halving them instead, as pieces whose points speed up and slow
+    down along a line are (their bound ``e`` counts that), took thousands of pieces a
+    segment on a line drawn back and forth with uneven turns."""
+    pa0, pa1, pb0, pb1 = ca[:, 0], ca[:, 3], cb[:, 0], cb[:, 3]
+    da, db = pa1 - pa0, pb1 - pb0
+    longer = np.einsum("qd,qd->q", da, da) >= np.einsum("qd,qd->q", db, db)
+    o = np.where(longer[:, None], pa0, pb0)
+    d = np.where(longer[:, None], da, db)
+    n = np.hypot(d[:, 0], d[:, 1])
+    rel = np.concatenate([ca, cb], axis=1) - o[:, None, :]  # (q, 8, 2)
+    across = rel[:, :, 0] * d[:, None, 1] - rel[:, :, 1] * d[:, None, 0]  # distance times n
+    flat = (np.abs(across) <= (eps * n)[:, None]).all(axis=1)
+    along = np.einsum("qkd,qd->qk", rel, d)  # position along the line times n
+    a_lo, a_hi = np.minimum(along[:, 0], along[:, 3]), np.maximum(along[:, 0], along[:, 3])
+    b_lo, b_hi = np.minimum(along[:, 4], along[:, 7]), np.maximum(along[:, 4], along[:, 7])
+    common = np.minimum(a_hi, b_hi) - np.maximum(a_lo, b_lo)
+    out: Mask = (n > 0) & flat & (common > eps * n)
+    return out
+
+
 def _cones(a: Array, p: _Pairs, need: Mask) -> tuple[tuple[Array, Array], ...]:
     """The tangent cones ``(angle, spread)`` (:func:`.pieces.cone`) of both pieces of the
     pairs ``need``; elsewhere cones wider than a right angle."""
@@ -184,9 +208,11 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # then the control polygons, which part nearly parallel pieces long before the capsules
     ca = controls(ai[at], p.a0[at], p.a1[at], pa0[at], pa1[at])
     cb = controls(aj[at], p.b0[at], p.b1[at], pb0[at], pb1[at])
-    at = at[~hulls_apart(ca, cb, eps[at])]
+    close = ~hulls_apart(ca, cb, eps[at])
+    at, ca, cb = at[close], ca[close], cb[close]
     p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
     gap, lam, mu, parallel, eps = gap[at], lam[at], mu[at], parallel[at], eps[at]
+    lined = _lined(ca, cb, eps)  # a stretch traced twice on one line: an overlap, at once
     c = lay.curve[p.i]
     closed, k, tol = lay.closed[c], lay.k[c], lay.tol[c]
     follows, around = lay.neighbours(p.i, p.j)
@@ -211,7 +237,9 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # and two may sit in a lens shorter than the pieces, where the chords meet once
     graze = fine & ~(next_to | wrap) & ~(meet & parallel) & (not last)
     graze &= np.maximum(ea, eb) > GRAZE * bar
-    start = (across & meet) | (fine & ~(next_to | wrap) & meet & ~graze)
+    start = ((across & meet) | (fine & ~(next_to | wrap) & meet & ~graze)) & ~lined
+    start |= lined
+    parallel = parallel | lined
     found = Starts(
         p.i[start],
         p.a0[start] + lam[start] * (p.a1[start] - p.a0[start]),
@@ -219,7 +247,7 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
         p.b0[start] + mu[start] * (p.b1[start] - p.b0[start]),
         parallel[start] & ~(across & meet)[start],
     )
-    more = (near & ~(across & meet) & ~fine) | graze
+    more = ((near & ~(across & meet) & ~fine) | graze) & ~lined
     halve_a = ea >= eb
     q = _take(p, more)
     ha = halve_a[more]
