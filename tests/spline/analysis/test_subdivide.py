@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from spline.analysis.crossings.layout import one
 from spline.analysis.crossings.pieces import controls, end, hulls_apart
-from spline.analysis.crossings.subdivide import _monotone, _Pairs
+from spline.analysis.crossings.subdivide import _lined, _monotone, _Pairs
 from spline.bezier import point, power
 
 
@@ -140,3 +140,48 @@ def test_a_cusp_or_a_point_is_no_monotone_arc():
     for seg in (cusp, point_):
         p = _pairs(seg, 0, 0.5, 1.0, 1, 0.0, 0.5)
         assert _monotone(power(seg), p, follows, around).tolist() == [False]
+
+
+def test_pieces_on_one_line_whose_chords_overlap_are_lined():
+    """By hand: two straight pieces on the x axis overlapping on [1, 2] are lined; moved
+    apart along the axis (touching at a point, or apart) or off it by more than the slack
+    they are not; a piece that bends away is not either."""
+    eps = np.array([1e-9])
+
+    def piece(x0, x1, y=0.0, bend=0.0):
+        xs = np.linspace(x0, x1, 4)
+        return np.array([[[xs[0], y], [xs[1], y + bend], [xs[2], y + bend], [xs[3], y]]])
+
+    assert _lined(piece(0, 2), piece(3, 1), eps).tolist() == [True]  # either way round
+    assert _lined(piece(0, 2), piece(2, 4), eps).tolist() == [False]  # a point in common
+    assert _lined(piece(0, 2), piece(3, 4), eps).tolist() == [False]
+    assert _lined(piece(0, 2), piece(1, 3, y=1e-6), eps).tolist() == [False]
+    assert _lined(piece(0, 2), piece(1, 3, bend=1e-3), eps).tolist() == [False]
+    assert _lined(piece(0, 2), piece(1, 3, y=1e-10), eps).tolist() == [True]  # within eps
+
+
+def test_a_line_drawn_back_and_forth_with_uneven_turns_is_an_overlap(monkeypatch):
+    """20 strokes along one line, each turning at a jittered point: the curve retraces
+    itself (not simple, an overlap) and crosses nothing else, on the x axis or turned to
+    3-4-5.  Its pieces speed up and slow down along the line, so their error bounds are
+    not 0: halved to the tolerance they made 187,402 Newton starts (5 s for 21 points;
+    81 took 74 s and 965 MB), lined at once a few hundred."""
+    from spline import build
+    from spline.analysis.crossings import subdivide
+    from spline.report import report
+
+    rng = np.random.default_rng(4)
+    x = np.tile([0.0, 10.0], 11)[:21] + rng.uniform(-1, 1, 21)
+    counted = []
+    original = subdivide._round
+
+    def counting(*args):
+        pairs, found = original(*args)
+        counted.append(len(found.i))
+        return pairs, found
+
+    monkeypatch.setattr(subdivide, "_round", counting)
+    for points in (np.column_stack([x, 0 * x]), np.column_stack([0.6 * x, 0.8 * x])):
+        r = report(build(points))
+        assert (r.simple, r.overlap, len(r.self_intersections)) == (False, True, 0)
+    assert sum(counted) < 5000
