@@ -14,6 +14,13 @@ Each round every pair is judged:
   closer than their bounds (the strands of a hairpin, the strokes of a hatch)
   at once, where halving them until their capsules parted made 12 of every 13
   pairs judged on a noisy curve;
+- lined: both pieces within ``eps`` of one line, their chords overlapping
+  along it by more than ``eps`` (:func:`_lined`): each runs the whole common
+  stretch, so the curve traces it twice; one start marked parallel (an
+  overlap), and the pair is not halved.  Pieces on a line whose points speed
+  up and slow down along it have error bounds far from 0, and were halved to
+  the tolerance: a line drawn back and forth with uneven turns took
+  thousands of pieces a segment;
 - on one monotone arc: pieces of neighbouring segments such that the arc from
   the first one's start through their joint to the second one's end is
   monotone along its chord (every hodograph vector has a positive component
