@@ -23,7 +23,10 @@ Method:
    through every point).
 
 4. kept points are taken out again where the curve stays within ``TOL``
-   without them (:func:`.prune.pruned`), and a last round measures every point.
+   without them (:func:`.prune.pruned`), and a last round measures every point;
+   the deviations reported are then each point's distance to the whole curve
+   (the segments whose control boxes come within its span's distance: a
+   scribble passes its points on other segments too).
 
 The steps live in :mod:`.start` (1), :mod:`.refine` (2, 3) and :mod:`.prune` (4).
 
@@ -196,6 +199,7 @@ def result(
         tail = np.arange(prep.index[-1] + 1, prep.n_input)
         raw = np.asarray(points, dtype=np.float64)
         copies = tail[(raw[tail] == prep.p[0]).all(axis=1)]
+    dev = _to_the_curve(curve.segments, prep.p, dev)
     deviation = _per_input(dev, prep.index, prep.n_input, copies)
     if relaxed is not None:
         relaxed = _relaxed_per_input(relaxed, kept, prep.n_input)
@@ -207,6 +211,28 @@ def result(
         )
         relaxed = _relaxed_per_input(as_built, kept, prep.n_input)
     return Simplified(curve, kept, deviation, float(dev.max(initial=0.0)), tol, relaxed)
+
+
+def _to_the_curve(segments: Array, p: Array, dev: Array) -> Array:
+    """Each point's distance to the whole curve: its deviation (measured on its span's
+    segments, at most the tolerance) or nearer, where another part of the curve passes
+    closer (a scribble that comes back by it).  Only segments whose control box lies
+    within the point's deviation are measured."""
+    from ..analysis.crossings.near import near
+    from ..nearest import distances
+
+    out = dev.copy()
+    if not len(segments):
+        return out
+    for lo in range(0, len(p), _POINTS):  # a block of points at a time: bounded memory
+        q, reach = p[lo : lo + _POINTS], dev[lo : lo + _POINTS]
+        point, segment = near(segments, q, reach)
+        d, _ = distances(segments[segment], q[point])
+        np.minimum.at(out, lo + point, d)
+    return out
+
+
+_POINTS = 1 << 14
 
 
 def _dropped(index: Index, n_input: int, closed: bool) -> tuple[int, ...]:

@@ -250,3 +250,19 @@ def test_the_written_path_keeps_the_tolerance_too():
         len(v.split(".")[1]) if "." in v else 0 for v in re.findall(r"[0-9.]+", run.text)
     )
     assert 0.5 * 2**0.5 * 10.0**-decimals <= 0.0001
+
+
+def test_the_deviation_is_the_distance_to_the_whole_curve():
+    """A scribble of 40 random points comes back by its own points: each point's deviation
+    is its distance to the whole curve, not to the segment of its span (0.333 before for
+    the largest, which the curve passes at 0.114).  Expected: the least distance to a
+    dense sampling of the curve, refined by nothing (4000 points a segment: within 1e-5)."""
+    from spline.sample import per_segment
+    from spline.simplify import simplify
+
+    p = np.random.default_rng(7).uniform(0, 10, (40, 2))
+    r = simplify(p, 0.5, closed=False)
+    dense = per_segment(r.curve.segments, 4000).points
+    truth = np.sqrt(((p[:, None, :] - dense[None]) ** 2).sum(-1)).min(axis=1)
+    assert np.abs(r.deviation - truth).max() < 1e-5
+    assert abs(r.max_deviation - truth.max()) < 1e-5
