@@ -199,7 +199,7 @@ def result(
         tail = np.arange(prep.index[-1] + 1, prep.n_input)
         raw = np.asarray(points, dtype=np.float64)
         copies = tail[(raw[tail] == prep.p[0]).all(axis=1)]
-    dev = _to_the_curve(curve.segments, prep.p, dev)
+    dev = _to_the_curve(curve.segments, prep.p, dev, np.cumsum(keep) - 1)
     deviation = _per_input(dev, prep.index, prep.n_input, copies)
     if relaxed is not None:
         relaxed = _relaxed_per_input(relaxed, kept, prep.n_input)
@@ -213,11 +213,12 @@ def result(
     return Simplified(curve, kept, deviation, float(dev.max(initial=0.0)), tol, relaxed)
 
 
-def _to_the_curve(segments: Array, p: Array, dev: Array) -> Array:
+def _to_the_curve(segments: Array, p: Array, dev: Array, span: Index) -> Array:
     """Each point's distance to the whole curve: its deviation (measured on its span's
     segments, at most the tolerance) or nearer, where another part of the curve passes
     closer (a scribble that comes back by it).  Only segments whose control box lies
-    within the point's deviation are measured."""
+    within the point's deviation are measured, but its span's own (``span``), which the
+    deviation measured."""
     from ..analysis.crossings.near import near
     from ..nearest import distances
 
@@ -227,6 +228,8 @@ def _to_the_curve(segments: Array, p: Array, dev: Array) -> Array:
     for lo in range(0, len(p), _POINTS):  # a block of points at a time: bounded memory
         q, reach = p[lo : lo + _POINTS], dev[lo : lo + _POINTS]
         point, segment = near(segments, q, reach)
+        other = segment != span[lo + point]
+        point, segment = point[other], segment[other]
         d, _ = distances(segments[segment], q[point])
         np.minimum.at(out, lo + point, d)
     return out
