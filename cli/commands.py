@@ -144,8 +144,10 @@ def run_svg(sources: list[str], request: SvgRequest) -> int:
         if errors:
             return _fail(errors)
         ((source, built),) = good
+        progress.now(f"{shown(source)}: drawing")  # the overlays' searches run here
+        document = _document(source, built, request, settings)
         progress.writing()
-        target.write([_document(source, built, request, settings)])
+        target.write([document])
     return 0
 
 

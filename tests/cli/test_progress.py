@@ -73,6 +73,31 @@ def test_a_long_check_shows_one_line_and_wipes_it(scribble, tmp_path):
     assert (tmp_path / "r.txt").read_text().startswith("scribble")  # the report is untouched
 
 
+def test_an_svg_with_overlays_says_it_is_drawing_before_it_writes(scribble, tmp_path):
+    """``--show intersections`` searches the crossings while the document is made: the line
+    names the input and says so, and says "writing" only after."""
+    code, seen = on_a_terminal(
+        ["svg", "--show", "intersections", "--closed", str(scribble)], tmp_path / "s.svg"
+    )
+    assert code == 0
+    assert b"scribble.csv: drawing" in seen
+    drawn = seen.split(b"\r")
+    first = [k for k, d in enumerate(drawn) if b"drawing" in d]
+    last = [k for k, d in enumerate(drawn) if b"writing" in d]
+    assert not last or min(last) > max(first)
+
+
+def test_several_inputs_say_which_is_checked(scribble, tmp_path):
+    other = tmp_path / "other.csv"
+    other.write_bytes(scribble.read_bytes())
+    code, seen = on_a_terminal(
+        ["check", "--closed", str(scribble), str(other), "-o", str(tmp_path / "r.txt")],
+        tmp_path / "out.txt",
+    )
+    assert code == 0
+    assert b"checking input 1 of 2, " in seen and b"checking input 2 of 2, " in seen
+
+
 def test_quiet_and_pipes_show_nothing(scribble, tmp_path):
     code, seen = on_a_terminal(["check", "-q", "--closed", str(scribble)], tmp_path / "r.txt")
     assert code == 0 and seen == b""
