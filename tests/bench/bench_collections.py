@@ -73,21 +73,29 @@ def collection_rows(repeats: int, check_repeats: int, scale: bool) -> list[Row]:
     many, one = paths["lines-10k"], paths["one-200k"]
     d3 = process(["node", BENCH / "d3_geojson.mjs", many, out_folder() / "d3-lines.txt"])
     rows = []
-    path, svg, peer = alternate([_ours("path", many), _ours("svg", many), d3], repeats)
+    # the one curve side by side with the collection: the per point rows are ratios of
+    # runs made in the same minutes, as the machine's speed drifts
+    path, svg, peer, *single = alternate(
+        [_ours("path", many), _ours("svg", many), d3, _ours("path", one), _ours("svg", one)],
+        repeats,
+    )
     n = "1e4 x 20"
     rows.append(_row("collection path vs d3-shape", n, path, "d3-shape", peer, 0.5))
     rows.append(_row("collection svg vs d3-shape", n, svg, "d3-shape", peer, 0.5))
     # this interpreter: bench_setup.ensure_peers installs catsmoothing beside cardinal
     cat = process([sys.executable, BENCH / "catsmoothing_peer.py", many,
                    out_folder() / "cat.geojson", "305"])  # fmt: skip
-    sample, theirs = alternate([_ours("sample", many, "--format", "geojson"), cat], 1, warm=False)
+    sample, sample_one, theirs = alternate(
+        [_ours("sample", many, "--format", "geojson"), _ours("sample", one, "--format", "geojson"),
+         cat], 1, warm=False,
+    )  # fmt: skip
     rows.append(_row("collection sample geojson vs catsmoothing", n, sample, "catsmoothing",
                      theirs, 0.2, "305 points a line, both"))  # fmt: skip
-    (check,) = alternate([_ours("check", many, "--format", "json")], check_repeats, warm=False)
+    check, check_one = alternate(
+        [_ours("check", many, "--format", "json"), _ours("check", one, "--format", "json")],
+        check_repeats, warm=False,
+    )  # fmt: skip
     rows.append(_row("collection check vs path", n, check, "cardinal path", path, 3.0))
-    single = alternate([_ours("path", one), _ours("svg", one)], repeats)
-    (sample_one,) = alternate([_ours("sample", one, "--format", "geojson")], 1, warm=False)
-    (check_one,) = alternate([_ours("check", one, "--format", "json")], 1, warm=False)
     pairs = [("path", path, single[0]), ("svg", svg, single[1]), ("sample", sample, sample_one),
              ("check", check, check_one)]  # fmt: skip
     for name, ours, alone in pairs:
