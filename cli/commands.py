@@ -220,6 +220,7 @@ def _svg_files(sources: list[str], request: SvgRequest, settings: Any) -> int:
             name = where[source]
             assert name is not None
             try:
+                progress.now(f"{shown(source)}: drawing")
                 folder.write(name, [_document(source, built, request, settings)])
             except (InputError, OutputError) as exc:
                 errors.append(str(exc))

@@ -137,11 +137,13 @@ def test_the_library_never_imports_the_front_end(banned):
 
 
 def test_shapely_only_in_the_crossings_adapter():
-    # the search within one curve, and between the curves of a set; and the adapter
-    # of shapely's geometry arrays (spline.ragged), whose currency they are
+    # the search within one curve, and between the curves of a set, and the segments
+    # near points (one box tree, for the distance to a curve); and the adapter of
+    # shapely's geometry arrays (spline.ragged), whose currency they are
     assert _users("shapely", "spline") == {
         "spline.analysis.crossings",
         "spline.analysis.crossings.between",
+        "spline.analysis.crossings.near",
         "spline.ragged",
     }
 

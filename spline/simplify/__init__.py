@@ -25,8 +25,10 @@ Method:
 4. kept points are taken out again where the curve stays within ``TOL``
    without them (:func:`.prune.pruned`), and a last round measures every point;
    the deviations reported are then each point's distance to the whole curve
-   (the segments whose control boxes come within its span's distance: a
-   scribble passes its points on other segments too).
+   as :func:`spline.nearest.distances` finds it (never less than the true one;
+   more where a long loopy segment has its nearest point away from the
+   samples), over the segments whose control boxes come within its span's
+   distance: a scribble passes its points on other segments too.
 
 The steps live in :mod:`.start` (1), :mod:`.refine` (2, 3) and :mod:`.prune` (4).
 
