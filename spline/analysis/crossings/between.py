@@ -169,7 +169,7 @@ def between(curves: Sequence[Array], tolerance: float, extent: float) -> list[Be
 def _meeting(g: Any, h: Any) -> tuple[Array, Index]:
     """Where the flattenings of each pair meet: their intersection's points and the two
     ends of every stretch they share, else the middle of their shortest line (they are
-    within ``2 tol``); each point's pair."""
+    within ``4 tol``: whether they touch is the Béziers' to say); each point's pair."""
     import shapely
 
     meet = shapely.intersection(g, h)
