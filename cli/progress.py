@@ -39,6 +39,7 @@ class Progress:
         self.total = total
         self.count = 0
         self.label = ""
+        self.counted = True  # the line begins with the inputs read
         self.start = time.monotonic()
         stream = sys.stderr
         self.enabled = not quiet and stream is not None and stream.isatty()
@@ -56,7 +57,7 @@ class Progress:
 
     def line(self) -> str:
         """The line as drawn now."""
-        parts = [f"{self.count}/{self.total} inputs"] if self.total > 1 else []
+        parts = [f"{self.count}/{self.total} inputs"] if self.total > 1 and self.counted else []
         if self.label:
             parts.append(self.label)
         seconds = int(time.monotonic() - self.start)
@@ -116,10 +117,12 @@ def begin(total: int, quiet: bool) -> Progress:
     return _current
 
 
-def now(label: str) -> None:
-    """Say what the run is doing now (shown on the line, if there is one)."""
+def now(label: str, counted: bool = True) -> None:
+    """Say what the run is doing now (shown on the line, if there is one); ``counted``:
+    after the inputs read so far (a label that counts for itself says False)."""
     if _current is not None:
         _current.label = label
+        _current.counted = counted
 
 
 @contextmanager

@@ -61,7 +61,7 @@ def reports_of(good: Sequence[tuple[str, list[Built]]], errors: list[str]) -> li
         for k, (source, built) in enumerate(good):
             what = built[0].name if len(built) == 1 else f"{len(built)} curves"
             which = f"checking input {k + 1} of {len(good)}, " if len(good) > 1 else "checking "
-            progress.now(f"{which}{shown(source)}: {what}")
+            progress.now(f"{which}{shown(source)}: {what}", counted=len(good) == 1)
             together: list[Report | None]
             try:  # the whole set in one pass; a refusal is then named curve by curve
                 together = list(reports([item.curve for item in built]))

@@ -96,6 +96,7 @@ def test_several_inputs_say_which_is_checked(scribble, tmp_path):
     )
     assert code == 0
     assert b"checking input 1 of 2, " in seen and b"checking input 2 of 2, " in seen
+    assert b"inputs, checking" not in seen  # the inputs read are not counted again
 
 
 def test_quiet_and_pipes_show_nothing(scribble, tmp_path):
