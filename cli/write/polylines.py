@@ -425,17 +425,14 @@ class Tables(dict[int, tuple[Any, list[int]]]):
     def rows(self, kind: str, table: Any, digits: list[int]) -> Iterator[bytes | bytearray]:
         """The rows of ``table`` as ``kind`` (``"json"``: ``[x, y], [x, y]``; ``"wkt"``:
         ``x y, x y``), from the window when the table is one of the blocks'."""
-        j = self.at.get(id(table))
-        if j is None or len(table) == 0 or len(table) > _WINDOW:  # a large one: streamed alone
-            if kind == "wkt":
-                yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
-            else:
-                yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "],
-                                               prefix=b"["), 2)  # fmt: skip
-            return
-        if (kind, j) not in self.texts:
-            self._window(kind, j)
-        yield self.texts[(kind, j)]
+        held = self.held(kind, table)
+        if held is not None:
+            yield held
+        elif kind == "wkt":  # a large one (or none): streamed alone
+            yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b" ", b", "]), 2)
+        else:
+            yield from _trimmed(row_chunks(table[:, :2], digits[:2], [b", ", b"], "],
+                                           prefix=b"["), 2)  # fmt: skip
 
     def held(self, kind: str, table: Any) -> bytes | None:
         """:meth:`rows` of a table formatted in a window, at once; None for one streamed."""

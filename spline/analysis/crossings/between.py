@@ -469,7 +469,7 @@ def _closest(
     projecting alone crawls (two curves nearly parallel: a tangency); a step is kept
     only where it brings the points nearer.  Every distance is one between points of
     the two curves, never less than the curves' own."""
-    from ...bezier import power
+    from ...bezier import horner, power, speed
     from ...nearest import distances
     from ...sample import positions
 
@@ -496,21 +496,15 @@ def _closest(
         gj, u = project(positions(segments, gi, s), gj, lo_b, hi_b, ring_b)
     pa, pb = power(segments[gi]), power(segments[gj])
 
-    def at(c: Array, t: Array) -> tuple[Array, Array, Array]:
-        t1 = t[:, None]
-        value = ((c[:, 3] * t1 + c[:, 2]) * t1 + c[:, 1]) * t1 + c[:, 0]
-        slope = (3.0 * c[:, 3] * t1 + 2.0 * c[:, 2]) * t1 + c[:, 1]
-        bend = 6.0 * c[:, 3] * t1 + 2.0 * c[:, 2]
-        return value, slope, bend
+    def bend(c: Array, t: Array) -> Array:  # B'' = 2 a2 + 6 a3 s
+        out: Array = 2.0 * c[:, 2] + 6.0 * t[:, None] * c[:, 3]
+        return out
 
-    va, _, _ = at(pa, s)
-    vb, _, _ = at(pb, u)
-    gap = np.hypot(*(va - vb).T)
+    gap = np.hypot(*(horner(pa, s) - horner(pb, u)).T)
     with np.errstate(all="ignore"):
         for _ in range(12):
-            va, da, dda = at(pa, s)
-            vb, db, ddb = at(pb, u)
-            r = va - vb
+            da, dda, db, ddb = speed(pa, s), bend(pa, s), speed(pb, u), bend(pb, u)
+            r = horner(pa, s) - horner(pb, u)
             fs, fu = (r * da).sum(axis=1), -(r * db).sum(axis=1)
             hss = (da * da).sum(axis=1) + (r * dda).sum(axis=1)
             huu = (db * db).sum(axis=1) - (r * ddb).sum(axis=1)
@@ -518,7 +512,7 @@ def _closest(
             det = hss * huu - hsu * hsu
             s2 = np.clip(s - (huu * fs - hsu * fu) / det, 0.0, 1.0)
             u2 = np.clip(u - (hss * fu - hsu * fs) / det, 0.0, 1.0)
-            new = np.hypot(*(at(pa, s2)[0] - at(pb, u2)[0]).T)
+            new = np.hypot(*(horner(pa, s2) - horner(pb, u2)).T)
             better = new < gap  # NaN (a singular step) is not
             s, u, gap = np.where(better, s2, s), np.where(better, u2, u), np.where(better, new, gap)
     on_a, on_b = positions(segments, gi, s), positions(segments, gj, u)

@@ -244,8 +244,7 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # and two may sit in a lens shorter than the pieces, where the chords meet once
     graze = fine & ~(next_to | wrap) & ~(meet & parallel) & (not last)
     graze &= np.maximum(ea, eb) > GRAZE * bar
-    start = ((across & meet) | (fine & ~(next_to | wrap) & meet & ~graze)) & ~lined
-    start |= lined
+    start = (across & meet) | (fine & ~(next_to | wrap) & meet & ~graze) | lined
     parallel = parallel | lined
     found = Starts(
         p.i[start],
