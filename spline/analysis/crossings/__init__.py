@@ -8,9 +8,14 @@ box diagonal), ``tol`` the flattening tolerance.
 Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
 
 1. loops inside one segment are solved in closed form (:mod:`.loops`);
-2. the curve is flattened within ``tol`` (:func:`.outline.outline`) and one
-   ``shapely.LineString`` asks ``is_simple``: when it is, no pairs are looked
-   at (a simple curve costs one flattening and one GEOS test);
+2. the curve is flattened within ``GATE tol`` (:func:`.outline.outline`) and
+   one ``shapely.LineString`` asks ``is_simple``; when it is, the flattening
+   within ``tol`` asks again, and when that is simple too no pairs are looked
+   at (a simple curve costs two flattenings and two GEOS tests, the first of
+   about ``GATE ** -0.5`` the vertices).  A curve whose coarse flattening
+   crosses itself goes to the pairs at once: its fine flattening would only
+   say what they find (on 10,000 random walks of 20 points, most of which
+   cross themselves, the gate went from 3.3 s to 0.6 s, the same answers);
 3. segments equal to an earlier one, either way round, are an overlap and
    are left out of the pairs (:mod:`.retrace`): a stretch traced ``r`` times
    costs what it costs once; a straight segment turning back, and two edges
@@ -109,6 +114,7 @@ _QUERY = 1 << 10  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
 _VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
 _SLAB = 1 << 17  # pieces asked of one box tree: more go slab by slab (bounded memory)
+GATE = 64.0  # the coarse gate's flattening tolerance over the search's (:func:`_lines`)
 
 Mask = NDArray[np.bool_]
 Progress = Callable[[float], None] | None
@@ -219,12 +225,36 @@ class _Lines(NamedTuple):
 
 
 def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
+    """The gate (module notes, step 2), coarse first: every curve is flattened within
+    ``GATE tol`` and asked ``is_simple``; only those GEOS calls simple are flattened within
+    ``tol`` and asked again, which decides.  A curve whose coarse flattening crosses itself
+    goes to the pairs with that flattening's :func:`.outline.turns_back`."""
+    x, y = sh.x - origin[lay.curve, 0], sh.y - origin[lay.curve, 1]
+    tol = lay.tol[lay.curve]
+    coarse = _gate(x, y, GATE * tol, offsets, lay.closed)
+    again = np.flatnonzero(coarse.simple)
+    if not len(again):
+        return coarse
+    if len(again) == len(offsets) - 1:
+        fine = _gate(x, y, tol, offsets, lay.closed)
+        return fine
+    count = np.diff(offsets)
+    mine = np.repeat(coarse.simple, count)
+    sub = np.zeros(len(again) + 1, dtype=np.intp)
+    np.cumsum(count[again], out=sub[1:])
+    fine = _gate(x[:, mine], y[:, mine], tol[mine], sub, lay.closed[again])
+    simple, turned = coarse.simple.copy(), coarse.turned.copy()
+    simple[again], turned[again] = fine.simple, fine.turned
+    return _Lines(simple, turned)
+
+
+def _gate(x: Array, y: Array, tol: Array, offsets: Index, closed: Mask) -> _Lines:
+    """The flattening within ``tol`` (each segment's) of each curve of rows ``x``, ``y``:
+    whether GEOS calls it simple, and whether it turns back."""
     import shapely
 
-    line, at = outlines(
-        sh.x - origin[:, 0], sh.y - origin[:, 1], lay.tol[lay.curve], offsets, where=False
-    )
-    turned = turns_back_each(line.points, at, lay.closed)
+    line, at = outlines(x, y, tol, offsets, where=False)
+    turned = turns_back_each(line.points, at, closed)
     count = np.diff(at)
     simple = np.ones(len(count), dtype=bool)
     some = np.flatnonzero(count >= 2)

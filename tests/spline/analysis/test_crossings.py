@@ -7,7 +7,7 @@ from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 import spline
-from spline.analysis.crossings import loops, refine, region_covers, self_intersections
+from spline.analysis.crossings import GATE, loops, refine, region_covers, self_intersections
 from spline.region import extent
 from spline.sample import flatten
 
@@ -143,6 +143,19 @@ def test_loop_through_joints_matches_a_fine_flattening():
     np.testing.assert_allclose(hit.point, fine_crossings(c, 1e-10), atol=1e-8)
     p = bezier(c.segments[0], hit.s)[0]
     np.testing.assert_allclose(p, bezier(c.segments[3], hit.u)[0], atol=1e-12)
+
+
+def test_a_coarse_gate_that_crosses_leaves_the_answer_to_the_pairs():
+    # a C shape: an outer arc in steps of 60 degrees, an inner one 0.1 inside it in steps
+    # of 10; the coarse gate's chords of the outer arc cut the inner one, the curve does not
+    a, b = np.radians(np.arange(0, 301, 60.0)), np.radians(np.arange(0, 301, 10.0))
+    outer, inner = np.c_[np.cos(a), np.sin(a)], 0.9 * np.c_[np.cos(b), np.sin(b)][::-1]
+    c = spline.build(np.concatenate([outer, inner]), closed=True)
+    tol = 1e-3
+    assert not shapely.LineString(flatten(c.segments, GATE * tol).points).is_simple
+    assert shapely.LineString(flatten(c.segments, 1e-9).points).is_simple
+    hit = self_intersections(c.segments, True, tol, extent(c.segments))
+    assert len(hit.point) == 0 and not hit.overlap
 
 
 def test_crossing_at_a_point_visited_twice():
