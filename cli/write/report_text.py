@@ -116,17 +116,20 @@ def report_bytes(reports: list[Checked], fmt: str, sets: str = "") -> bytes:
     if fmt == "json":
         import gc
 
-        from .report_json import report_parts
+        from spline.analysis.records import segment_tables
+
+        from .report_json import report_parts, segment_parts_each
 
         # one compact line per curve; written in pieces, encoded piece by
         # piece: the document exists once, as the bytes returned
         parts = ['{"version": 1, "curves": [\n']
         gc.disable()
         try:
-            for n, r in enumerate(reports):
+            segments = segment_parts_each(segment_tables([r.report.curve for r in reports]))
+            for n, (r, rows) in enumerate(zip(reports, segments, strict=True)):
                 extra = {} if r.relaxed is None else {"relaxed": r.relaxed}
                 extra.update(r.simplified or {})
-                parts += report_parts(_fields(r), r.report, extra)
+                parts += report_parts(_fields(r), r.report, extra, rows)
                 parts.append(",\n" if n + 1 < len(reports) else "\n")
         finally:
             gc.enable()

@@ -12,6 +12,7 @@ asked for.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple, TypedDict
 
 import numpy as np
@@ -58,17 +59,51 @@ def _maybe(values: Array) -> list[float | None]:
 
 def segment_table(curve: Curve) -> SegmentTable:
     """:func:`segment_info` as arrays (:class:`SegmentTable`)."""
-    nat = natural_records(curve)
-    a0, a1 = nat.natural[:, 0], nat.natural[:, 1]
-    t0, t1 = curve.tension[curve.start], curve.tension[curve.end]
-    chord = curve.points[curve.end] - curve.points[curve.start]
+    return segment_tables([curve])[0]
+
+
+def segment_tables(curves: Sequence[Curve]) -> list[SegmentTable]:
+    """:func:`segment_table` of each curve, computed over all their segments at once: the
+    same arithmetic on the same values, so the same bits (a set's curves are views of one
+    solve; per curve only the views are cut).
+
+    >>> from spline import build
+    >>> both = [build([[0, 0], [1, 1], [2, 0]]), build([[0, 0], [3, 1], [2, 5]], closed=True)]
+    >>> [len(t.case) for t in segment_tables(both)]
+    [2, 3]
+    """
+    if not curves:
+        return []
+    nat = [natural_records(c) for c in curves]
+    k = np.array([len(c.segments) for c in curves])
+    n = np.array([len(c.points) for c in curves])
+    first = np.repeat(np.cumsum(n) - n, k)  # each segment's curve's first point
+    start = np.concatenate([c.start for c in curves]) + first
+    end = np.concatenate([c.end for c in curves]) + first
+    p = np.concatenate([c.points for c in curves])
+    t = np.concatenate([c.tension for c in curves])
+    natural = np.concatenate([r.natural for r in nat])
+    a0, a1 = natural[:, 0], natural[:, 1]
+    t0, t1 = t[start], t[end]
+    chord = p[end] - p[start]
     h = np.hypot(chord[:, 0], chord[:, 1])
     total = a0 + a1
     with np.errstate(invalid="ignore", divide="ignore"):
         b = np.where(total > 0, (a0 - a1) / total, 0.0)
-    scale = curve.drawing.scale
+    scale = np.concatenate([c.drawing.scale for c in curves])
     tension = (t0 * a0 + t1 * a1) * scale / (2.0 * h)
-    return SegmentTable(curve.case, nat.kind, nat.xy[:, 0], nat.xy[:, 1], b, tension, curve.bounded)
+    xy = np.concatenate([r.xy for r in nat])
+    case = np.concatenate([c.case for c in curves])
+    kind = np.concatenate([r.kind for r in nat])
+    bounded = np.concatenate([c.bounded for c in curves])
+    x, y = xy[:, 0], xy[:, 1]
+    cuts = np.concatenate([[0], np.cumsum(k)]).tolist()
+    return [
+        SegmentTable(
+            case[lo:hi], kind[lo:hi], x[lo:hi], y[lo:hi], b[lo:hi], tension[lo:hi], bounded[lo:hi]
+        )  # fmt: skip
+        for lo, hi in zip(cuts[:-1], cuts[1:], strict=True)
+    ]
 
 
 def records(table: SegmentTable) -> list[SegmentInfo]:

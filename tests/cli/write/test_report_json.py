@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import spline
-from cli.write.report_json import report_parts, segment_json
+from cli.write.report_json import report_parts, segment_json, segment_parts_each
+from spline.analysis.records import segment_table, segment_tables
 from spline.report import SegmentTable, records, report, segment_info
 
 CURVES = [
@@ -49,3 +50,35 @@ def test_non_finite_numbers_are_refused_as_the_encoder_does():
     )  # fmt: skip
     with pytest.raises(ValueError, match="Out of range float values"):
         segment_json(table)
+
+
+def test_the_tables_of_many_curves_are_written_each_as_alone():
+    # tables that end on, before and after the block's edge (2^16 rows), and small ones
+    theta = np.linspace(0, 2 * np.pi, 65_531, endpoint=False)
+    big = (np.c_[np.cos(theta), np.sin(3 * theta)], True)
+    curves = [spline.build(p, closed=c) for p, c in [*CURVES, big, CURVES[2], big, *CURVES]]
+    tables = [report(c).table for c in curves]
+    parts = segment_parts_each(tables)
+    assert len(parts) == len(tables)
+    for table, got in zip(tables, parts, strict=True):
+        assert "".join(got) == json.dumps(records(table), allow_nan=False)
+
+
+def test_a_non_finite_table_among_many_is_refused():
+    good = report(spline.build(CURVES[2][0], closed=True)).table
+    bad = good._replace(tension=np.where(np.arange(len(good.b)) == 2, np.nan, good.tension))
+    with pytest.raises(ValueError, match="Out of range float values"):
+        segment_parts_each([good, bad, good])
+
+
+def test_the_tables_of_a_set_are_those_of_each_curve_built_alone():
+    rng = np.random.default_rng(7)
+    points = [rng.normal(size=(n, 2)) for n in (2, 3, 7, 40, 5)]
+    closed = [False, True, False, True, False]
+    tension = [rng.uniform(0.5, 3, len(p)) for p in points]
+    together = spline.build_set(points, closed=closed, tension=tension, bound=1.0)
+    alone = [spline.build(p, closed=c, tension=t, bound=1.0)
+             for p, c, t in zip(points, closed, tension, strict=True)]  # fmt: skip
+    for got, want in zip(segment_tables(list(together.curves)), alone, strict=True):
+        for a, b in zip(got, segment_table(want), strict=True):
+            np.testing.assert_array_equal(a, b)
