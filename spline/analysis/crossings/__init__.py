@@ -13,9 +13,12 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    within ``tol`` asks again, and when that is simple too no pairs are looked
    at (a simple curve costs two flattenings and two GEOS tests, the first of
    about ``GATE ** -0.5`` the vertices).  A curve whose coarse flattening
-   crosses itself goes to the pairs at once: its fine flattening would only
-   say what they find (on 10,000 random walks of 20 points, most of which
-   cross themselves, the gate went from 3.3 s to 0.6 s, the same answers);
+   crosses itself goes to the pairs without asking GEOS of its fine
+   flattening, which would only say what they find; that flattening is still
+   made, for whether it turns back (below), which the coarse one, cut at
+   other places, does not tell (on 10,000 random walks of 20 points, most of
+   which cross themselves, the gate went from 4.0 s to 2.3 s, the same
+   answers);
 3. segments equal to an earlier one, either way round, are an overlap and
    are left out of the pairs (:mod:`.retrace`): a stretch traced ``r`` times
    costs what it costs once; a straight segment turning back, and two edges
@@ -226,37 +229,44 @@ class _Lines(NamedTuple):
 
 def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     """The gate (module notes, step 2), coarse first: every curve is flattened within
-    ``GATE tol`` and asked ``is_simple``; only those GEOS calls simple are flattened within
-    ``tol`` and asked again, which decides.  A curve whose coarse flattening crosses itself
-    goes to the pairs with that flattening's :func:`.outline.turns_back`."""
+    ``GATE tol`` and asked ``is_simple``; only those GEOS calls simple are asked again of
+    their flattening within ``tol``, which decides.  Whether a flattening turns back is
+    always the fine one's: the coarse one's cut at other places (an S-shaped segment cut
+    in two has its middle on its chord, and turns back there when it overshoots)."""
     x, y = sh.x - origin[lay.curve, 0], sh.y - origin[lay.curve, 1]
     tol = lay.tol[lay.curve]
-    coarse = _gate(x, y, GATE * tol, offsets, lay.closed)
-    again = np.flatnonzero(coarse.simple)
-    if not len(again):
-        return coarse
-    if len(again) == len(offsets) - 1:
-        fine = _gate(x, y, tol, offsets, lay.closed)
-        return fine
+    coarse = _gate(x, y, GATE * tol, offsets, lay.closed).simple
     count = np.diff(offsets)
-    mine = np.repeat(coarse.simple, count)
-    sub = np.zeros(len(again) + 1, dtype=np.intp)
-    np.cumsum(count[again], out=sub[1:])
-    fine = _gate(x[:, mine], y[:, mine], tol[mine], sub, lay.closed[again])
-    simple, turned = coarse.simple.copy(), coarse.turned.copy()
-    simple[again], turned[again] = fine.simple, fine.turned
+    simple, turned = np.zeros(len(count), dtype=bool), np.zeros(len(count), dtype=bool)
+    for ask, which in ((True, coarse), (False, ~coarse)):
+        at = np.flatnonzero(which)
+        if not len(at):
+            continue
+        if len(at) == len(count):
+            mine: Mask | slice = slice(None)
+            sub = offsets
+        else:
+            mine = np.repeat(which, count)
+            sub = np.zeros(len(at) + 1, dtype=np.intp)
+            np.cumsum(count[at], out=sub[1:])
+        fine = _gate(x[:, mine], y[:, mine], tol[mine], sub, lay.closed[at], ask=ask)
+        simple[at], turned[at] = fine.simple, fine.turned
     return _Lines(simple, turned)
 
 
-def _gate(x: Array, y: Array, tol: Array, offsets: Index, closed: Mask) -> _Lines:
+def _gate(
+    x: Array, y: Array, tol: Array, offsets: Index, closed: Mask, *, ask: bool = True
+) -> _Lines:
     """The flattening within ``tol`` (each segment's) of each curve of rows ``x``, ``y``:
-    whether GEOS calls it simple, and whether it turns back."""
+    whether GEOS calls it simple (``ask``; else none is), and whether it turns back."""
     import shapely
 
     line, at = outlines(x, y, tol, offsets, where=False)
     turned = turns_back_each(line.points, at, closed)
     count = np.diff(at)
-    simple = np.ones(len(count), dtype=bool)
+    simple = np.full(len(count), ask)
+    if not ask:
+        return _Lines(simple, turned)
     some = np.flatnonzero(count >= 2)
     # GEOS holds its own copy of the vertices: ours are let go before it tests them
     if len(some) == 1:  # one curve: no copy of its vertices into a ragged array

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 import spline
 from spline.analysis.crossings import GATE, loops, refine, region_covers, self_intersections
+from spline.analysis.crossings.outline import turns_back
 from spline.region import extent
 from spline.sample import flatten
 
@@ -156,6 +157,17 @@ def test_a_coarse_gate_that_crosses_leaves_the_answer_to_the_pairs():
     assert shapely.LineString(flatten(c.segments, 1e-9).points).is_simple
     hit = self_intersections(c.segments, True, tol, extent(c.segments))
     assert len(hit.point) == 0 and not hit.overlap
+
+
+def test_whether_the_flattening_turns_back_is_the_fine_ones():
+    # an S whose middle lies on its chord's line behind its start: cut in two (the coarse
+    # gate's flattening) it runs out along the line and back; cut in 16 it does not
+    seg = np.array([[[0.0, 0.0], [-2.0, 1.0], [-2.0, -1.0], [1.0, 0.0]]])
+    tol = 0.0125
+    coarse, fine = flatten(seg, GATE * tol).points, flatten(seg, tol).points
+    assert len(coarse) == 3 and turns_back(coarse, False)
+    assert len(fine) == 17 and not turns_back(fine, False)
+    assert not self_intersections(seg, False, tol, 3.0).overlap
 
 
 def test_crossing_at_a_point_visited_twice():
