@@ -16,9 +16,12 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    crosses itself goes to the pairs without asking GEOS of its fine
    flattening, which would only say what they find; that flattening is still
    made, for whether it turns back (below), which the coarse one, cut at
-   other places, does not tell (on 10,000 random walks of 20 points, most of
-   which cross themselves, the gate went from 4.0 s to 2.3 s, the same
-   answers);
+   other places, does not tell.  A long coarse flattening is asked in runs of
+   ``_CHUNK`` edges first (:func:`_gate`): GEOS pays a whole line that
+   crosses itself about its crossings, a run about its share.  On 10,000
+   random walks of 20 points, most of which cross themselves, the gate went
+   from 3.5 s to 1.9 s, on one walk of 200,000 points from 1.7 s to 0.43 s,
+   the same answers;
 3. segments equal to an earlier one, either way round, are an overlap and
    are left out of the pairs (:mod:`.retrace`): a stretch traced ``r`` times
    costs what it costs once; a straight segment turning back, and two edges
@@ -118,6 +121,7 @@ _ASK = 1 << 15  # pieces whose pairs are found and halved together
 _VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
 _SLAB = 1 << 17  # pieces asked of one box tree: more go slab by slab (bounded memory)
 GATE = 64.0  # the coarse gate's flattening tolerance over the search's (:func:`_lines`)
+_CHUNK = 1 << 12  # edges per run of a long coarse flattening asked of GEOS first
 
 Mask = NDArray[np.bool_]
 Progress = Callable[[float], None] | None
@@ -235,7 +239,7 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     in two has its middle on its chord, and turns back there when it overshoots)."""
     x, y = sh.x - origin[lay.curve, 0], sh.y - origin[lay.curve, 1]
     tol = lay.tol[lay.curve]
-    coarse = _gate(x, y, GATE * tol, offsets, lay.closed).simple
+    coarse = _gate(x, y, GATE * tol, offsets, lay.closed, chunked=True).simple
     count = np.diff(offsets)
     simple, turned = np.zeros(len(count), dtype=bool), np.zeros(len(count), dtype=bool)
     for ask, which in ((True, coarse), (False, ~coarse)):
@@ -255,10 +259,18 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
 
 
 def _gate(
-    x: Array, y: Array, tol: Array, offsets: Index, closed: Mask, *, ask: bool = True
-) -> _Lines:
+    x: Array, y: Array, tol: Array, offsets: Index, closed: Mask, *, ask: bool = True,
+    chunked: bool = False,
+) -> _Lines:  # fmt: skip
     """The flattening within ``tol`` (each segment's) of each curve of rows ``x``, ``y``:
-    whether GEOS calls it simple (``ask``; else none is), and whether it turns back."""
+    whether GEOS calls it simple (``ask``; else none is), and whether it turns back.
+
+    ``chunked`` asks GEOS of runs of ``_CHUNK`` edges of the long flattenings first: a
+    run that crosses itself is a crossing of the whole, and GEOS tests a run in about
+    its own share of the time, where a whole line that crosses itself costs it about
+    its crossings (a random walk of 200,000 points: 1.2 s whole, 0.1 s by runs); only the
+    lines whose runs are all simple are tested whole.
+    """
     import shapely
 
     line, at = outlines(x, y, tol, offsets, where=False)
@@ -268,6 +280,10 @@ def _gate(
     if not ask:
         return _Lines(simple, turned)
     some = np.flatnonzero(count >= 2)
+    if chunked:
+        crossed = _runs_crossed(line.points, at, count)
+        simple[crossed] = False
+        some = some[~crossed[some]]
     # GEOS holds its own copy of the vertices: ours are let go before it tests them
     if len(some) == 1:  # one curve: no copy of its vertices into a ragged array
         c = int(some[0])
@@ -275,16 +291,43 @@ def _gate(
         del line
         simple[c] = geometry.is_simple
     elif len(some):
-        points = line.points
-        if len(some) < len(count):  # the vertices of curves of one vertex left out
+        if len(some) == len(count):
+            points = line.points
+        else:  # the vertices of the curves asked
             owner = np.repeat(np.arange(len(count)), count)
-            points = points[count[owner] >= 2]
+            wanted = np.zeros(len(count), dtype=bool)
+            wanted[some] = True
+            points = line.points[wanted[owner]]
             del owner
         ends = np.concatenate([[0], np.cumsum(count[some])])
         geometries = shapely.from_ragged_array(shapely.GeometryType.LINESTRING, points, (ends,))
         del line, points
         simple[some] = shapely.is_simple(geometries)
     return _Lines(simple, turned)
+
+
+def _runs_crossed(points: Array, at: Index, count: Index) -> Mask:
+    """The flattenings (vertices ``points[at[c]:at[c + 1]]``) of more than ``2 _CHUNK``
+    vertices that have a run of ``_CHUNK`` consecutive edges GEOS calls not simple."""
+    import shapely
+
+    long = np.flatnonzero(count > 2 * _CHUNK)
+    out: Mask = np.zeros(len(count), dtype=bool)
+    if not len(long):
+        return out
+    edges = count[long] - 1
+    runs = -(-edges // _CHUNK)  # runs per curve
+    owner = np.repeat(np.arange(len(long)), runs)
+    rank = np.arange(len(owner)) - np.repeat(np.cumsum(runs) - runs, runs)
+    first = at[long][owner] + rank * _CHUNK  # each run's first vertex
+    last = np.minimum(first + _CHUNK, at[long][owner] + count[long][owner] - 1)
+    size = last - first + 1
+    index = np.repeat(first - (np.cumsum(size) - size), size) + np.arange(int(size.sum()))
+    ends = np.concatenate([[0], np.cumsum(size)])
+    lines = shapely.from_ragged_array(shapely.GeometryType.LINESTRING, points[index], (ends,))
+    fine = shapely.is_simple(lines)
+    out[long] = ~np.logical_and.reduceat(fine, np.cumsum(runs) - runs)
+    return out
 
 
 def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,

@@ -349,3 +349,44 @@ def test_a_steep_crossing_near_a_segment_end_is_found_from_coarse_pieces(monkeyp
     gap = np.hypot(*(hit.point[:, None] - every[None]).transpose(2, 0, 1))
     assert gap.min(axis=0).max() <= 1e-4 * size and gap.min(axis=1).max() <= 1e-4 * size
     np.testing.assert_allclose(hit.point[pair], expected, atol=1e-8)
+
+
+def test_a_long_flattening_crossing_itself_within_a_run_is_seen_by_its_runs():
+    from spline.analysis.crossings import _CHUNK, _runs_crossed
+
+    n = 3 * _CHUNK
+    line = np.c_[np.arange(n, dtype=float), np.zeros(n)]
+    assert not _runs_crossed(line, np.array([0, n]), np.array([n]))[0]
+    looped = line.copy()  # edges (k, k + 1) and (k + 2, k + 3) cross at (k + 1.2, 0.6)
+    k = n // 2
+    looped[k + 1 : k + 4] = [[k + 2, 1], [k + 2, -1], [k + 1, 1]]
+    assert not shapely.LineString(looped).is_simple
+    assert _runs_crossed(looped, np.array([0, n]), np.array([n]))[0]
+    # two curves side by side: each is judged on its own runs
+    both = np.concatenate([line, looped + [0, 5]])
+    got = _runs_crossed(both, np.array([0, n, 2 * n]), np.array([n, n]))
+    assert got.tolist() == [False, True]
+
+
+def test_a_crossing_of_two_runs_is_left_to_the_whole_line():
+    from spline.analysis.crossings import _CHUNK, _runs_crossed
+
+    # out along y = 0, back along y = 1, and down through the first run
+    m = 2 * _CHUNK
+    out, back = np.c_[np.arange(m), np.zeros(m)], np.c_[np.arange(m)[::-1], np.ones(m)]
+    line = np.concatenate([out, back, [[-1.0, 1.0], [50.5, -1.0]]]).astype(float)
+    assert not shapely.LineString(line).is_simple
+    assert not _runs_crossed(line, np.array([0, len(line)]), np.array([len(line)]))[0]
+
+
+def test_asking_runs_first_changes_no_answer(monkeypatch):
+    import spline.analysis.crossings as crossings
+
+    walk = np.random.default_rng(5).normal(size=(6000, 2)).cumsum(axis=0)
+    c = spline.build(walk)
+    with_runs = found(c)
+    monkeypatch.setattr(crossings, "_CHUNK", 10**9)
+    whole = found(c)
+    assert len(whole.point) > 100
+    for a, b in zip(with_runs, whole, strict=True):
+        np.testing.assert_array_equal(a, b)
