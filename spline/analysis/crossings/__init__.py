@@ -268,8 +268,9 @@ def _gate(
     ``chunked`` asks GEOS of runs of ``_CHUNK`` edges of the long flattenings first: a
     run that crosses itself is a crossing of the whole, and GEOS tests a run in about
     its own share of the time, where a whole line that crosses itself costs it about
-    its crossings (a random walk of 200,000 points: 1.2 s whole, 0.1 s by runs); only the
-    lines whose runs are all simple are tested whole.
+    its crossings (the coarse gate of a random walk of 200,000 points, flattening
+    included: 1.28 s whole, 0.21 s by runs); only the lines whose runs are all simple
+    are tested whole.
     """
     import shapely
 
