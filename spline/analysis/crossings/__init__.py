@@ -237,7 +237,7 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     their flattening within ``tol``, which decides.  Whether a flattening turns back is
     always the fine one's: the coarse one's cut at other places (an S-shaped segment cut
     in two has its middle on its chord, and turns back there when it overshoots)."""
-    x, y = sh.x - origin[lay.curve, 0], sh.y - origin[lay.curve, 1]
+    x, y = sh.x - origin[:, 0], sh.y - origin[:, 1]  # each segment's curve's first point
     tol = lay.tol[lay.curve]
     coarse = _gate(x, y, GATE * tol, offsets, lay.closed, chunked=True).simple
     count = np.diff(offsets)

@@ -145,3 +145,22 @@ def test_newton_in_blocks_is_newton_at_once(monkeypatch):
     assert len(whole.point) > 20
     for a, b in zip(whole, blocks, strict=True):
         assert np.array_equal(a, b)
+
+
+def test_a_curve_far_from_the_origin_is_searched_from_its_own_first_point():
+    # a walk near 1e7 with a near-duplicate point, beside a unit square: each curve's
+    # flattening is taken relative to its own first point, so rounding at 1e7 decides
+    # nothing (taken from another curve's, the set missed the walk's crossing)
+    walk = [[10000001.02189424, 10000000.276867876], [9999999.977912698, 10000001.684569785],
+            [9999998.842364866, 10000002.821028147], [9999998.842468366, 10000002.820958812],
+            [9999998.79153901, 10000003.3921654], [9999998.297236495, 10000003.528867032],
+            [9999997.720259853, 10000004.02276063], [9999997.964137785, 10000004.414292319],
+            [9999997.057813687, 10000004.700629406],
+            [9999997.056240415, 10000005.250071313]]  # fmt: skip
+    square = spline.build([[0, 0], [1, 0], [1, 1], [0, 1]], closed=True)
+    b = spline.build(walk)
+    alone = report(b)
+    assert len(alone.self_intersections) == 1
+    together = reports([square, b])[1]
+    assert together.self_intersections == alone.self_intersections
+    assert together.overlap == alone.overlap
