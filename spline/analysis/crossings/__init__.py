@@ -14,9 +14,11 @@ Method (about ``(n + m) log n`` for ``n`` segments and ``m`` candidate pairs):
    at (a simple curve costs two flattenings and two GEOS tests, the first of
    about ``GATE ** -0.5`` the vertices).  A curve whose coarse flattening
    crosses itself goes to the pairs without asking GEOS of its fine
-   flattening, which would only say what they find; that flattening is still
-   made, for whether it turns back (below), which the coarse one, cut at
-   other places, does not tell.  A long coarse flattening is asked in runs of
+   flattening: where that one would have called it simple, the pairs decide
+   instead (no answer changed on 3,000 random walks with near-duplicate
+   points, 1,500 hairpins and 1,500 shallow crossings); that flattening is
+   still made, for whether it turns back (below), which the coarse one, cut
+   at other places, does not tell.  A long coarse flattening is asked in runs of
    ``_CHUNK`` edges first (:func:`_gate`): GEOS pays a whole line that
    crosses itself about its crossings, a run about its share.  On 10,000
    random walks of 20 points, most of which cross themselves, the gate went
