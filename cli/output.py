@@ -16,7 +16,7 @@ import stat
 import sys
 from collections.abc import Iterable
 
-from .files import OutputError
+from .files import OutputError, coalesced
 
 Chunks = Iterable[bytes | bytearray]
 _FD = re.compile(r"/dev/fd/([0-9]+)|/proc/self/fd/([0-9]+)|/dev/std(out|err)")
@@ -85,7 +85,7 @@ def _to_stdout(chunks: Chunks) -> None:
         raise OutputError("stdout is closed; name a file with -o")
     out = sys.stdout.buffer
     try:
-        for chunk in chunks:
+        for chunk in coalesced(chunks):
             out.write(chunk)
         out.flush()
     except BrokenPipeError:
@@ -110,7 +110,7 @@ def _to_special(real: str, shown: str, chunks: Chunks) -> None:
 def _to_descriptor(fd: int, shown: str, chunks: Chunks) -> None:
     try:
         with os.fdopen(fd, "wb") as handle:
-            for chunk in chunks:
+            for chunk in coalesced(chunks):
                 handle.write(chunk)
     except BrokenPipeError:
         raise  # a FIFO's reader left, as on stdout
