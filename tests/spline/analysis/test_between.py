@@ -15,7 +15,7 @@ from spline.sample import per_segment
 
 
 def dense(curve) -> shapely.LineString:
-    return shapely.LineString(per_segment(curve.segments, 300).points)
+    return shapely.LineString(per_segment(curve.segments, 3000).points)
 
 
 @settings(max_examples=40, deadline=None)
@@ -25,6 +25,10 @@ def dense(curve) -> shapely.LineString:
 )
 @example(p=[(0.0, 1.0), (0.0, 4.0), (2.0, 0.0)],  # two curves grazing near (-0.065, 4.018)
          q=[(0.0, 1.0), (1.192092896e-07, 4.0), (2.0, 0.0)])  # fmt: skip
+# a lens 0.01 long and 5e-5 thin along the x axis: 300 samples a segment put a crossing
+# 1.2e-3 from the found one, the curves 5e-5 apart between them; 3,000 do not
+@example(p=[(0.0, 1.0), (0.0, 0.0), (1.0, 0.0), (2.0, 0.0)],
+         q=[(0.0, 6.1875), (1.0, 0.0), (4.0, 6.0), (0.0, 0.0)])  # fmt: skip
 def test_pairs_and_points_are_those_of_dense_flattenings(p, q):
     assume(len(set(p)) == len(p) and len(set(q)) == len(q))
     a, b = build(np.array(p), bias="none"), build(np.array(q), bias="none")
