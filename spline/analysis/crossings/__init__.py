@@ -70,11 +70,32 @@ joint tangent to each other, closer than rounding can separate.  Crossings
 closer than ``MERGE * E`` merge (a triple point is one point), and so do two
 closer than how well they are placed (:mod:`spline.analysis.crossings.merge`).
 
-Limits: a loop through a joint is found when the pieces, halved to ``tol``
-(``tol / 4`` for neighbouring segments), cross there; loops inside a segment
-are found at any size.  A tangential touch is found when the pieces within
-``tol`` touch or cross there (Newton then converges linearly); a near miss
-closer than ``tol`` whose pieces cross is rejected by Newton.  A crossing at
+Each segment has its own tolerance, ``tol`` but beside a short segment
+(:func:`.layout.localised`: an eighth of the shortest chord of it and its
+neighbours, at least ``tol / 1024``), which the gate's flattenings, the pieces
+and the pairs (the finer of their two) use: a point repeated within less than
+``tol`` (a GPS receiver standing still) makes a segment whose hook can loop
+through its joints at its own size.  A flattening cannot show a loop inside
+the two edges that meet at a joint: where the arc through a joint is not
+monotone there (:func:`.subdivide.curled`), the pair of its two segments is
+halved, and a start sends the curve to the pairs; and pieces
+that meet at their joint and are not on a monotone arc are halved on to
+``GRAZE`` of their tolerance, as grazing ones are.  On 1,000 random walks of
+12 steps with one point repeated within 1e-9 to 1e-3 of it, 30 looped where
+``simple`` said they did not, against shapely on a flattening within 1e-12 of
+their size; now none does (their search went from 10 s to 18 s in all).
+
+Limits: a loop through a joint is found when the pieces, halved to their
+tolerance (a quarter of it for neighbouring segments, ``GRAZE`` of that where
+they curl), cross there, so one smaller than about ``tol / 1024`` can be
+missed; loops inside a segment are found at any size.  A tangential touch is
+found when the pieces within ``tol`` touch or cross there (Newton then
+converges linearly); a near miss closer than ``tol`` whose pieces cross is
+rejected by Newton.  Two crossings of strands that keep within the slack
+``NEAR E`` of each other between them (a lens thinner than the slack, whose
+pieces are taken as one line) may be found as one or two as the pieces fall
+(on a noisy circle of 100,000 points, 1 of 38,979 went as ``SPACE`` of
+:mod:`.pieces` went from 0.1 to 0.2).  A crossing at
 a grazing angle is found however the pieces are cut (two in a lens shorter
 than a piece too: the pieces go on to ``GRAZE tol``), and is placed only to
 about ``RESIDUAL * E / a`` along the branches at an angle ``a``.  An overlap
@@ -103,15 +124,15 @@ from ...parallel import pipelined
 from ...points import Array, Index
 from ..inflection import reversals
 from ..shape import Shape, as_shape
-from .layout import Layout, layout, one
+from .layout import Layout, layout, localised, one
 from .loops import loops
 from .merge import merged
-from .outline import outlines, turns_back_each
+from .outline import outlines, piece_counts, turns_back_each
 from .pairs import Pairs, Pieces, near_pairs, ordered, pieces_of
 from .pieces import coarse_counts
 from .refine import NEAR, osculating, refine, refine_in, trivial
 from .retrace import duplicates
-from .subdivide import Starts, joined, starts
+from .subdivide import Starts, curled, joined, starts
 
 __all__ = [
     "Crossings", "Search", "SetCrossings", "loops", "polygon_simple", "refine", "region_covers",
@@ -173,8 +194,9 @@ class Search(NamedTuple):
     extent: float
     used: Mask
     starts: Starts
-    # the pieces' tree, its pieces, segments changed since, and each segment's count of pieces
-    tree: tuple[Any, Any, Mask, Index] | None
+    # the pieces' tree, its pieces, segments changed since, each segment's count of pieces
+    # and its own tolerance
+    tree: tuple[Any, Any, Mask, Index, Array] | None
 
 
 def _corners(g: Pieces, eps: Array, shift: Array | None = None) -> tuple[Array, Array]:
@@ -236,11 +258,14 @@ class _Lines(NamedTuple):
 def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     """The gate (module notes, step 2), coarse first: every curve is flattened within
     ``GATE tol`` and asked ``is_simple``; only those GEOS calls simple are asked again of
-    their flattening within ``tol``, which decides.  Whether a flattening turns back is
+    their flattening within ``tol``, which decides, unless at a joint that may curl
+    inside the two edges that meet there (:func:`.subdivide.curled`), which no
+    flattening shows, the two segments give a start (:func:`_joint_starts`): then the
+    pairs decide that curve.  Whether a flattening turns back is
     always the fine one's: the coarse one's cut at other places (an S-shaped segment cut
     in two has its middle on its chord, and turns back there when it overshoots)."""
     x, y = sh.x - origin[:, 0], sh.y - origin[:, 1]  # each segment's curve's first point
-    tol = lay.tol[lay.curve]
+    tol = lay.own_tol
     coarse = _gate(x, y, GATE * tol, offsets, lay.closed, chunked=True).simple
     count = np.diff(offsets)
     simple, turned = np.zeros(len(count), dtype=bool), np.zeros(len(count), dtype=bool)
@@ -257,7 +282,28 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
             np.cumsum(count[at], out=sub[1:])
         fine = _gate(x[:, mine], y[:, mine], tol[mine], sub, lay.closed[at], ask=ask)
         simple[at], turned[at] = fine.simple, fine.turned
+    if simple.any():  # a loop inside the two edges at a joint: no flattening shows it
+        at = np.flatnonzero(curled(x, y, lay, piece_counts(x, y, tol)) & simple[lay.curve])
+        if len(at):
+            simple[lay.curve[at[_joint_starts(x, y, lay, at)]]] = False
     return _Lines(simple, turned)
+
+
+def _joint_starts(x: Array, y: Array, lay: Layout, at: Index) -> Mask:
+    """Whether the pair of segment ``at`` and the next one on its curve (round a closed
+    curve) gives a Newton start (:func:`.subdivide.starts`): for a joint that
+    :func:`.subdivide.curled` could not call simple, where a loop through it would be
+    found; a joint with none is simple, and its curve is left to the gate."""
+    c = lay.curve[at]
+    last = lay.start[c] + lay.k[c] - 1
+    nxt = np.where(at < last, at + 1, lay.start[c])
+    i, j = np.minimum(at, nxt), np.maximum(at, nxt)
+    seg = np.stack([x.T, y.T], axis=-1)
+    zero, one_ = np.zeros(len(at)), np.ones(len(at))
+    found = starts(power(seg), seg, lay, (i, zero, one_, j, zero, one_))
+    k = np.int64(len(seg))
+    out: Mask = np.isin(i * k + j, found.i.astype(np.int64) * k + found.j)
+    return out
 
 
 def _gate(
@@ -367,7 +413,7 @@ class _Found(NamedTuple):
     crossings: SetCrossings
     used: Mask
     starts: Starts
-    tree: tuple[Any, Any, Mask, Index] | None
+    tree: tuple[Any, Any, Mask, Index, Array] | None
 
 
 def _search(
@@ -375,6 +421,7 @@ def _search(
 ) -> _Found:
     """The search over every curve of ``lay`` at once (module notes)."""
     sh = as_shape(segments if shape is None else shape)
+    lay = localised(lay, segments)
     origin = segments[lay.start, 0]
     at = origin[lay.curve]
     lines = _lines(sh, at, lay, offsets)
@@ -387,7 +434,7 @@ def _search(
     if hard.any():
         used[hard] = ~duplicates(relative[hard], lay.curve[hard])
         a = power(relative)
-        counts = coarse_counts(relative, a, lay.tol[lay.curve], lay.curve)
+        counts = coarse_counts(relative, a, lay.own_tol, lay.curve)
         count = np.where(used & hard, counts, 0)
         shift = at if len(lay.start) > 1 else None  # each segment's curve's first point
         n = int(count.sum())
@@ -398,7 +445,7 @@ def _search(
             boxes = _boxes(g, eps, None if shift is None else shift[g.i])
             tree = _tree(boxes)
             batches = _asked(tree, g, boxes, lay)
-            index = (tree, g, np.zeros(len(segments), dtype=bool), counts)
+            index = (tree, g, np.zeros(len(segments), dtype=bool), counts, lay.own_tol)
         else:
             batches = _slabs(relative, a, count, shift, lay)
 
@@ -522,8 +569,6 @@ def search_set(
     >>> found.curve.tolist(), found.first.tolist(), found.offsets.tolist()
     ([0], [2], [0, 1, 1])
     """
-    from .outline import piece_counts
-
     offsets = np.asarray(offsets, dtype=np.intp)
     closed, tolerance = np.asarray(closed, dtype=bool), np.asarray(tolerance, dtype=np.float64)
     extent = np.asarray(extent, dtype=np.float64)
@@ -605,7 +650,7 @@ def search_again(
     sh = as_shape(segments if shape is None else shape)
     origin = segments[0, 0]
     relative = segments - origin
-    lay = one(len(segments), closed, tolerance, extent, NEAR)
+    lay = localised(one(len(segments), closed, tolerance, extent, NEAR), segments)
     offsets = np.array([0, len(segments)])
     used = ~duplicates(relative)
     lines = _lines(sh, origin[None, :], lay, offsets)
@@ -616,10 +661,13 @@ def search_again(
         return Search(crossings, segments, closed, tolerance, extent, used, st, None)
     dirty = (segments != previous.segments).any(axis=(1, 2)) | (used != previous.used)
     a = power(relative)
-    tree, g, stale, was = previous.tree
-    # a segment's pieces change with the tolerance and with the crowd about it
-    counts = coarse_counts(relative, a, tolerance)
-    dirty |= counts != was
+    tree, g, stale, was, own = previous.tree
+    # a segment's pieces change with the tolerance and with the crowd about it, and its
+    # pairs' judgements with its own tolerance beside a short segment (a neighbour's
+    # chord: layout.localised); a tolerance that changed alone is as the docstring says
+    counts = coarse_counts(relative, a, lay.own_tol)
+    local = (lay.own_tol < tolerance) | (own < previous.tolerance)
+    dirty |= (counts != was) | (local & (lay.own_tol != own))
     stale = stale | dirty  # segments whose pieces in the tree are out of date
     if np.count_nonzero(stale) > len(stale) // 4:
         return search(segments, closed, tolerance, extent, shape)
@@ -637,7 +685,7 @@ def search_again(
     st = joined([kept, *(starts(a, relative, lay, p) for p in pairs)])
     found = _finish(relative, lay, lines, sh, used, st).one(0)
     crossings = found._replace(point=found.point + origin)
-    index = (tree, g, stale, counts)
+    index = (tree, g, stale, counts, lay.own_tol)
     return Search(crossings, segments, closed, tolerance, extent, used, st, index)
 
 

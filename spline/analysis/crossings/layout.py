@@ -2,7 +2,8 @@
 
 Notation: ``K`` segments of ``m`` curves, curve ``c`` owning the segments
 ``start[c]:start[c] + count[c]`` (global indices), ``E`` a curve's extent,
-``tol`` its flattening tolerance, ``eps = NEAR E``.
+``tol`` its flattening tolerance, ``eps = NEAR E``, ``own_tol`` each segment's
+own tolerance (:func:`localised`).
 
 The crossing search runs over every segment of a set at once; everything it
 judges about a pair (neighbours, the wrap of a closed curve, the tolerance,
@@ -23,9 +24,13 @@ from ...points import Array, Index
 Mask = NDArray[np.bool_]
 
 
+SHORT = 1.0 / 8.0  # a segment's tolerance is at most this fraction of a neighbour's chord
+FLOOR = 1.0 / 1024.0  # and at least this fraction of its curve's
+
+
 class Layout(NamedTuple):
-    """Per segment ``curve`` ``(K,)``; per curve ``start``, segment count ``k``, ``closed``,
-    ``tol``, ``extent`` and ``eps`` ``(m,)``."""
+    """Per segment ``curve`` and ``own_tol`` ``(K,)``; per curve ``start``, segment count
+    ``k``, ``closed``, ``tol``, ``extent`` and ``eps`` ``(m,)``."""
 
     curve: Index
     start: Index
@@ -34,6 +39,12 @@ class Layout(NamedTuple):
     tol: Array
     extent: Array
     eps: Array
+    own_tol: Array
+
+    def pair_tol(self, i: Index, j: Index) -> Array:
+        """The tolerance of pairs of segments ``i``, ``j``: the finer of their own."""
+        out: Array = np.minimum(self.own_tol[i], self.own_tol[j])
+        return out
 
     def local(self, i: Index) -> Index:
         """Segment ``i``'s index within its own curve."""
@@ -60,8 +71,40 @@ def layout(offsets: Index, closed: Mask, tol: Array, extent: Array, near: float)
     count = np.diff(offsets).astype(np.intp)
     curve = np.repeat(np.arange(len(count), dtype=np.intp), count)
     extent = np.asarray(extent, dtype=np.float64)
-    return Layout(curve, start, count, np.asarray(closed, dtype=bool),
-                  np.asarray(tol, dtype=np.float64), extent, near * extent)  # fmt: skip
+    tol = np.asarray(tol, dtype=np.float64)
+    return Layout(curve, start, count, np.asarray(closed, dtype=bool), tol, extent,
+                  near * extent, tol[curve])  # fmt: skip
+
+
+def localised(lay: Layout, segments: Array) -> Layout:
+    """``lay`` with each segment's own tolerance: its curve's, finer beside a short segment.
+
+    A point repeated within less than the tolerance (a GPS receiver standing
+    still) makes a segment shorter than it, and the segments about that one
+    can loop through it at its own size: a flattening within the curve's
+    tolerance, and pieces halved to it, are too coarse to see that loop.  So a
+    segment's tolerance is at most ``SHORT`` of the shortest chord of itself
+    and its neighbours on its curve (round a closed one), and at least
+    ``FLOOR`` of its curve's: a pair of segments is judged at the finer of
+    theirs (:meth:`Layout.pair_tol`).  Away from short segments it is the
+    curve's, bit for bit.
+
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [3, 0], [3, 0], [3, 1e-3]],
+    ...                 [[3, 1e-3], [4, 0], [5, 0], [6, 0]], [[6, 0], [7, 0], [8, 0], [9, 0]]],
+    ...                dtype=float)
+    >>> localised(one(4, False, 1e-3, 9.0, 1e-9), seg).own_tol.tolist()
+    [0.000125, 0.000125, 0.000125, 0.001]
+    """
+    chord = np.hypot(*(segments[:, 3] - segments[:, 0]).T)
+    before, after = chord.copy(), chord.copy()  # the neighbours' chords (its own at an end)
+    before[1:], after[:-1] = chord[:-1], chord[1:]
+    first, last = lay.start, lay.start + lay.k - 1
+    before[first] = np.where(lay.closed, chord[last], chord[first])
+    after[last] = np.where(lay.closed, chord[first], chord[last])
+    shortest = np.minimum(np.minimum(before, after), chord)
+    tol = lay.tol[lay.curve]
+    own = np.minimum(tol, np.maximum(SHORT * shortest, FLOOR * tol))
+    return lay._replace(own_tol=own)
 
 
 def one(k: int, closed: bool, tol: float, extent: float, near: float) -> Layout:

@@ -86,7 +86,7 @@ def near_pairs(
     ap0, ap1, ae, bp0, bp1, be = h.p0[q], h.p1[q], h.e[q], g.p0[r], g.p1[r], g.e[r]
     apart = np.abs(h.i[q] - g.i[r])
     wrap = lay.closed[c] & (apart == lay.k[c] - 1)
-    bar = np.where((apart == 1) | wrap, FINE, 1.0) * lay.tol[c]
+    bar = np.where((apart == 1) | wrap, FINE, 1.0) * lay.pair_tol(h.i[q], g.i[r])
     finest = np.maximum(ae, be) <= GRAZE * bar  # halved no more: they start only if they meet
     eps = lay.eps[c]
     reach = np.where(finest, eps, ae + be + eps)

@@ -48,7 +48,12 @@ Each round every pair is judged:
   (a 1-degree lens on a 20-point walk gave 0, 1 or 2 of its crossings as
   ``FLAT`` changed).  Below ``tol`` such pairs part after a halving or two
   unless they cross or touch.  Pieces with parallel meeting chords (an
-  overlap) start at ``tol``, as before;
+  overlap) start at ``tol``, as before.  Adjacent fine pieces (of neighbouring
+  segments, ending at their joint) not on a monotone arc are halved on to
+  ``GRAZE`` too, without a start of their own: a loop through the joint
+  smaller than they are is inside them, and only their halves, no longer both
+  at the joint, can see it.  ``tol`` is the finer of the two segments' own
+  (:meth:`.layout.Layout.pair_tol`);
 - otherwise the piece with the larger bound is halved.
 
 Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
@@ -77,6 +82,7 @@ GRAZE = 1.0 / 256.0
 STRAIGHT = 0.02
 BLOCK = 1 << 17
 ROUNDS = 64
+_TINY = np.finfo(np.float64).tiny
 
 
 class Starts(NamedTuple):
@@ -162,6 +168,73 @@ def _monotone(a: Array, p: _Pairs, follows: Mask, around: Mask) -> Mask:
     return out
 
 
+def curled(x: Array, y: Array, lay: Layout, count: Array) -> Mask:
+    """Per segment of ``lay`` (control points in rows ``x``, ``y`` ``(4, K)``): whether the
+    arc through its joint with the next one (the last's with the first, round a closed
+    curve), from the first one's last piece to the next one's first, may curl, the pieces
+    being ``count`` equal ones of each segment (a flattening's:
+    :func:`.outline.piece_counts`).
+
+    A flattening cannot show a loop inside the two edges that meet at a joint (they
+    share their vertex).  The arc is simple when it is monotone along some ``u``: every
+    tangent on it has a positive component along ``u`` (or zero, at an end).  The
+    tangents of a piece lie in the hull of its hodograph's three control points (the
+    piece's part of ``3 (P1 - P0), 3 (P2 - P1), 3 (P3 - P2)``), so the test is six dot
+    products, with ``u`` the bisector of the two pieces' ways (a corner, a zero tangent
+    at the joint, has one); an arc that fails it (a short segment's hook, a cusp turning
+    back) is judged by the pairs.
+
+    >>> from spline.analysis.crossings.layout import one
+    >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [4, 1], [3, 1]]],
+    ...                dtype=float)  # a straight stroke, then a hook turning back
+    >>> x, y, lay = seg[..., 0].T, seg[..., 1].T, one(2, False, 1e-3, 3.0, 1e-9)
+    >>> curled(x, y, lay, np.array([1.0, 1.0])).tolist()
+    [True, False]
+    >>> curled(x, y, lay, np.array([1.0, 8.0])).tolist()
+    [False, False]
+    """
+    k = x.shape[1]
+    out: Mask = np.zeros(k, dtype=bool)
+    if k < 2:
+        return out
+    h = 1.0 / np.asarray(count, dtype=np.float64)
+    q = [(3.0 * (r[1] - r[0]), 3.0 * (r[2] - r[1]), 3.0 * (r[3] - r[2])) for r in (x, y)]
+    last = lay.start + lay.k - 1
+    out[:-1] = ~_monotone_at(q, h, slice(0, k - 1), slice(1, k))  # each with the next
+    out[last] = False  # a curve's last segment: no next one, but round a closed curve
+    wrap = lay.closed & (lay.k > 2)
+    if wrap.any():
+        out[last[wrap]] = ~_monotone_at(q, h, last[wrap], lay.start[wrap])
+    return out
+
+
+def _monotone_at(q: list[tuple[Array, Array, Array]], h: Array, a: Index | slice,
+                 b: Index | slice) -> Mask:  # fmt: skip
+    """:func:`curled`'s test for the joints from segments ``a`` to ``b`` (hodograph control
+    points ``q``, a coordinate's three each; ``h`` each segment's piece, as a parameter)."""
+    ha, hb = h[a], h[b]
+    ga, gb = 1.0 - ha, 1.0 - hb
+    va, vb = [], []
+    for q0, q1, q2 in q:  # the last piece [1 - h, 1] of one, the first [0, h] of the other
+        a0, a1, a2, b0, b1, b2 = q0[a], q1[a], q2[a], q0[b], q1[b], q2[b]
+        va.append((ha * ha * a0 + 2.0 * ha * ga * a1 + ga * ga * a2, ha * a1 + ga * a2, a2))
+        vb.append((b0, gb * b0 + hb * b1, gb * gb * b0 + 2.0 * hb * gb * b1 + hb * hb * b2))
+    # u: the bisector of the two pieces' ways (each the sum of its hodograph's points), so
+    # that a corner (a zero tangent at the joint, as at tension 0) has one too
+    way = [[sum(v[0]), sum(v[1])] for v in (va, vb)]
+    u = [np.zeros(len(ha)), np.zeros(len(ha))]
+    for wx, wy in way:
+        n = np.maximum(np.hypot(wx, wy), _TINY)  # a piece with no way adds none
+        u[0] += wx / n
+        u[1] += wy / n
+    ok: Mask = np.ones(len(ha), dtype=bool)
+    for vx, vy in zip(va[0] + vb[0], va[1] + vb[1], strict=True):
+        ok &= vx * u[0] + vy * u[1] >= 0.0  # a zero tangent at an end: that end only
+    for wx, wy in way:
+        ok &= wx * u[0] + wy * u[1] > 0.0  # and each piece moves along u
+    return ok
+
+
 def _lined(ca: Array, cb: Array, eps: Array) -> Mask:
     """Pairs of pieces (control points ``ca``, ``cb`` ``(q, 4, 2)``) that both lie within
     ``eps`` of the line of the longer chord, and whose chords overlap along it by more than
@@ -221,7 +294,7 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     gap, lam, mu, parallel, eps = gap[at], lam[at], mu[at], parallel[at], eps[at]
     lined = _lined(ca, cb, eps)  # a stretch traced twice on one line: an overlap, at once
     c = lay.curve[p.i]
-    closed, k, tol = lay.closed[c], lay.k[c], lay.tol[c]
+    closed, k, tol = lay.closed[c], lay.k[c], lay.pair_tol(p.i, p.j)
     follows, around = lay.neighbours(p.i, p.j)
     next_to = follows & (p.a1 == 1.0) & (p.b0 == 0.0)
     wrap = around & (p.a0 == 0.0) & (p.b1 == 1.0)
@@ -244,6 +317,9 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # and two may sit in a lens shorter than the pieces, where the chords meet once
     graze = fine & ~(next_to | wrap) & ~(meet & parallel) & (not last)
     graze &= np.maximum(ea, eb) > GRAZE * bar
+    # and so are fine pieces that meet at their joint and curl there (not monotone): a
+    # loop through the joint smaller than they are is inside them
+    graze |= fine & (next_to | wrap) & (not last) & (np.maximum(ea, eb) > GRAZE * bar)
     start = (across & meet) | (fine & ~(next_to | wrap) & meet & ~graze) | lined
     parallel = parallel | lined
     found = Starts(

@@ -390,3 +390,63 @@ def test_asking_runs_first_changes_no_answer(monkeypatch):
     assert len(whole.point) > 100
     for a, b in zip(with_runs, whole, strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def _stopped_walks(count, seed):
+    """Walks of 12 unit steps with one point repeated 1e-8 to 1e-3 from where it was (a GPS
+    receiver standing still): the short segment, and its neighbours, can loop through it
+    at its own size, far below the tolerance."""
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        p = np.cumsum(rng.normal(0, 1, (12, 2)) + [1, 0], axis=0)
+        k = int(rng.integers(3, 9))
+        yield k, np.insert(p, k + 1, p[k] + rng.normal(0, 10.0 ** rng.uniform(-8, -3), 2), 0)
+
+
+def test_a_loop_through_a_short_segment_is_found_at_its_own_size():
+    # reference: shapely on a flattening within 1e-12 of the curve's size, which sees loops
+    # of 1e-9 (the tolerance is 1e-6 of it: 1,000 times coarser than the smallest loops)
+    looped = 0
+    for _, p in _stopped_walks(120, 7):
+        c = spline.build(p)
+        size = extent(c.segments)
+        pts = flatten(c.segments, 1e-12 * size).points
+        crossed = not shapely.LineString(pts).is_simple
+        looped += crossed
+        assert (len(found(c).point) > 0) == crossed
+    assert looped >= 3  # the walks do loop at their stops: the test can fail
+
+
+def test_a_short_segment_makes_its_neighbours_tolerance_finer():
+    from spline.analysis.crossings.layout import FLOOR, SHORT, localised, one
+
+    for k, p in _stopped_walks(20, 7):
+        c = spline.build(p)
+        chord = np.hypot(*(c.segments[:, 3] - c.segments[:, 0]).T)
+        tol = 1e-6 * extent(c.segments)
+        if chord[k] < tol / 100:  # the repeated point's segment, far below the tolerance
+            break
+    else:
+        raise AssertionError("no walk stood still long enough")
+    own = localised(one(len(chord), False, tol, 1.0, 1e-9), c.segments).own_tol
+    short = max(SHORT * chord[k], FLOOR * tol)
+    assert short < tol
+    np.testing.assert_array_equal(own[k - 1 : k + 2], [short] * 3)
+    assert (np.delete(own, [k - 1, k, k + 1]) == tol).all()  # elsewhere the curve's, exactly
+
+
+def test_search_again_sees_a_point_come_to_stand_beside_another():
+    from spline.analysis.crossings import search, search_again
+
+    for k, p in _stopped_walks(40, 11):
+        moved = p.copy()
+        moved[k + 1] = p[k + 1] + [0.3, 0.2]  # before: an ordinary step; after: the stop
+        before = spline.build(moved)
+        after = spline.build(p)
+        size = extent(after.segments)
+        first = search(before.segments, False, 1e-6 * size, size)
+        again = search_again(first, after.segments, 1e-6 * size, size).crossings
+        whole = search(after.segments, False, 1e-6 * size, size).crossings
+        assert again.overlap == whole.overlap
+        for x, y in zip(again[:5], whole[:5], strict=True):
+            np.testing.assert_array_equal(x, y)
