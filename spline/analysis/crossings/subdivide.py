@@ -52,8 +52,11 @@ Each round every pair is judged:
   segments, ending at their joint) not on a monotone arc are halved on to
   ``GRAZE`` too, without a start of their own: a loop through the joint
   smaller than they are is inside them, and only their halves, no longer both
-  at the joint, can see it.  ``tol`` is the finer of the two segments' own
-  (:meth:`.layout.Layout.pair_tol`);
+  at the joint, can see it.  Neither is halved on when both pieces lie within
+  the slack ``eps`` across (their chords and bounds): whatever they hold is one
+  point once merged, and a GPS stop of 60 points within 1e-7 of each other made
+  nine starts a pair there, 47,752 in all for 5,484 pairs.  ``tol`` is the
+  finer of the two segments' own (:meth:`.layout.Layout.pair_tol`);
 - otherwise the piece with the larger bound is halved.
 
 Pairs go through in blocks of ``BLOCK``, so memory stays bounded however many
@@ -320,6 +323,8 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     # and so are fine pieces that meet at their joint and curl there (not monotone): a
     # loop through the joint smaller than they are is inside them
     graze |= fine & (next_to | wrap) & (not last) & (np.maximum(ea, eb) > GRAZE * bar)
+    # but not two pieces both within the slack across: what they hold merges into a point
+    graze &= (la + 2.0 * ea > eps) | (lb + 2.0 * eb > eps)
     start = (across & meet) | (fine & ~(next_to | wrap) & meet & ~graze) | lined
     parallel = parallel | lined
     found = Starts(

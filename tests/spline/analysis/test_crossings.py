@@ -450,3 +450,19 @@ def test_search_again_sees_a_point_come_to_stand_beside_another():
         assert again.overlap == whole.overlap
         for x, y in zip(again[:5], whole[:5], strict=True):
             np.testing.assert_array_equal(x, y)
+
+
+def test_a_stop_within_the_slack_is_one_point_and_no_crowd_of_starts():
+    from spline.analysis.crossings import search
+
+    rng = np.random.default_rng(21)
+    t = np.arange(400.0)
+    p = np.c_[1.4 * t + rng.normal(0, 0.5, 400), 30 * np.sin(t / 40) + rng.normal(0, 0.5, 400)]
+    p[200:260] = p[200] + rng.normal(0, 1e-7, (60, 2))  # 1e-10 of the size: below the slack
+    c = spline.build(p)
+    size = extent(c.segments)
+    found = search(c.segments, False, 1e-6 * size, size)
+    inside = np.hypot(*(found.crossings.point - p[200]).T) < 1e-6
+    assert inside.sum() == 1  # the stop's scribble crosses itself, and is one point
+    pairs = set(zip(found.starts.i.tolist(), found.starts.j.tolist(), strict=True))
+    assert len(found.starts.i) <= 2 * len(pairs)  # not halved on below the slack
