@@ -574,8 +574,9 @@ def search_set(
     extent = np.asarray(extent, dtype=np.float64)
     sh = as_shape(segments if shape is None else shape)
     count = np.diff(offsets)
-    vertices = np.add.reduceat(piece_counts(sh.x, sh.y, np.repeat(tolerance, count)),
-                               offsets[:-1]) + 1.0  # fmt: skip
+    # grouped by the flattening's vertices at each segment's own tolerance
+    own = localised(layout(offsets, closed, tolerance, extent, NEAR), segments).own_tol
+    vertices = np.add.reduceat(piece_counts(sh.x, sh.y, own), offsets[:-1]) + 1.0
     group = ((np.cumsum(vertices) - vertices) // _VERTICES).astype(np.intp)
     cuts = np.concatenate([[0], np.flatnonzero(np.diff(group)) + 1, [len(count)]])
     parts: list[SetCrossings] = []

@@ -26,6 +26,8 @@ Mask = NDArray[np.bool_]
 
 SHORT = 1.0 / 8.0  # a segment's tolerance is at most this fraction of a neighbour's chord
 FLOOR = 1.0 / 1024.0  # and at least this fraction of its curve's
+ALLOW = float(1 << 16)  # flattening vertices a curve may gain so, or as many as it has
+MOST = 1e7  # and no more than this in all (the flattening's limit is twice that)
 
 
 class Layout(NamedTuple):
@@ -87,7 +89,13 @@ def localised(lay: Layout, segments: Array) -> Layout:
     and its neighbours on its curve (round a closed one), and at least
     ``FLOOR`` of its curve's: a pair of segments is judged at the finer of
     theirs (:meth:`Layout.pair_tol`).  Away from short segments it is the
-    curve's, bit for bit.
+    curve's, bit for bit, and so it is all along a curve whose flattening the
+    finer tolerances would give more than ``ALLOW`` vertices and more than it
+    has, or more than ``MOST`` in all (:func:`spline.report.crossing_tolerance`
+    keeps the flattening within a budget: a million-point scribble with 5% of
+    its points repeated went from 7.8 to 24 million vertices, past the
+    flattening's limit).  A random walk of 12 steps with one point repeated
+    gains up to 23,000.
 
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [3, 0], [3, 0], [3, 1e-3]],
     ...                 [[3, 1e-3], [4, 0], [5, 0], [6, 0]], [[6, 0], [7, 0], [8, 0], [9, 0]]],
@@ -104,6 +112,17 @@ def localised(lay: Layout, segments: Array) -> Layout:
     shortest = np.minimum(np.minimum(before, after), chord)
     tol = lay.tol[lay.curve]
     own = np.minimum(tol, np.maximum(SHORT * shortest, FLOOR * tol))
+    finer = np.flatnonzero(own < tol)
+    if len(finer):  # within the flattening's budget (ALLOW, MOST), or the curve's tol
+        from .outline import piece_counts
+
+        x, y = segments[finer, :, 0].T, segments[finer, :, 1].T
+        extra = piece_counts(x, y, own[finer]) - piece_counts(x, y, tol[finer])
+        base = piece_counts(segments[:, :, 0].T, segments[:, :, 1].T, lay.tol[lay.curve])
+        more = np.bincount(lay.curve[finer], extra, minlength=len(lay.start))
+        total = np.add.reduceat(base, lay.start) + 1.0
+        over = (more > np.maximum(total, ALLOW)) | (total + more > MOST)
+        own = np.where(over[lay.curve], tol, own)
     return lay._replace(own_tol=own)
 
 

@@ -115,6 +115,10 @@ def trivial(
     gap = np.where(closed, np.minimum(gap, k - gap), gap)
     lo, hi = np.minimum(li, lj), np.maximum(li, lj)
     joint = np.where(hi - lo == 1, hi, np.where(closed & (lo == 0) & (hi == k - 1), 0, -1))
+    # a closed curve of two segments has two joints: the one at the start of segment 0
+    # where the lower segment's branch is near its start
+    low = np.where(li <= lj, s, u)
+    joint = np.where(closed & (k == 2) & (low < 0.5), 0, joint)
     near = positions(segments, i, s) - segments[np.where(joint >= 0, first + joint, i), 0]
     close = (joint >= 0) & (np.hypot(near[:, 0], near[:, 1]) <= JOINT * extent)
     close &= gap <= 1e-3  # both branches just beside the joint

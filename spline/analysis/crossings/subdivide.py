@@ -205,7 +205,7 @@ def curled(x: Array, y: Array, lay: Layout, count: Array) -> Mask:
     last = lay.start + lay.k - 1
     out[:-1] = ~_monotone_at(q, h, slice(0, k - 1), slice(1, k))  # each with the next
     out[last] = False  # a curve's last segment: no next one, but round a closed curve
-    wrap = lay.closed & (lay.k > 2)
+    wrap = lay.closed & (lay.k >= 2)
     if wrap.any():
         out[last[wrap]] = ~_monotone_at(q, h, last[wrap], lay.start[wrap])
     return out

@@ -466,3 +466,63 @@ def test_a_stop_within_the_slack_is_one_point_and_no_crowd_of_starts():
     assert inside.sum() == 1  # the stop's scribble crosses itself, and is one point
     pairs = set(zip(found.starts.i.tolist(), found.starts.j.tolist(), strict=True))
     assert len(found.starts.i) <= 2 * len(pairs)  # not halved on below the slack
+
+
+# closed curves of two segments, given as segments: both joints are joints of the pair
+_LOOP_AT_B = [[[-0.3684840044359287, 0.3912293844102317], [-0.7860192993955446, 0.6564094092591097],
+               [3.302661220983132, 0.4952649880817133], [3.303319168919199, 0.49529432431701853]],
+              [[3.303319168919199, 0.49529432431701853], [3.3039176721693835, 0.4955604590721811],
+               [-0.34560618639099805, 0.15889035446528063],
+               [-0.3684840044359287, 0.3912293844102317]]]  # fmt: skip
+_TOUCH_AT_B = [[[0.9391361974949868, -2.067733444709965],
+                [-0.31155956130700146, -1.4787645109294911],
+                [2.2719728719807626, 0.979876994658273], [2.270915077022921, 0.9801415812702987]],
+               [[2.270915077022921, 0.9801415812702987], [2.2720079006047893, 0.9797122727352867],
+                [0.09841460743667896, -2.5737589286467015],
+                [0.9391361974949868, -2.067733444709965]]]  # fmt: skip
+
+
+@pytest.mark.parametrize("order", [[0, 1], [1, 0]])
+def test_a_closed_curve_of_two_segments_is_judged_at_both_joints(order):
+    seg = np.array(_LOOP_AT_B)
+    joint = seg[0, 3]
+    # reference: shapely on the arcs beside the joint, 40,001 points each
+    t = np.linspace(0, 1, 40001)
+    arcs = [shapely.LineString(bezier(seg[0], 1 - 0.01 * t[::-1])),
+            shapely.LineString(bezier(seg[1], 0.01 * t))]  # fmt: skip
+    want = [p for p in shapely.get_coordinates(arcs[0].intersection(arcs[1]))
+            if np.hypot(*(p - joint)) > 1e-9]  # fmt: skip
+    assert len(want) == 1
+    size = extent(seg)
+    hit = self_intersections(seg[order], True, 1e-6 * size, size)
+    np.testing.assert_allclose(hit.point, [want[0]], atol=1e-8)
+    # the other joint: one meeting of two branches away from it, whichever the order
+    other = np.array(_TOUCH_AT_B)
+    size = extent(other)
+    hit = self_intersections(other[order], True, 1e-6 * size, size)
+    assert len(hit.point) == 1
+    assert np.hypot(*(hit.point[0] - other[0, 3])) > 0.5 * size
+
+
+def test_a_curve_keeps_its_tolerance_where_finer_ones_would_cost_too_much(monkeypatch):
+    import importlib
+
+    L = importlib.import_module("spline.analysis.crossings.layout")  # the module, not layout()
+    for _, p in _stopped_walks(20, 7):
+        c = spline.build(p)
+        tol = 1e-6 * extent(c.segments)
+        lay = L.one(len(c.segments), False, tol, 1.0, 1e-9)
+        if (L.localised(lay, c.segments).own_tol < tol).any():
+            break
+    else:
+        raise AssertionError("no walk with a short segment")
+    monkeypatch.setattr(L, "MOST", 100.0)  # the flattening's budget: fewer than it has
+    assert (L.localised(lay, c.segments).own_tol == tol).all()
+    monkeypatch.setattr(L, "MOST", 1e7)
+    monkeypatch.setattr(L, "ALLOW", 0.0)  # no more than it has: a walk gains more
+    gained = L.localised(lay, c.segments).own_tol
+    from spline.analysis.crossings.outline import piece_counts
+
+    x, y = c.segments[..., 0].T, c.segments[..., 1].T
+    fine, coarse = piece_counts(x, y, gained).sum(), piece_counts(x, y, tol).sum()
+    assert fine <= 2 * coarse + 1
