@@ -419,9 +419,9 @@ class _Found(NamedTuple):
 def _search(
     segments: Array, offsets: Index, lay: Layout, shape: Shape | None, progress: Progress
 ) -> _Found:
-    """The search over every curve of ``lay`` at once (module notes)."""
+    """The search over every curve of ``lay`` (:func:`.layout.localised`) at once (module
+    notes)."""
     sh = as_shape(segments if shape is None else shape)
-    lay = localised(lay, segments)
     origin = segments[lay.start, 0]
     at = origin[lay.curve]
     lines = _lines(sh, at, lay, offsets)
@@ -583,7 +583,7 @@ def search_set(
     for lo, hi in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
         a, b = int(offsets[lo]), int(offsets[hi])
         lay = layout(offsets[lo : hi + 1] - a, closed[lo:hi], tolerance[lo:hi], extent[lo:hi],
-                     NEAR)  # fmt: skip
+                     NEAR)._replace(own_tol=own[a:b])  # fmt: skip
         tick = None
         if progress is not None:
 
@@ -619,7 +619,7 @@ def search(
     progress: Progress = None,
 ) -> Search:
     """:func:`self_intersections`, with what :func:`search_again` needs to check again."""
-    lay = one(len(segments), closed, tolerance, extent, NEAR)
+    lay = localised(one(len(segments), closed, tolerance, extent, NEAR), segments)
     found = _search(segments, np.array([0, len(segments)]), lay, shape, progress)
     return Search(found.crossings.one(0), segments, closed, tolerance, extent, found.used,
                   found.starts, found.tree)  # fmt: skip

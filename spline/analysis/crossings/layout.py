@@ -116,10 +116,9 @@ def localised(lay: Layout, segments: Array) -> Layout:
     if len(finer):  # within the flattening's budget (ALLOW, MOST), or the curve's tol
         from .outline import piece_counts
 
-        x, y = segments[finer, :, 0].T, segments[finer, :, 1].T
-        extra = piece_counts(x, y, own[finer]) - piece_counts(x, y, tol[finer])
-        base = piece_counts(segments[:, :, 0].T, segments[:, :, 1].T, lay.tol[lay.curve])
-        more = np.bincount(lay.curve[finer], extra, minlength=len(lay.start))
+        base = piece_counts(segments[:, :, 0].T, segments[:, :, 1].T, tol)
+        fine = piece_counts(segments[finer, :, 0].T, segments[finer, :, 1].T, own[finer])
+        more = np.bincount(lay.curve[finer], fine - base[finer], minlength=len(lay.start))
         total = np.add.reduceat(base, lay.start) + 1.0
         over = (more > np.maximum(total, ALLOW)) | (total + more > MOST)
         own = np.where(over[lay.curve], tol, own)
