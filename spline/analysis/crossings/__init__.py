@@ -133,6 +133,7 @@ from .pieces import coarse_counts
 from .refine import NEAR, osculating, refine, refine_in, trivial
 from .retrace import duplicates
 from .subdivide import Starts, curled, joined, starts
+from .turning import turned as turns_back_where
 
 __all__ = [
     "Crossings", "Search", "SetCrossings", "loops", "polygon_simple", "refine", "region_covers",
@@ -263,27 +264,30 @@ def _lines(sh: Shape, origin: Array, lay: Layout, offsets: Index) -> _Lines:
     flattening shows, the two segments give a start (:func:`_joint_starts`): then the
     pairs decide that curve.  Whether a flattening turns back is
     always the fine one's: the coarse one's cut at other places (an S-shaped segment cut
-    in two has its middle on its chord, and turns back there when it overshoots)."""
+    in two has its middle on its chord, and turns back there when it overshoots); of a
+    curve that goes on to the pairs it is asked of the stretches where it can
+    (:mod:`.turning`), with the same answer."""
     x, y = sh.x - origin[:, 0], sh.y - origin[:, 1]  # each segment's curve's first point
     tol = lay.own_tol
     coarse = _gate(x, y, GATE * tol, offsets, lay.closed, chunked=True).simple
     count = np.diff(offsets)
     simple, turned = np.zeros(len(count), dtype=bool), np.zeros(len(count), dtype=bool)
-    for ask, which in ((True, coarse), (False, ~coarse)):
-        at = np.flatnonzero(which)
-        if not len(at):
-            continue
+    pieces = piece_counts(x, y, tol)
+    at = np.flatnonzero(coarse)
+    if len(at):
         if len(at) == len(count):
             mine: Mask | slice = slice(None)
             sub = offsets
         else:
-            mine = np.repeat(which, count)
+            mine = np.repeat(coarse, count)
             sub = np.zeros(len(at) + 1, dtype=np.intp)
             np.cumsum(count[at], out=sub[1:])
-        fine = _gate(x[:, mine], y[:, mine], tol[mine], sub, lay.closed[at], ask=ask)
+        fine = _gate(x[:, mine], y[:, mine], tol[mine], sub, lay.closed[at])
         simple[at], turned[at] = fine.simple, fine.turned
+    if not coarse.all():  # the rest go to the pairs: only where they may turn back
+        turned |= turns_back_where(x, y, lay, pieces, ~coarse)
     if simple.any():  # a loop inside the two edges at a joint: no flattening shows it
-        at = np.flatnonzero(curled(x, y, lay, piece_counts(x, y, tol)) & simple[lay.curve])
+        at = np.flatnonzero(curled(x, y, lay, pieces) & simple[lay.curve])
         if len(at):
             simple[lay.curve[at[_joint_starts(x, y, lay, at)]]] = False
     return _Lines(simple, turned)
@@ -307,11 +311,10 @@ def _joint_starts(x: Array, y: Array, lay: Layout, at: Index) -> Mask:
 
 
 def _gate(
-    x: Array, y: Array, tol: Array, offsets: Index, closed: Mask, *, ask: bool = True,
-    chunked: bool = False,
-) -> _Lines:  # fmt: skip
+    x: Array, y: Array, tol: Array, offsets: Index, closed: Mask, *, chunked: bool = False
+) -> _Lines:
     """The flattening within ``tol`` (each segment's) of each curve of rows ``x``, ``y``:
-    whether GEOS calls it simple (``ask``; else none is), and whether it turns back.
+    whether GEOS calls it simple, and whether it turns back.
 
     ``chunked`` asks GEOS of runs of ``_CHUNK`` edges of the long flattenings first: a
     run that crosses itself is a crossing of the whole, and GEOS tests a run in about
@@ -325,9 +328,7 @@ def _gate(
     line, at = outlines(x, y, tol, offsets, where=False)
     turned = turns_back_each(line.points, at, closed)
     count = np.diff(at)
-    simple = np.full(len(count), ask)
-    if not ask:
-        return _Lines(simple, turned)
+    simple = np.ones(len(count), dtype=bool)
     some = np.flatnonzero(count >= 2)
     if chunked:
         crossed = _runs_crossed(line.points, at, count)
