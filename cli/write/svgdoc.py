@@ -37,6 +37,7 @@ from fractions import Fraction
 from typing import Any
 from xml.etree import ElementTree
 
+import numpy as np
 import svgwrite
 from svgwrite.data.colors import colornames
 
@@ -56,6 +57,7 @@ LENGTH_RANGE = (Fraction(1, 10**9), Fraction(10**15))  # any real drawing's size
 # allowed ranges takes 8 ms to compile, on every run of svg
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
 _MARK = b'<path d="'
+_NOT_ID = re.compile(r"[^a-z0-9_-]")
 _PLACEHOLDER = "M0,0"
 _INSIDE = "(the curves)"  # the curves' place in the document's text
 _CLASS = re.compile(r"[a-z][a-z0-9-]*(?: [a-z][a-z0-9-]*)*")
@@ -202,7 +204,7 @@ def curve_ids(names: Sequence[str]) -> list[str]:
     ['curve-outline', 'curve-outline-2', 'curve-a-b', 'curve----script-']
     """
     unique = Unique()
-    return [unique("curve-" + re.sub(r"[^a-z0-9_-]", "-", name.lower())) for name in names]
+    return [unique("curve-" + _NOT_ID.sub("-", name.lower())) for name in names]
 
 
 def svg_document(
@@ -221,8 +223,7 @@ def svg_document(
     opts = _checked_options(options)
     if not curves:
         raise ValueError("`curves` must hold at least one curve, got none")
-    for c in curves:
-        _check_curve(c, opts.fill or "none")
+    _check_curves(curves, opts.fill or "none")
     for layer in layers:
         _check_layer(layer)
     frame = _Frame.fit([c.bbox for c in curves], opts, _layer_boxes(layers))
@@ -352,22 +353,47 @@ def _checked_options(options: SvgOptions) -> SvgOptions:
     )
 
 
-def _check_curve(curve: DrawnCurve, fill: str) -> None:
-    if not isinstance(curve, DrawnCurve) or not isinstance(curve.name, str):
-        raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
-    if not curve.chunks:
-        raise ValueError(f"curve {quote(curve.name)} has no path data")
-    if fill != "none" and len(curve.chunks) > 1:
-        raise ValueError(
-            f"a fill needs each curve in one <path>, but curve {quote(curve.name)} is split into "
-            f"{len(curve.chunks)} paths (its path data is too long for one attribute)"
-        )
-    for d in curve.chunks:
-        if not isinstance(d, bytes) or not d.isascii() or b'"' in d or b"<" in d or b"&" in d:
-            raise ValueError(f'curve {quote(curve.name)}: path data must be ASCII without " < &')
-    b = curve.bbox
-    if len(b) != 4 or not all(math.isfinite(v) for v in b) or b[0] > b[2] or b[1] > b[3]:
-        raise ValueError(f"curve {quote(curve.name)}: bbox must be finite (xmin, ymin, xmax, ymax)")
+def _check_curves(curves: Sequence[DrawnCurve], fill: str) -> None:
+    """Each curve's type, path data and box; the data and boxes of all at once (ten
+    thousand curves), and the first curve at fault named."""
+    for curve in curves:
+        if not isinstance(curve, DrawnCurve) or not isinstance(curve.name, str):
+            raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
+        if not curve.chunks:
+            raise ValueError(f"curve {quote(curve.name)} has no path data")
+        if fill != "none" and len(curve.chunks) > 1:
+            raise ValueError(
+                f"a fill needs each curve in one <path>, but curve {quote(curve.name)} is split "
+                f"into {len(curve.chunks)} paths (its path data is too long for one attribute)"
+            )
+    chunks = [d for c in curves for d in c.chunks]
+    if not all(isinstance(d, bytes) for d in chunks) or not _plain(b"".join(chunks)):
+        for curve in curves:
+            if not all(isinstance(d, bytes) and _plain(d) for d in curve.chunks):
+                raise ValueError(
+                    f'curve {quote(curve.name)}: path data must be ASCII without " < &'
+                )
+    boxes = [c.bbox for c in curves]
+    fine = all(len(b) == 4 for b in boxes)
+    if fine:
+        try:
+            a = np.array(boxes, dtype=np.float64)
+        except (TypeError, ValueError):  # not numbers: named below
+            fine = False
+        else:
+            fine = bool(np.isfinite(a).all() and np.all(a[:, :2] <= a[:, 2:]))
+    if not fine:
+        for curve in curves:
+            b = curve.bbox
+            if len(b) != 4 or not all(math.isfinite(v) for v in b) or b[0] > b[2] or b[1] > b[3]:
+                raise ValueError(
+                    f"curve {quote(curve.name)}: bbox must be finite (xmin, ymin, xmax, ymax)"
+                )
+
+
+def _plain(d: bytes) -> bool:
+    """Path data that needs no escaping: ASCII without ``"``, ``<`` or ``&``."""
+    return d.isascii() and b'"' not in d and b"<" not in d and b"&" not in d
 
 
 def _serialised(drawing: svgwrite.Drawing, inside: str) -> bytes:

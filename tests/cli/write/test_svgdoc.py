@@ -312,3 +312,21 @@ def test_bad_curves(curve, message):
 def test_no_curves():
     with pytest.raises(ValueError, match="at least one"):
         svg_document([], SvgOptions())
+
+
+@pytest.mark.parametrize(
+    ("second", "message"),
+    [
+        (DrawnCurve("bad", [b'M0,0"/><script>'], (0.0, 0.0, 1.0, 1.0)), "'bad': path data must be"),
+        (DrawnCurve("bad", ["M0,0L1,1"], (0.0, 0.0, 1.0, 1.0)), "'bad': path data must be"),
+        (DrawnCurve("bad", [b"M0,0L1,1"], (0.0, 0.0, float("inf"), 1.0)), "'bad': bbox must be"),
+        (DrawnCurve("bad", [b"M0,0L1,1"], (2.0, 0.0, 1.0, 1.0)), "'bad': bbox must be"),
+        (DrawnCurve("bad", [b"M0,0L1,1"], (0.0, 0.0, 1.0)), "'bad': bbox must be"),
+        (DrawnCurve("bad", [], (0.0, 0.0, 1.0, 1.0)), "'bad' has no path data"),
+    ],
+)
+def test_a_bad_curve_among_good_ones_is_named(second, message):
+    good = DrawnCurve("good", [b"M0,0L1,1"], (0.0, 0.0, 1.0, 1.0))
+    with pytest.raises(ValueError, match=re.escape(message)):
+        svg_document([good, second, good], SvgOptions())
+    svg_document([good, good], SvgOptions())  # and the good ones alone are drawn
