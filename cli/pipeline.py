@@ -242,12 +242,13 @@ def _in_range(built: Built) -> Built:
 
 class Input(list[Built]):
     """One input's built curves, in input order, and what :class:`~cli.read.model.Curves`
-    says of its structure: ``features`` (GeoJSON; else None) and ``by_raw``."""
+    says of its structure: ``features`` (GeoJSON; else None), ``by_raw`` and ``members``."""
 
     def __init__(self, built: list[Built], read: Curves) -> None:
         super().__init__(built)
         self.features = read.features
         self.by_raw = read.by_raw
+        self.members = read.members
 
 
 def curves_of(source: str, options: CurveOptions) -> Input:
@@ -420,8 +421,10 @@ def _simplified_apart(built: list[Built], per_curve: list[dict[str, Any]]) -> li
 
 def _left_out(problem: InputError) -> str:
     """The warning of a curve left out: its error's own line (file, place, message), and
-    what became of it."""
-    return f"{problem}; left out (--strict makes it an error)"
+    what became of it (a geometry with no curve, such as a Point, is not left out of what
+    ``sample --format geojson|wkt`` writes: it has nothing to draw)."""
+    became = "nothing to draw" if problem.absent else "left out"
+    return f"{problem}; {became} (--strict makes it an error)"
 
 
 def _doing(source: str, options: CurveOptions) -> str:

@@ -84,7 +84,7 @@ def read_input(source: str, data: bytes, options: ReadOptions) -> Curves:
             raise InputError(source, None, f"{flag} names a CSV column; this input is JSON")
         doc = json.parse(source, data, text, fast=fmt == "json")
         try:
-            raws, features = _read_json(doc, fmt, options)
+            raws, features, members = _read_json(doc, fmt, options)
             again = doc.unread()
         except InputError:
             if doc.lists is None:
@@ -93,17 +93,20 @@ def read_input(source: str, data: bytes, options: ReadOptions) -> Curves:
         if again:  # a position list parsed at once stood where a reader took none, or a
             # reader failed: read again as json.loads gives it, for what it is and says
             doc = json.parse(source, data, text, fast=False, at_once=False)
-            raws, features = _read_json(doc, fmt, options)
-        return finish(source, raws, options, features)
+            raws, features, members = _read_json(doc, fmt, options)
+        curves = finish(source, raws, options, features)
+        curves.members = members
+        return curves
     return finish(source, raws, options)
 
 
 def _read_json(
     doc: json.Doc, fmt: str, options: ReadOptions
-) -> tuple[list[Raw], list[Feature] | None]:
-    """The curves of a parsed JSON input, and its features when it is GeoJSON."""
+) -> tuple[list[Raw], list[Feature] | None, dict[str, object]]:
+    """The curves of a parsed JSON input, and its features and collection's own members
+    when it is GeoJSON."""
     from . import geojson, json
 
     if fmt == "geojson" or (options.input_format == "auto" and geojson.is_geojson(doc.value)):
         return geojson.read(doc, options)
-    return json.read(doc, options), None
+    return json.read(doc, options), None, {}

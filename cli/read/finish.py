@@ -73,7 +73,9 @@ def finish(
             continue  # its polygon is left out, and said so
         try:
             if raw.absent is not None:  # named, as every curve's problem is
-                raise InputError(source, raw.where, f"curve {quote(names[-1])}: {raw.absent}")
+                problem = InputError(source, raw.where, f"curve {quote(names[-1])}: {raw.absent}")
+                problem.absent = True
+                raise problem
             by_raw[j] = _curve(source, raw, names[-1], counts[j])
         except InputError as exc:
             if not several:

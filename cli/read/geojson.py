@@ -16,12 +16,19 @@ Decisions:
   its geometry's types.
 * A Feature's curves take ``properties.name`` (a string, or a number written
   as JSON); several curves of one name become ``name``, ``name-2``, ...
-* Point and MultiPoint are errors: every geometry in the input must give a
-  curve.  A Feature whose geometry is null (valid GeoJSON) and an empty
-  geometry have no curve: in a collection they are left out with a warning
-  (an error with ``--strict``), alone they are an error
-  (:mod:`cli.read.finish`).  A Feature without a ``geometry`` member is
-  invalid GeoJSON, an error.
+* A Feature whose geometry is null (valid GeoJSON), one without a
+  ``geometry`` member (invalid, but met in the wild: read as null), an empty
+  geometry and a Point or MultiPoint have no curve: in a collection they are
+  not drawn, with a warning (an error with ``--strict``), and ``sample
+  --format geojson|wkt`` writes them back as they came (a point's x and y);
+  an input with no curve at all is an error (:mod:`cli.read.finish`).  Real
+  layers mix points of interest into their lines and polygons, and failing
+  the whole file for one of them helped no one.
+* A Feature without ``properties`` is written back with ``"properties":
+  null``, which RFC 7946 requires.  A FeatureCollection's own members (its
+  ``name``, a ``crs``, foreign members; not ``bbox``) are written back on the
+  output's collection (:attr:`Read.members`): a projected layer keeps its
+  ``crs``, which GDAL reads.
 * GeoJSON carries no tangents, tension or bias.
 """
 
@@ -33,10 +40,11 @@ import numpy as np
 
 from ..names import quote
 from .coordinates import Parsed
-from .json import Doc, describe, fail, positions
-from .model import EXTERIOR, INTERIOR, Feature, Geometry, Raw, ReadOptions
+from .json import Doc, describe, fail, number, positions
+from .model import EXTERIOR, INTERIOR, POINTS, Feature, Geometry, Raw, ReadOptions
 
 _CURVES = ("LineString", "MultiLineString", "Polygon", "MultiPolygon")
+_NO_CURVE = " has no curve (use LineString or Polygon)"
 TYPES = (*_CURVES, "GeometryCollection", "Point", "MultiPoint", "Feature", "FeatureCollection")
 
 
@@ -45,8 +53,9 @@ def is_geojson(value: object) -> bool:
     return isinstance(value, dict) and value.get("type") in TYPES
 
 
-def read(doc: Doc, options: ReadOptions) -> tuple[list[Raw], list[Feature]]:
-    """The curves of a GeoJSON document, in document order, and its features."""
+def read(doc: Doc, options: ReadOptions) -> tuple[list[Raw], list[Feature], dict[str, object]]:
+    """The curves of a GeoJSON document, in document order, its features, and a
+    FeatureCollection's own members (module notes)."""
     if options.need_tangents:
         fail(doc, "$", 'GeoJSON has no given tangents (use CSV tx, ty or JSON "tangents")')
     if not is_geojson(doc.value):
@@ -56,7 +65,14 @@ def read(doc: Doc, options: ReadOptions) -> tuple[list[Raw], list[Feature]]:
     _object(doc, doc.value, "$", out, features)
     if not out:
         fail(doc, "$", "no curves (an empty collection)")
-    return out, features
+    points = [r for r in out if r.absent is not None and r.absent.endswith(_NO_CURVE)]
+    if len(points) == len(out):  # nothing but points: as a lone Point says
+        fail(doc, points[0].where, points[0].absent or "")
+    top = doc.value
+    members: dict[str, object] = {}
+    if isinstance(top, dict) and top.get("type") == "FeatureCollection":
+        members = {k: v for k, v in top.items() if k not in ("type", "features", "bbox")}
+    return out, features, members
 
 
 def _kind(value: object) -> str:
@@ -89,19 +105,14 @@ def _object(doc: Doc, obj: object, path: str, out: list[Raw], features: list[Fea
             _object(doc, feature, where, out, features)
     elif kind == "Feature":
         geometry = obj.get("geometry")
-        if "geometry" not in obj:  # invalid GeoJSON
-            fail(doc, f"{path}.geometry", "no geometry (null), so no coordinates")
         members = {k: v for k, v in obj.items() if k not in ("geometry", "bbox")}
+        if "properties" not in members:  # required by RFC 7946: null, when it has none
+            members["properties"] = None
         if geometry is None:  # valid GeoJSON: a feature without a place (cli.read.finish)
             where = f"{path}.geometry"
-            out.append(
-                Raw(
-                    np.zeros((0, 2)),
-                    where,
-                    _name(obj),
-                    absent="no geometry (null), so no coordinates",
-                )
-            )
+            said = "geometry (null)" if "geometry" in obj else "geometry member (read as null)"
+            out.append(Raw(np.zeros((0, 2)), where, _name(obj),
+                           absent=f"no {said}, so no coordinates"))  # fmt: skip
             features.append(Feature(members, None, path))
             return
         features.append(Feature(members, _geometry(doc, geometry, f"{path}.geometry",
@@ -129,8 +140,23 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
         parts = [_geometry(doc, m, f"{path}.geometries[{i}]", name, out)
                  for i, m in enumerate(members)]  # fmt: skip
         return Geometry(kind, parts)
-    if kind in ("Point", "MultiPoint"):
-        fail(doc, path, f"a {kind} has no curve (use LineString or Polygon)")
+    if kind in POINTS:
+        where = f"{path}.coordinates"
+        coords = g.get("coordinates")
+        if kind == "MultiPoint" or (isinstance(coords, list) and not coords):
+            p = positions(doc, _member(doc, g, "coordinates", path), where, None)
+        elif not isinstance(coords, list) or len(coords) < 2:
+            if isinstance(coords, Parsed):
+                got = "an array of positions"
+            else:
+                got = describe(coords) if not isinstance(coords, list) else "1 value"
+            fail(doc, where, f"expected a position [x, y, ...], got {got}")
+        else:
+            p = np.array([[number(doc, v, f"{where}[{i}]") for i, v in enumerate(coords[:2])]])
+            for i, v in enumerate(coords[2:], 2):  # z and beyond: dropped, need only be numbers
+                number(doc, v, f"{where}[{i}]")
+        out.append(Raw(np.zeros((0, 2)), path, name, absent=f"a {kind}{_NO_CURVE}"))
+        return Geometry(kind, p)
     if not isinstance(kind, str) or kind not in _CURVES:
         what = "no type" if kind is None else f"type {_text(kind)}"
         fail(doc, path, f"expected a GeoJSON geometry, got {what}")

@@ -83,6 +83,9 @@ class InputError(Exception):
     ``InputCurve.place``'s ``"line 3"`` too), or a JSON path ``"$.features[0]"``.
     """
 
+    absent = False
+    """A geometry with no curve (null, empty, a Point): in a collection, nothing to draw."""
+
     def __init__(self, source: str, place: str | None, message: str):
         if place is not None and place.startswith("line "):
             place = place[5:]
@@ -129,6 +132,9 @@ class Raw:
     shape: str | None = None
 
 
+POINTS = ("Point", "MultiPoint")  # GeoJSON geometries with no curve, kept as they came
+
+
 @dataclass(eq=False)
 class Geometry:
     """A GeoJSON geometry as read, its positions replaced by the numbers of its curves.
@@ -136,7 +142,8 @@ class Geometry:
     ``parts`` nests like ``coordinates`` without the positions: a LineString
     is one raw index, a MultiLineString or a Polygon a list of them, a
     MultiPolygon a list of lists; a GeometryCollection's ``parts`` are
-    Geometry objects; an empty geometry's are ``[]``.
+    Geometry objects; an empty geometry's are ``[]``; a Point's or a
+    MultiPoint's (:data:`POINTS`) its positions' x and y ``(n, 2)``.
     """
 
     kind: str
@@ -173,6 +180,8 @@ class Curves(list[InputCurve]):
         self.left_out = left_out
         self.features = features
         self.by_raw = by_raw or []
+        self.members: dict[str, Any] = {}
+        """A GeoJSON FeatureCollection's own members (not ``type``, ``features``, ``bbox``)."""
 
 
 def check_size(source: str, nbytes: int) -> None:

@@ -7,10 +7,14 @@ Decisions:
   not ``bbox``, which smoothing changes) and its geometry's types: a
   LineString stays a LineString even when it closes, a Polygon keeps its
   holes, a MultiPolygon stays one, a GeometryCollection keeps its members.
-* A null geometry is passed through as null (the warning says it has no
-  curve).  A curve that was left out takes only itself away: a polygon whose
-  exterior ring is left out goes with its holes, a feature with nothing left
-  is left out, and the warning named each.  An empty geometry stays empty.
+* A null geometry is passed through as null, and a Point or MultiPoint as it
+  came, its positions' x and y (the warning says it has no curve).  A curve
+  that was left out takes only itself away: a polygon whose exterior ring is
+  left out goes with its holes, a feature with nothing left is left out, and
+  the warning named each.  An empty geometry stays empty.
+* The collection keeps the input collection's own members (``name``,
+  ``crs``, foreign members; not ``bbox``) when every input has the same
+  (:func:`collection_members`).
 * Other inputs: a shape (:class:`~cli.read.model.Unit`) is a Polygon (one
   exterior ring) or a MultiPolygon, a closed curve a Polygon, an open one a
   LineString; each is a Feature with ``properties`` ``{"name": ...}``.
@@ -25,7 +29,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from ..read.model import EXTERIOR, Geometry
+from ..read.model import EXTERIOR, POINTS, Geometry
 from .render import unit_name, units_of
 
 if TYPE_CHECKING:
@@ -77,6 +81,8 @@ def _polygon(rings: list[Built | None]) -> list[Ring] | None:
 def _node(g: Geometry, curve: Any) -> Node | None:
     """The geometry to write of ``g``; ``curve(raw index)`` is its built curve or None."""
     kind, parts = g.kind, g.parts
+    if kind in POINTS:
+        return Node(kind, parts)  # as it came: its positions' x and y
     if kind == "GeometryCollection":
         members = [_node(m, curve) for m in parts]
         kept = [m for m in members if m is not None]
@@ -146,10 +152,26 @@ def _writable(features: list[Any], built: Input) -> None:
 
     All features in one ``json.dumps``; one by one only to find the first bad one.
     """
+    members = [f.members for f in features if f.members is not None]
+    if not _unwritable(members):
+        return
+    first = next(f for f in features if f.members is not None and _unwritable(f.members))
+    _refuse(built, first.where)
+
+
+def _refuse(built: Input, where: str) -> None:
+    from ..read.model import InputError
+
+    source = built[0].source.source if built else "<input>"
+    raise InputError(source, where, "a member that is not a finite number (NaN, "
+                     "Infinity, 1e999) cannot be written back as JSON") from None  # fmt: skip
+
+
+def _unwritable(members: Any) -> bool:
+    """Whether JSON cannot hold ``members`` as read: a NaN or an Infinity among them."""
     import json
 
     from ..read.json import NonFinite
-    from ..read.model import InputError
 
     def literal(value: Any) -> bool:  # NaN or Infinity as the input wrote it (not JSON)
         if isinstance(value, dict):
@@ -158,21 +180,27 @@ def _writable(features: list[Any], built: Input) -> None:
             return any(literal(v) for v in value)
         return isinstance(value, NonFinite)
 
-    def bad(members: Any) -> bool:
-        try:
-            text = json.dumps(members, allow_nan=False)
-        except (TypeError, ValueError):
-            return True
-        # a literal is written as the string of its name: only then look for one
-        return any(f'"{x}"' in text for x in _LITERALS) and literal(members)
+    try:
+        text = json.dumps(members, allow_nan=False)
+    except (TypeError, ValueError):
+        return True
+    # a literal is written as the string of its name: only then look for one
+    return any(f'"{x}"' in text for x in _LITERALS) and literal(members)
 
-    members = [f.members for f in features if f.members is not None]
-    if not bad(members):
-        return
-    first = next(f for f in features if f.members is not None and bad(f.members))
-    source = built[0].source.source if built else "<input>"
-    raise InputError(source, first.where, "a member that is not a finite number (NaN, "
-                     "Infinity, 1e999) cannot be written back as JSON") from None  # fmt: skip
+
+def collection_members(inputs: list[Input]) -> tuple[dict[str, Any], str | None]:
+    """The output FeatureCollection's own members: those of the inputs' collections (a
+    ``name``, a ``crs``, foreign members) when every input has the same, else none and a
+    warning (the coordinates of one input need not be in another's ``crs``)."""
+    tops = [built.members for built in inputs]
+    if not tops or all(not t for t in tops):
+        return {}, None
+    if any(t != tops[0] for t in tops[1:]):
+        keys = ", ".join(sorted({k for t in tops for k in t}))
+        return {}, f"warning: the inputs' own collection members ({keys}) differ: none written"
+    if _unwritable(tops[0]):
+        _refuse(inputs[0], "$")
+    return tops[0], None
 
 
 _LITERALS = ("NaN", "Infinity", "-Infinity")
@@ -183,6 +211,8 @@ def curves_in(node: Node | None) -> list[Built]:
     if node is None:
         return []
     kind, parts = node.kind, node.parts
+    if kind in POINTS:
+        return []
     if kind == "GeometryCollection":
         return [c for m in parts for c in curves_in(m)]
     if kind == "LineString":

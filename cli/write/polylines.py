@@ -25,7 +25,7 @@ from ..errors import UsageProblem
 from ..names import quote
 from ..numtext.formatter import MAX_PRECISION, equal_text, row_chunks
 from ..pipeline import Built, whole_set
-from ..read.model import InputError
+from ..read.model import POINTS, InputError
 from . import rounding
 
 if TYPE_CHECKING:
@@ -290,6 +290,12 @@ def sample_chunks(
     said: list[str] = []
     lines = _polylines(named, how, said)
     blocks = _blocks(named, lines, extra, fixed)
+    top: dict[str, Any] = {}
+    if fmt == "geojson" and inputs is not None:
+        from .features import collection_members
+
+        top, differ = collection_members(inputs)
+        said += [differ] if differ else []
     if not request.quiet:  # every refusal is past: the warnings of a run that succeeds
         from ..errors import say
 
@@ -310,7 +316,7 @@ def sample_chunks(
     features = features_of(inputs, members=fmt != "wkt")  # WKT writes no members
     if fmt == "wkt":
         return _wkts(features, tables)
-    return _geojson(features, tables, extra)
+    return _geojson(features, tables, extra, top)
 
 
 def _csv_name(name: str) -> bytes:
@@ -490,8 +496,12 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     """One geometry's WKT, streamed."""
     kind, parts = node.kind, node.parts
     yield kind.upper().encode() + b" "
-    if isinstance(parts, list) and not parts:
+    if (isinstance(parts, list) or kind in POINTS) and not len(parts):
         yield b"EMPTY"
+    elif kind in POINTS:  # as it came
+        texts = [f"{x!r} {y!r}" for x, y in parts.tolist()]
+        inner = texts[0] if kind == "Point" else ", ".join(f"({t})" for t in texts)
+        yield f"({inner})".encode()
     elif kind == "LineString":
         yield from _wkt_coords(*tables[id(parts)], tables)
     elif kind == "Polygon":
@@ -549,7 +559,10 @@ def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
         yield b"]}"
         return
     yield b'{"type": "' + kind.encode() + b'", "coordinates": '
-    if isinstance(parts, list) and not parts:
+    if kind in POINTS:  # as it came
+        points = parts.tolist()
+        yield _STRICT(points[0] if kind == "Point" and points else points).encode()
+    elif isinstance(parts, list) and not parts:
         yield b"[]"
     elif kind == "LineString":
         yield from _coords(*tables[id(parts)], tables)
@@ -605,7 +618,7 @@ def _rings_in(node: Any) -> list[Any]:
 def _members(f: Any, tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
     """A GeoJSON input's feature up to its geometry: its members as they came, the
     columns added to its ``properties`` (where a property of that name is replaced)."""
-    columns = bool(extra) and f.geometry is not None
+    columns = bool(extra) and f.geometry is not None and f.geometry.kind not in POINTS
     if not columns:  # one encoding of them all: the text of one key after the other
         yield _STRICT(f.members)[:-1].encode()
         return
@@ -642,8 +655,12 @@ def _small_line(f: Any, tables: Tables, extra: list[str]) -> bytes | None:
                      b"]}}"))  # fmt: skip
 
 
-def _geojson(features: list[Any], tables: Tables, extra: list[str]) -> Iterator[bytes | bytearray]:
-    yield b'{"type": "FeatureCollection", "features": [\n'
+def _geojson(
+    features: list[Any], tables: Tables, extra: list[str], top: dict[str, Any]
+) -> Iterator[bytes | bytearray]:
+    """The FeatureCollection, with ``top``: the input collection's own members."""
+    head = _STRICT({"type": "FeatureCollection", **top, "features": []})[:-3]
+    yield head.encode() + b"[\n"
     for k, f in enumerate(features):
         yield b",\n" if k else b""
         if f.members is None:

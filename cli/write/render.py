@@ -161,7 +161,8 @@ def svg_bytes(
             chunks = [b"".join(chunks)]  # one <path>: the holes of its fill stay open
         box = boxes[id(rings[0])] if len(rings) == 1 else _union([boxes[id(r)] for r in rings])
         unit = rings[0].source.unit is not None
-        drawn.append(DrawnCurve(unit_name(rings), chunks, box, evenodd=unit))
+        shut = unit or rings[0].curve.closed
+        drawn.append(DrawnCurve(unit_name(rings), chunks, box, evenodd=unit, open=not shut))
     if settings.width is None and settings.height is None:
         # a document's user units would make a unit-sized drawing a few pixels wide
         wide = max(d.bbox[2] for d in drawn) - min(d.bbox[0] for d in drawn)

@@ -17,7 +17,9 @@ Defaults make a drawing visible at any scale: black stroke of width 1/500 of
 the larger side of the curves' box, no fill, round joins and caps; the margin
 is the larger of the stroke width and 1/100 of that side, and the viewBox is
 rounded outward, so the stroke always fits.  A fill on a curve split into
-several paths is refused: each subpath would be filled on its own.
+several paths is refused: each subpath would be filled on its own.  An open
+curve has no inside: under a fill it gets ``fill="none"`` (a renderer would
+fill it as if closed by its chord).
 
 Extra groups (:class:`Layer`: overlays, comparisons, a legend) come after the
 curves, each a ``<g class="...">`` with its own presentation attributes, path
@@ -85,6 +87,8 @@ class DrawnCurve:
     bbox: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax, y down
     evenodd: bool = False
     """Rings of one shape: ``fill-rule="evenodd"``, so that a fill leaves the holes open."""
+    open: bool = False
+    """An open curve: it has no inside, so a fill leaves it unfilled (``fill="none"``)."""
 
 
 @dataclass(eq=False)
@@ -239,8 +243,10 @@ def svg_document(
         group["transform"] = frame.transform
     ids = curve_ids([c.name for c in curves])
     used = Unique(ids)  # part ids come after every curve id: a split never renames a curve
+    filled = opts.fill != "none"
     inside = "".join(
-        _element_text(drawing, c, cid, used) for c, cid in zip(curves, ids, strict=True)
+        _element_text(drawing, c, cid, used, filled and c.open)
+        for c, cid in zip(curves, ids, strict=True)
     )
     drawing.add(group)
     for layer in layers:
@@ -305,11 +311,14 @@ def _check_layer(layer: Layer) -> None:
         _check_layer(child)
 
 
-def _element_text(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique) -> str:
+def _element_text(
+    drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique, unfilled: bool
+) -> str:
     """:func:`_element` as ElementTree writes it, one element a line; a curve in one
-    ``<path>`` (nearly all) written here, without an element object per curve."""
+    ``<path>`` (nearly all) written here, without an element object per curve.
+    ``unfilled``: ``fill="none"`` (an open curve under a fill)."""
     if len(curve.chunks) > 1:
-        element = _element(drawing, curve, cid, used).get_xml()  # type: ignore[attr-defined]
+        element = _element(drawing, curve, cid, used, unfilled).get_xml()  # type: ignore[attr-defined]
         for e in element.iter():
             if e.tag in ("g", "path"):
                 e.tail = "\n"
@@ -317,10 +326,13 @@ def _element_text(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: 
     title = _NOT_XML.sub("\ufffd", curve.name)
     title = title.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
     rule = ' fill-rule="evenodd"' if curve.evenodd else ""  # attributes in name order
+    rule = ' fill="none"' + rule if unfilled else rule
     return f'<path d="{_PLACEHOLDER}"{rule} id="{cid}"><title>{title}</title></path>\n'
 
 
-def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique) -> object:
+def _element(
+    drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Unique, unfilled: bool
+) -> object:
     """A ``<path>`` (or a ``<g>`` of them when split) with the name as its title."""
     if len(curve.chunks) == 1:
         element = drawing.path(d=_PLACEHOLDER, id=cid)
@@ -330,6 +342,8 @@ def _element(drawing: svgwrite.Drawing, curve: DrawnCurve, cid: str, used: Uniqu
             element.add(drawing.path(d=_PLACEHOLDER, id=used(f"{cid}-part-{j + 1}")))
     if curve.evenodd:
         element["fill-rule"] = "evenodd"
+    if unfilled:
+        element["fill"] = "none"
     element.set_desc(title=_NOT_XML.sub("\ufffd", curve.name))  # escaped by ElementTree
     return element
 
@@ -361,7 +375,7 @@ def _check_curves(curves: Sequence[DrawnCurve], fill: str) -> None:
             raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
         if not curve.chunks:
             raise ValueError(f"curve {quote(curve.name)} has no path data")
-        if fill != "none" and len(curve.chunks) > 1:
+        if fill != "none" and len(curve.chunks) > 1 and not curve.open:
             raise ValueError(
                 f"a fill needs each curve in one <path>, but curve {quote(curve.name)} is split "
                 f"into {len(curve.chunks)} paths (its path data is too long for one attribute)"

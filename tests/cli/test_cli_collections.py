@@ -8,9 +8,11 @@ feature whose geometry is null (valid GeoJSON, no curve).
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 import shapely
+import shapely.wkt
 from conftest import SAMPLES, invoke
 
 RECTANGLE = [[[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]]
@@ -30,7 +32,7 @@ WARNINGS = [
     "cardinal: warning: <stdin>: $.features[1].geometry.coordinates[0]: curve 'islet' has 2 "
     "distinct points; a closed curve needs at least 3; left out (--strict makes it an error)",
     "cardinal: warning: <stdin>: $.features[2].geometry: curve 'nothing': no geometry (null), so "
-    "no coordinates; left out (--strict makes it an error)",
+    "no coordinates; nothing to draw (--strict makes it an error)",
 ]
 
 
@@ -168,3 +170,107 @@ def test_garbage_made_before_an_input_is_not_kept_by_its_freeze(monkeypatch):
     curves_of(source, CurveOptions(warn=False))
     gc.collect()  # what is frozen stays: the cycle must have gone before
     assert gone() is None
+
+
+LINE = {"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]}
+MIXED = json.dumps(
+    {
+        "type": "FeatureCollection",
+        "name": "layer",
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::3857"}},
+        "bbox": [0, 0, 2, 1],
+        "features": [
+            {"type": "Feature", "properties": {"name": "road"}, "geometry": LINE},
+            {"type": "Feature", "id": 7, "properties": {"name": "well"},
+             "geometry": {"type": "Point", "coordinates": [1.5, 0.25, 30]}},
+            {"type": "Feature", "properties": {"name": "stops"},
+             "geometry": {"type": "MultiPoint", "coordinates": [[0, 1], [2.5, -1]]}},
+            {"type": "Feature", "properties": {"name": "both"},
+             "geometry": {"type": "GeometryCollection",
+                          "geometries": [{"type": "Point", "coordinates": [9, 9]}, LINE]}},
+            {"type": "Feature"},
+        ],
+    }
+)  # fmt: skip
+
+
+def test_points_among_curves_are_written_back_as_they_came():
+    run = invoke(["sample", "--format", "geojson", "-"], MIXED)
+    assert run.code == 0, run.err
+    assert run.err == [
+        "cardinal: warning: <stdin>: $.features[1].geometry: curve 'well': a Point has no curve "
+        "(use LineString or Polygon); nothing to draw (--strict makes it an error)",
+        "cardinal: warning: <stdin>: $.features[2].geometry: curve 'stops': a MultiPoint has no "
+        "curve (use LineString or Polygon); nothing to draw (--strict makes it an error)",
+        "cardinal: warning: <stdin>: $.features[3].geometry.geometries[0]: curve 'both': a Point "
+        "has no curve (use LineString or Polygon); nothing to draw (--strict makes it an error)",
+        "cardinal: warning: <stdin>: $.features[4].geometry: curve 'stdin': no geometry member "
+        "(read as null), so no coordinates; nothing to draw (--strict makes it an error)",
+    ]
+    doc = json.loads(run.out)
+    # the collection's own members are kept (a projected layer keeps its crs), not its bbox
+    assert doc["name"] == "layer" and doc["crs"]["properties"]["name"].endswith("3857")
+    assert "bbox" not in doc
+    features = doc["features"]
+    assert [f["geometry"] and f["geometry"]["type"] for f in features] == [
+        "LineString", "Point", "MultiPoint", "GeometryCollection", None]  # fmt: skip
+    assert features[1] == {"type": "Feature", "id": 7, "properties": {"name": "well"},
+                           "geometry": {"type": "Point", "coordinates": [1.5, 0.25]}}  # fmt: skip
+    assert features[2]["geometry"]["coordinates"] == [[0, 1], [2.5, -1]]
+    member = shapely.geometry.shape(features[3]["geometry"])
+    assert [g.geom_type for g in member.geoms] == ["Point", "LineString"]
+    assert member.geoms[0].equals(shapely.Point(9, 9))
+    assert features[4]["properties"] is None  # RFC 7946: a Feature has properties, null here
+
+
+def test_points_in_wkt_and_in_the_other_commands():
+    wkt = invoke(["sample", "--format", "wkt", "-q", "-"], MIXED)
+    assert wkt.code == 0
+    every = shapely.wkt.loads(wkt.out.decode())
+    assert [g.geom_type for g in every.geoms] == [
+        "LineString", "Point", "MultiPoint", "GeometryCollection"]  # fmt: skip
+    assert every.geoms[1].equals(shapely.Point(1.5, 0.25))
+    assert every.geoms[2].equals(shapely.MultiPoint([(0, 1), (2.5, -1)]))
+    svg = invoke(["svg", "-q", "-"], MIXED)
+    assert svg.code == 0 and svg.out.count(b"<path ") == 2  # the two lines
+    assert invoke(["path", "-q", "-"], MIXED).out.count(b"\n") == 2
+    strict = invoke(["sample", "--strict", "--format", "geojson", "-"], MIXED)
+    assert strict.code == 2 and strict.out == b""
+    assert strict.err == ["cardinal: <stdin>: $.features[1].geometry: curve 'well': a Point has "
+                          "no curve (use LineString or Polygon)"]  # fmt: skip
+
+
+def test_collection_members_of_several_inputs(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a.geojson").write_text(MIXED)
+    (tmp_path / "b.geojson").write_text(MIXED)
+    other = json.loads(MIXED) | {"name": "other"}
+    (tmp_path / "c.geojson").write_text(json.dumps(other))
+    same = invoke(["sample", "--format", "geojson", "a.geojson", "b.geojson"])
+    assert same.code == 0 and json.loads(same.out)["name"] == "layer"
+    differ = invoke(["sample", "--format", "geojson", "a.geojson", "c.geojson"])
+    assert differ.code == 0
+    assert "name" not in json.loads(differ.out) and "crs" not in json.loads(differ.out)
+    assert "cardinal: warning: the inputs' own collection members (crs, name) differ: none " \
+           "written" in differ.err  # fmt: skip
+    bad = MIXED.replace('"name": "layer"', '"name": NaN')
+    (tmp_path / "d.geojson").write_text(bad)
+    refused = invoke(["sample", "--format", "geojson", "-q", "d.geojson"])
+    assert refused.code == 2 and refused.out == b""
+    assert refused.err == ["cardinal: d.geojson: $: a member that is not a finite number (NaN, "
+                           "Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
+
+
+def test_a_fill_leaves_open_curves_unfilled():
+    doc = json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"name": "road"}, "geometry": LINE},
+        {"type": "Feature", "properties": {"name": "lake"},
+         "geometry": {"type": "Polygon", "coordinates": RECTANGLE}}]})  # fmt: skip
+    filled = invoke(["svg", "--fill", "red", "-"], doc).out.decode()
+    paths = re.findall(r"<path [^>]*>", filled)
+    assert len(paths) == 2
+    assert 'fill="none"' in paths[0] and 'id="curve-road"' in paths[0]
+    assert "fill=" not in paths[1].replace("fill-rule", "")  # the group's red
+    assert 'fill="red"' in filled
+    plain = invoke(["svg", "-"], doc).out.decode()
+    assert 'fill="none"' not in "".join(re.findall(r"<path [^>]*>", plain))

@@ -263,7 +263,8 @@ def test_out_dir_tries_every_input_and_reports_every_failure(tmp_path, monkeypat
 
 
 def test_a_fill_on_a_split_curve_fails_that_input_only(tmp_path, monkeypatch):
-    """A path over 8 MB is split; a fill cannot be split with it: that input fails alone."""
+    """A path over 8 MB is split; a fill cannot be split with it: that input fails alone (a
+    closed curve: an open one has no inside, and a fill leaves it unfilled)."""
     import numpy as np
 
     a = np.arange(400_000) * (2 * np.pi / 400_000)
@@ -274,7 +275,18 @@ def test_a_fill_on_a_split_curve_fails_that_input_only(tmp_path, monkeypatch):
     (tmp_path / "short.csv").write_bytes(TRIANGLE)
     monkeypatch.chdir(tmp_path)
     run = invoke(
-        ["svg", "long.csv", "short.csv", "--fill", "red", "--precision", "6", "--out-dir", "out"]
+        [
+            "svg",
+            "long.csv",
+            "short.csv",
+            "--fill",
+            "red",
+            "--precision",
+            "6",
+            "--out-dir",
+            "out",
+            "--closed",
+        ]  # fmt: skip
     )
     assert run.code == 2
     assert len(run.err) == 1 and run.err[0].startswith("cardinal: long.csv: a fill needs"), run.err

@@ -876,18 +876,14 @@ def test_geojson_is_detected_only_by_a_geojson_type() -> None:
             {
                 "type": "FeatureCollection",
                 "features": [
-                    {
-                        "type": "Feature",
-                        "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]},
-                    },
+                    {"type": "Feature", "geometry": {"type": "Point", "coordinates": [0, 0]}},
                     {
                         "type": "Feature",
                         "geometry": {"type": "MultiPoint", "coordinates": [[0, 0]]},
                     },
                 ],
-            },
-            "map.geojson: $.features[1].geometry: "
-            "a MultiPoint has no curve (use LineString or Polygon)",
+            },  # nothing but points: no curve at all
+            "map.geojson: $.features[0].geometry: a Point has no curve (use LineString or Polygon)",
         ),
         ({"type": "LineString"}, 'map.geojson: $: expected "coordinates" to be an array, got null'),
         (
@@ -1023,8 +1019,13 @@ def test_empty_and_missing_geometries() -> None:
     assert error(alone, "a.geojson") == (
         "a.geojson: $.coordinates: curve 'a': a LineString with no coordinates"
     )
-    # a Feature without a geometry member is invalid GeoJSON: an error, collection or not
+    # a Feature without a geometry member is invalid GeoJSON, met in the wild: read as null
     missing = f'{{"type": "FeatureCollection", "features": [{line}, {{"type": "Feature"}}]}}'
-    assert error(missing, "m.geojson") == (
-        "m.geojson: $.features[1].geometry: no geometry (null), so no coordinates"
+    curves = read(missing, "m.geojson")
+    assert len(curves) == 1 and [str(e) for e in curves.left_out] == [  # type: ignore[attr-defined]
+        "m.geojson: $.features[1].geometry: curve 'm-2': no geometry member (read as null), so "
+        "no coordinates"
+    ]
+    assert error('{"type": "Feature"}', "m.geojson") == (
+        "m.geojson: $.geometry: curve 'm': no geometry member (read as null), so no coordinates"
     )
