@@ -5,6 +5,7 @@ Rules in :mod:`cli.read`.
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import PurePath
 
 import numpy as np
@@ -57,6 +58,7 @@ def finish(
     # units: a curve, or a polygon with its holes (a hole goes with its outer ring)
     several = sum(r.hole is None for r in raws) > 1 and not options.strict
     gone: set[int] = set()  # the outer rings left out
+    holes = Counter(r.hole[0] for r in raws if r.hole is not None)  # of each outer ring
     first: InputError | None = None
     k = 0
     counts = _counted(raws, options.closed)
@@ -81,6 +83,10 @@ def finish(
             if not several:
                 raise
             exc.with_traceback(None)  # kept: without its frames, which would hold it in a cycle
+            if holes[j]:  # its holes go with it: said
+                absent, said = exc.absent, "1 hole" if holes[j] == 1 else f"{holes[j]} holes"
+                exc = InputError(exc.source, exc.place, f"{exc.message} (its {said} with it)")
+                exc.absent = absent
             first = first or exc
             left_out.append(exc)
             gone.add(j)

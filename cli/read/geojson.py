@@ -200,8 +200,9 @@ def _polygon(
 ) -> list[int]:
     if not isinstance(rings, list):
         fail(doc, path, f"expected the rings of a Polygon, got {describe(rings)}")
-    if not rings:
-        fail(doc, path, "a Polygon with no rings")
+    if not rings:  # an empty part: no curve (cli.read.finish), as an empty geometry
+        out.append(Raw(np.zeros((0, 2)), path, name, absent="a Polygon with no rings"))
+        return [len(out) - 1]
     outer = len(out)
     for k, ring in enumerate(rings):
         where = f"{path}[{k}]"

@@ -26,6 +26,8 @@ Decisions:
 
 from __future__ import annotations
 
+import json
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -156,7 +158,25 @@ def _writable(features: list[Any], built: Input) -> None:
     if not _unwritable(members):
         return
     first = next(f for f in features if f.members is not None and _unwritable(f.members))
-    _refuse(built, first.where)
+    _refuse(built, _bad_place(first.members, first.where))
+
+
+def _bad_place(value: Any, where: str) -> str:
+    """The JSON path, from ``where``, of the first member of ``value`` that JSON cannot hold."""
+    from ..read.json import NonFinite
+
+    if isinstance(value, dict):
+        for key, member in value.items():
+            at = f"{where}.{key}" if key.isidentifier() else f"{where}[{json.dumps(key)}]"
+            if _unwritable(member):
+                return _bad_place(member, at)
+    elif isinstance(value, list):
+        for i, member in enumerate(value):
+            if _unwritable(member):
+                return _bad_place(member, f"{where}[{i}]")
+    elif isinstance(value, NonFinite) or (isinstance(value, float) and not math.isfinite(value)):
+        return where
+    return where
 
 
 def _refuse(built: Input, where: str) -> None:
@@ -169,8 +189,6 @@ def _refuse(built: Input, where: str) -> None:
 
 def _unwritable(members: Any) -> bool:
     """Whether JSON cannot hold ``members`` as read: a NaN or an Infinity among them."""
-    import json
-
     from ..read.json import NonFinite
 
     def literal(value: Any) -> bool:  # NaN or Infinity as the input wrote it (not JSON)
@@ -199,7 +217,7 @@ def collection_members(inputs: list[Input]) -> tuple[dict[str, Any], str | None]
         keys = ", ".join(sorted({k for t in tops for k in t}))
         return {}, f"warning: the inputs' own collection members ({keys}) differ: none written"
     if _unwritable(tops[0]):
-        _refuse(inputs[0], "$")
+        _refuse(inputs[0], _bad_place(tops[0], "$"))
     return tops[0], None
 
 

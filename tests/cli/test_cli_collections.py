@@ -257,8 +257,8 @@ def test_collection_members_of_several_inputs(tmp_path, monkeypatch):
     (tmp_path / "d.geojson").write_text(bad)
     refused = invoke(["sample", "--format", "geojson", "-q", "d.geojson"])
     assert refused.code == 2 and refused.out == b""
-    assert refused.err == ["cardinal: d.geojson: $: a member that is not a finite number (NaN, "
-                           "Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
+    assert refused.err == ["cardinal: d.geojson: $.name: a member that is not a finite number "
+                           "(NaN, Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
 
 
 def test_a_fill_leaves_open_curves_unfilled():
@@ -274,3 +274,25 @@ def test_a_fill_leaves_open_curves_unfilled():
     assert 'fill="red"' in filled
     plain = invoke(["svg", "-"], doc).out.decode()
     assert 'fill="none"' not in "".join(re.findall(r"<path [^>]*>", plain))
+
+
+def test_an_empty_polygon_part_and_a_left_out_outline_are_said():
+    doc = json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"name": "none"},
+         "geometry": {"type": "MultiPolygon", "coordinates": [[]]}},
+        {"type": "Feature", "properties": {"name": "flat"},
+         "geometry": {"type": "Polygon", "coordinates": [
+             [[0, 0], [9, 0], [0, 0], [0, 0]], [[1, 1], [2, 1], [2, 2], [1, 1]],
+             [[3, 3], [4, 3], [4, 4], [3, 3]]]}},
+        {"type": "Feature", "properties": {"name": "lake"},
+         "geometry": {"type": "Polygon", "coordinates": RECTANGLE}}]})  # fmt: skip
+    run = invoke(["sample", "--format", "geojson", "-"], doc)
+    assert run.code == 0
+    assert run.err == [
+        "cardinal: warning: <stdin>: $.features[0].geometry.coordinates[0]: curve 'none': a "
+        "Polygon with no rings; nothing to draw (--strict makes it an error)",
+        "cardinal: warning: <stdin>: $.features[1].geometry.coordinates[0]: curve 'flat' has 2 "
+        "distinct points; a closed curve needs at least 3 (its 2 holes with it); left out "
+        "(--strict makes it an error)",
+    ]
+    assert [f["properties"]["name"] for f in json.loads(run.out)["features"]] == ["lake"]

@@ -422,8 +422,12 @@ def test_a_property_json_cannot_hold_is_refused_before_anything_is_written():
           '"coordinates": [[0, 0], [1, 1], [2, 0]]}}'  # fmt: skip
     run = invoke(["sample", "--format", "geojson", "-"], doc)
     assert run.code == 2 and run.out == b""
-    assert run.err == ["cardinal: <stdin>: $: a member that is not a finite number (NaN, "
-                       "Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
+    assert run.err == ["cardinal: <stdin>: $.properties.a: a member that is not a finite number "
+                       "(NaN, Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
+    deep = doc.replace('{"a": NaN}', '{"a": 1, "b c": [2, {"d": 1e999}]}')
+    assert invoke(["sample", "--format", "geojson", "-"], deep).err == [
+        'cardinal: <stdin>: $.properties["b c"][1].d: a member that is not a finite number '
+        "(NaN, Infinity, 1e999) cannot be written back as JSON"]  # fmt: skip
     assert invoke(["path", "-"], doc).code == 0  # the other commands do not write it
     wkt = invoke(["sample", "--format", "wkt", "-"], doc)  # nor does WKT: no members
     assert wkt.code == 0 and shapely.wkt.loads(wkt.out.decode()).geom_type == "LineString"

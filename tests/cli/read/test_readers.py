@@ -897,7 +897,7 @@ def test_geojson_is_detected_only_by_a_geojson_type() -> None:
         ),
         (
             {"type": "MultiPolygon", "coordinates": [[]]},
-            "map.geojson: $.coordinates[0]: a Polygon with no rings",
+            "map.geojson: $.coordinates[0]: curve 'map': a Polygon with no rings",
         ),
         (
             {"type": "Feature", "geometry": None},
