@@ -40,6 +40,12 @@ def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
 
 def _gather(sources: list[str], request: Request) -> tuple[list[tuple[str, Input]], list[str]]:
     """Every good input's curves, and the messages of the bad ones."""
+    from .pipeline import ROUNDING_SHARE
+    from .write.rounding import coarse_for_simplify
+
+    coarse = coarse_for_simplify(request.precision, request.curve.simplify, ROUNDING_SHARE)
+    if coarse and not request.quiet and isinstance(request, PathRequest):
+        say(coarse)  # path and svg write the curve; sample its polyline, check none
     errors: list[str] = []
     good = []
     line = progress.begin(len(sources), request.quiet)
@@ -68,10 +74,13 @@ def about(source: str) -> Iterator[None]:
 def _precision(built: list[Built], request: Request) -> int:
     """``--precision``, else the fewest decimals that keep 1e-4 of the drawing's size.
 
-    With ``--simplify TOL`` also a tenth of ``TOL``: rounding the control points
-    moves the written curve by at most ``0.5 sqrt(2) 10^-P``.
+    With ``--simplify TOL`` also ``TOL / ROUNDING_SHARE``: rounding the control points
+    moves the written curve by at most ``0.5 sqrt(2) 10^-P``, and the curve was fitted
+    within the rest of ``TOL`` (:func:`cli.pipeline.fitted`), so every input point is
+    within ``TOL`` of the curve as written.
     """
     from .numtext.formatter import MAX_PRECISION, default_precision
+    from .pipeline import ROUNDING_SHARE
     from .write.render import drawing_size
     from .write.rounding import rounding_precision
 
@@ -89,7 +98,7 @@ def _precision(built: list[Built], request: Request) -> int:
     precision = default_precision(size)
     tolerance = request.curve.simplify
     if tolerance is not None:
-        needed = rounding_precision(tolerance / 10)
+        needed = rounding_precision(tolerance / ROUNDING_SHARE)
         precision = max(precision, MAX_PRECISION if needed is None else needed)
     return precision
 

@@ -206,7 +206,8 @@ def refuse_idle_bound(opts: dict[str, Any]) -> None:
     shown = "none" if bound == "none" else f"{bound:g}"
     raise UsageProblem(
         f"--bound {shown} has no effect with --bias {bias} (it bounds natural bias only; "
-        "none and manual are bounded by construction)"
+        "manual's magnitudes are within 2 t chords by construction, none's are set by the "
+        "neighbouring chords)"
     )
 
 

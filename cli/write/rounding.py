@@ -1,4 +1,5 @@
-"""The rounding budget of ``sample``: how far the written text may move a point.
+"""The rounding budget: how far the written text may move a point (``sample``, and the curve
+of ``--simplify``).
 
 Notation: ``P`` decimals, ``r = 0.5 sqrt(2) 10^-P`` the most a point moves
 when both coordinates are rounded to ``P`` decimals, ``E`` the tolerance,
@@ -10,7 +11,10 @@ Decisions:
   thousandth of ``--spacing`` (:data:`SHARE`), on top of the rule every
   command follows (1e-4 of the drawing's size).
 * With ``--tolerance E`` the curve is flattened within ``E - r``, so that the
-  polyline as written is within ``E``.  An explicit ``--precision`` with
+  polyline as written is within ``E``.  With ``--simplify TOL`` the curve is
+  fitted within ``0.99 TOL`` and the control points rounded within
+  ``TOL / 100`` (:data:`cli.pipeline.ROUNDING_SHARE`); an explicit coarser
+  ``--precision`` is warned about.  An explicit ``--precision`` with
   ``r > E / 2`` cannot keep that promise: the curve is flattened within
   ``E / 2``, rounded as asked, and the caller is warned.
 """
@@ -83,4 +87,23 @@ def coarse_rounding(given: int | None, how: tuple[str, float]) -> str | None:
     return (
         f"warning: --precision {given} moves points by up to {r:.3g}, more than half of "
         f"--tolerance {value:g}: the written polyline may be {value / 2 + r:.3g} from the curve"
+    )
+
+
+def coarse_for_simplify(given: int | None, tolerance: float | None, share: int) -> str | None:
+    """The warning for a ``--precision`` that rounds the curve by more than ``--simplify``'s
+    share of its tolerance (``tolerance / share``), else None.
+
+    >>> coarse_for_simplify(1, 0.5, 100)[:58]
+    'warning: --precision 1 moves the curve by up to 0.0707, mo'
+    >>> coarse_for_simplify(4, 0.5, 100) is None, coarse_for_simplify(None, 0.5, 100)
+    (True, None)
+    """
+    if given is None or tolerance is None or rounding(given) <= tolerance / share:
+        return None
+    r = rounding(given)
+    return (
+        f"warning: --precision {given} moves the curve by up to {r:.3g}, more than the "
+        f"{tolerance / share:.3g} that --simplify {tolerance:g} leaves it: input points may be "
+        f"{tolerance * (1 - 1 / share) + r:.3g} from the curve as written"
     )

@@ -160,7 +160,7 @@ def test_check_reports_kept_and_max_deviation():
     points = np.loadtxt(GPS.splitlines()[1:], delimiter=",")
     assert c["kept"][0] == 0 and c["kept"][-1] == 399 and c["points"] == len(c["kept"]) < 60
     assert 0 < c["max_deviation"] <= 0.2
-    r = simplify(points, 0.2)
+    r = simplify(points, 0.2 * 0.99)  # the rest of TOL is the written text's rounding
     assert c["kept"] == r.kept.tolist() and c["max_deviation"] == r.max_deviation
     text = invoke(["check", "--simplify", "0.2"], GPS).text.splitlines()
     assert f"  kept                {len(c['kept'])} of 400 points, max deviation " in "\n".join(
@@ -187,6 +187,48 @@ def test_every_command_takes_simplify(tmp_path):
     )
     marks = kept[: kept.index('class="overlay-kept-input"')]
     assert inputs.count("a") >= 2 * 400 - 1 and marks.count("M") >= n_kept
+
+
+def written_cubics(text):
+    """The Bézier segments of ``cardinal path`` text (absolute M, C, Q, Z; y written down)."""
+    import re
+
+    out, here = [], None
+    for op, args in re.findall(r"([MCQ])([^MCQZ]*)", text):
+        v = np.array([float(x) for x in re.split(r"[ ,]+", args.strip())]).reshape(-1, 2)
+        v[:, 1] *= -1
+        if op == "M":
+            here = v[0]
+        elif op == "C":
+            out.append([here, v[0], v[1], v[2]])
+            here = v[2]
+        else:  # a quadratic, raised to a cubic
+            q = v[0]
+            out.append([here, here + 2 * (q - here) / 3, v[1] + 2 * (q - v[1]) / 3, v[1]])
+            here = v[1]
+    return np.array(out)
+
+
+def test_every_input_point_is_within_tol_of_the_curve_as_written():
+    # a noisy ring of radius 1,000 at TOL 3: the default decimals are then few, and their
+    # rounding (0.07 at one decimal) used to come on top of a curve fitted within TOL
+    rng = np.random.default_rng(11)
+    a = np.sort(rng.uniform(0, 2 * np.pi, 1000))
+    r = 1000 * (1 + 0.05 * np.sin(7 * a)) + rng.normal(0, 2, 1000)
+    points = np.c_[r * np.cos(a), r * np.sin(a)]
+    text = "x,y\n" + "".join(f"{x:.6f},{y:.6f}\n" for x, y in points)
+    for tol in (3.0, 0.7):
+        run = invoke(["path", "--simplify", str(tol), "--closed"], text)
+        assert run.code == 0, run.err
+        seg = written_cubics(run.text)
+        k, n = len(seg), len(points)
+        d, _ = distances(np.repeat(seg, n, axis=0), np.tile(points, (k, 1)))
+        assert d.reshape(k, n).min(axis=0).max() <= tol
+    coarse = invoke(["path", "--simplify", "3", "--closed", "--precision", "0"], text)
+    assert coarse.code == 0 and coarse.err == [
+        "cardinal: warning: --precision 0 moves the curve by up to 0.707, more than the 0.03 "
+        "that --simplify 3 leaves it: input points may be 3.68 from the curve as written"
+    ]
 
 
 @pytest.mark.parametrize(

@@ -125,7 +125,7 @@ from ...points import Array, Index
 from ..inflection import reversals
 from ..shape import Shape, as_shape
 from .layout import Layout, layout, localised, one
-from .loops import loops
+from .loops import CUSP, loops
 from .merge import merged
 from .outline import outlines, piece_counts, turns_back_each
 from .pairs import Pairs, Pieces, near_pairs, ordered, pieces_of
@@ -396,7 +396,7 @@ def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
     keep &= ~same
     overlap[lay.curve[reversals(sh) | ~used]] = True
     overlap |= lines.turned
-    li, ls, lu = loops(sh)
+    li, ls, lu = loops(sh, CUSP * lay.extent[lay.curve])
     parts = [(li, ls, li, lu), (i[keep], si[keep], j[keep], uj[keep])]
     last = lay.start + lay.k - 1
     back = np.flatnonzero(~lay.closed & (np.hypot(*relative[last, 3].T) <= lay.eps))

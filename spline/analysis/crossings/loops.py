@@ -17,12 +17,26 @@ from ...points import Array, Index
 from ..shape import Shape, as_shape
 from .refine import NEAR
 
+#: Of its curve's size, the least a loop's arc strays from its crossing to be one
+#: (:func:`loops`): a thousandth of the slack, a thousand times the rounding at a cusp.
+CUSP = 1e-12
 
-def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:
+
+def loops(segments: Array | Shape, floor: Array | None = None) -> tuple[Index, Array, Array]:
     """Self-intersections inside single segments: ``(segment, s, u)`` with ``u < s``.
 
     ``S = cross(a1, a3) / cross(a3, a2)``, ``P = S^2 + (a3.a1 + S a3.a2) / |a3|^2``,
     and ``s, u`` the roots of ``z^2 - S z + P``, both in [0, 1].
+
+    ``floor`` (per segment; the search gives ``CUSP`` of its curve's size): a loop whose
+    arc stays within ``floor`` of its crossing point is a cusp, not a crossing.  At a
+    cusp the discriminant is rounding, its root about ``1e-8`` (the square root of the
+    cancellation) and so above the parameter test, and the loop it makes about
+    ``1e-16`` of the size: of 37 near-cusps of a noisy curve at tension 6, 14 came out
+    as loops (8 of them not loops of the curve as stored), and the plain cusp of the
+    points ``(0, 0), (1, 1), (3, 0)`` at ``--bias none --tension 3`` was a crossing.  The
+    floor is far below the loops through a short segment that the search must see (a
+    GPS stop: down to about ``1e-9`` of the size).
 
     >>> from spline.sample import positions
     >>> seg = np.array([[[0, 0], [2, 2], [-1, 2], [1, 0]]], dtype=float)
@@ -46,4 +60,16 @@ def loops(segments: Array | Shape) -> tuple[Index, Array, Array]:
         s, u = 0.5 * (big + root), 0.5 * (big - root)
     ok = (np.abs(c) > 1e-12 * n2 * n3) & (u >= -1e-12) & (s <= 1.0 + 1e-12) & (root > NEAR)
     index = np.flatnonzero(ok)
-    return at[index], np.clip(s[index], 0.0, 1.0), np.clip(u[index], 0.0, 1.0)
+    seg, s, u = at[index], np.clip(s[index], 0.0, 1.0), np.clip(u[index], 0.0, 1.0)
+    if floor is not None and len(seg):  # beyond the floor somewhere on the loop's arc
+        a = [sh.ax[:, seg], sh.ay[:, seg]]
+
+        def at_(t: Array) -> Array:
+            return np.stack([((r[3] * t + r[2]) * t + r[1]) * t + r[0] for r in a], axis=-1)
+
+        ends = at_(s)
+        wide = np.zeros(len(seg), dtype=bool)
+        for k in (1, 2, 3):
+            wide |= np.hypot(*(at_(u + 0.25 * k * (s - u)) - ends).T) > floor[seg]
+        seg, s, u = seg[wide], s[wide], u[wide]
+    return seg, s, u

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import shapely
+from exact_loops import exact_loop_size
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
@@ -122,6 +123,33 @@ def test_tiny_single_segment_loop_is_found():
     hit = self_intersections(seg, False, 1e-2, 1.5)
     assert len(hit.point) == 1
     np.testing.assert_allclose(bezier(seg[0], [hit.s[0]]), bezier(seg[0], [hit.u[0]]), atol=1e-12)
+
+
+def test_a_cusp_is_not_a_crossing():
+    # a plain cusp (the discriminant of its float control points is -8.3e-17): its rounded
+    # discriminant's root is about 1e-8, which passed the parameter test
+    c = spline.build([[0, 0], [1, 1], [3, 0]], bias="none", tension=3.0)
+    assert exact_loop_size(c.segments[0]) == 0.0
+    assert len(found(c).point) == 0
+
+
+def test_loops_below_the_floor_are_cusps():
+    # from a cusp ([0,0],[1,1],[0,1],[1,0], zero tangent at s = 1/2) towards a loop, by
+    # tiny steps: a loop is a crossing when its arc leaves the floor, judged exactly
+    cusp = np.array([[0, 0], [1, 1], [0, 1], [1, 0]], dtype=float)
+    loop = np.array([[0, 0], [2, 2], [-1, 2], [1, 0]], dtype=float)
+    rng = np.random.default_rng(5)
+    eps = 1e-12
+    judged = {True: 0, False: 0}
+    for step in 10.0 ** rng.uniform(-17, -3, 300) * rng.choice([-1, 1], 300):
+        seg = cusp + step * (loop - cusp)
+        size = exact_loop_size(seg)
+        if eps / 2 < size < 2 * eps:
+            continue  # at the floor itself: either answer
+        got = len(loops(seg[None], np.array([eps]))[0]) == 1
+        assert got == (size > eps), (step, size)
+        judged[got] += 1
+    assert judged[True] > 50 and judged[False] > 50
 
 
 @pytest.mark.parametrize("a", [0.003, 0.01, 0.1])

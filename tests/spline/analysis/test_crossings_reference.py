@@ -11,9 +11,11 @@ import numpy as np
 import pytest
 from conftest import SAMPLES
 from crossings_reference import self_intersections as reference
+from exact_loops import exact_loop_size
 
 import spline
 from spline.analysis.crossings import search, search_again, self_intersections
+from spline.analysis.crossings.loops import CUSP
 from spline.region import extent
 
 SUFFIXES = (".csv", ".tsv", ".txt", ".json", ".geojson")
@@ -64,7 +66,11 @@ def assert_agree(curve):
         return
     if len(old.point):
         d = np.hypot(*(new.point[:, None] - old.point[None]).transpose(2, 0, 1))
-        assert d.min(axis=0).max() <= 1e-6 * size  # every former crossing found again
+        # every former crossing found again, but a loop below the floor (a cusp, in exact
+        # arithmetic on the stored control points)
+        for e in np.flatnonzero(d.min(axis=0, initial=np.inf) > 1e-6 * size):
+            assert old.first[e] == old.second[e]
+            assert exact_loop_size(curve.segments[old.first[e]]) <= 2 * CUSP * size
         extra = np.flatnonzero(d.min(axis=1) > 1e-6 * size)
     else:
         extra = np.arange(len(new.point))
