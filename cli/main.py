@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from .options import (
+    FiniteRange,
     Group,
     PathText,
     curve_options,
@@ -154,13 +155,13 @@ def path(ctx: click.Context, /, inputs: tuple[str, ...], **opts: Any) -> None:
 )
 @click.option(
     "--spacing",
-    type=click.FloatRange(min=0, min_open=True),
+    type=FiniteRange(min=0, min_open=True),
     metavar="D",
     help="Points every D of arc length.",
 )
 @click.option(
     "--tolerance",
-    type=click.FloatRange(min=0, min_open=True),
+    type=FiniteRange(min=0, min_open=True),
     metavar="E",
     help="Adaptive: the written polyline within E of the curve.",
 )

@@ -9,6 +9,7 @@ unreadable files get the one-line messages of the readers and writers.
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -80,6 +81,18 @@ class Positive(click.types.StringParamType):
         number = _positive(text)
         if number is None:
             self.fail(f"{text[:40]!r} is not {self.wanted}", param, ctx)
+        return number
+
+
+class FiniteRange(click.FloatRange):
+    """click's ``FloatRange`` that refuses NaN and the infinities (NaN passes every range
+    test, as no comparison with it is true): ``--tension nan`` is one usage line, not an
+    error per input."""
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        number = super().convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{str(value)[:40]!r} is not a finite number", param, ctx)
         return number
 
 
@@ -278,7 +291,7 @@ curve_options = _stack(
     ),
     click.option(
         "--bias-value",
-        type=click.FloatRange(-1, 1, min_open=True, max_open=True),
+        type=FiniteRange(-1, 1, min_open=True, max_open=True),
         default=None,
         show_default="0; a bias column wins",
         metavar="B",
@@ -286,7 +299,7 @@ curve_options = _stack(
     ),
     click.option(
         "--tension",
-        type=click.FloatRange(min=0),
+        type=FiniteRange(min=0),
         default=None,
         show_default="2 for natural, 1 for none and manual; a tension column wins",
         metavar="T",

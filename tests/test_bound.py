@@ -148,7 +148,7 @@ CSV = "x,y\n" + "".join(f"{x},{y}\n" for x, y in WIDE)
 
 def test_check_text_counts_the_bounded_segments():
     lines = invoke(["check"], CSV).text.splitlines()
-    assert "  bounded             1 segments" in lines
+    assert "  bounded             1 segment" in lines
     bbox = next(line for line in lines if line.startswith("  bbox"))
     x0, _, x1, _ = map(float, bbox.split()[1:])
     assert x0 >= -3.45 - 0.1 and x1 <= 0.1  # the points' box, give or take

@@ -176,7 +176,8 @@ def _text(c: Checked) -> str:
         f"  cases               {case_text}",
     ]
     if r.curve.bound is not None:  # natural bias with a bound: what it did
-        lines.append(f"  bounded             {int(r.curve.bounded.sum())} segments")
+        n = int(r.curve.bounded.sum())
+        lines.append(f"  bounded             {n} segment{'' if n == 1 else 's'}")
     if c.relaxed is not None:
         lines.append(f"  relaxed             {len(c.relaxed)} points")
     if c.simplified is not None:

@@ -373,6 +373,9 @@ def test_output_through_a_symlink_updates_its_target(cli, tmp_path):
         (["--ends", "open"], "--ends"),
         (["--input-format", "yaml"], "--input-format"),
         (["--tension", "two"], "--tension"),
+        (["--tension", "nan"], "--tension"),  # NaN passes every range test: refused by name
+        (["--tension", "inf"], "--tension"),
+        (["--bias-value", "nan"], "--bias-value"),
     ],
 )
 def test_option_values_out_of_range_are_one_line_usage_errors(
@@ -393,6 +396,9 @@ def test_option_values_out_of_range_are_one_line_usage_errors(
     [
         (["--tension", "abc"], "--tension: 'abc' is not a number"),
         (["--tension", "-1"], "--tension: -1.0 is not in the range x>=0"),
+        (["--tension", "NaN"], "--tension: 'NaN' is not a finite number"),
+        (["--tension", "-inf"], "--tension: -inf is not in the range x>=0"),
+        (["--bias-value", "nan"], "--bias-value: 'nan' is not a finite number"),
         (["--precision", "1.5"], "--precision: '1.5' is not a whole number"),
         (["--bias", "auto"], "--bias: 'auto' is not one of 'natural', 'none', 'manual'"),
         (["--colour", "red"], "no such option '--colour'; did you mean '--closed'?"),
