@@ -105,9 +105,9 @@ BAD: list[tuple[str, bytes, tuple[str, ...], str]] = [
         (),
         ": $.tension[1]",
     ),
-    # beyond the library's range (+-1e75): the place is the curve's
-    ("huge-coordinate", b"0,0\n1e300,0\n1e300,1e300\n", (), ":1"),
-    ("json-huge-coordinate", b"[[0, 0], [1e300, 0]]", (), ": $"),
+    # beyond the library's range (+-1e75): the place is the number's
+    ("huge-coordinate", b"0,0\n1e300,0\n1e300,1e300\n", (), ":2:1"),
+    ("json-huge-coordinate", b"[[0, 0], [1e300, 0]]", (), ": $[1][0]"),
     # issue 5's additions
     ("one-point-curve-in-column", b"curve,x,y\na,0,0\nb,1,1\na,2,2\n", ("--strict",), ":3"),
     ("nul-in-number", b"0,0\n1,2\x003\n2,0\n", (), ":2"),

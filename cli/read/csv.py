@@ -33,6 +33,8 @@ from itertools import chain
 
 import numpy as np
 
+from spline.points import MAX_COORDINATE
+
 from ..names import quote
 from ..numtext import parser
 from .finish import finish
@@ -124,8 +126,11 @@ def _loadtxt(body: bytes, layout: Layout) -> Array | None:
 
 
 def _valid(table: dict[str, Array]) -> bool:
-    """Finite, tension >= 0, bias in (-1, 1): the checks of ``_number``, vectorised."""
+    """Finite, coordinates within ``MAX_COORDINATE``, tension >= 0, bias in (-1, 1): the
+    checks of ``_number``, vectorised."""
     if not all(np.isfinite(a).all() for a in table.values()):
+        return False
+    if any(np.abs(a).max(initial=0.0) > MAX_COORDINATE for r, a in table.items() if r in _COORDS):
         return False
     if "tension" in table and (table["tension"] < 0).any():
         return False
@@ -150,6 +155,7 @@ def _collect(
 
 
 _LONG_CELL = 1000  # characters: longer fields are converted one by one
+_COORDS = ("x", "y", "tx", "ty", "xy")  # within MAX_COORDINATE, as the library wants them
 
 
 def _floats(cells: list[str]) -> Array | None:
@@ -189,6 +195,10 @@ def _number(source: str, layout: Layout, cell: str, place: str, col: int, role: 
         text = cell if len(cell) <= 40 else cell[:40] + "..."
         if math.isinf(v):
             raise InputError(source, place, f"number out of range in column {label}: {text}")
+        if role in _COORDS and abs(v) > MAX_COORDINATE:  # what the library refuses: said here
+            raise InputError(
+                source, place, f"beyond +-{MAX_COORDINATE:g} in column {label}: {text}"
+            )
         if role == "tension" and v < 0:
             raise InputError(source, place, f"tension must be >= 0, got {text}")
         if role == "bias" and not -1 < v < 1:

@@ -32,6 +32,8 @@ from typing import NoReturn
 import numpy as np
 from numpy.typing import NDArray
 
+from spline.points import MAX_COORDINATE
+
 from ..names import quote
 from . import coordinates
 from .coordinates import Parsed
@@ -166,7 +168,7 @@ def _fast_points(data: bytes) -> Array | None:
         p = np.array(tokens, dtype=np.float64).reshape(n, 2)
     except ValueError:
         return None
-    return p if np.isfinite(p).all() else None
+    return p if np.isfinite(p).all() and np.abs(p).max(initial=0.0) <= MAX_COORDINATE else None
 
 
 def _too_deep(pos: NDArray[np.int64], step: NDArray[np.int8]) -> int | None:
@@ -212,14 +214,17 @@ def positions(doc: Doc, value: object, path: str, most: int | None = 2) -> Array
         value.read = True
         if not 2 <= value.array.shape[1] <= (most or value.array.shape[1]):
             fail(doc, path, "expected points [x, y]")  # read again without lists: said exactly
-        return value.array if value.array.shape[1] == 2 else value.array[:, :2].copy()
+        p = value.array if value.array.shape[1] == 2 else value.array[:, :2].copy()
+        if np.abs(p).max(initial=0.0) > MAX_COORDINATE:
+            fail(doc, path, "a coordinate out of range")  # read again: said exactly, below
+        return p
     if not isinstance(value, list):
         fail(doc, path, f"expected an array of points, got {describe(value)}")
     arr = _plain(doc, value) if value else np.empty((0, 2))
     fits = arr is not None and arr.ndim == 2 and 2 <= arr.shape[1] <= (most or arr.shape[1])
     if fits and arr is not None:
         p = np.ascontiguousarray(arr[:, :2], dtype=np.float64)
-        if np.isfinite(p).all():
+        if np.isfinite(p).all() and np.abs(p).max(initial=0.0) <= MAX_COORDINATE:
             return p
     out = np.empty((len(value), 2))
     want = "[x, y]" if most == 2 else "[x, y, ...]"
@@ -229,6 +234,9 @@ def positions(doc: Doc, value: object, path: str, most: int | None = 2) -> Array
             got = describe(point) if not isinstance(point, list) else _count(len(point), "value")
             fail(doc, where, f"expected a point {want}, got {got}")
         out[i] = number(doc, point[0], f"{where}[0]"), number(doc, point[1], f"{where}[1]")
+        for j in (0, 1):  # what the library refuses, said here with its place
+            if abs(out[i, j]) > MAX_COORDINATE:
+                fail(doc, f"{where}[{j}]", f"beyond +-{MAX_COORDINATE:g}: {float(out[i, j])!r}")
         for j, v in enumerate(point[2:], 2):  # z and beyond: dropped, need only be numbers
             if isinstance(v, bool) or not isinstance(v, int | float):
                 fail(doc, f"{where}[{j}]", f"expected a number, got {describe(v)}")

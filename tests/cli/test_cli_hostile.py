@@ -578,16 +578,23 @@ def test_a_tension_too_large_is_said_in_the_users_terms(tmp_path):
         ]
 
 
-def test_library_messages_never_reach_the_user_in_library_words():
-    """Coordinates out of range: no backticked parameter, no numpy repr."""
-    run = invoke(["path"], b"0,0\n1e300,1e300\n2e300,0\n")
+@pytest.mark.parametrize(
+    ("data", "line"),
+    [
+        (b"0,0\n1e300,1e300\n2e300,0\n", "<stdin>:2:1: beyond +-1e+75 in column 1: 1e300"),
+        (b"x,y\n0,0\n1,1\n4,1e76\n", "<stdin>:4:2: beyond +-1e+75 in column 'y': 1e76"),
+        (b"[[0,0],[1,1e76]]", "<stdin>: $[1][1]: beyond +-1e+75: 1e+76"),
+        (b'{"type": "LineString", "coordinates": [[0, 0], [1, 2], [-1e76, 0]]}',
+         "<stdin>: $.coordinates[2][0]: beyond +-1e+75: -1e+76"),
+    ],
+)  # fmt: skip
+def test_coordinates_out_of_range_are_said_at_their_place(data, line):
+    """What the library refuses is refused at the door, where the line and column are known
+    (it said the curve's first line and the point's index), in the user's words."""
+    run = invoke(["path"], data)
     assert run.code == 2
-    (line,) = run.err
-    assert "`" not in line and "np." not in line
-    assert line == (
-        "cardinal: <stdin>:1: curve 'stdin': coordinates must be within +-1e+75, "
-        "got 1e+300 at point 1"
-    )
+    assert run.err == [f"cardinal: {line}"]
+    assert "`" not in run.err[0] and "np." not in run.err[0]
 
 
 @pytest.mark.parametrize("scale", [1e-323, 1e-170, 1e-160, 1e-100, 1.0, 1e60, 1e75])

@@ -210,12 +210,11 @@ def test_repeated_points_count_as_one() -> None:
     assert len(one("0,0\n0,0\n1,1\n").points) == 3
 
 
-# distinct finite points, any magnitude: what every reader must read back exactly
+# distinct finite points, any magnitude the library takes (+-1e75): what every reader must
+# read back exactly (beyond it, each reader says where: test_*_beyond_the_range_*)
+COORDINATE = st.floats(min_value=-1e75, max_value=1e75, allow_nan=False, width=64)
 POINT_LISTS = st.lists(
-    st.tuples(
-        st.floats(allow_nan=False, allow_infinity=False, width=64),
-        st.floats(allow_nan=False, allow_infinity=False, width=64),
-    ),
+    st.tuples(COORDINATE, COORDINATE),
     min_size=2,
     max_size=40,
     unique=True,
@@ -255,6 +254,9 @@ def test_csv_number_grammar_is_pythons_float(cell: str) -> None:
         return
     if np.isinf(value):
         assert error(text) == f"pts.csv:3:1: number out of range in column 'x': {cell}"
+        return
+    if abs(value) > 1e75:
+        assert error(text) == f"pts.csv:3:1: beyond +-1e+75 in column 'x': {cell}"
         return
     assert one(text).points[1, 0] == value
 
@@ -550,16 +552,21 @@ def test_json_number_grammar_is_the_json_modules(token: str) -> None:
     if np.isinf(float(value)):
         assert error(text, "a.json") == "a.json: $[1][0]: number out of range"
         return
+    if abs(float(value)) > 1e75:
+        assert error(text, "a.json") == f"a.json: $[1][0]: beyond +-1e+75: {float(value)!r}"
+        return
     assert one(text, "a.json").points[1, 0] == float(value)
 
 
 def test_json_fast_path_takes_every_json_number_form() -> None:
-    values = [1e-05, 1e20, -0.0, 0.5, 100, -1e-300, 5e-324, 1.7976931348623157e308, 0, -7]
+    values = [1e-05, 1e20, -0.0, 0.5, 100, -1e-300, 5e-324, 1e75, 0, -7]
     text = json.dumps([[v, -v] for v in values]) + "\n"
     assert "e-05" in text and "e+20" in text
     fast = read_json._fast_points(text.encode())
     assert fast is not None
     np.testing.assert_array_equal(fast, [[float(v), -float(v)] for v in values])
+    # beyond the library's range: the slow path, which says where
+    assert read_json._fast_points(b"[[0,0],[1.7976931348623157e308,1]]") is None
     for bad in (
         "[[01,1]]",
         "[[-01,1]]",
