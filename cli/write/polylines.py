@@ -240,7 +240,8 @@ def _distinct(
             where.source,
             where.place,
             f"curve {quote(item.name)}: only {len(table)} distinct "
-            f"point{'' if len(table) == 1 else 's'} at {precision} decimals; raise --precision",
+            f"point{'' if len(table) == 1 else 's'} at {precision} decimals; "
+            + ("raise --precision" if precision < MAX_PRECISION else "scale the input"),
         )
     return table, digits
 
