@@ -82,16 +82,16 @@ def _precision(built: list[Built], request: Request) -> int:
     from .numtext.formatter import MAX_PRECISION, default_precision
     from .pipeline import ROUNDING_SHARE
     from .write.render import drawing_size
-    from .write.rounding import rounding_precision
+    from .write.rounding import precision_advice, rounding_precision
 
     given = request.precision
     size = drawing_size(built)
     if given is not None:
         drawn = isinstance(request, PathRequest)  # sample says it of each curve it writes
-        if drawn and size < 10.0**-given and not request.quiet:  # one step: a point
-            fix = "raise --precision" if given < MAX_PRECISION else "scale the input"
+        if drawn and size < 10.0**-given and not request.quiet:  # within one step
             say(f"warning: {built[0].source.source}: the drawing's extent {size:.3g} is below "
-                f"what {given} decimals show: it is written as a point ({fix})")  # fmt: skip
+                f"what {given} decimals show: it may be written as a point "
+                f"({precision_advice(given)})")  # fmt: skip
         return given
     if 0.5 * 10.0**-MAX_PRECISION > 1e-4 * size:
         raise InputError(

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..names import quote
 from .coordinates import Parsed
-from .json import Doc, describe, fail, number, positions
+from .json import Doc, coordinate, describe, fail, number, positions
 from .model import EXTERIOR, INTERIOR, POINTS, Feature, Geometry, Raw, ReadOptions
 
 _CURVES = ("LineString", "MultiLineString", "Polygon", "MultiPolygon")
@@ -152,7 +152,7 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
                 got = describe(coords) if not isinstance(coords, list) else "1 value"
             fail(doc, where, f"expected a position [x, y, ...], got {got}")
         else:
-            p = np.array([[number(doc, v, f"{where}[{i}]") for i, v in enumerate(coords[:2])]])
+            p = np.array([[coordinate(doc, v, f"{where}[{i}]") for i, v in enumerate(coords[:2])]])
             for i, v in enumerate(coords[2:], 2):  # z and beyond: dropped, need only be numbers
                 number(doc, v, f"{where}[{i}]")
         out.append(Raw(np.zeros((0, 2)), path, name, absent=f"a {kind}{_NO_CURVE}"))

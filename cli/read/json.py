@@ -178,6 +178,15 @@ def _too_deep(pos: NDArray[np.int64], step: NDArray[np.int8]) -> int | None:
     return int(pos[over[0]]) if len(over) else None
 
 
+def coordinate(doc: Doc, value: object, path: str) -> float:
+    """A JSON number as a coordinate: finite, and within what the library takes (said
+    here, with its place)."""
+    v = number(doc, value, path)
+    if abs(v) > MAX_COORDINATE:
+        fail(doc, path, f"beyond +-{MAX_COORDINATE:g}: {v!r}")
+    return v
+
+
 def number(doc: Doc, value: object, path: str) -> float:
     """A JSON number as a finite float."""
     if isinstance(value, int | float) and not isinstance(value, bool):
@@ -233,10 +242,7 @@ def positions(doc: Doc, value: object, path: str, most: int | None = 2) -> Array
         if not isinstance(point, list) or not 2 <= len(point) <= (most or len(point)):
             got = describe(point) if not isinstance(point, list) else _count(len(point), "value")
             fail(doc, where, f"expected a point {want}, got {got}")
-        out[i] = number(doc, point[0], f"{where}[0]"), number(doc, point[1], f"{where}[1]")
-        for j in (0, 1):  # what the library refuses, said here with its place
-            if abs(out[i, j]) > MAX_COORDINATE:
-                fail(doc, f"{where}[{j}]", f"beyond +-{MAX_COORDINATE:g}: {float(out[i, j])!r}")
+        out[i] = coordinate(doc, point[0], f"{where}[0]"), coordinate(doc, point[1], f"{where}[1]")
         for j, v in enumerate(point[2:], 2):  # z and beyond: dropped, need only be numbers
             if isinstance(v, bool) or not isinstance(v, int | float):
                 fail(doc, f"{where}[{j}]", f"expected a number, got {describe(v)}")

@@ -27,7 +27,6 @@ Decisions:
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -163,8 +162,6 @@ def _writable(features: list[Any], built: Input) -> None:
 
 def _bad_place(value: Any, where: str) -> str:
     """The JSON path, from ``where``, of the first member of ``value`` that JSON cannot hold."""
-    from ..read.json import NonFinite
-
     if isinstance(value, dict):
         for key, member in value.items():
             at = f"{where}.{key}" if key.isidentifier() else f"{where}[{json.dumps(key)}]"
@@ -174,9 +171,7 @@ def _bad_place(value: Any, where: str) -> str:
         for i, member in enumerate(value):
             if _unwritable(member):
                 return _bad_place(member, f"{where}[{i}]")
-    elif isinstance(value, NonFinite) or (isinstance(value, float) and not math.isfinite(value)):
-        return where
-    return where
+    return where  # the member itself: NaN, an Infinity, 1e999
 
 
 def _refuse(built: Input, where: str) -> None:

@@ -241,7 +241,7 @@ def _distinct(
             where.place,
             f"curve {quote(item.name)}: only {len(table)} distinct "
             f"point{'' if len(table) == 1 else 's'} at {precision} decimals; "
-            + ("raise --precision" if precision < MAX_PRECISION else "scale the input"),
+            + rounding.precision_advice(precision),
         )
     return table, digits
 

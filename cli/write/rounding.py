@@ -107,3 +107,12 @@ def coarse_for_simplify(given: int | None, tolerance: float | None, share: int) 
         f"{tolerance / share:.3g} that --simplify {tolerance:g} leaves it: input points may be "
         f"{tolerance * (1 - 1 / share) + r:.3g} from the curve as written"
     )
+
+
+def precision_advice(precision: int) -> str:
+    """What to do when ``precision`` decimals cannot show a drawing.
+
+    >>> precision_advice(3), precision_advice(MAX_PRECISION)
+    ('raise --precision', 'scale the input')
+    """
+    return "raise --precision" if precision < MAX_PRECISION else "scale the input"

@@ -368,41 +368,48 @@ def _checked_options(options: SvgOptions) -> SvgOptions:
 
 
 def _check_curves(curves: Sequence[DrawnCurve], fill: str) -> None:
-    """Each curve's type, path data and box; the data and boxes of all at once (ten
-    thousand curves), and the first curve at fault named."""
-    for curve in curves:
-        if not isinstance(curve, DrawnCurve) or not isinstance(curve.name, str):
-            raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
-        if not curve.chunks:
-            raise ValueError(f"curve {quote(curve.name)} has no path data")
-        if fill != "none" and len(curve.chunks) > 1 and not curve.open:
-            raise ValueError(
-                f"a fill needs each curve in one <path>, but curve {quote(curve.name)} is split "
-                f"into {len(curve.chunks)} paths (its path data is too long for one attribute)"
-            )
-    chunks = [d for c in curves for d in c.chunks]
-    if not all(isinstance(d, bytes) for d in chunks) or not _plain(b"".join(chunks)):
-        for curve in curves:
-            if not all(isinstance(d, bytes) and _plain(d) for d in curve.chunks):
-                raise ValueError(
-                    f'curve {quote(curve.name)}: path data must be ASCII without " < &'
-                )
-    boxes = [c.bbox for c in curves]
-    fine = all(len(b) == 4 for b in boxes)
+    """Each curve's type, path data and box: all at once when all are right (ten thousand
+    curves), else curve by curve, so that the first curve at fault is named."""
+    fine = all(
+        isinstance(c, DrawnCurve) and isinstance(c.name, str) and c.chunks and len(c.bbox) == 4
+        and (fill == "none" or len(c.chunks) == 1 or c.open)
+        for c in curves
+    )  # fmt: skip
     if fine:
-        try:
-            a = np.array(boxes, dtype=np.float64)
-        except (TypeError, ValueError):  # not numbers: named below
-            fine = False
-        else:
-            fine = bool(np.isfinite(a).all() and np.all(a[:, :2] <= a[:, 2:]))
+        chunks = [d for c in curves for d in c.chunks]
+        fine = all(isinstance(d, bytes) for d in chunks) and _plain(b"".join(chunks))
+    if fine:
+        boxes = [v for c in curves for v in c.bbox]
+        fine = all(isinstance(v, int | float) and not isinstance(v, bool) for v in boxes)
+        a = np.array(boxes if fine else [], dtype=np.float64).reshape(-1, 4)
+        fine = fine and bool(np.isfinite(a).all() and np.all(a[:, :2] <= a[:, 2:]))
     if not fine:
         for curve in curves:
-            b = curve.bbox
-            if len(b) != 4 or not all(math.isfinite(v) for v in b) or b[0] > b[2] or b[1] > b[3]:
-                raise ValueError(
-                    f"curve {quote(curve.name)}: bbox must be finite (xmin, ymin, xmax, ymax)"
-                )
+            _check_curve(curve, fill)
+
+
+def _check_curve(curve: DrawnCurve, fill: str) -> None:
+    if not isinstance(curve, DrawnCurve) or not isinstance(curve.name, str):
+        raise ValueError(f"each curve must be a DrawnCurve with a str name, got {curve!r}")
+    if not curve.chunks:
+        raise ValueError(f"curve {quote(curve.name)} has no path data")
+    if fill != "none" and len(curve.chunks) > 1 and not curve.open:
+        raise ValueError(
+            f"a fill needs each curve in one <path>, but curve {quote(curve.name)} is split into "
+            f"{len(curve.chunks)} paths (its path data is too long for one attribute)"
+        )
+    for d in curve.chunks:
+        if not isinstance(d, bytes) or not _plain(d):
+            raise ValueError(f'curve {quote(curve.name)}: path data must be ASCII without " < &')
+    b = curve.bbox
+    if (
+        len(b) != 4
+        or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in b)
+        or not all(math.isfinite(v) for v in b)
+        or b[0] > b[2]
+        or b[1] > b[3]
+    ):
+        raise ValueError(f"curve {quote(curve.name)}: bbox must be finite (xmin, ymin, xmax, ymax)")
 
 
 def _plain(d: bytes) -> bool:

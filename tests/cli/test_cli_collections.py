@@ -296,3 +296,12 @@ def test_an_empty_polygon_part_and_a_left_out_outline_are_said():
         "(--strict makes it an error)",
     ]
     assert [f["properties"]["name"] for f in json.loads(run.out)["features"]] == ["lake"]
+
+
+def test_a_fill_leaves_a_shape_of_open_curves_unfilled():
+    rows = "shape,curve,x,y\nA,a,0,0\nA,a,1,1\nA,a,2,0\nA,b,0,3\nA,b,1,4\nA,b,2,3\n"
+    open_shape = invoke(["svg", "--fill", "red", "--open", "-"], rows).out.decode()
+    (path,) = re.findall(r"<path [^>]*>", open_shape)
+    assert 'fill="none"' in path
+    closed = invoke(["svg", "--fill", "red", "-"], rows.replace(",1,4", ",1,5")).out.decode()
+    assert 'fill="none"' not in "".join(re.findall(r"<path [^>]*>", closed))

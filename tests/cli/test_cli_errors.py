@@ -882,9 +882,11 @@ def test_a_precision_that_shows_the_drawing_as_a_point_is_said(cli):
     run = cli("path", "--precision", "17", "-", stdin=tiny)
     assert run.code == 0 and run.out == b"M0,0Q0,0 0,0Q0,0 0,0\n"
     assert run.err == ["cardinal: warning: <stdin>: the drawing's extent 2e-30 is below what 17 "
-                       "decimals show: it is written as a point (scale the input)"]  # fmt: skip
+                       "decimals show: it may be written as a point (scale the input)"]  # fmt: skip
     small = cli("svg", "--precision", "0", "-", stdin="0,0\n0.1,0.1\n0.2,0\n")
-    assert small.code == 0 and small.err[0].endswith("written as a point (raise --precision)")
+    assert small.code == 0 and small.err[0].endswith(
+        "may be written as a point (raise --precision)"
+    )
     assert cli("path", "--precision", "1", "-", stdin="0,0\n0.1,0.1\n0.2,0\n").err == []
     assert cli("path", "-q", "--precision", "17", "-", stdin=tiny).err == []
     # sample says it of the curve, and 17 decimals are the most: scale the input

@@ -88,28 +88,29 @@ their size; now none does (their search went from 10 s to 18 s in all).
 Limits: a loop through a joint is found when the pieces, halved to their
 tolerance (a quarter of it for neighbouring segments, ``GRAZE`` of that where
 they curl), cross there, so one smaller than about ``tol / 1024`` can be
-missed; loops inside a segment are found at any size.  A tangential touch is
-found when the pieces within ``tol`` touch or cross there (Newton then
-converges linearly); a near miss closer than ``tol`` whose pieces cross is
-rejected by Newton.  Two crossings of strands that keep within the slack
-``NEAR E`` of each other between them (a lens thinner than the slack, whose
-pieces are taken as one line) may be found as one or two as the pieces fall
-(on a noisy circle of 100,000 points, 1 of 38,979 went as ``SPACE`` of
-:mod:`.pieces` went from 0.1 to 0.2).  A crossing at
-a grazing angle is found however the pieces are cut (two in a lens shorter
-than a piece too: the pieces go on to ``GRAZE tol``), and is placed only to
-about ``RESIDUAL * E / a`` along the branches at an angle ``a``.  An overlap
-(a stretch traced twice: a segment repeated, a straight segment turning
-back, collinear pieces, branches meeting with the same tangent and
-curvature) gives ``overlap=True`` and no points for it; when two curved
-stretches overlap without being equal segments their pieces are halved to
-``GRAZE tol`` all along, which costs their length over the square root of
-that.  The pairs are found by boxes: where many long pieces run nearly parallel closer than their
+missed; loops inside a segment are found at any size above the floor of
+:func:`.loops.loops` (``CUSP`` of the curve's size, and a few units in the
+last place of its coordinates: below it a loop is a cusp, its discriminant
+rounding).  A tangential touch is found when the pieces within ``tol`` touch or
+cross there (Newton then converges linearly); a near miss closer than ``tol``
+whose pieces cross is rejected by Newton.  Two crossings of strands that keep
+within the slack ``NEAR E`` of each other between them (a lens thinner than
+the slack, whose pieces are taken as one line) may be found as one or two as
+the pieces fall (on a noisy circle of 100,000 points, 1 of 38,979 went as
+``SPACE`` of :mod:`.pieces` went from 0.1 to 0.2).  A crossing at a grazing
+angle is found however the pieces are cut (two in a lens shorter than a piece
+too: the pieces go on to ``GRAZE tol``), and is placed only to about
+``RESIDUAL * E / a`` along the branches at an angle ``a``.  An overlap (a
+stretch traced twice: a segment repeated, a straight segment turning back,
+collinear pieces, branches meeting with the same tangent and curvature) gives
+``overlap=True`` and no points for it; when two curved stretches overlap
+without being equal segments their pieces are halved to ``GRAZE tol`` all
+along, which costs their length over the square root of that.  The pairs are
+found by boxes: where many long pieces run nearly parallel closer than their
 length (a dense hatch), the boxes meet far more often than the curve crosses
 (the count is about the hatch's length over its spacing), and so does the
-work.  An open curve whose end returns to its start (within ``1e-9 E``)
-touches itself there.
-"""
+work.  An open curve whose end returns to its start (within ``1e-9 E``) touches
+itself there. """
 
 from __future__ import annotations
 

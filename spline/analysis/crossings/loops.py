@@ -20,6 +20,9 @@ from .refine import NEAR
 #: Of its curve's size, the least a loop's arc strays from its crossing to be one
 #: (:func:`loops`): a thousandth of the slack, a thousand times the rounding at a cusp.
 CUSP = 1e-12
+#: and at least this many units in the last place of its control points (their rounding
+#: makes loops of about one)
+ROUNDING = 64.0
 
 
 def loops(segments: Array | Shape, floor: Array | None = None) -> tuple[Index, Array, Array]:
@@ -35,8 +38,11 @@ def loops(segments: Array | Shape, floor: Array | None = None) -> tuple[Index, A
     ``1e-16`` of the size: of 37 near-cusps of a noisy curve at tension 6, 14 came out
     as loops (8 of them not loops of the curve as stored), and the plain cusp of the
     points ``(0, 0), (1, 1), (3, 0)`` at ``--bias none --tension 3`` was a crossing.  The
-    floor is far below the loops through a short segment that the search must see (a
-    GPS stop: down to about ``1e-9`` of the size).
+    control points' own rounding makes such loops too, of about their last place: the
+    floor is at least ``ROUNDING`` units there (the same cusp a thousand units from the
+    origin and a hundred times smaller is one still).  Both are far below the loops
+    through a short segment that the search must see (a GPS stop: down to about ``1e-9``
+    of the size).
 
     >>> from spline.sample import positions
     >>> seg = np.array([[[0, 0], [2, 2], [-1, 2], [1, 0]]], dtype=float)
@@ -64,12 +70,16 @@ def loops(segments: Array | Shape, floor: Array | None = None) -> tuple[Index, A
     if floor is not None and len(seg):  # beyond the floor somewhere on the loop's arc
         a = [sh.ax[:, seg], sh.ay[:, seg]]
 
-        def at_(t: Array) -> Array:
-            return np.stack([((r[3] * t + r[2]) * t + r[1]) * t + r[0] for r in a], axis=-1)
+        def moved(t: Array) -> Array:  # B(t) - B(0): no rounding at the curve's position
+            return np.stack([((r[3] * t + r[2]) * t + r[1]) * t for r in a], axis=-1)
 
-        ends = at_(s)
+        # the control points' own rounding makes loops of about their last place: a
+        # segment far from the origin has its floor there (1e3 away, a curve of 0.03)
+        place = np.maximum(np.abs(sh.x[:, seg]).max(axis=0), np.abs(sh.y[:, seg]).max(axis=0))
+        least = np.maximum(floor[seg], ROUNDING * np.spacing(place))
+        ends = moved(s)
         wide = np.zeros(len(seg), dtype=bool)
         for k in (1, 2, 3):
-            wide |= np.hypot(*(at_(u + 0.25 * k * (s - u)) - ends).T) > floor[seg]
+            wide |= np.hypot(*(moved(u + 0.25 * k * (s - u)) - ends).T) > least
         seg, s, u = seg[wide], s[wide], u[wide]
     return seg, s, u

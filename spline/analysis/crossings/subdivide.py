@@ -171,7 +171,7 @@ def _monotone(a: Array, p: _Pairs, follows: Mask, around: Mask) -> Mask:
     return out
 
 
-def curled(x: Array, y: Array, lay: Layout, count: Array) -> Mask:
+def curled(x: Array, y: Array, lay: Layout, count: Array, margin: float = 0.0) -> Mask:
     """Per segment of ``lay`` (control points in rows ``x``, ``y`` ``(4, K)``): whether the
     arc through its joint with the next one (the last's with the first, round a closed
     curve), from the first one's last piece to the next one's first, may curl, the pieces
@@ -185,7 +185,9 @@ def curled(x: Array, y: Array, lay: Layout, count: Array) -> Mask:
     piece's part of ``3 (P1 - P0), 3 (P2 - P1), 3 (P3 - P2)``), so the test is six dot
     products, with ``u`` the bisector of the two pieces' ways (a corner, a zero tangent
     at the joint, has one); an arc that fails it (a short segment's hook, a cusp turning
-    back) is judged by the pairs.
+    back) is judged by the pairs.  ``margin`` asks more: every tangent at least
+    ``margin`` of its length along ``u`` (within ``arccos(margin)`` of it), so that no
+    two of them are within ``2 margin`` of opposite (:mod:`.turning`).
 
     >>> from spline.analysis.crossings.layout import one
     >>> seg = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]], [[3, 0], [4, 0], [4, 1], [3, 1]]],
@@ -203,16 +205,16 @@ def curled(x: Array, y: Array, lay: Layout, count: Array) -> Mask:
     h = 1.0 / np.asarray(count, dtype=np.float64)
     q = [(3.0 * (r[1] - r[0]), 3.0 * (r[2] - r[1]), 3.0 * (r[3] - r[2])) for r in (x, y)]
     last = lay.start + lay.k - 1
-    out[:-1] = ~_monotone_at(q, h, slice(0, k - 1), slice(1, k))  # each with the next
+    out[:-1] = ~_monotone_at(q, h, slice(0, k - 1), slice(1, k), margin)  # each with the next
     out[last] = False  # a curve's last segment: no next one, but round a closed curve
     wrap = lay.closed & (lay.k >= 2)
     if wrap.any():
-        out[last[wrap]] = ~_monotone_at(q, h, last[wrap], lay.start[wrap])
+        out[last[wrap]] = ~_monotone_at(q, h, last[wrap], lay.start[wrap], margin)
     return out
 
 
 def _monotone_at(q: list[tuple[Array, Array, Array]], h: Array, a: Index | slice,
-                 b: Index | slice) -> Mask:  # fmt: skip
+                 b: Index | slice, margin: float) -> Mask:  # fmt: skip
     """:func:`curled`'s test for the joints from segments ``a`` to ``b`` (hodograph control
     points ``q``, a coordinate's three each; ``h`` each segment's piece, as a parameter)."""
     ha, hb = h[a], h[b]
@@ -231,8 +233,13 @@ def _monotone_at(q: list[tuple[Array, Array, Array]], h: Array, a: Index | slice
         u[0] += wx / n
         u[1] += wy / n
     ok: Mask = np.ones(len(ha), dtype=bool)
+    if margin > 0.0:  # along u within arccos(margin): u of unit length
+        size = np.hypot(u[0], u[1])
+        ok &= size > 0.0
+        u = [np.divide(c, size, out=np.zeros_like(c), where=size > 0.0) for c in u]
     for vx, vy in zip(va[0] + vb[0], va[1] + vb[1], strict=True):
-        ok &= vx * u[0] + vy * u[1] >= 0.0  # a zero tangent at an end: that end only
+        # a zero tangent at an end: that end only
+        ok &= vx * u[0] + vy * u[1] >= (margin * np.hypot(vx, vy) if margin > 0.0 else 0.0)
     for wx, wy in way:
         ok &= wx * u[0] + wy * u[1] > 0.0  # and each piece moves along u
     return ok

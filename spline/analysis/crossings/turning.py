@@ -5,18 +5,20 @@ a :class:`~.layout.Layout` ``lay``, ``count`` each segment's pieces in the
 flattening within its own tolerance (:func:`.outline.piece_counts`).
 
 Two consecutive edges of a flattening run back over each other
-(:func:`.outline.turns_back_each`) only where the curve is not monotone
-along any direction: if every tangent of a stretch has a positive component
-along some ``u`` (or zero, at an end), every edge there does too (an edge is
-the integral of the tangents of its piece), and two such edges are neither
-opposite nor of zero length.  So inside a segment whose hodograph's three
-control points lie on the closed positive side of one ``u``, at least one
-strictly, and at a joint that :func:`.subdivide.curled` calls monotone, no
-edge turns back.  The other segments, and both segments of a joint that may
-curl, are flattened with one more segment on each side (monotone, so every
-edge pair about them is inside the stretch), and asked as the whole
-flattening was: the same vertices, the same pairs, the same answer.  A
-closed curve whose stretches reach round its seam is asked whole.
+(:func:`.outline.turns_back_each`: opposite within ``1e-12``) only where the
+curve is not monotone along any direction: if every tangent of a stretch is
+within ``arccos(MARGIN)`` of some ``u`` (or zero, at an end), every edge there
+is too (an edge is the integral of the tangents of its piece), and two such
+edges are neither of zero length nor within ``2 MARGIN`` of opposite.  So
+inside a segment whose hodograph's three control points are so, and at a joint
+that :func:`.subdivide.curled` calls monotone with that margin, no edge turns
+back.  Without the margin a stroke doubling back on itself within ``1e-13`` of
+a straight line (collinear points, rounded) had a joint that was monotone
+along the sum of its two nearly opposite directions.  The other segments, and
+both segments of a joint that may curl, are flattened with one more segment on
+each side (monotone, so every edge pair about them is inside the stretch), and
+asked as the whole flattening was: the same vertices, the same pairs, the same
+answer.  A closed curve whose stretches reach round its seam is asked whole.
 
 The crossing search asks this of the curves that go on to the pairs, which
 need no flattening of their own: for 10,000 random walks of 20 points, the
@@ -38,6 +40,9 @@ from .subdivide import curled
 
 Mask = NDArray[np.bool_]
 
+#: Tangents within arccos(MARGIN) of one direction: no two edges of theirs within 2 MARGIN of
+#: opposite, far from the 1e-12 of turns_back_each
+MARGIN = 1e-9
 #: Of the vertices of the curves asked, the most that stretches hold before the whole
 #: flattening of those curves is made instead (on a noisy circle the curvy segments that
 #: may turn back hold most of the vertices, and stretches cost more than the whole)
@@ -45,9 +50,9 @@ _MOST = 0.5
 
 
 def monotone(x: Array, y: Array) -> Mask:
-    """Per segment: whether its hodograph's control points ``3 (P[i+1] - P[i])`` lie on the
-    positive side of one direction (each strictly, or zero), the first two, the last two or
-    the outer two's bisector, so that every piece's chord has a positive component along it.
+    """Per segment: whether its hodograph's control points ``3 (P[i+1] - P[i])`` are each
+    within ``arccos(MARGIN)`` of one direction (or zero), the first two's, the last two's or
+    the outer two's bisector, so that every piece's chord is too (module notes).
 
     >>> x = np.array([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0], [3.0, 1.0]])
     >>> y = np.array([[0.0, 0.0], [1.0, 1.0], [1.0, 1.0], [0.0, 0.0]])
@@ -61,13 +66,14 @@ def monotone(x: Array, y: Array) -> Mask:
          for i in range(3)]
         for d in (0, 1)
     ]  # fmt: skip
-    way = [q[d][0] + q[d][1] + q[d][2] for d in (0, 1)]
     out: Mask = np.zeros(x.shape[1], dtype=bool)
     for a, b in ((0, 1), (1, 2), (0, 2)):
         ux, uy = unit[0][a] + unit[0][b], unit[1][a] + unit[1][b]
-        ok = way[0] * ux + way[1] * uy > 0.0
-        for i in range(3):
-            ok &= (q[0][i] * ux + q[1][i] * uy > 0.0) | (length[i] == 0.0)
+        size = np.hypot(ux, uy)
+        ux, uy = (np.divide(c, size, out=np.zeros_like(c), where=size > 0) for c in (ux, uy))
+        ok = size > 0
+        for i in range(3):  # each within arccos(MARGIN) of u, or zero
+            ok &= (unit[0][i] * ux + unit[1][i] * uy >= MARGIN) | (length[i] == 0.0)
         out |= ok
     return out
 
@@ -97,7 +103,7 @@ def turned(x: Array, y: Array, lay: Layout, count: Array, ask: Mask) -> Mask:
         np.where(lay.closed, last, first),
     )
     may = ~monotone(x, y)
-    joint = curled(x, y, lay, count)  # the joint after each segment (none after an open end)
+    joint = curled(x, y, lay, count, MARGIN)  # the joint after each segment (not an end's)
     may[joint] = True
     may[after[joint]] = True
     may &= wanted

@@ -323,6 +323,7 @@ def test_no_curves():
         (DrawnCurve("bad", [b"M0,0L1,1"], (2.0, 0.0, 1.0, 1.0)), "'bad': bbox must be"),
         (DrawnCurve("bad", [b"M0,0L1,1"], (0.0, 0.0, 1.0)), "'bad': bbox must be"),
         (DrawnCurve("bad", [], (0.0, 0.0, 1.0, 1.0)), "'bad' has no path data"),
+        (DrawnCurve("bad", [b"M0,0L1,1"], ("0", "0", "1", "1")), "'bad': bbox must be"),
     ],
 )
 def test_a_bad_curve_among_good_ones_is_named(second, message):
@@ -330,3 +331,13 @@ def test_a_bad_curve_among_good_ones_is_named(second, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         svg_document([good, second, good], SvgOptions())
     svg_document([good, good], SvgOptions())  # and the good ones alone are drawn
+
+
+def test_the_first_curve_at_fault_is_named_whatever_its_fault():
+    good = DrawnCurve("good", [b"M0,0L1,1"], (0.0, 0.0, 1.0, 1.0))
+    boxed = DrawnCurve("boxed", [b"M0,0L1,1"], (0.0, 0.0, float("nan"), 1.0))
+    empty = DrawnCurve("empty", [], (0.0, 0.0, 1.0, 1.0))
+    with pytest.raises(ValueError, match="'boxed': bbox must be"):
+        svg_document([good, boxed, empty], SvgOptions())
+    with pytest.raises(ValueError, match="'empty' has no path data"):
+        svg_document([good, empty, boxed], SvgOptions())

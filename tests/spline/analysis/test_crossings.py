@@ -131,6 +131,12 @@ def test_a_cusp_is_not_a_crossing():
     c = spline.build([[0, 0], [1, 1], [3, 0]], bias="none", tension=3.0)
     assert exact_loop_size(c.segments[0]) == 0.0
     assert len(found(c).point) == 0
+    # a hundred times smaller and 2,000 away: its control points' rounding makes loops of
+    # about their last place, beyond 1e-12 of its size
+    far = spline.build([[1800, 1450], [1800.01, 1450.01], [1800.03, 1450]], bias="none",
+                       tension=3.0)  # fmt: skip
+    assert max(exact_loop_size(s) for s in far.segments) < 64 * np.spacing(1800.0)
+    assert len(found(far).point) == 0
 
 
 def test_loops_below_the_floor_are_cusps():

@@ -99,3 +99,65 @@ def test_monotone_by_hand():
     ], dtype=float)  # fmt: skip
     assert monotone(seg[..., 0].T, seg[..., 1].T).tolist() == [True, False, True, False, False,
                                                                True, False]  # fmt: skip
+
+
+def whole_flattening_answer(x, y, lay, offsets, ask):
+    """What the search asked before: turns_back_each of every asked curve's whole flattening
+    within each segment's own tolerance (GPS stops included, which flatten's one tolerance
+    cannot give)."""
+    from spline.analysis.crossings.outline import outlines, turns_back_each
+
+    line, at = outlines(x, y, lay.own_tol, offsets, where=False)
+    return turns_back_each(line.points, at, lay.closed) & ask
+
+
+def near_collinear(rng):
+    """Points on one line up to their rounding, in any order: strokes that double back within
+    1e-13 of straight, at joints and at a closed curve's seam."""
+    n = int(rng.integers(3, 8))
+    d = rng.normal(size=2)
+    p = np.outer(rng.uniform(-2, 2, n), d) + rng.uniform(-500, 500, 2)
+    closed = bool(rng.integers(0, 2))
+    try:
+        return spline.build(p, closed=closed, tension=float(rng.choice([0.0, 1.0, 2.0])),
+                            tangents=str(rng.choice(["catmull-rom", "centripetal"])))  # fmt: skip
+    except spline.SplineError:
+        return None
+
+
+def stopped_walk(rng):
+    """A random walk with a GPS stop: a point repeated within 1e-9 to 1e-4 of a step."""
+    p = np.cumsum(rng.normal(size=(int(rng.integers(4, 12)), 2)), axis=0)
+    k = int(rng.integers(1, len(p) - 1))
+    p = np.insert(p, k + 1, p[k] + rng.normal(0, 10.0 ** rng.uniform(-9, -4), 2), axis=0)
+    return spline.build(p, closed=bool(rng.integers(0, 2)))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_turned_is_the_whole_flattenings_answer_where_it_is_close(seed, monkeypatch):
+    monkeypatch.setattr(turning, "_MOST", 1.0)  # the stretches, however many vertices
+    rng = np.random.default_rng(100 + seed)
+    curves = [spline.build([[-362.4449822295276, 341.5136282379377],
+                            [-363.54183675642554, 339.31991918414184],
+                            [-361.39538392933474, 343.61282483832343],
+                            [-362.7340239024057, 340.93554489218155]],
+                           tension=1.0, tangents="centripetal")]  # fmt: skip
+    while len(curves) < 400:
+        c = near_collinear(rng) if len(curves) % 2 else stopped_walk(rng)
+        if c is not None:
+            curves.append(c)
+    seg = np.concatenate([c.segments for c in curves])
+    offsets = np.concatenate([[0], np.cumsum([len(c.segments) for c in curves])])
+    extent = np.array([np.hypot(*np.ptp(c.segments.reshape(-1, 2), axis=0)) for c in curves])
+    closed = np.array([c.closed for c in curves])
+    lay = localised(layout(offsets, closed, 1e-6 * extent, extent, 1e-9), seg)
+    assert (lay.own_tol < lay.tol[lay.curve]).any()  # short segments: tolerances of their own
+    origin = seg[lay.start, 0][lay.curve]
+    x, y = seg[..., 0].T - origin[:, 0], seg[..., 1].T - origin[:, 1]
+    ask = np.ones(len(curves), dtype=bool)
+    ask[1::7] = False
+    want = whole_flattening_answer(x, y, lay, offsets, ask)
+    assert want[0]  # the stroke that doubles back within 1e-13 of straight
+    got = turned(x, y, lay, piece_counts(x, y, lay.own_tol), ask)
+    np.testing.assert_array_equal(got, want)
+    assert want.sum() > 20 and (~want & ask).sum() > 20
