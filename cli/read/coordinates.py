@@ -36,6 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from spline.points import MAX_COORDINATE
+
 from ..numtext import parser
 from .model import Array
 
@@ -70,6 +72,7 @@ class Parsed:
 
     array: Array  # (n, numbers per position)
     read: bool = False
+    beyond: bool = False  # an x or y beyond the library's range (MAX_COORDINATE)
 
 
 def structure(data: bytes) -> tuple[NDArray[np.int64], NDArray[np.int8]]:
@@ -121,7 +124,7 @@ def split(data: bytes, pos: NDArray[np.int64]) -> tuple[bytes, list[Parsed]] | N
     del spans
     k = (end - start - 1) // 2  # positions per list, at events start + 1, start + 3, ...
     counts = _counts(a, pos, start, k)
-    arrays: dict[int, Array] = {}
+    arrays: dict[int, Parsed] = {}
     for c in np.unique(counts[counts >= 2]).tolist():
         members = np.flatnonzero(counts == c)
         got = _group(data, lo[members], hi[members], k[members], c)
@@ -136,7 +139,7 @@ def split(data: bytes, pos: NDArray[np.int64]) -> tuple[bytes, list[Parsed]] | N
         pieces.append(data[at:s])
         at = e + 1
     pieces.append(data[at:])
-    return _PLACE.join(pieces), [Parsed(arrays[r]) for r in kept]
+    return _PLACE.join(pieces), [arrays[r] for r in kept]
 
 
 def _candidates(
@@ -176,8 +179,8 @@ def _counts(
 
 def _group(
     data: bytes, lo: NDArray[np.int64], hi: NDArray[np.int64], k: NDArray[np.int64], c: int
-) -> list[Array] | None:
-    """The arrays of lists ``data[lo:hi + 1]``, of ``k`` positions of ``c`` numbers, or None."""
+) -> list[Parsed] | None:
+    """The lists ``data[lo:hi + 1]``, of ``k`` positions of ``c`` numbers, or None."""
     text = _joined(data, lo, hi)
     if _spaced(text):
         return None
@@ -194,7 +197,10 @@ def _group(
         return None
     _zero_integers(t, seps, arr)
     ends = np.cumsum(k).tolist()  # views, as np.split gives them, at a tenth of its cost
-    return [arr[a:b] for a, b in zip([0, *ends[:-1]], ends, strict=True)]
+    firsts = [0, *ends[:-1]]
+    # beyond the library's range, per list at once: said with its place when read
+    wide = np.maximum.reduceat(np.abs(arr[:, :2]).max(axis=1), firsts) > MAX_COORDINATE
+    return [Parsed(arr[a:b], beyond=w) for a, b, w in zip(firsts, ends, wide.tolist(), strict=True)]
 
 
 def _zero_integers(t: NDArray[np.uint8], seps: NDArray[np.int64], arr: Array) -> None:

@@ -223,10 +223,9 @@ def positions(doc: Doc, value: object, path: str, most: int | None = 2) -> Array
         value.read = True
         if not 2 <= value.array.shape[1] <= (most or value.array.shape[1]):
             fail(doc, path, "expected points [x, y]")  # read again without lists: said exactly
-        p = value.array if value.array.shape[1] == 2 else value.array[:, :2].copy()
-        if np.abs(p).max(initial=0.0) > MAX_COORDINATE:
-            fail(doc, path, "a coordinate out of range")  # read again: said exactly, below
-        return p
+        if value.beyond:  # read again without lists: said with its place
+            fail(doc, path, f"a coordinate beyond +-{MAX_COORDINATE:g}")
+        return value.array if value.array.shape[1] == 2 else value.array[:, :2].copy()
     if not isinstance(value, list):
         fail(doc, path, f"expected an array of points, got {describe(value)}")
     arr = _plain(doc, value) if value else np.empty((0, 2))

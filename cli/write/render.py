@@ -161,7 +161,7 @@ def svg_bytes(
             chunks = [b"".join(chunks)]  # one <path>: the holes of its fill stay open
         box = boxes[id(rings[0])] if len(rings) == 1 else _union([boxes[id(r)] for r in rings])
         unit = rings[0].source.unit is not None
-        shut = all(r.curve.closed for r in rings)  # a shape of open curves has no inside
+        shut = all(r.closed for r in rings)  # a shape of open curves has no inside (no curve made)
         drawn.append(DrawnCurve(unit_name(rings), chunks, box, evenodd=unit, open=not shut))
     if settings.width is None and settings.height is None:
         # a document's user units would make a unit-sized drawing a few pixels wide
