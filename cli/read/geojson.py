@@ -27,7 +27,7 @@ Decisions:
 * A Feature without ``properties`` is written back with ``"properties":
   null``, which RFC 7946 requires.  A FeatureCollection's own members (its
   ``name``, a ``crs``, foreign members; not ``bbox``) are written back on the
-  output's collection (:attr:`Read.members`): a projected layer keeps its
+  output's collection (:attr:`~cli.read.model.Curves.members`): a projected layer keeps its
   ``crs``, which GDAL reads.
 * GeoJSON carries no tangents, tension or bias.
 """
