@@ -40,10 +40,9 @@ def _warn_dropped(source: str, built: list[Built], quiet: bool) -> None:
 
 def _gather(sources: list[str], request: Request) -> tuple[list[tuple[str, Input]], list[str]]:
     """Every good input's curves, and the messages of the bad ones."""
-    from .pipeline import ROUNDING_SHARE
     from .write.rounding import coarse_for_simplify
 
-    coarse = coarse_for_simplify(request.precision, request.curve.simplify, ROUNDING_SHARE)
+    coarse = coarse_for_simplify(request.precision, request.curve.simplify)
     if coarse and not request.quiet and isinstance(request, PathRequest):
         say(coarse)  # path and svg write the curve; sample its polyline, check none
     errors: list[str] = []
@@ -74,25 +73,24 @@ def about(source: str) -> Iterator[None]:
 def _precision(built: list[Built], request: Request) -> int:
     """``--precision``, else the fewest decimals that keep 1e-4 of the drawing's size.
 
-    With ``--simplify TOL`` also ``TOL / ROUNDING_SHARE``: rounding the control points
-    moves the written curve by at most ``0.5 sqrt(2) 10^-P``, and the curve was fitted
-    within the rest of ``TOL`` (:func:`cli.pipeline.fitted`), so every input point is
-    within ``TOL`` of the curve as written.
+    With ``--simplify TOL`` also ``TOL`` over its share (:data:`.write.rounding.SHARE`):
+    rounding the control points moves the written curve by at most ``0.5 sqrt(2) 10^-P``,
+    and the curve was fitted within the rest of ``TOL`` (:func:`.write.rounding.fitted`),
+    so every input point is within ``TOL`` of the curve as written.
     """
     from .numtext.formatter import MAX_PRECISION, default_precision
-    from .pipeline import ROUNDING_SHARE
     from .write.render import drawing_size
-    from .write.rounding import precision_advice, rounding_precision
+    from .write.rounding import SHARE, precision_advice, rounding_precision
 
     given = request.precision
-    size = drawing_size(built)
     if given is not None:
         drawn = isinstance(request, PathRequest)  # sample says it of each curve it writes
-        if drawn and size < 10.0**-given and not request.quiet:  # within one step
+        if drawn and not request.quiet and (size := drawing_size(built)) < 10.0**-given:
             say(f"warning: {built[0].source.source}: the drawing's extent {size:.3g} is below "
                 f"what {given} decimals show: it may be written as a point "
                 f"({precision_advice(given)})")  # fmt: skip
         return given
+    size = drawing_size(built)
     if 0.5 * 10.0**-MAX_PRECISION > 1e-4 * size:
         raise InputError(
             built[0].source.source,
@@ -103,7 +101,7 @@ def _precision(built: list[Built], request: Request) -> int:
     precision = default_precision(size)
     tolerance = request.curve.simplify
     if tolerance is not None:
-        needed = rounding_precision(tolerance / ROUNDING_SHARE)
+        needed = rounding_precision(tolerance / SHARE["simplify"])
         precision = max(precision, MAX_PRECISION if needed is None else needed)
     return precision
 

@@ -183,21 +183,6 @@ def _build_kwargs(item: InputCurve, options: CurveOptions) -> dict[str, Any]:
     return kwargs
 
 
-#: ``--simplify TOL``: the written text may move the curve by ``TOL / ROUNDING_SHARE``
-#: (:func:`cli.commands._precision`), and the curve is fitted within the rest
-ROUNDING_SHARE = 100
-
-
-def fitted(tolerance: float) -> float:
-    """The library's tolerance for ``--simplify TOL``: ``TOL`` less the rounding's share,
-    so that every input point is within ``TOL`` of the curve as written.
-
-    >>> fitted(1.0)
-    0.99
-    """
-    return tolerance * (1.0 - 1.0 / ROUNDING_SHARE)
-
-
 def build_curve(item: InputCurve, options: CurveOptions) -> Built:
     """Call the library; its errors become input errors naming the curve."""
     import spline
@@ -209,6 +194,8 @@ def build_curve(item: InputCurve, options: CurveOptions) -> Built:
     try:
         if options.simplify is not None:
             from spline.simplify import simplify
+
+            from .write.rounding import fitted
 
             found = simplify(
                 item.points, fitted(options.simplify), keep_simple=options.keep_simple, **kwargs

@@ -155,7 +155,7 @@ def _collect(
 
 
 _LONG_CELL = 1000  # characters: longer fields are converted one by one
-_COORDS = ("x", "y", "tx", "ty", "xy")  # within MAX_COORDINATE, as the library wants them
+_COORDS = ("x", "y", "tx", "ty")  # within MAX_COORDINATE, as the library wants them
 
 
 def _floats(cells: list[str]) -> Array | None:

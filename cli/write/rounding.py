@@ -13,7 +13,7 @@ Decisions:
 * With ``--tolerance E`` the curve is flattened within ``E - r``, so that the
   polyline as written is within ``E``.  With ``--simplify TOL`` the curve is
   fitted within ``0.99 TOL`` and the control points rounded within
-  ``TOL / 100`` (:data:`cli.pipeline.ROUNDING_SHARE`); an explicit coarser
+  ``TOL / 100`` (:data:`SHARE`, :func:`fitted`); an explicit coarser
   ``--precision`` is warned about.  An explicit ``--precision`` with
   ``r > E / 2`` cannot keep that promise: the curve is flattened within
   ``E / 2``, rounded as asked, and the caller is warned.
@@ -23,7 +23,8 @@ from __future__ import annotations
 
 from ..numtext.formatter import MAX_PRECISION
 
-SHARE = {"tolerance": 10, "spacing": 1000}  # the sampling's bound over the rounding's
+# the sampling's (or the fit's) bound over the rounding's
+SHARE = {"tolerance": 10, "spacing": 1000, "simplify": 100}
 
 
 def rounding(precision: int) -> float:
@@ -90,15 +91,26 @@ def coarse_rounding(given: int | None, how: tuple[str, float]) -> str | None:
     )
 
 
-def coarse_for_simplify(given: int | None, tolerance: float | None, share: int) -> str | None:
-    """The warning for a ``--precision`` that rounds the curve by more than ``--simplify``'s
-    share of its tolerance (``tolerance / share``), else None.
+def fitted(tolerance: float) -> float:
+    """The library's tolerance for ``--simplify TOL``: ``TOL`` less the rounding's share,
+    so that every input point is within ``TOL`` of the curve as written.
 
-    >>> coarse_for_simplify(1, 0.5, 100)[:58]
+    >>> fitted(1.0)
+    0.99
+    """
+    return tolerance * (1.0 - 1.0 / SHARE["simplify"])
+
+
+def coarse_for_simplify(given: int | None, tolerance: float | None) -> str | None:
+    """The warning for a ``--precision`` that rounds the curve by more than ``--simplify``'s
+    share of its tolerance, else None.
+
+    >>> coarse_for_simplify(1, 0.5)[:58]
     'warning: --precision 1 moves the curve by up to 0.0707, mo'
-    >>> coarse_for_simplify(4, 0.5, 100) is None, coarse_for_simplify(None, 0.5, 100)
+    >>> coarse_for_simplify(4, 0.5) is None, coarse_for_simplify(None, 0.5)
     (True, None)
     """
+    share = SHARE["simplify"]
     if given is None or tolerance is None or rounding(given) <= tolerance / share:
         return None
     r = rounding(given)

@@ -110,7 +110,8 @@ found by boxes: where many long pieces run nearly parallel closer than their
 length (a dense hatch), the boxes meet far more often than the curve crosses
 (the count is about the hatch's length over its spacing), and so does the
 work.  An open curve whose end returns to its start (within ``1e-9 E``) touches
-itself there. """
+itself there.
+"""
 
 from __future__ import annotations
 
