@@ -30,7 +30,7 @@ from typing import Any, NamedTuple, TypedDict
 
 import numpy as np
 
-from .analysis.convexity import convex
+from .analysis.convexity import convex, convex_each
 from .analysis.crossings import Crossings, self_intersections
 from .analysis.crossings.between import Between
 from .analysis.inflection import Located, special_points
@@ -354,6 +354,8 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     starts = offsets[:-1]
     split_bends = np.searchsorted(bends.segment, offsets)
     split_stops = np.searchsorted(stops.segment, offsets)
+    special_count = np.diff(split_bends) + np.diff(split_stops)
+    convexity = convex_each(sh, offsets, closed, special_count).tolist()
     reported: list[Report] = []
     for c, curve in enumerate(curves):
         a, b = int(offsets[c]), int(offsets[c + 1])
@@ -377,7 +379,7 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
             points=len(curve.points),
             segments=b - a,
             dropped=curve.dropped,
-            convex=convex(rows, curve.closed, located),
+            convex=convexity[c],
             simple=simple,
             self_intersections=[(x, y) for x, y in own.point.tolist()],
             overlap=bool(own.overlap),
@@ -455,8 +457,74 @@ def polygon_problem(
     >>> polygon_problem([square, far], [0, 0], [True, False])
     'Hole lies outside shell'
     """
-    from .analysis.crossings.between import polygon_problem as judged
-    from .analysis.crossings.outline import outline_each
+    return polygon_problems([curves], [parts], [exterior], tolerance=tolerance)[0]
 
-    tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
-    return judged(outline_each([c.segments for c in curves], tol), parts, exterior)
+
+def polygon_problems(
+    polygons: Sequence[Sequence[Curve]], parts: Sequence[Sequence[int]],
+    exterior: Sequence[Sequence[bool]], *, tolerance: float | None = None,
+) -> list[str | None]:  # fmt: skip
+    """:func:`polygon_problem` of each polygon (its rings, with their parts and outlines), all
+    at once: each polygon's rings flattened within its own tolerance (the
+    :func:`set_tolerance` of its rings unless ``tolerance`` is given), the polygons taken
+    in groups of about ``_POLYGON_VERTICES`` vertices (bounded memory), each group
+    flattened in one pass and judged by GEOS in one call
+    (:func:`spline.analysis.crossings.between.polygon_problems`).
+
+    >>> from spline import build
+    >>> square = build([[0, 0], [4, 0], [4, 4], [0, 4]], closed=True)
+    >>> far = build([[9, 9], [9, 10], [10, 10]], closed=True)
+    >>> polygon_problems([[square, far], [square]], [[0, 0], [0]], [[True, False], [True]])
+    ['Hole lies outside shell', None]
+    """
+    from .analysis.bounds import bboxes
+    from .analysis.crossings.between import polygon_problems as judged
+    from .analysis.crossings.outline import outlines
+    from .analysis.crossings.outline import piece_counts as outline_counts
+    from .sample import piece_counts
+
+    rings = [c for curves in polygons for c in curves]
+    m = len(polygons)
+    for u, curves in enumerate(polygons):
+        if not len(curves):
+            raise SplineError(f"polygon {u} has no rings")
+    if not m:
+        return []
+    unit = np.repeat(np.arange(m), [len(curves) for curves in polygons])
+    ring_offsets = offsets_of([len(c.segments) for c in rings])
+    seg = np.concatenate([c.segments for c in rings])
+    per_ring = np.diff(ring_offsets)
+    if tolerance is not None:
+        tol = np.full(m, positive(tolerance, "tolerance"))
+    else:  # set_tolerance of each polygon's rings
+        box = bboxes(seg, ring_offsets)
+        first = offsets_of([len(curves) for curves in polygons])[:-1]
+        lo = np.column_stack([np.minimum.reduceat(box[:, k], first) for k in (0, 1)])
+        hi = np.column_stack([np.maximum.reduceat(box[:, k], first) for k in (2, 3)])
+        size = np.hypot(*(hi - lo).T)
+        tol = np.where(size > 0, DEFAULT_TOLERANCE * size, 1.0)
+        own = np.repeat(tol[unit], per_ring)
+        total = np.bincount(np.repeat(unit, per_ring), piece_counts(seg, own), minlength=m) + 1.0
+        for u in np.flatnonzero((size > 0) & ~(total <= FLAT_BUDGET)).tolist():
+            mine = np.concatenate([c.segments for c in polygons[u]])
+            tol[u] = crossing_tolerance(mine, float(size[u]))
+    sh = shape_of(seg)
+    own = np.repeat(tol[unit], per_ring)
+    vertices = np.bincount(np.repeat(unit, per_ring), outline_counts(sh.x, sh.y, own), m)
+    group = ((np.cumsum(vertices) - vertices) // _POLYGON_VERTICES).astype(np.intp)
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(group)) + 1, [m]]).tolist()
+    ring_of = offsets_of([len(curves) for curves in polygons])  # each polygon's first ring
+    flat_parts = np.array([p for ps in parts for p in ps], dtype=np.int64)
+    flat_outline = np.array([e for es in exterior for e in es], dtype=bool)
+    out: list[str | None] = []
+    for u0, u1 in zip(cuts[:-1], cuts[1:], strict=True):  # about a million vertices at a time
+        r0, r1 = int(ring_of[u0]), int(ring_of[u1])
+        a, b = int(ring_offsets[r0]), int(ring_offsets[r1])
+        line, at = outlines(sh.x[:, a:b], sh.y[:, a:b], own[a:b], ring_offsets[r0 : r1 + 1] - a,
+                            where=False)  # fmt: skip
+        points = [line.points[i:j] for i, j in zip(at[:-1].tolist(), at[1:].tolist(), strict=True)]
+        out += judged(points, unit[r0:r1] - u0, flat_parts[r0:r1], flat_outline[r0:r1], u1 - u0)
+    return out
+
+
+_POLYGON_VERTICES = 1 << 20  # flattening vertices of the polygons judged together

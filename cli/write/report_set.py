@@ -58,7 +58,7 @@ def set_reports(
 ) -> tuple[list[Pair], list[Polygon]]:
     """The pairs and polygons of every input; ``simple`` is each curve's own (by id of its
     Built): whether it is simple, and its self-intersections."""
-    from spline.report import between, polygon_problem
+    from spline.report import between, polygon_problems
 
     from ..names import shown_text
 
@@ -76,17 +76,25 @@ def set_reports(
             if a.source.unit is not None and a.source.unit is b.source.unit:
                 within.setdefault(id(a.source.unit), []).extend(points)
                 crossed.add(id(a.source.unit))
-        for rings in units_of(built):
+        units = [rings for rings in units_of(built) if rings[0].source.unit is not None]
+        # a polygon of one simple ring is that ring: GEOS is asked of the rest (a single
+        # ring that is not simple, for its reason)
+        closed = [rings for rings in units if all(r.closed for r in rings)
+                  and (len(rings) > 1 or not simple.get(id(rings[0]), (True, []))[0])]  # fmt: skip
+        problems = polygon_problems(
+            [[r.curve for r in rings] for rings in closed],
+            [[r.source.part for r in rings] for rings in closed],
+            [[r.source.role == EXTERIOR for r in rings] for rings in closed],
+        )  # all of the input's polygons at once
+        problem_of = {
+            id(rings[0].source.unit): p for rings, p in zip(closed, problems, strict=True)
+        }
+        for rings in units:
             unit = rings[0].source.unit
-            if unit is None:
-                continue
+            assert unit is not None
             own = [simple.get(id(r), (True, [])) for r in rings]
             points = list(within.get(id(unit), [])) + [p for _, ps in own for p in ps]
-            problem = None
-            if all(r.curve.closed for r in rings):
-                parts = [r.source.part for r in rings]
-                outline = [r.source.role == EXTERIOR for r in rings]
-                problem = polygon_problem([r.curve for r in rings], parts, outline)
+            problem = problem_of.get(id(unit))
             ok = id(unit) not in crossed and all(s for s, _ in own) and problem is None
             roles = [(r.name, r.source.role or "") for r in rings]
             polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points, problem))

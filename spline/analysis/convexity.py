@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..points import Array
+from ..points import Array, Index
 from .inflection import Located, special_points
 from .shape import Shape, as_shape
 
@@ -40,6 +40,7 @@ TOTAL = 1e-6
 APART = 1e-12
 
 Directions = tuple[Array, Array, Array, Array]  # leaving x, y; arriving x, y
+Mask = NDArray[np.bool_]
 
 
 def _arms(sh: Shape) -> list[Array]:
@@ -65,26 +66,6 @@ def direction_rows(sh: Shape) -> Directions:
     lx, ly, ln, rx, ry, rn = _arms(sh)
     with np.errstate(invalid="ignore", divide="ignore"):
         return lx / ln, ly / ln, rx / -rn, ry / -rn
-
-
-def joint_slack(sh: Shape, closed: bool, meet: bool = False) -> tuple[Array, Array]:
-    """Per joint, the turning that rounding alone can make: ``(inner, chord)`` as :func:`_joints`.
-
-    Coordinates of size ``X`` carry an absolute rounding of ``eps X``; on a
-    control arm of length ``a`` that turns a direction by about ``2 eps X / a``.
-    Without it an offset of 1e8 makes tangent-continuous joints turn both ways.
-    ``meet``: an open curve whose ends meet has one chord joint, end to start.
-    """
-    _, _, left, _, _, right = _arms(sh)
-    grain = 8.0 * np.finfo(np.float64).eps * max(np.abs(sh.x).max(), np.abs(sh.y).max())
-    with np.errstate(divide="ignore"):
-        if closed:
-            return ANGLE + grain / np.minimum(right, np.roll(left, -1)), np.zeros(0)
-        inner = ANGLE + grain / np.minimum(right[:-1], left[1:])
-        h = np.hypot(sh.x[0, 0] - sh.x[3, -1], sh.y[0, 0] - sh.y[3, -1])
-        arms = [min(right[-1], left[0])] if meet else [min(right[-1], h), min(h, left[0])]
-        chord = ANGLE + grain / np.array(arms)
-    return inner, chord
 
 
 def end_directions(segments: Array | Shape) -> Array:
@@ -192,7 +173,7 @@ def convex(
     """Whether the curve (with its chord if open) bounds a convex set (module notes).
 
     ``special``: the inflections and cusps (:func:`spline.analysis.inflection.special_points`)
-    if already known.
+    if already known.  :func:`convex_each` of a set of one.
 
     >>> square = [[0, 0], [1, 0], [1, 1], [0, 1]]
     >>> from spline import build
@@ -203,25 +184,87 @@ def convex(
     """
     sh = as_shape(segments)
     bends, stops = special_points(sh) if special is None else special
-    if len(bends.segment) or len(stops.segment):
-        return False
-    dirs = direction_rows(sh)
+    count = np.array([len(bends.segment) + len(stops.segment)])
+    ends = np.array([0, sh.x.shape[1]])
+    return bool(convex_each(sh, ends, np.array([closed]), count)[0])
+
+
+def convex_each(sh: Shape, offsets: Index, closed: Mask, special: Index) -> Mask:
+    """Per curve of a set, whether it (with its chord if open) bounds a convex set
+    (module notes), all curves at once.
+
+    ``sh`` holds every curve's segments, curve ``c`` owning ``offsets[c]:offsets[c + 1]``
+    (at least one); ``closed`` ``(m,)`` says which are closed and ``special`` ``(m,)``
+    counts each one's inflections and cusps.  Per-curve sums and tests are reductions
+    over the offsets; a curve's answer does not depend on the others.
+
+    Rounding alone turns a joint: coordinates of size ``X`` (the curve's largest)
+    carry an absolute rounding of ``eps X``, which on a control arm of length ``a``
+    turns a direction by about ``2 eps X / a``, so a joint whose turning is within
+    ``ANGLE + 8 eps X / a`` (``a`` the shorter arm at it) fits either way.  Without
+    that an offset of 1e8 makes tangent-continuous joints turn both ways.
+
+    >>> from spline import build
+    >>> from spline.analysis.shape import shape_of
+    >>> square = build([[0, 0], [1, 0], [1, 1], [0, 1]], closed=True).segments
+    >>> dart = build([[0, 0], [2, 0], [2, 2], [1, 0.5], [0, 2]], closed=True, tension=0).segments
+    >>> sh = shape_of(np.concatenate([square, dart, square[:2]]))  # the last: an open arc
+    >>> convex_each(sh, np.array([0, 4, 9, 11]), np.array([True, True, False]),
+    ...             np.array([0, 0, 0])).tolist()
+    [True, False, True]
+    """
+    m = len(offsets) - 1
+    out: Mask = np.zeros(m, dtype=bool)
+    if m == 0:
+        return out
+    k = np.diff(offsets)
+    first, last = offsets[:-1], offsets[1:] - 1
+    curve = np.repeat(np.arange(m), k)
+    lx, ly, left, rx, ry, right = _arms(sh)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dirs = lx / left, ly / left, rx / -right, ry / -right
+    lx, ly, rx, ry = dirs
     theta = _turning(sh, dirs)
-    inner, chord = _joints(sh, dirs, closed)
-    if (np.abs(inner) > np.pi - ANGLE).any():
-        return False
-    slack_inner, slack_chord = joint_slack(sh, closed, meet=len(chord) == 1)
+    # joint i: from segment i to the next, a closed curve's last to its first
+    after = np.arange(1, len(curve) + 1)
+    after[last] = first
+    joint = np.ones(len(curve), dtype=bool)
+    joint[last[~closed]] = False
+    inner = np.where(joint, angles_xy(rx, ry, lx[after], ly[after]), 0.0)
+    big = np.maximum(np.abs(sh.x).max(axis=0), np.abs(sh.y).max(axis=0))
+    grain = 8.0 * np.finfo(np.float64).eps * np.maximum.reduceat(big, first)
+    with np.errstate(divide="ignore"):
+        slack = ANGLE + grain[curve] / np.minimum(right, left[after])
+    # an open curve's chord joints: end to start when its ends meet, else two
+    dx, dy = sh.x[0, first] - sh.x[3, last], sh.y[0, first] - sh.y[3, last]
+    span = [np.maximum.reduceat(r.max(axis=0), first) - np.minimum.reduceat(r.min(axis=0), first)
+            for r in (sh.x, sh.y)]  # fmt: skip
+    meet = np.maximum(np.abs(dx), np.abs(dy)) <= APART * np.maximum(span[0], span[1])
+    h = np.hypot(dx, dy)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux, uy = dx / h, dy / h
+        back = angles_xy(rx[last], ry[last], lx[first], ly[first])
+        chord = np.stack([np.where(meet, back, angles_xy(rx[last], ry[last], ux, uy)),
+                          angles_xy(ux, uy, lx[first], ly[first])])  # fmt: skip
+        arm = np.where(meet, np.minimum(right[last], left[first]), np.minimum(right[last], h))
+        arms = np.stack([arm, np.minimum(h, left[first])])
+        slack_chord = ANGLE + grain / arms
+    has = np.stack([~closed, ~closed & ~meet])  # the chord joints each curve has
     flat = np.abs(chord) > np.pi - ANGLE
-    signs = np.concatenate(
-        [
-            curvature_signs(sh),
-            np.sign(inner[np.abs(inner) > slack_inner]),
-            np.sign(chord[~flat & (np.abs(chord) > slack_chord)]),
-        ]
-    )
-    if (signs > 0).any() and (signs < 0).any():
-        return False
-    turn = -1.0 if (signs < 0).any() else 1.0
-    chord = np.where(flat, turn * np.pi, chord)
-    total = float(theta.sum() + inner.sum() + chord.sum())
-    return abs(total - turn * 2.0 * np.pi) <= TOTAL
+    sign = curvature_signs(sh)
+    lit = joint & (np.abs(inner) > slack)
+    bend = has & ~flat & (np.abs(chord) > slack_chord)
+
+    def each(mask: Mask) -> Index:
+        out: Index = np.bincount(curve[mask], minlength=m)
+        return out
+
+    up = each(sign > 0) + each(lit & (inner > 0)) + (bend & (chord > 0)).sum(axis=0)
+    down = each(sign < 0) + each(lit & (inner < 0)) + (bend & (chord < 0)).sum(axis=0)
+    turn = np.where(down > 0, -1.0, 1.0)
+    chord = np.where(has, np.where(flat, turn * np.pi, chord), 0.0)
+    total = np.add.reduceat(theta, first) + np.add.reduceat(inner, first) + chord[0] + chord[1]
+    folded = each(joint & (np.abs(inner) > np.pi - ANGLE)) > 0
+    out = (special == 0) & ~folded & ~((up > 0) & (down > 0))
+    out &= np.abs(total - turn * 2.0 * np.pi) <= TOTAL
+    return np.asarray(out, dtype=bool)

@@ -239,3 +239,54 @@ def test_a_flattening_over_the_budget_is_made_coarser_and_said(monkeypatch):
     assert coarse.tolerance > 4 * fine.tolerance  # counts go as 1 / sqrt(tol)
     assert float(piece_counts(c.segments, coarse.tolerance).sum()) + 1 <= need / 4
     assert coarse.simple is False and len(coarse.self_intersections) > 0
+
+
+def test_polygon_problems_judge_each_polygon_as_alone(monkeypatch):
+    """polygon_problems of many polygons (holes inside, outside, crossing the outline, nested,
+    MultiPolygons, a part without an outline) in small groups: what shapely says of each
+    one's Polygon (or MultiPolygon) of its rings' flattenings, built alone."""
+    import shapely
+
+    import spline.report as report
+    from spline.analysis.crossings.outline import outline_each
+    from spline.report import polygon_problems, set_tolerance
+
+    def alone_problem(rings, ps, es):
+        flat = outline_each([r.segments for r in rings], set_tolerance(rings))
+        shapes = []
+        for k in sorted(set(ps)):
+            shell = [f for f, p, e in zip(flat, ps, es, strict=True) if p == k and e]
+            holes = [f for f, p, e in zip(flat, ps, es, strict=True) if p == k and not e]
+            if len(shell) != 1:
+                return "a polygon without one outline"
+            shapes.append(shapely.Polygon(shell[0], holes))
+        shape = shapes[0] if len(shapes) == 1 else shapely.MultiPolygon(shapes)
+        return None if shape.is_valid else shapely.is_valid_reason(shape).split("[")[0].strip()
+
+    rng = np.random.default_rng(8)
+
+    def ring_at(c, r, n=7):
+        a = np.sort(rng.uniform(0, 2 * np.pi, n))
+        return spline.build(c + r * np.c_[np.cos(a), np.sin(a)], closed=True)
+
+    polygons, parts, outline = [], [], []
+    for _ in range(120):
+        rings, ps, es = [], [], []
+        for part in range(int(rng.integers(1, 3))):
+            c = rng.uniform(-20, 20, 2) + 12 * part
+            rings.append(ring_at(c, rng.uniform(3, 5)))
+            ps.append(part)
+            es.append(bool(rng.random() > 0.05))
+            for _ in range(int(rng.integers(0, 3))):  # holes: in, across or out of the outline
+                rings.append(ring_at(c + rng.uniform(-5, 5, 2), rng.uniform(0.5, 2)))
+                ps.append(part)
+                es.append(False)
+        polygons.append(rings)
+        parts.append(ps)
+        outline.append(es)
+    monkeypatch.setattr(report, "_POLYGON_VERTICES", 20_000)  # many groups
+    got = polygon_problems(polygons, parts, outline)
+    alone = [alone_problem(r, p, e) for r, p, e in zip(polygons, parts, outline, strict=True)]
+    assert got == alone
+    kinds = set(got)
+    assert None in kinds and "a polygon without one outline" in kinds and len(kinds) >= 4

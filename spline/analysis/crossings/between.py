@@ -601,17 +601,66 @@ def polygon_problem(
     """Why the polygon of these closed rings (points ``(n, 2)`` each, flattenings) is not
     valid, in shapely's words (``Self-intersection``, ``Hole lies outside shell``, ``Nested
     shells``, ...), or None when it is.  ``parts`` numbers each ring's polygon, ``exterior``
-    says which ring is its outline (one per part)."""
+    says which ring is its outline (one per part).  :func:`polygon_problems` of one."""
+    return polygon_problems(rings, np.zeros(len(rings), dtype=np.intp), parts, exterior, 1)[0]
+
+
+def polygon_problems(
+    rings: Sequence[Array], unit: Index, parts: Sequence[int] | Index,
+    exterior: Sequence[bool] | NDArray[np.bool_], m: int,
+) -> list[str | None]:  # fmt: skip
+    """:func:`polygon_problem` of each of ``m`` polygons at once: ring ``r`` belongs to
+    polygon ``unit[r]`` (each polygon has a ring), as part ``parts[r]`` of it.
+
+    A polygon of one part is judged as a Polygon, of several as a MultiPolygon of its
+    parts in the order of their numbers, each part's holes in the rings' order; a part
+    without exactly one outline is ``a polygon without one outline``.  The rings,
+    polygons and multipolygons are made and judged by GEOS in one call each.
+
+    >>> square = np.array([[0, 0], [4, 0], [4, 4], [0, 4]], float)
+    >>> polygon_problems([square, square + 9, square / 2 + 1, square], np.array([0, 0, 1, 2]),
+    ...                  [0, 0, 0, 0], [True, False, True, False], 3)
+    ['Hole lies outside shell', None, 'a polygon without one outline']
+    """
     import shapely
 
-    polygons = []
-    for k in sorted(set(parts)):
-        shell = [r for r, p, e in zip(rings, parts, exterior, strict=True) if p == k and e]
-        holes = [r for r, p, e in zip(rings, parts, exterior, strict=True) if p == k and not e]
-        if len(shell) != 1:
-            return "a polygon without one outline"
-        polygons.append(shapely.Polygon(shell[0], holes))
-    shape = polygons[0] if len(polygons) == 1 else shapely.MultiPolygon(polygons)
-    if shapely.is_valid(shape):
-        return None
-    return str(shapely.is_valid_reason(shape)).split("[")[0].strip()
+    unit = np.asarray(unit, dtype=np.intp)
+    part = np.asarray(parts, dtype=np.int64)
+    outline = np.asarray(exterior, dtype=bool)
+    out: list[str | None] = [None] * m
+    if not len(rings):
+        return out
+    # each (polygon, part): its rings with the outline first, the holes in order after
+    order = np.lexsort((np.arange(len(rings)), ~outline, part, unit))
+    key = np.column_stack([unit[order], part[order]])
+    head = np.ones(len(order), dtype=bool)
+    head[1:] = (key[1:] != key[:-1]).any(axis=1)
+    group = np.cumsum(head) - 1  # the parts, numbered in that order
+    shells = np.bincount(group, outline[order].astype(np.intp))
+    wrong = np.zeros(m, dtype=bool)
+    wrong[unit[order][head][shells != 1]] = True
+    for u in np.flatnonzero(wrong).tolist():
+        out[u] = "a polygon without one outline"
+    keep = ~wrong[unit[order]]
+    order, group, head = order[keep], group[keep], head[keep]
+    if not len(order):
+        return out
+    group = np.cumsum(head) - 1
+    sizes = np.array([len(rings[r]) for r in order.tolist()], dtype=np.intp)
+    points = np.concatenate([rings[r] for r in order.tolist()])
+    lines = shapely.linearrings(points, indices=np.repeat(np.arange(len(order)), sizes))
+    polygons = shapely.polygons(lines, indices=group)
+    owner = unit[order][head]  # each part's polygon
+    many = np.bincount(owner, minlength=m) > 1
+    shapes = np.empty(m, dtype=object)
+    one = ~many[owner]
+    shapes[owner[one]] = polygons[one]
+    if many.any():
+        several = np.flatnonzero(many[owner])
+        which, compact = np.unique(owner[several], return_inverse=True)
+        shapes[which] = shapely.multipolygons(polygons[several], indices=compact)
+    judged = np.flatnonzero(np.bincount(owner, minlength=m) > 0)
+    bad = judged[~shapely.is_valid(shapes[judged])]
+    for u, why in zip(bad.tolist(), shapely.is_valid_reason(shapes[bad]).tolist(), strict=True):
+        out[u] = str(why).split("[")[0].strip()
+    return out

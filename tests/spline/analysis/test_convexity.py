@@ -117,3 +117,40 @@ def test_agrees_with_the_hull_of_a_fine_flattening(radii, t, phase, closed):
     assume(valid or gap > 1e-3)
     assume(gap < 1e-9 or gap > 1e-5)
     assert convex(c.segments, closed) == (valid and gap < 1e-9)
+
+
+def test_a_set_is_judged_curve_by_curve():
+    """convex_each over a set: each curve's answer as it alone gets it, and as shapely's hull
+    of its fine flattening has it (open and closed, offsets of 1e8, tension 0 corners)."""
+    from spline.analysis.convexity import convex_each
+    from spline.analysis.inflection import special_points
+    from spline.analysis.shape import shape_of
+
+    rng = np.random.default_rng(3)
+    curves = []
+    for k in range(400):
+        n = int(rng.integers(3, 9))
+        radii = rng.uniform(0.3, 3.0, n) if k % 3 else np.ones(n)
+        pts = ring(n, phase=rng.uniform(0, 6)) * radii[:, None] + (1e8 if k % 7 == 0 else 0.0)
+        closed = bool(k % 2)
+        curves.append(spline.build(pts, closed=closed, tension=float(rng.choice([0, 0.5, 1, 2]))))
+    seg = np.concatenate([c.segments for c in curves])
+    offsets = np.concatenate([[0], np.cumsum([len(c.segments) for c in curves])])
+    sh = shape_of(seg)
+    bends, stops = special_points(sh)
+    owner = np.repeat(np.arange(len(curves)), np.diff(offsets))
+    count = np.bincount(owner[bends.segment], minlength=len(curves))
+    count += np.bincount(owner[stops.segment], minlength=len(curves))
+    got = convex_each(sh, offsets, np.array([c.closed for c in curves]), count)
+    alone = [convex(c.segments, c.closed) for c in curves]
+    assert got.tolist() == alone
+    assert 0 < got.sum() < len(curves)
+    checked = 0
+    for c, answer in zip(curves, got.tolist(), strict=True):
+        if abs(c.points).max() > 1e6:
+            continue  # the flattening's hull cannot see 1e-9 at 1e8
+        valid, gap = hull_gap(c)
+        if (valid or gap > 1e-3) and (gap < 1e-9 or gap > 1e-5):
+            assert answer == (valid and gap < 1e-9)
+            checked += 1
+    assert checked > 100
