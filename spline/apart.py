@@ -17,12 +17,13 @@ Then a round finds the pairs that break the arrangement
 containment of each curve's first point, which every curve passes through at
 any tension) and multiplies by ``f`` the tension at both end points of every
 segment through a crossing, and of the segment of a swallowing curve nearest
-the point it swallowed.  After ``max_rounds`` rounds the points go to 0:
-at ``t = 0`` every curve is its polyline, which keeps the arrangement, so the
-loop ends.  A curve lowered by the set is made simple on its own again (a
-lower tension can, rarely, make a curve cross itself), and the rounds go on
-until neither changes anything, at most :data:`PASSES` times (a curve made
-simple on its own in the last pass is not checked against the set again).
+the point it swallowed that has tension left at an end.  After ``max_rounds``
+rounds the points go to 0: at ``t = 0`` every curve is its polyline, which
+keeps the arrangement, so the loop ends.  A curve lowered by the set is made
+simple on its own again (a lower tension can, rarely, make a curve cross
+itself), and the rounds go on until neither changes anything, at most
+:data:`PASSES` times (a curve made simple on its own in the last pass is not
+checked against the set again).
 Points never involved keep their tension.
 """
 
@@ -53,10 +54,21 @@ def _rings(curves: Sequence[Curve], tol: float) -> list[Array | None]:
     return [next(flat) if c.closed else None for c in curves]
 
 
-def _nearest_segment(curve: Curve, q: Array) -> int:
-    """The segment of ``curve`` whose control points come nearest ``q`` (the one to relax)."""
-    d = np.hypot(*(curve.segments - q).transpose(2, 0, 1)).min(axis=1)
-    return int(np.argmin(d))
+def _nearest_segment(curve: Curve, q: Array, tension: Array) -> int:
+    """The segment of ``curve`` nearest ``q`` (the exact distance) that has tension left at
+    one of its ends (``tension`` per point): the one to relax for a swallowed ``q``.
+
+    The nearest one may be straight already, its ends at tension 0, while the bulge of
+    a neighbour holds ``q``: relaxing it changes nothing, and the rounds stopped there
+    with an island inside the coast.  Skipping it, each round lowers a tension that is
+    left, and at tension 0 everywhere the curve is its polyline, which does not hold
+    ``q``."""
+    from .nearest import distances
+
+    k = len(curve.segments)
+    d, _ = distances(curve.segments, np.broadcast_to(np.asarray(q, dtype=np.float64), (k, 2)))
+    live = (tension[curve.start] > 0) | (tension[curve.end] > 0)
+    return int(np.argmin(np.where(live, d, np.inf))) if live.any() else int(np.argmin(d))
 
 
 def keep_apart(
@@ -151,7 +163,7 @@ def keep_apart(
             now = inside(_rings(curves, tol), probes)
             for a, j in now ^ held:
                 if (min(a, j), max(a, j)) not in apart:
-                    hits.setdefault(a, set()).add(_nearest_segment(curves[a], probes[j]))
+                    hits.setdefault(a, set()).add(_nearest_segment(curves[a], probes[j], t[a]))
             hits = {j: s for j, s in hits.items() if not frozen[j]}
             if not hits:
                 break

@@ -41,16 +41,24 @@ import numpy as np
 from ..names import quote
 from .coordinates import Parsed
 from .json import Doc, coordinate, describe, fail, number, positions
-from .model import EXTERIOR, INTERIOR, POINTS, Feature, Geometry, Raw, ReadOptions
+from .model import (
+    CURVES,
+    EXTERIOR,
+    GEOJSON_TYPES,
+    INTERIOR,
+    POINTS,
+    Feature,
+    Geometry,
+    Raw,
+    ReadOptions,
+)
 
-_CURVES = ("LineString", "MultiLineString", "Polygon", "MultiPolygon")
 _NO_CURVE = " has no curve (use LineString or Polygon)"
-TYPES = (*_CURVES, "GeometryCollection", "Point", "MultiPoint", "Feature", "FeatureCollection")
 
 
 def is_geojson(value: object) -> bool:
     """A JSON object whose ``type`` is a GeoJSON type."""
-    return isinstance(value, dict) and value.get("type") in TYPES
+    return isinstance(value, dict) and value.get("type") in GEOJSON_TYPES
 
 
 def read(doc: Doc, options: ReadOptions) -> tuple[list[Raw], list[Feature], dict[str, object]]:
@@ -87,6 +95,8 @@ def _text(value: object) -> str:
 
 
 def _member(doc: Doc, obj: dict[str, object], key: str, path: str) -> list[object]:
+    if key not in obj:
+        fail(doc, path, f'no "{key}" member (an array)')
     value = obj.get(key)
     if not isinstance(value, list):
         fail(doc, path, f'expected "{key}" to be an array, got {describe(value)}')
@@ -157,7 +167,7 @@ def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) 
                 number(doc, v, f"{where}[{i}]")
         out.append(Raw(np.zeros((0, 2)), path, name, absent=f"a {kind}{_NO_CURVE}"))
         return Geometry(kind, p)
-    if not isinstance(kind, str) or kind not in _CURVES:
+    if not isinstance(kind, str) or kind not in CURVES:
         what = "no type" if kind is None else f"type {_text(kind)}"
         fail(doc, path, f"expected a GeoJSON geometry, got {what}")
     where = f"{path}.coordinates"

@@ -37,7 +37,7 @@ from spline.points import MAX_COORDINATE
 from ..names import quote
 from . import coordinates
 from .coordinates import Parsed
-from .model import MAX_DEPTH, MAX_LINES, Array, InputError, Raw, ReadOptions
+from .model import GEOJSON_TYPES, MAX_DEPTH, MAX_LINES, Array, InputError, Raw, ReadOptions
 
 _WS = b" \t\n\r"
 _NUMERIC = b"0123456789.eE+-"
@@ -283,6 +283,10 @@ def _curve(doc: Doc, obj: object, path: str, options: ReadOptions) -> Raw:
     if not isinstance(obj, dict):
         fail(doc, path, f"expected a curve object, got {describe(obj)}")
     if "points" not in obj:
+        kind = obj.get("type")
+        if isinstance(kind, str) and kind not in GEOJSON_TYPES:  # GeoJSON, mistyped
+            fail(doc, f"{path}.type", f"{quote(kind)} is no GeoJSON type, and a curve object "
+                 'has "points"')  # fmt: skip
         fail(doc, path, 'expected a curve object with "points"')
     p = positions(doc, obj["points"], f"{path}.points")
     name, closed = obj.get("name"), obj.get("closed")

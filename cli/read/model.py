@@ -133,6 +133,8 @@ class Raw:
 
 
 POINTS = ("Point", "MultiPoint")  # GeoJSON geometries with no curve, kept as they came
+CURVES = ("LineString", "MultiLineString", "Polygon", "MultiPolygon")  # GeoJSON's with curves
+GEOJSON_TYPES = (*CURVES, "GeometryCollection", *POINTS, "Feature", "FeatureCollection")
 
 
 @dataclass(eq=False)

@@ -192,7 +192,7 @@ BAD_INPUTS = [
         "map.geojson",
         b'{"type": "LineString"}',
         [],
-        'map.geojson: $: expected "coordinates" to be an array, got null',
+        'map.geojson: $: no "coordinates" member (an array)',
     ),
     (
         "map.geojson",

@@ -86,3 +86,24 @@ def test_fixed_curves_are_obstacles_only():
     done = keep_apart([COAST, island], closed=True, fixed=[False, True])
     assert done[1].relaxed.tolist() == []
     assert not dense(done[0].curve).intersects(dense(done[1].curve))
+
+
+def test_an_island_in_a_notch_is_not_swallowed_by_the_bulge_beside_it():
+    """Keeping one island out straightens the segment nearest another (its ends go to
+    tension 0), while the bulge of the next segment takes that other island in: the
+    segment relaxed for it must be one with tension left (found by a newcomer's trial,
+    an island 2.8 units from a six-point coast)."""
+    coast = [[100.494, 44.743], [117.605, 64.654], [88.482, 58.787], [97.456, 77.243],
+             [77.627, 72.896], [49.019, -54.441]]  # fmt: skip
+    notch = [[96.843, 63.524], [96.381, 63.959], [96.012, 63.524], [96.381, 63.253]]
+    near = [[112.818, 64.901], [110.569, 65.769], [110.631, 63.272]]
+    rings = [np.array(r, dtype=float) for r in (coast, notch, near)]
+    polygons = [shapely.Polygon(r) for r in rings]
+    assert all(p.is_valid for p in polygons) and not polygons[0].intersects(polygons[1])
+    done = keep_apart(rings, closed=True)
+    smooth = [shapely.Polygon(dense(r.curve)) for r in done]
+    for a in range(3):
+        for b in range(3):
+            if a != b:
+                assert not smooth[a].boundary.intersects(smooth[b].boundary), (a, b)
+                assert not smooth[a].contains(smooth[b]), (a, b)

@@ -592,6 +592,10 @@ def test_json_large_fast_path_matches_numpy() -> None:
     ("text", "message"),
     [
         ("[[0,0],[1,1]", "a.json:1:13: invalid JSON: Expecting ',' delimiter"),
+        (  # a GeoJSON geometry with its type mistyped: not taken for a curve object
+            '{"type": "Polygn", "coordinates": [[[0,0],[1,0],[1,1],[0,0]]]}',
+            "a.json: $.type: 'Polygn' is no GeoJSON type, and a curve object has \"points\"",
+        ),
         (
             '{"points": [[0,0],\n  [1,1]],\n}',
             "a.json:3:1: invalid JSON: Expecting property name enclosed in double quotes",
@@ -892,7 +896,12 @@ def test_geojson_is_detected_only_by_a_geojson_type() -> None:
             },  # nothing but points: no curve at all
             "map.geojson: $.features[0].geometry: a Point has no curve (use LineString or Polygon)",
         ),
-        ({"type": "LineString"}, 'map.geojson: $: expected "coordinates" to be an array, got null'),
+        ({"type": "LineString"}, 'map.geojson: $: no "coordinates" member (an array)'),
+        (
+            {"type": "LineString", "coordinates": None},
+            'map.geojson: $: expected "coordinates" to be an array, got null',
+        ),
+        ({"type": "FeatureCollection"}, 'map.geojson: $: no "features" member (an array)'),
         (
             {"type": "LineString", "coordinates": []},
             "map.geojson: $.coordinates: curve 'map': a LineString with no coordinates",
