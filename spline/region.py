@@ -38,12 +38,14 @@ from numpy.typing import NDArray
 
 from .analysis.bounds import bbox as bbox  # re-exported: the report and callers use region.bbox
 from .analysis.convexity import angles, angles_xy, direction_rows
-from .analysis.crossings import region_covers
+from .analysis.crossings import regions_cover
 from .analysis.roots import quadratic_roots
 from .analysis.shape import Shape, as_shape, shape_of
 from .bezier import cross
-from .points import Array
+from .points import Array, Index
 from .sample import flatten
+
+Mask = NDArray[np.bool_]
 
 CONTAIN = 1e-9
 _W = ((0, 1, 6.0), (0, 2, 3.0), (0, 3, 1.0), (1, 2, 3.0), (1, 3, 3.0), (2, 3, 6.0))
@@ -58,14 +60,23 @@ def signed_area(segments: Array | Shape) -> float:
     9.0
     """
     sh = as_shape(segments)
-    x, y = sh.x - sh.x[0, 0], sh.y - sh.y[0, 0]
+    return float(signed_areas(sh, np.array([0, sh.x.shape[1]]))[0])
+
+
+def signed_areas(sh: Shape, offsets: Index) -> Array:
+    """:func:`signed_area` of each closed curve of a set (curve ``c`` owns segments
+    ``offsets[c]:offsets[c + 1]``, at least one), each relative to its own first point."""
+    first = np.asarray(offsets[:-1], dtype=np.intp)
+    start = np.repeat(first, np.diff(offsets))
+    x, y = sh.x - sh.x[0, start], sh.y - sh.y[0, start]
     total, term = np.zeros(x.shape[1]), np.empty(x.shape[1])
     for a, b, w in _W:  # in place: the same sums as written out, fewer temporaries
         np.multiply(x[a], y[b], out=term)
         term -= y[a] * x[b]
         term *= w
         total += term
-    return float(np.sum(total) / 20.0)
+    out: Array = np.add.reduceat(total, first) / 20.0
+    return out
 
 
 def extent(segments: Array | Shape) -> float:
@@ -78,8 +89,9 @@ def extent(segments: Array | Shape) -> float:
     return float(np.hypot(b[2] - b[0], b[3] - b[1]))
 
 
-def _inward(sh: Shape, sign: float, limit: float) -> bool:
-    """Whether a segment steps further than ``limit`` to the inner side of its own edge.
+def _inward(sh: Shape, sign: Array, limit: Array) -> Mask:
+    """Per segment, whether it steps further than ``limit`` to the inner side of its own edge
+    (``sign`` and ``limit`` per segment).
 
     ``w(s) = sign cross(d, B(s) - P_i) / |d|`` has Bernstein coefficients
     ``0, w1, w2, 0``; its maximum on [0, 1] is at a root of
@@ -89,7 +101,8 @@ def _inward(sh: Shape, sign: float, limit: float) -> bool:
     """
     x, y = sh.x, sh.y
     dx, dy = x[3] - x[0], y[3] - y[0]
-    scale = sign / np.hypot(dx, dy)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scale = sign / np.hypot(dx, dy)
     w1 = (dx * (y[1] - y[0]) - dy * (x[1] - x[0])) * scale
     w2 = (dx * (y[2] - y[0]) - dy * (x[2] - x[0])) * scale
     at = np.flatnonzero(np.maximum(w1, w2) > limit)  # NaN (a zero edge) is never solved
@@ -97,39 +110,13 @@ def _inward(sh: Shape, sign: float, limit: float) -> bool:
     roots = quadratic_roots(w1, 2.0 * w2 - 4.0 * w1, 3.0 * (w1 - w2))
     top: Array = np.zeros_like(w1)
     for r in (0, 1):
-        s = roots[:, r]
-        s = np.where((s > 0) & (s < 1), s, 0.0)
-        u = 1.0 - s
-        top = np.maximum(top, 3.0 * u * s * (u * w1 + s * w2))
-    return bool((top > limit).any())
-
-
-def _turns(polygon: Array) -> Array:
-    """Exterior angles ``(n,)`` of the closed polygon at its vertices."""
-    d = np.roll(polygon, -1, axis=0) - polygon
-    return angles(np.roll(d, 1, axis=0), d)
-
-
-def _sectors(sh: Shape, polygon: Array, sign: float) -> NDArray[np.bool_]:
-    """Whether both polygon edges at each vertex leave into the curve's side ``(n,)``.
-
-    Directions are measured the way the curve turns (``sign``) from the tangent
-    leaving the vertex: the next edge, then the previous one, must come no
-    later than the tangent arriving, reversed.
-    """
-    lx, ly, rx, ry = direction_rows(sh)
-    bx, by = -np.roll(rx, 1), -np.roll(ry, 1)
-    nxt, prev = np.roll(polygon, -1, axis=0) - polygon, np.roll(polygon, 1, axis=0) - polygon
-    tol = 1e-9
-
-    def around(vx: Array, vy: Array) -> Array:
-        a = np.mod(sign * angles_xy(lx, ly, vx, vy), 2.0 * np.pi)
-        out: Array = np.where(a > 2.0 * np.pi - tol, a - 2.0 * np.pi, a)
-        return out
-
-    a_next, a_prev = around(nxt[:, 0], nxt[:, 1]), around(prev[:, 0], prev[:, 1])
-    ok: NDArray[np.bool_] = (a_next <= a_prev + tol) & (a_prev <= around(bx, by) + tol)
-    return ok
+        t = roots[:, r]
+        t = np.where((t > 0) & (t < 1), t, 0.0)
+        u = 1.0 - t
+        top = np.maximum(top, 3.0 * u * t * (u * w1 + t * w2))
+    out: Mask = np.zeros(x.shape[1], dtype=bool)
+    out[at] = top > limit[at]
+    return out
 
 
 def contains_polygon(
@@ -146,7 +133,8 @@ def contains_polygon(
     ``segments[i]`` runs from ``points[i]`` to ``points[i + 1]`` (cyclically);
     ``simple`` says whether the curve is simple, ``tolerance`` is the
     flattening's for the non-convex case; ``shape`` the segments' :class:`Shape`
-    and ``area`` their :func:`signed_area` if already known.
+    and ``area`` their :func:`signed_area` if already known.  :func:`contains_each`
+    of a set of one.
 
     >>> from spline import build
     >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
@@ -163,17 +151,81 @@ def contains_polygon(
     if not simple:
         return False
     sh = shape_of(segments) if shape is None else shape
-    size = float(np.hypot(np.ptp(sh.x), np.ptp(sh.y)))  # the control points' box: cheap
-    q = points - points[0]
-    area = float(np.sum(cross(q, np.roll(q, -1, axis=0)))) / 2.0
-    curve_sign = 1.0 if (signed_area(sh) if area is None else area) >= 0 else -1.0
-    sign = curve_sign if area == 0 else float(np.sign(area))
-    if _inward(sh, sign, CONTAIN * size):
-        return False
-    turns = _turns(points)
+    ends = np.array([0, len(segments)])
+    own = np.array([signed_area(sh) if area is None else area])
+    return bool(contains_each(segments, sh, ends, np.asarray(points, dtype=np.float64),
+                              np.array([True]), np.array([tolerance]), own)[0])  # fmt: skip
+
+
+def contains_each(
+    segments: Array, sh: Shape, offsets: Index, points: Array, simple: Mask, tolerance: Array,
+    area: Array,
+) -> Mask:  # fmt: skip
+    """:func:`contains_polygon` of each closed curve of a set at once.
+
+    Curve ``c`` owns segments ``offsets[c]:offsets[c + 1]`` of ``segments`` (``sh`` their
+    :class:`Shape`) and as many ``points``, segment ``i`` running from point ``i`` to the
+    next (cyclically); ``simple``, ``tolerance`` and ``area`` (its :func:`signed_area`)
+    are per curve.  The control polygon's side is its own orientation (the curve's when
+    its area is 0); the tangents at its vertices are measured the way the curve turns.
+    Every test is a reduction over the offsets; only the curves left to GEOS are
+    flattened one by one, and GEOS judges them in one call (:func:`regions_cover`).
+    """
+    m = len(offsets) - 1
+    first, last = np.asarray(offsets[:-1], dtype=np.intp), np.asarray(offsets[1:], np.intp) - 1
+    k = len(points)
+    curve = np.repeat(np.arange(m), np.diff(offsets))
+    after = np.arange(1, k + 1)
+    after[last] = first
+    before = np.arange(-1, k - 1)
+    before[first] = last
+    span = [np.maximum.reduceat(r.max(axis=0), first) - np.minimum.reduceat(r.min(axis=0), first)
+            for r in (sh.x, sh.y)]  # fmt: skip
+    size = np.hypot(span[0], span[1])  # the control points' box: cheap
+    q = points - points[first][curve]
+    polygon = np.add.reduceat(cross(q, q[after]), first) / 2.0 if k else np.zeros(0)
+    curve_sign = np.where(area >= 0, 1.0, -1.0)
+    sign = np.where(polygon == 0, curve_sign, np.sign(polygon))
+    inward = np.bincount(curve, _inward(sh, sign[curve], CONTAIN * size[curve]), m) > 0
+    d = points[after] - points
+    turns = angles(d[before], d)
     flat = np.abs(turns) <= 1e-12
-    if (np.sign(turns[~flat]) == sign).all() and abs(abs(turns.sum()) - 2 * np.pi) <= 1e-6:
-        return True
-    if not _sectors(sh, points, curve_sign).all():
-        return False
-    return region_covers(flatten(segments, tolerance).points, points, tolerance)
+    against = np.bincount(curve, ~flat & (np.sign(turns) != sign[curve]), m) > 0
+    total = np.add.reduceat(turns, first) if k else np.zeros(0)
+    convex = ~against & (np.abs(np.abs(total) - 2 * np.pi) <= 1e-6)
+    ok = simple & ~inward
+    out: Mask = ok & convex
+    rest = np.flatnonzero(ok & ~convex)
+    if not len(rest):
+        return out
+    sectors = np.bincount(curve, ~_sectors(sh, points, curve_sign[curve], before, after), m) == 0
+    rest = rest[sectors[rest]]
+    outlines = [flatten(segments[first[c] : last[c] + 1], float(tolerance[c])).points
+                for c in rest.tolist()]  # fmt: skip
+    polygons = [points[first[c] : last[c] + 1] for c in rest.tolist()]
+    out[rest] = regions_cover(outlines, polygons, tolerance[rest])
+    return out
+
+
+def _sectors(sh: Shape, polygon: Array, sign: Array, before: Index, after: Index) -> Mask:
+    """Whether both polygon edges at each vertex leave into the curve's side ``(n,)``
+    (``sign`` the curve's way of turning at each; ``before`` and ``after`` each vertex's
+    neighbours along its polygon).
+
+    Directions are measured the way the curve turns from the tangent leaving the
+    vertex: the next edge, then the previous one, must come no later than the tangent
+    arriving, reversed.
+    """
+    lx, ly, rx, ry = direction_rows(sh)
+    bx, by = -rx[before], -ry[before]
+    nxt, prev = polygon[after] - polygon, polygon[before] - polygon
+    tol = 1e-9
+
+    def around(vx: Array, vy: Array) -> Array:
+        a = np.mod(sign * angles_xy(lx, ly, vx, vy), 2.0 * np.pi)
+        out: Array = np.where(a > 2.0 * np.pi - tol, a - 2.0 * np.pi, a)
+        return out
+
+    a_next, a_prev = around(nxt[:, 0], nxt[:, 1]), around(prev[:, 0], prev[:, 1])
+    ok: Mask = (a_next <= a_prev + tol) & (a_prev <= around(bx, by) + tol)
+    return ok

@@ -29,6 +29,7 @@ from functools import cached_property
 from typing import Any, NamedTuple, TypedDict
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .analysis.convexity import convex, convex_each
 from .analysis.crossings import Crossings, self_intersections
@@ -47,8 +48,8 @@ from .builder.curve import Curve
 from .errors import SplineError
 from .length import shape_length
 from .parallel import concurrently
-from .points import Array, offsets_of, positive
-from .region import bbox, contains_polygon, signed_area
+from .points import Array, Index, offsets_of, positive
+from .region import bbox, contains_each, contains_polygon, signed_area, signed_areas
 
 __all__ = [
     "DEFAULT_TOLERANCE", "KEYS", "Between", "PointInfo", "Report", "SegmentInfo", "SegmentTable",
@@ -356,10 +357,11 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     split_stops = np.searchsorted(stops.segment, offsets)
     special_count = np.diff(split_bends) + np.diff(split_stops)
     convexity = convex_each(sh, offsets, closed, special_count).tolist()
+    areas = signed_areas(sh, offsets).tolist()
+    contained = _contained(curves, seg, sh, offsets, closed, found, tol, np.array(areas)).tolist()
     reported: list[Report] = []
     for c, curve in enumerate(curves):
         a, b = int(offsets[c]), int(offsets[c + 1])
-        rows = sh.part(a, b)
         own = found.one(c)
         simple = len(own.point) == 0 and not own.overlap
         here = []
@@ -367,11 +369,8 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
             at = slice(int(cut[c]), int(cut[c + 1]))
             here.append(Located(f.segment[at] - starts[c], f.s[at], f.point[at]))
         located = (here[0], here[1])
-        area = contains = None
-        if curve.closed:
-            area = signed_area(rows)
-            contains = contains_polygon(curve.segments, curve.points, simple=simple,
-                                        tolerance=float(tol[c]), shape=rows, area=area)  # fmt: skip
+        area = areas[c] if curve.closed else None
+        contains = contained[c] if curve.closed else None
         orientation = None if area is None else "counterclockwise" if area >= 0 else "clockwise"
         box = boxes[c]
         reported.append(Report(
@@ -393,6 +392,31 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
             curve=curve,
         ))  # fmt: skip
     return reported
+
+
+def _contained(
+    curves: Sequence[Curve], seg: Array, sh: Shape, offsets: Index, closed: NDArray[np.bool_],
+    found: Any, tol: Array, areas: Array,
+) -> NDArray[np.bool_]:  # fmt: skip
+    """Per curve of a set, whether it is closed and its region holds its control polygon
+    (:func:`spline.region.contains_each` of the closed ones, at once)."""
+    out = np.zeros(len(curves), dtype=bool)
+    shut = np.flatnonzero(closed)
+    if not len(shut):
+        return out
+    sizes = np.diff(offsets)[shut]
+    own = offsets_of(sizes)
+    if len(shut) == len(curves):
+        part_seg, part = seg, sh
+    else:
+        rows = np.repeat(offsets[shut] - own[:-1], sizes) + np.arange(int(own[-1]))
+        part_seg = seg[rows]
+        part = Shape(sh.x[:, rows], sh.y[:, rows], sh.ax[:, rows], sh.ay[:, rows],
+                     sh.coef[:, rows], sh.flat[rows])  # fmt: skip
+    simple = (np.diff(found.offsets) == 0) & ~found.overlap
+    points = np.concatenate([curves[c].points for c in shut.tolist()])
+    out[shut] = contains_each(part_seg, part, own, points, simple[shut], tol[shut], areas[shut])
+    return out
 
 
 def set_tolerance(curves: Sequence[Curve]) -> float:

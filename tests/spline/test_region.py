@@ -197,3 +197,40 @@ def test_contains_polygon_agrees_with_shapely(radii, tensions, phase):
     assume(expected is not None)
     simple = shapely.LineString(flatten(c.segments, 1e-8).points).is_simple
     assert contains_polygon(c.segments, c.points, simple=simple, tolerance=1e-8) == expected
+
+
+def test_a_set_is_judged_curve_by_curve():
+    """contains_each and signed_areas over a set of closed curves (both orientations,
+    offsets of 1e6, tension 0 corners): each curve's answer alone, and shapely's verdict on
+    a fine flattening where it can tell."""
+    from spline.analysis.shape import shape_of
+    from spline.region import contains_each, signed_areas
+
+    rng = np.random.default_rng(12)
+    curves = []
+    for k in range(300):
+        n = int(rng.integers(3, 10))
+        pts = ring(n, rng.uniform(0, 6)) * rng.uniform(0.3, 1.0, n)[:, None]
+        pts = pts[::-1] if k % 2 else pts
+        pts = pts + 1e6 if k % 5 == 0 else pts
+        curves.append(spline.build(pts, closed=True, tension=float(rng.choice([0, 0.5, 1, 2.5]))))
+    seg = np.concatenate([c.segments for c in curves])
+    offsets = np.concatenate([[0], np.cumsum([len(c.segments) for c in curves])])
+    sh = shape_of(seg)
+    simple = np.array([shapely.LineString(flatten(c.segments, 1e-8).points).is_simple
+                       for c in curves])  # fmt: skip
+    area = signed_areas(sh, offsets)
+    got = contains_each(seg, sh, offsets, np.concatenate([c.points for c in curves]), simple,
+                        np.full(len(curves), 1e-8), area)  # fmt: skip
+    told = 0
+    for j, c in enumerate(curves):
+        assert area[j] == signed_area(c.segments)
+        reference = shapely.Polygon(flatten(c.segments, 1e-9).points).area
+        assert abs(abs(area[j]) - reference) <= 1e-6 * reference
+        assert got[j] == contains_polygon(c.segments, c.points, simple=bool(simple[j]),
+                                          tolerance=1e-8)  # fmt: skip
+        expected = fine_covers(c, c.points) if abs(c.points).max() < 1e3 and simple[j] else None
+        if expected is not None:
+            assert got[j] == expected
+            told += 1
+    assert told > 100 and 0 < got.sum() < len(curves)

@@ -139,7 +139,7 @@ from .turning import turned as turns_back_where
 
 __all__ = [
     "Crossings", "Search", "SetCrossings", "loops", "polygon_simple", "refine", "region_covers",
-    "search", "search_again", "search_set", "self_intersections",
+    "regions_cover", "search", "search_again", "search_set", "self_intersections",
 ]  # fmt: skip
 
 _QUERY = 1 << 10  # boxes per query of the tree: bounded memory
@@ -727,11 +727,26 @@ def region_covers(outline: Array, polygon: Array, slack: float) -> bool:
     >>> region_covers(square, np.array([[0, 0], [2, 0], [1, 3]]), 1e-9)
     False
     """
+    return bool(regions_cover([outline], [polygon], np.array([slack]))[0])
+
+
+def regions_cover(outlines: list[Array], polygons: list[Array], slack: Array) -> Mask:
+    """:func:`region_covers` of each outline, polygon and slack, in one GEOS call each."""
     import shapely
 
-    ring = np.concatenate([polygon, polygon[:1]])
-    grown = shapely.buffer(shapely.Polygon(outline), slack, quad_segs=2)
-    return bool(grown.covers(shapely.LineString(ring)))
+    out: Mask = np.zeros(len(outlines), dtype=bool)
+    if not outlines:
+        return out
+
+    def made(rings: list[Array], make: Any) -> Any:
+        coords = np.concatenate(rings)
+        return make(coords, indices=np.repeat(np.arange(len(rings)), [len(r) for r in rings]))
+
+    regions = shapely.polygons(made(outlines, shapely.linearrings))
+    grown = shapely.buffer(regions, np.asarray(slack, dtype=np.float64), quad_segs=2)
+    lines = made([np.concatenate([p, p[:1]]) for p in polygons], shapely.linestrings)
+    out[:] = shapely.covers(grown, lines)
+    return out
 
 
 def polygon_simple(points: Array, closed: bool) -> bool:
