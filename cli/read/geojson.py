@@ -141,12 +141,30 @@ def _name(feature: dict[str, object]) -> str | None:
     return None
 
 
+_OWN = ("type", "coordinates", "geometries", "bbox")  # a geometry's members that are not foreign
+
+
 def _geometry(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) -> Geometry:
+    """The geometry ``g`` (its curves appended to ``out``), with its foreign members."""
+    got = _shape(doc, g, path, name, out)
+    assert isinstance(g, dict)  # _shape refused anything else
+    foreign = {k: v for k, v in g.items() if k not in _OWN}
+    if foreign:
+        got.members = foreign
+    return got
+
+
+def _shape(doc: Doc, g: object, path: str, name: str | None, out: list[Raw]) -> Geometry:
     if not isinstance(g, dict):
         fail(doc, path, f"expected a geometry object, got {describe(g)}")
     kind = g.get("type")
     if kind == "GeometryCollection":
         members = _member(doc, g, "geometries", path)
+        if not members and path != "$":  # an empty geometry: no curve (cli.read.finish); the
+            # whole document empty is an empty collection (read)
+            out.append(Raw(np.zeros((0, 2)), path, name,
+                           absent="a GeometryCollection with no geometries"))  # fmt: skip
+            return Geometry(kind, [])
         parts = [_geometry(doc, m, f"{path}.geometries[{i}]", name, out)
                  for i, m in enumerate(members)]  # fmt: skip
         return Geometry(kind, parts)

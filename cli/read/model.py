@@ -146,10 +146,13 @@ class Geometry:
     MultiPolygon a list of lists; a GeometryCollection's ``parts`` are
     Geometry objects; an empty geometry's are ``[]``; a Point's or a
     MultiPoint's (:data:`POINTS`) its positions' x and y ``(n, 2)``.
+    ``members`` are its foreign members (all but ``type``, ``coordinates``,
+    ``geometries`` and ``bbox``), written back as they came.
     """
 
     kind: str
     parts: Any
+    members: dict[str, Any] | None = None
 
 
 @dataclass(eq=False)

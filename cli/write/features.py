@@ -4,7 +4,8 @@ Decisions:
 
 * A GeoJSON input keeps its structure.  Every feature comes out in input
   order with its members unchanged (``id``, ``properties``, foreign members;
-  not ``bbox``, which smoothing changes) and its geometry's types: a
+  not ``bbox``, which smoothing changes) and its geometry's types (and their
+  foreign members, in GeoJSON; WKT has no place for them): a
   LineString stays a LineString even when it closes, a Polygon keeps its
   holes, a MultiPolygon stays one, a GeometryCollection keeps its members.
 * A null geometry is passed through as null, and a Point or MultiPoint as it
@@ -53,6 +54,7 @@ class Node:
 
     kind: str
     parts: Any
+    members: dict[str, Any] | None = None  # the geometry's foreign members, as read
 
 
 @dataclass(eq=False)
@@ -80,7 +82,15 @@ def _polygon(rings: list[Built | None]) -> list[Ring] | None:
 
 
 def _node(g: Geometry, curve: Any) -> Node | None:
-    """The geometry to write of ``g``; ``curve(raw index)`` is its built curve or None."""
+    """The geometry to write of ``g``, with its foreign members; ``curve(raw index)`` is its
+    built curve or None."""
+    node = _shape(g, curve)
+    if node is not None:
+        node.members = g.members
+    return node
+
+
+def _shape(g: Geometry, curve: Any) -> Node | None:
     kind, parts = g.kind, g.parts
     if kind in POINTS:
         return Node(kind, parts)  # as it came: its positions' x and y
@@ -154,10 +164,32 @@ def _writable(features: list[Any], built: Input) -> None:
     All features in one ``json.dumps``; one by one only to find the first bad one.
     """
     members = [f.members for f in features if f.members is not None]
+    members += [m for f in features for m, _ in _geometry_members(f.geometry, _place(f))]
     if not _unwritable(members):
         return
-    first = next(f for f in features if f.members is not None and _unwritable(f.members))
-    _refuse(built, _bad_place(first.members, first.where))
+    for f in features:
+        if f.members is not None and _unwritable(f.members):
+            _refuse(built, _bad_place(f.members, f.where))
+        for m, where in _geometry_members(f.geometry, _place(f)):
+            if _unwritable(m):
+                _refuse(built, _bad_place(m, where))
+
+
+def _place(f: Any) -> str:
+    """The place of a feature's geometry (a bare geometry's is its own)."""
+    return str(f.where) if f.members is None else f"{f.where}.geometry"
+
+
+def _geometry_members(g: Geometry | None, at: str) -> list[tuple[dict[str, Any], str]]:
+    """The foreign members of the geometry ``g`` at ``at`` and of its members, with their
+    places."""
+    if g is None:
+        return []
+    out = [(g.members, at)] if g.members else []
+    if g.kind == "GeometryCollection":
+        for i, m in enumerate(g.parts):
+            out += _geometry_members(m, f"{at}.geometries[{i}]")
+    return out
 
 
 def _bad_place(value: Any, where: str) -> str:

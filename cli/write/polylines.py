@@ -550,14 +550,22 @@ def _json(blocks: list[Any], extra: list[str]) -> Iterator[bytes | bytearray]:
 
 
 def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
-    """One geometry's GeoJSON, streamed."""
+    """One geometry's GeoJSON, streamed, its foreign members after its coordinates."""
+    yield from _shape(node, tables)
+    if node.members:
+        yield b", " + _STRICT(node.members)[1:-1].encode()
+    yield b"}"
+
+
+def _shape(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
+    """:func:`_geometry` without its closing brace."""
     kind, parts = node.kind, node.parts
     if kind == "GeometryCollection":
         yield b'{"type": "GeometryCollection", "geometries": ['
         for k, member in enumerate(parts):
             yield b", " if k else b""
             yield from _geometry(member, tables)
-        yield b"]}"
+        yield b"]"
         return
     yield b'{"type": "' + kind.encode() + b'", "coordinates": '
     if kind in POINTS:  # as it came
@@ -578,7 +586,6 @@ def _geometry(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
             else:
                 yield from _ring_list(part, tables, "json")
         yield b"]"
-    yield b"}"
 
 
 def _columns(
@@ -646,6 +653,8 @@ def _small_line(f: Any, tables: Tables, extra: list[str]) -> bytes | None:
     :func:`_members` and :func:`_geometry` write); None for any other."""
     node = f.geometry
     if extra or node is None or node.kind != "LineString" or isinstance(node.parts, list):
+        return None
+    if node.members:
         return None
     table, _ = tables[id(node.parts)]
     rows = tables.held("json", table)

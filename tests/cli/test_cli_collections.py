@@ -305,3 +305,39 @@ def test_a_fill_leaves_a_shape_of_open_curves_unfilled():
     assert 'fill="none"' in path
     closed = invoke(["svg", "--fill", "red", "-"], rows.replace(",1,4", ",1,5")).out.decode()
     assert 'fill="none"' not in "".join(re.findall(r"<path [^>]*>", closed))
+
+
+FOREIGN = json.dumps({"type": "FeatureCollection", "features": [
+    {"type": "Feature", "properties": {"name": "a"},
+     "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 0], [2, 1]],
+                  "source": {"survey": 3}, "bbox": [0, 0, 2, 1]}},
+    {"type": "Feature", "properties": {"name": "b"},
+     "geometry": {"type": "GeometryCollection", "gc": [1, 2], "geometries": [
+         {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]], "tag": "p"}]}},
+    {"type": "Feature", "properties": {"name": "c"},
+     "geometry": {"type": "GeometryCollection", "geometries": []}},
+]})  # fmt: skip
+
+
+def test_a_geometrys_foreign_members_are_written_back_and_an_empty_collection_is_said():
+    """RFC 7946 (section 6.1) allows foreign members on geometries too: GeoJSON output keeps
+    them (not bbox, which smoothing changes), at every depth; an empty GeometryCollection in
+    a collection is written back empty, with the warning the other empty geometries get."""
+    run = invoke(["sample", "--format", "geojson", "--per-segment", "2", "-"], FOREIGN)
+    assert run.code == 0, run.err
+    assert run.err == [
+        "cardinal: warning: <stdin>: $.features[2].geometry: curve 'c': a GeometryCollection "
+        "with no geometries; nothing to draw (--strict makes it an error)"
+    ]
+    a, b, c = (f["geometry"] for f in json.loads(run.out)["features"])
+    assert a["source"] == {"survey": 3} and "bbox" not in a
+    assert shapely.geometry.shape(a).is_valid and len(a["coordinates"]) == 5
+    assert b["gc"] == [1, 2] and b["geometries"][0]["tag"] == "p"
+    assert shapely.geometry.shape(b).geoms[0].geom_type == "Polygon"
+    assert c == {"type": "GeometryCollection", "geometries": []}
+    bad = FOREIGN.replace('"tag": "p"', '"tag": NaN')
+    run = invoke(["sample", "-q", "--format", "geojson", "-"], bad)
+    assert run.code == 2 and run.err == [
+        "cardinal: <stdin>: $.features[1].geometry.geometries[0].tag: a member that is not a "
+        "finite number (NaN, Infinity, 1e999) cannot be written back as JSON"
+    ]
