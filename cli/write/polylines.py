@@ -493,6 +493,13 @@ def _ring_list(rings: list[Any], tables: Tables, kind: str) -> Iterator[bytes | 
     yield b")" if wkt else b"]"
 
 
+def _as_read(v: float) -> str:
+    """A passed-through coordinate as the shortest text that reads back as it: ``5``, not
+    ``5.0`` (-0.0 stays itself)."""
+    text = repr(v)
+    return text[:-2] if text.endswith(".0") and text != "-0.0" else text
+
+
 def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     """One geometry's WKT, streamed."""
     kind, parts = node.kind, node.parts
@@ -500,7 +507,7 @@ def _wkt(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
     if (isinstance(parts, list) or kind in POINTS) and not len(parts):
         yield b"EMPTY"
     elif kind in POINTS:  # as it came
-        texts = [f"{x!r} {y!r}" for x, y in parts.tolist()]
+        texts = [f"{_as_read(x)} {_as_read(y)}" for x, y in parts.tolist()]
         inner = texts[0] if kind == "Point" else ", ".join(f"({t})" for t in texts)
         yield f"({inner})".encode()
     elif kind == "LineString":
@@ -569,8 +576,8 @@ def _shape(node: Any, tables: Tables) -> Iterator[bytes | bytearray]:
         return
     yield b'{"type": "' + kind.encode() + b'", "coordinates": '
     if kind in POINTS:  # as it came
-        points = parts.tolist()
-        yield _STRICT(points[0] if kind == "Point" and points else points).encode()
+        points = "[" + ", ".join(f"[{_as_read(x)}, {_as_read(y)}]" for x, y in parts.tolist()) + "]"
+        yield (points[1:-1] if kind == "Point" and len(parts) else points).encode()
     elif isinstance(parts, list) and not parts:
         yield b"[]"
     elif kind == "LineString":

@@ -231,6 +231,9 @@ def test_points_in_wkt_and_in_the_other_commands():
         "LineString", "Point", "MultiPoint", "GeometryCollection"]  # fmt: skip
     assert every.geoms[1].equals(shapely.Point(1.5, 0.25))
     assert every.geoms[2].equals(shapely.MultiPoint([(0, 1), (2.5, -1)]))
+    assert b"MULTIPOINT ((0 1), (2.5 -1))" in wkt.out  # as it came: 0, not 0.0
+    geo = invoke(["sample", "--format", "geojson", "-q", "-"], MIXED)
+    assert b'{"type": "MultiPoint", "coordinates": [[0, 1], [2.5, -1]]}' in geo.out
     svg = invoke(["svg", "-q", "-"], MIXED)
     assert svg.code == 0 and svg.out.count(b"<path ") == 2  # the two lines
     assert invoke(["path", "-q", "-"], MIXED).out.count(b"\n") == 2
