@@ -10,9 +10,11 @@ Decisions:
   polygon is ``simple`` when each ring is simple, no two of its rings cross
   or touch, and GEOS calls the polygon of the rings' flattenings valid (no
   hole outside its outline, no nested holes, no outline inside another
-  part's: :func:`spline.report.polygon_problem`, whose reason is
+  part's: :func:`spline.report.polygon_problems`, whose reason is
   ``problem``); its ``intersections`` are those of its rings with each other
-  and with themselves.
+  and with themselves.  A polygon of one ring, its outline, is that ring:
+  when the ring is simple GEOS is not asked (a flattening that comes within
+  the tolerance of itself is no invalid polygon then).
 * ``--require disjoint`` fails for each pair of curves of one input that
   cross or touch; ``--require simple`` fails for each polygon that is not
   simple, as for each curve.
@@ -77,10 +79,8 @@ def set_reports(
                 within.setdefault(id(a.source.unit), []).extend(points)
                 crossed.add(id(a.source.unit))
         units = [rings for rings in units_of(built) if rings[0].source.unit is not None]
-        # a polygon of one simple ring is that ring: GEOS is asked of the rest (a single
-        # ring that is not simple, for its reason)
-        closed = [rings for rings in units if all(r.closed for r in rings)
-                  and (len(rings) > 1 or not simple.get(id(rings[0]), (True, []))[0])]  # fmt: skip
+        shut = [rings for rings in units if all(r.closed for r in rings)]
+        closed = [rings for rings in shut if not _one_simple_ring(rings, simple)]
         problems = polygon_problems(
             [[r.curve for r in rings] for rings in closed],
             [[r.source.part for r in rings] for rings in closed],
@@ -99,6 +99,15 @@ def set_reports(
             roles = [(r.name, r.source.role or "") for r in rings]
             polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points, problem))
     return pairs, polygons
+
+
+def _one_simple_ring(rings: list[Built], simple: dict[int, tuple[bool, list[Any]]]) -> bool:
+    """A polygon of one ring, its outline, that is simple: that ring is the polygon, and GEOS
+    is not asked (it is asked of a single ring that is not simple, for its reason)."""
+    if len(rings) != 1 or rings[0].source.role != EXTERIOR:
+        return False
+    own = simple.get(id(rings[0]))
+    return own is not None and own[0]
 
 
 def set_json(pairs: list[Pair], polygons: list[Polygon]) -> str:

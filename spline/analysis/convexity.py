@@ -157,14 +157,28 @@ def _joints(sh: Shape, dirs: Directions, closed: bool) -> tuple[Array, Array]:
     if closed:
         return angles_xy(rx, ry, np.roll(lx, -1), np.roll(ly, -1)), np.zeros(0)
     inner = angles_xy(rx[:-1], ry[:-1], lx[1:], ly[1:])
-    dx, dy = sh.x[0, 0] - sh.x[3, -1], sh.y[0, 0] - sh.y[3, -1]
-    size = max(np.ptp(sh.x), np.ptp(sh.y))
-    if max(abs(dx), abs(dy)) <= APART * size:
-        return inner, angles_xy(rx[-1:], ry[-1:], lx[:1], ly[:1])
+    ends = np.array([0]), np.array([sh.x.shape[1] - 1])
+    chord, meet, _ = _chords(sh, *ends, dirs)
+    return inner, chord[:1, 0] if meet[0] else chord[:, 0]
+
+
+def _chords(sh: Shape, first: Index, last: Index, dirs: Directions) -> tuple[Array, Mask, Array]:
+    """The turning at the chord joints of open curves (from segment ``first`` to ``last``
+    each): ``(2, m)``, end to chord and chord to start, or (the first row) end to start
+    where the ends ``meet`` (within ``APART`` of the curve's size); and the chords'
+    lengths."""
+    lx, ly, rx, ry = dirs
+    dx, dy = sh.x[0, first] - sh.x[3, last], sh.y[0, first] - sh.y[3, last]
+    span = [np.maximum.reduceat(r.max(axis=0), first) - np.minimum.reduceat(r.min(axis=0), first)
+            for r in (sh.x, sh.y)]  # fmt: skip
+    meet: Mask = np.maximum(np.abs(dx), np.abs(dy)) <= APART * np.maximum(span[0], span[1])
     h = np.hypot(dx, dy)
-    ux, uy = np.array([dx / h]), np.array([dy / h])
-    chord = [angles_xy(rx[-1:], ry[-1:], ux, uy), angles_xy(ux, uy, lx[:1], ly[:1])]
-    return inner, np.concatenate(chord)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux, uy = dx / h, dy / h
+        back = angles_xy(rx[last], ry[last], lx[first], ly[first])
+        chord = np.stack([np.where(meet, back, angles_xy(rx[last], ry[last], ux, uy)),
+                          angles_xy(ux, uy, lx[first], ly[first])])  # fmt: skip
+    return chord, meet, h
 
 
 def convex(
@@ -236,16 +250,8 @@ def convex_each(sh: Shape, offsets: Index, closed: Mask, special: Index) -> Mask
     with np.errstate(divide="ignore"):
         slack = ANGLE + grain[curve] / np.minimum(right, left[after])
     # an open curve's chord joints: end to start when its ends meet, else two
-    dx, dy = sh.x[0, first] - sh.x[3, last], sh.y[0, first] - sh.y[3, last]
-    span = [np.maximum.reduceat(r.max(axis=0), first) - np.minimum.reduceat(r.min(axis=0), first)
-            for r in (sh.x, sh.y)]  # fmt: skip
-    meet = np.maximum(np.abs(dx), np.abs(dy)) <= APART * np.maximum(span[0], span[1])
-    h = np.hypot(dx, dy)
+    chord, meet, h = _chords(sh, first, last, dirs)
     with np.errstate(invalid="ignore", divide="ignore"):
-        ux, uy = dx / h, dy / h
-        back = angles_xy(rx[last], ry[last], lx[first], ly[first])
-        chord = np.stack([np.where(meet, back, angles_xy(rx[last], ry[last], ux, uy)),
-                          angles_xy(ux, uy, lx[first], ly[first])])  # fmt: skip
         arm = np.where(meet, np.minimum(right[last], left[first]), np.minimum(right[last], h))
         arms = np.stack([arm, np.minimum(h, left[first])])
         slack_chord = ANGLE + grain / arms
