@@ -17,7 +17,8 @@ Then a round finds the pairs that break the arrangement
 containment of each curve's first point, which every curve passes through at
 any tension) and multiplies by ``f`` the tension at both end points of every
 segment through a crossing, and of the segment of a swallowing curve nearest
-the point it swallowed that has tension left at an end.  After ``max_rounds``
+the point it swallowed that has tension left at an end (one whose lune, between it
+and its chord, holds the point, when one does).  After ``max_rounds``
 rounds the points go to 0: at ``t = 0`` every curve is its polyline, which
 keeps the arrangement, so the loop ends.  A curve lowered by the set is made
 simple on its own again (a lower tension can, rarely, make a curve cross
@@ -36,7 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .analysis.crossings.between import inside, meeting
+from .analysis.crossings.between import inside, lunes_holding, meeting
 from .builder.curve import Curve, build
 from .errors import SplineError
 from .points import Array
@@ -55,20 +56,25 @@ def _rings(curves: Sequence[Curve], tol: float) -> list[Array | None]:
 
 
 def _nearest_segment(curve: Curve, q: Array, tension: Array) -> int:
-    """The segment of ``curve`` nearest ``q`` (the exact distance) that has tension left at
-    one of its ends (``tension`` per point): the one to relax for a swallowed ``q``.
+    """The segment of ``curve`` to relax for a swallowed point ``q`` (``tension`` per point):
+    of those with tension left at one of their ends, one whose lune (between it and its
+    chord) holds ``q``, the nearest such by the exact distance; else the nearest with
+    tension left.
 
-    The nearest one may be straight already, its ends at tension 0, while the bulge of
-    a neighbour holds ``q``: relaxing it changes nothing, and the rounds stopped there
-    with an island inside the coast.  Skipping it, each round lowers a tension that is
-    left, and at tension 0 everywhere the curve is its polyline, which does not hold
-    ``q``."""
+    The nearest segment by its control points may be straight already, its ends at
+    tension 0, while the bulge of a neighbour holds ``q``: relaxing it changes nothing,
+    and the rounds stopped there with an island inside the coast.  Each round now lowers
+    a tension that is left, where the bulge is, and at tension 0 everywhere the curve is
+    its polyline, which does not hold ``q``."""
     from .nearest import distances
 
     k = len(curve.segments)
     d, _ = distances(curve.segments, np.broadcast_to(np.asarray(q, dtype=np.float64), (k, 2)))
     live = (tension[curve.start] > 0) | (tension[curve.end] > 0)
-    return int(np.argmin(np.where(live, d, np.inf))) if live.any() else int(np.argmin(d))
+    for pick in (live & lunes_holding(curve.segments, q), live):
+        if pick.any():
+            return int(np.argmin(np.where(pick, d, np.inf)))
+    return int(np.argmin(d))
 
 
 def keep_apart(

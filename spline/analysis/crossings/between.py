@@ -581,6 +581,27 @@ def meeting_edges(
     return out
 
 
+def lunes_holding(segments: Array, q: Array) -> NDArray[np.bool_]:
+    """Per segment ``(k, 4, 2)``, whether the lune between it and its chord (the segment,
+    then the chord back) holds the point ``q``: where a closed curve's region reaches
+    beyond its control polygon, it does so in such lunes, so a point outside the polygon
+    that the curve holds lies in the lune of the segment whose bulge holds it.
+
+    >>> bulge = np.array([[[0, 0], [1, 1], [2, 1], [3, 0]], [[3, 0], [2, 0], [1, 0], [0, 0]]])
+    >>> lunes_holding(bulge.astype(float), np.array([1.5, 0.5])).tolist()
+    [True, False]
+    """
+    import shapely
+
+    from ...bezier import bernstein
+
+    outline = np.einsum("sj,kjd->ksd", bernstein(np.linspace(0.0, 1.0, 33)), segments)
+    out: NDArray[np.bool_] = np.asarray(
+        shapely.contains_xy(shapely.polygons(outline), float(q[0]), float(q[1])), dtype=bool
+    )
+    return out
+
+
 def inside(rings: Sequence[Array | None], probes: Array) -> set[tuple[int, int]]:
     """The pairs ``(a, j)``, ``a != j``: probe ``j`` ``(m, 2)`` lies inside ring ``a`` (its
     points ``(n, 2)``, closing implied; None: not a ring)."""
