@@ -219,8 +219,9 @@ def _warn_not_simple(item: InputCurve, relaxed: Any, warn: bool) -> None:
     from .errors import say
 
     if warn and not relaxed.polygon_simple:
+        what = "polygon" if item.closed else "polyline"
         say(
-            f"warning: {item.source}: curve {quote(item.name)}: the input polygon is not "
+            f"warning: {item.source}: curve {quote(item.name)}: the input {what} is not "
             "simple; --keep-simple does nothing"
         )
 

@@ -30,6 +30,7 @@ from ..names import quote
 from ..pipeline import Built, shown
 from ..read.model import EXTERIOR
 from .render import units_of
+from .report_text import decimals_for, points_text
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,8 @@ class Pair:
     source: str
     curves: tuple[str, str]
     points: list[tuple[float, float]]
+    decimals: int = 6
+    """Of the points in the text report: within 1e-7 of the two curves' joint box."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +56,8 @@ class Polygon:
     points: list[tuple[float, float]]
     problem: str | None = None
     """Why GEOS calls the smoothed polygon invalid (None: valid)."""
+    decimals: int = 6
+    """Of the points in the text report: within 1e-7 of the rings' joint box."""
 
 
 def set_reports(
@@ -74,7 +79,7 @@ def set_reports(
         for f in found:
             a, b = built[f.first], built[f.second]
             points = [(x, y) for x, y in f.points.tolist()]
-            pairs.append(Pair(named, (a.name, b.name), points))
+            pairs.append(Pair(named, (a.name, b.name), points, decimals_for(_union([a, b]))))
             if a.source.unit is not None and a.source.unit is b.source.unit:
                 within.setdefault(id(a.source.unit), []).extend(points)
                 crossed.add(id(a.source.unit))
@@ -97,7 +102,8 @@ def set_reports(
             problem = problem_of.get(id(unit))
             ok = id(unit) not in crossed and all(s for s, _ in own) and problem is None
             roles = [(r.name, r.source.role or "") for r in rings]
-            polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points, problem))
+            polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points, problem,
+                                    decimals_for(_union(rings))))  # fmt: skip
     return pairs, polygons
 
 
@@ -139,12 +145,11 @@ def set_json(pairs: list[Pair], polygons: list[Polygon]) -> str:
     )
 
 
-def _points(items: list[tuple[float, float]]) -> str:
-    if not items:
-        return "none"
-    shown_items = [f"({x:.6g}, {y:.6g})" for x, y in items[:8]]
-    more = f" and {len(items) - 8} more" if len(items) > 8 else ""
-    return f"{len(items)}: " + " ".join(shown_items) + more
+def _union(items: list[Built]) -> tuple[float, float, float, float]:
+    """The box of the curves ``items`` together."""
+    boxes = [item.bbox for item in items]
+    return (min(b[0] for b in boxes), min(b[1] for b in boxes), max(b[2] for b in boxes),
+            max(b[3] for b in boxes))  # fmt: skip
 
 
 def set_text(pairs: list[Pair], polygons: list[Polygon], sources: list[str]) -> str:
@@ -159,15 +164,15 @@ def set_text(pairs: list[Pair], polygons: list[Polygon], sources: list[str]) -> 
             f"ring{'' if len(roles) == 1 else 's'}, {inner} hole{'' if inner == 1 else 's'}",
             f"  simple              {'yes' if p.simple else 'no'}"
             + (f" ({p.problem.lower()})" if p.problem else ""),
-            f"  crossings           {_points(p.points)}",
+            f"  crossings           {points_text(p.points, len(p.points), p.decimals)}",
         ]
     for source in sources:
         here = [p for p in pairs if p.source == source]
         lines.append(f"between curves ({source}): "
                      + (f"{len(here)} pair{'' if len(here) == 1 else 's'} cross or touch"
                         if here else "none cross or touch"))  # fmt: skip
-        lines += [f"  {quote(p.curves[0])} and {quote(p.curves[1])}: {_points(p.points)}"
-                  for p in here]  # fmt: skip
+        lines += [f"  {quote(p.curves[0])} and {quote(p.curves[1])}: "
+                  + points_text(p.points, len(p.points), p.decimals) for p in here]  # fmt: skip
     return "".join(line + "\n" for line in lines)
 
 

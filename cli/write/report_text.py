@@ -142,11 +142,34 @@ def _yes(value: object) -> str:
     return "n/a (open)" if value is None else ("yes" if value else "no")
 
 
-def _points(items: list[Any], count: int) -> str:
+PLACES = 3  # decimals beyond those that keep 1e-4 of the curve's size: 1e-7 of it
+
+
+def decimals_for(box: Sequence[float]) -> int:
+    """The decimals of places in the text report of a curve (or curves) of box ``box``
+    ``(xmin, ymin, xmax, ymax)``: within 1e-7 of its diagonal, so that a crossing of a GPS
+    trace or of a map in metres at 5e6 is located to its millimetre, not to 6 digits."""
+    import math
+
+    from ..numtext.formatter import MAX_PRECISION, default_precision
+
+    size = math.hypot(box[2] - box[0], box[3] - box[1])
+    return min(default_precision(size) + PLACES, MAX_PRECISION) if math.isfinite(size) else 6
+
+
+def number(v: float, decimals: int) -> str:
+    """``v`` with ``decimals`` decimals, trailing zeros dropped (``1.5``, ``2``)."""
+    text = f"{v:.{decimals}f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+def points_text(items: Sequence[Any], count: int, decimals: int) -> str:
     """``count`` points, the first eight of them shown (``items`` holds at least those)."""
     if not count:
         return "none"
-    shown_items = [f"({p[0]:.6g}, {p[1]:.6g})" for p in items[:8]]
+    shown_items = [f"({number(p[0], decimals)}, {number(p[1], decimals)})" for p in items[:8]]
     more = f" and {count - 8} more" if count > 8 else ""
     return f"{count}: " + " ".join(shown_items) + more
 
@@ -159,6 +182,7 @@ def _text(c: Checked) -> str:
     case_text = ", ".join(f"{name} {cases[name]}" for name in ("i", "ii", "iii", "degenerate"))
     area = "n/a (open)" if r.area is None else f"{r.area:.9g}"
     bends, stops = r.located
+    d = decimals_for(r.bbox)
     lines = [
         f"{c.name} ({c.source}): {'closed' if r.closed else 'open'}, "
         f"{r.points} points, {r.segments} segment{'' if r.segments == 1 else 's'}",
@@ -166,13 +190,13 @@ def _text(c: Checked) -> str:
         f"  convex              {_yes(r.convex)}",
         f"  simple              {_yes(r.simple)}",
         f"  contains polygon    {_yes(r.contains_polygon)}",
-        f"  self-intersections  {_points(r.self_intersections, len(r.self_intersections))}",
+        f"  self-intersections  {points_text(r.self_intersections, len(r.self_intersections), d)}",
         *(["  overlap             yes (a stretch traced more than once)"] if r.overlap else []),
-        f"  inflections         {_points(bends.point[:8].tolist(), len(bends.s))}",
-        f"  cusps               {_points(stops.point[:8].tolist(), len(stops.s))}",
+        f"  inflections         {points_text(bends.point[:8].tolist(), len(bends.s), d)}",
+        f"  cusps               {points_text(stops.point[:8].tolist(), len(stops.s), d)}",
         f"  length              {r.length:.9g}",
         f"  area                {area}",
-        "  bbox                " + " ".join(f"{v:.9g}" for v in r.bbox),
+        "  bbox                " + " ".join(number(v, d) for v in r.bbox),
         f"  cases               {case_text}",
     ]
     if r.curve.bound is not None:  # natural bias with a bound: what it did

@@ -451,3 +451,25 @@ def test_a_stretch_traced_more_than_once_is_reported_as_an_overlap(cli, closed):
         line.startswith("  overlap")
         for line in cli("check", "-", stdin="x,y\n0,0\n1,0\n1,1\n").text.splitlines()
     )
+
+
+def test_the_text_report_locates_points_at_the_curves_own_scale(cli):
+    """Points and box in the text are within 1e-7 of the curve's size, so a crossing of a
+    trace in metres near 5e6 is read to its millimetre (6 digits said (5e+06, 4e+06)); the
+    JSON's crossing, rounded to those decimals, is what the text says."""
+    data = "x,y\n5000000.1,4000000.1\n5000000.9,4000000.2\n5000000.5,4000000.9\n5000000.4,4000000\n"
+    text = invoke(["check"], data).text
+    (crossing,) = json.loads(invoke(["check", "--format", "json"], data).text)["curves"][0][
+        "self_intersections"
+    ]
+    x, y = crossing
+    line = next(v for v in text.splitlines() if v.startswith("  self-intersections"))
+
+    # the box is about 1.4 across: 0.5e-(4 + 3) of it takes 7 decimals
+    def seven(v):  # 7 decimals, trailing zeros dropped
+        return f"{v:.7f}".rstrip("0").rstrip(".")
+
+    assert line == f"  self-intersections  1: ({seven(x)}, {seven(y)})"
+    assert abs(float(line.split("(")[1].split(",")[0]) - x) <= 1e-6
+    box = next(v for v in text.splitlines() if v.startswith("  bbox")).split()[1:]
+    assert box[0] == "5000000.1" and box[1] == "4000000"

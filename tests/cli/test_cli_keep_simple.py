@@ -82,6 +82,13 @@ def test_not_simple_input_warns_and_changes_nothing(tmp_path):
     assert check.code == 0 and json.loads(check.text)["curves"][0]["relaxed"] == []
 
 
+def test_an_open_input_that_crosses_itself_is_a_polyline_in_the_warning():
+    data = "".join(f"{x},{y}\n" for x, y in [[0, 0], [2, 0], [2, 1], [1, -1]])
+    run = invoke(["path", "--keep-simple"], stdin=data)
+    assert run.code == 0
+    assert run.err == [WARNING.format("<stdin>", "stdin").replace("polygon", "polyline")]
+
+
 def test_stdin_is_named_in_the_warning():
     data = "".join(f"{x},{y}\n" for x, y in [*BOWTIE, BOWTIE[0]])
     run = invoke(["path", "--keep-simple"], stdin=data)
