@@ -308,3 +308,17 @@ def test_the_deviation_is_the_distance_to_the_whole_curve():
     truth = np.sqrt(((p[:, None, :] - dense[None]) ** 2).sum(-1)).min(axis=1)
     assert np.abs(r.deviation - truth).max() < 1e-5
     assert abs(r.max_deviation - truth.max()) < 1e-5
+
+
+def test_a_distance_where_newton_stalls_on_a_concave_stretch():
+    """The closed curve through 0,0 / 0.93,-0.002 / 1,0.002 passes the dropped point
+    0.015,0.001 at 0.00044 near the end of its last segment, whose end sample (0.015 away)
+    is the nearest one, and where the squared distance is concave: Newton stalled there
+    (a newcomer's trial: max deviation 0.0150 for 0.00044).  Expected: the quintic's."""
+    p = np.array([[0, 0], [0.015, 0.001], [0.93, -0.002], [1, 0.002]], dtype=float)
+    r = simplify(p, 0.1, closed=True)
+    assert r.kept.tolist() == [0, 2, 3]
+    truth = true_distances(r.curve.segments, p)
+    assert truth[1] == pytest.approx(0.00044257, rel=1e-4)
+    assert r.max_deviation == pytest.approx(truth.max(), rel=1e-9)
+    np.testing.assert_allclose(r.deviation, truth, rtol=1e-9, atol=1e-15)
