@@ -265,6 +265,10 @@ def curves_of(source: str, options: CurveOptions) -> Input:
     data = read_bytes(source, hint=options.warn)
     with _made_at_once(len(data) >= _LARGE_INPUT):
         items = read_input(shown(source), data, options.read)
+        if options.simplify is not None or options.keep_simple:
+            from . import progress
+
+            progress.now(_doing(source, options, read=True))  # reading is done
         left_out = list(items.left_out)
         several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
         several = several and not options.read.strict
@@ -430,8 +434,10 @@ def _left_out(problem: InputError) -> str:
     return f"{problem}; {became} (--strict makes it an error)"
 
 
-def _doing(source: str, options: CurveOptions) -> str:
-    steps = ["reading"]
+def _doing(source: str, options: CurveOptions, read: bool = False) -> str:
+    """The progress line's label for an input: its steps, from reading (or, once ``read``,
+    from what follows it)."""
+    steps = [] if read else ["reading"]
     if options.simplify is not None:
         steps.append("simplifying")
     if options.keep_simple:

@@ -73,6 +73,19 @@ def test_a_long_check_shows_one_line_and_wipes_it(scribble, tmp_path):
     assert (tmp_path / "r.txt").read_text().startswith("scribble")  # the report is untouched
 
 
+def test_simplifying_is_said_once_reading_is_done(scribble, tmp_path):
+    """The line says what is being done: "reading, simplifying" while reading, then
+    "simplifying" alone (it said reading for the whole of a long simplification)."""
+    code, seen = on_a_terminal(
+        ["path", "--simplify", "0.5", "--closed", str(scribble)], tmp_path / "p.txt"
+    )
+    assert code == 0
+    drawn = [d for d in seen.split(b"\r") if b"scribble.csv: " in d]
+    assert drawn and b"scribble.csv: simplifying (" in drawn[-1]
+    assert not any(b"reading" in d for d in drawn[drawn.index(next(
+        d for d in drawn if b": simplifying (" in d)):])  # fmt: skip
+
+
 def test_an_svg_with_overlays_says_it_is_drawing_before_it_writes(scribble, tmp_path):
     """``--show intersections`` searches the crossings while the document is made: the line
     names the input and says so, and says "writing" only after."""
