@@ -103,7 +103,10 @@ too: the pieces go on to ``GRAZE tol``), and is placed only to about
 ``RESIDUAL * E / a`` along the branches at an angle ``a``.  An overlap (a
 stretch traced twice: a segment repeated, a straight segment turning back,
 collinear pieces, branches meeting with the same tangent and curvature) gives
-``overlap=True`` and no points for it; when two curved stretches overlap
+``overlap=True`` and no points for it (a start from parallel chords where Newton
+fails is one only when the two branches stay within the slack over a tolerance of
+arc either side of it, :func:`_run_together`: a hairpin whose strands graze within
+the tolerance is not); when two curved stretches overlap
 without being equal segments their pieces are halved to ``GRAZE tol`` all
 along, which costs their length over the square root of that.  The pairs are
 found by boxes: where many long pieces run nearly parallel closer than their
@@ -394,7 +397,13 @@ def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
     keep = ok & (i != j) & ~trivial(relative, lay, i, si, j, uj)
     same = osculating(relative, i, si, j, uj, lay.extent[lay.curve[i]])
     overlap = np.zeros(m, dtype=bool)
-    overlap[lay.curve[i[(~ok & st.parallel[order]) | (keep & same)]]] = True
+    # a start from parallel chords where Newton fails: an overlap when the two branches run
+    # together (a stretch traced twice), not when they only graze within the tolerance
+    failed = np.flatnonzero(~ok & st.parallel[order])
+    together = _run_together(relative, lay, st.i[order][failed], st.s[order][failed],
+                             st.j[order][failed])  # fmt: skip
+    overlap[lay.curve[st.i[order][failed[together]]]] = True
+    overlap[lay.curve[i[keep & same]]] = True
     keep &= ~same
     overlap[lay.curve[reversals(sh) | ~used]] = True
     overlap |= lines.turned
@@ -410,6 +419,34 @@ def _finish(relative: Array, lay: Layout, lines: _Lines, sh: Shape, used: Mask,
     c = lay.curve[i]
     offsets = np.searchsorted(c, np.arange(m + 1))
     return SetCrossings(x, c, lay.local(i), si, lay.local(j), uj, offsets, overlap)
+
+
+def _run_together(relative: Array, lay: Layout, i: Index, s: Array, j: Index) -> Mask:
+    """Whether branch ``(i, s)`` stays within the slack ``eps`` of segment ``j`` (or of its
+    neighbours but ``i``) at ``s`` and a flattening tolerance of arc either side of it: two
+    branches that trace one stretch twice do, two that graze (a hairpin whose strands pass
+    within the tolerance, 3.4e-6 apart at a size of 6,000) part as the square of the arc.
+    Called an overlap, such a graze came and went with the curve's extent."""
+    from ...bezier import horner, speed
+    from ...nearest import distances
+
+    if not len(i):
+        return np.zeros(0, dtype=bool)
+    c = lay.curve[i]
+    a = power(relative[i])
+    step = lay.own_tol[i] / np.maximum(np.hypot(*speed(a, s).T), np.finfo(np.float64).tiny)
+    first, last = lay.start[c], lay.start[c] + lay.k[c] - 1
+    out = np.ones(len(i), dtype=bool)
+    for at in (s - step, s, s + step):
+        p = horner(a, np.clip(at, 0.0, 1.0))
+        near = np.full(len(i), np.inf)
+        for h in (j - 1, j, j + 1):  # its neighbours too, round a closed curve's seam
+            h = np.where(h < first, np.where(lay.closed[c], last, first), h)
+            h = np.where(h > last, np.where(lay.closed[c], first, last), h)
+            d = distances(relative[h], p)[0]
+            near = np.minimum(near, np.where(h == i, np.inf, d))  # not the branch's own
+        out &= near <= lay.eps[c]
+    return out
 
 
 class _Found(NamedTuple):

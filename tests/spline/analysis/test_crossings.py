@@ -232,6 +232,19 @@ def test_tangential_touch():
     np.testing.assert_allclose(hit.point, [[0.0, 0.0]], atol=1e-12)
 
 
+@pytest.mark.parametrize("reach", [1000.0, 3000.0, 30000.0])
+def test_a_hairpin_that_grazes_within_the_tolerance_is_no_overlap(reach):
+    """The strands of a hairpin pass 3.4e-6 apart (shapely at 400,000 samples a segment)
+    and part as the square of the arc: no stretch is traced twice.  Far end points make
+    the tolerance larger than that gap; the curve was then said to overlap, at 3,000
+    and not at 1,000 (a newcomer's trial).  Its one crossing stays."""
+    pts = [[-reach, 0], [-0.356, 0.078], [-0.529, -0.118], [-0.660, -0.160],
+           [-0.290, -0.078], [-0.288, -0.079], [reach, 0.3 * reach]]  # fmt: skip
+    hit = found(spline.build(pts))
+    assert not hit.overlap
+    np.testing.assert_allclose(hit.point, [[-0.66480965, -0.16081469]], atol=1e-7)
+
+
 def test_retraced_stretches_are_overlaps():
     back = found(spline.build([[0, 0], [2, 0], [1, 0]]))  # goes out along the x axis and back
     assert back.overlap and len(back.point) == 0
