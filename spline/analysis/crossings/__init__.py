@@ -437,15 +437,17 @@ def _run_together(relative: Array, lay: Layout, i: Index, s: Array, j: Index) ->
     step = lay.own_tol[i] / np.maximum(np.hypot(*speed(a, s).T), np.finfo(np.float64).tiny)
     first, last = lay.start[c], lay.start[c] + lay.k[c] - 1
     out = np.ones(len(i), dtype=bool)
-    for at in (s - step, s, s + step):
-        p = horner(a, np.clip(at, 0.0, 1.0))
-        near = np.full(len(i), np.inf)
-        for h in (j - 1, j, j + 1):  # its neighbours too, round a closed curve's seam
-            h = np.where(h < first, np.where(lay.closed[c], last, first), h)
-            h = np.where(h > last, np.where(lay.closed[c], first, last), h)
+    for shift in (-1.0, 1.0, 0.0):  # a graze parts at once: the rows left are asked on
+        r = np.flatnonzero(out)
+        p = horner(a[r], np.clip(s[r] + shift * step[r], 0.0, 1.0))
+        near = np.full(len(r), np.inf)
+        for h in (j[r] - 1, j[r], j[r] + 1):  # its neighbours too, round a closed seam
+            shut = lay.closed[c[r]]
+            h = np.where(h < first[r], np.where(shut, last[r], first[r]), h)
+            h = np.where(h > last[r], np.where(shut, first[r], last[r]), h)
             d = distances(relative[h], p)[0]
-            near = np.minimum(near, np.where(h == i, np.inf, d))  # not the branch's own
-        out &= near <= lay.eps[c]
+            near = np.minimum(near, np.where(h == i[r], np.inf, d))  # not the branch's own
+        out[r] = near <= lay.eps[c[r]]
     return out
 
 
