@@ -291,9 +291,10 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     same tolerance (each curve's own default unless ``tolerance`` is given),
     the same crossings, lengths, boxes and decisions.  The self-intersection
     search, the boxes, the lengths and the inflections each run once over
-    every segment of the set (:func:`spline.analysis.crossings.search_set`);
-    what is left per curve is bookkeeping, and the convexity and containment
-    tests of the curves that need them.  A curve of no extent, or one too
+    every segment of the set (:func:`spline.analysis.crossings.search_set`), and
+    so do convexity, areas and containment (reductions over the offsets; only
+    the closed curves that GEOS must judge are flattened one by one); what is
+    left per curve is bookkeeping.  A curve of no extent, or one too
     small or too large to square, is reported alone, as :func:`report` does.
 
     >>> from spline import build
@@ -509,12 +510,21 @@ def polygon_problems(
 
     rings = [c for curves in polygons for c in curves]
     m = len(polygons)
+    if not (len(parts) == len(exterior) == m):
+        raise SplineError("`parts` and `exterior` need one entry per polygon")
     for u, curves in enumerate(polygons):
         if not len(curves):
             raise SplineError(f"polygon {u} has no rings")
+        if not (len(parts[u]) == len(exterior[u]) == len(curves)):
+            raise SplineError(f"polygon {u}: `parts` and `exterior` need one entry per ring")
+        for c in curves:
+            if not isinstance(c, Curve):
+                raise SplineError(f"polygon {u}: rings must be spline.Curve objects, got "
+                                  f"{type(c).__name__}")  # fmt: skip
     if not m:
         return []
     unit = np.repeat(np.arange(m), [len(curves) for curves in polygons])
+    ring_of = offsets_of([len(curves) for curves in polygons])  # each polygon's first ring
     ring_offsets = offsets_of([len(c.segments) for c in rings])
     seg = np.concatenate([c.segments for c in rings])
     per_ring = np.diff(ring_offsets)
@@ -522,9 +532,8 @@ def polygon_problems(
         tol = np.full(m, positive(tolerance, "tolerance"))
     else:  # set_tolerance of each polygon's rings
         box = bboxes(seg, ring_offsets)
-        first = offsets_of([len(curves) for curves in polygons])[:-1]
-        lo = np.column_stack([np.minimum.reduceat(box[:, k], first) for k in (0, 1)])
-        hi = np.column_stack([np.maximum.reduceat(box[:, k], first) for k in (2, 3)])
+        lo = np.column_stack([np.minimum.reduceat(box[:, k], ring_of[:-1]) for k in (0, 1)])
+        hi = np.column_stack([np.maximum.reduceat(box[:, k], ring_of[:-1]) for k in (2, 3)])
         size = np.hypot(*(hi - lo).T)
         tol = np.where(size > 0, DEFAULT_TOLERANCE * size, 1.0)
         own = np.repeat(tol[unit], per_ring)
@@ -537,7 +546,6 @@ def polygon_problems(
     vertices = np.bincount(np.repeat(unit, per_ring), outline_counts(sh.x, sh.y, own), m)
     group = ((np.cumsum(vertices) - vertices) // _POLYGON_VERTICES).astype(np.intp)
     cuts = np.concatenate([[0], np.flatnonzero(np.diff(group)) + 1, [m]]).tolist()
-    ring_of = offsets_of([len(curves) for curves in polygons])  # each polygon's first ring
     flat_parts = np.array([p for ps in parts for p in ps], dtype=np.int64)
     flat_outline = np.array([e for es in exterior for e in es], dtype=bool)
     out: list[str | None] = []

@@ -616,22 +616,15 @@ def inside(rings: Sequence[Array | None], probes: Array) -> set[tuple[int, int]]
     return {(which[b], i) for i, b in zip(j.tolist(), k.tolist(), strict=True) if which[b] != i}
 
 
-def polygon_problem(
-    rings: Sequence[Array], parts: Sequence[int], exterior: Sequence[bool]
-) -> str | None:
-    """Why the polygon of these closed rings (points ``(n, 2)`` each, flattenings) is not
-    valid, in shapely's words (``Self-intersection``, ``Hole lies outside shell``, ``Nested
-    shells``, ...), or None when it is.  ``parts`` numbers each ring's polygon, ``exterior``
-    says which ring is its outline (one per part).  :func:`polygon_problems` of one."""
-    return polygon_problems(rings, np.zeros(len(rings), dtype=np.intp), parts, exterior, 1)[0]
-
-
 def polygon_problems(
     rings: Sequence[Array], unit: Index, parts: Sequence[int] | Index,
     exterior: Sequence[bool] | NDArray[np.bool_], m: int,
 ) -> list[str | None]:  # fmt: skip
-    """:func:`polygon_problem` of each of ``m`` polygons at once: ring ``r`` belongs to
-    polygon ``unit[r]`` (each polygon has a ring), as part ``parts[r]`` of it.
+    """Why each of ``m`` polygons of closed rings (points ``(n, 2)`` each, flattenings) is
+    not valid, in shapely's words (``Self-intersection``, ``Hole lies outside shell``,
+    ``Nested shells``, ...), or None when it is, all at once: ring ``r`` belongs to polygon
+    ``unit[r]`` (each polygon has a ring), as part ``parts[r]`` of it, its outline where
+    ``exterior[r]``.
 
     A polygon of one part is judged as a Polygon, of several as a MultiPolygon of its
     parts in the order of their numbers, each part's holes in the rings' order; a part
