@@ -412,8 +412,7 @@ def _contained(
     else:
         rows = np.repeat(offsets[shut] - own[:-1], sizes) + np.arange(int(own[-1]))
         part_seg = seg[rows]
-        part = Shape(sh.x[:, rows], sh.y[:, rows], sh.ax[:, rows], sh.ay[:, rows],
-                     sh.coef[:, rows], sh.flat[rows])  # fmt: skip
+        part = sh.take(rows)
     simple = (np.diff(found.offsets) == 0) & ~found.overlap
     points = np.concatenate([curves[c].points for c in shut.tolist()])
     out[shut] = contains_each(part_seg, part, own, points, simple[shut], tol[shut], areas[shut])

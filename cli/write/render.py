@@ -159,7 +159,7 @@ def svg_bytes(
         chunks = [d for item in rings for d in _whole_or_split(item, paths, precision, y_down)]
         if len(rings) > 1 and sum(map(len, chunks)) <= MAX_ATTRIBUTE_BYTES:
             chunks = [b"".join(chunks)]  # one <path>: the holes of its fill stay open
-        box = boxes[id(rings[0])] if len(rings) == 1 else _union([boxes[id(r)] for r in rings])
+        box = boxes[id(rings[0])] if len(rings) == 1 else union([boxes[id(r)] for r in rings])
         unit = rings[0].source.unit is not None
         shut = all(r.closed for r in rings)  # a shape of open curves has no inside (no curve made)
         drawn.append(DrawnCurve(unit_name(rings), chunks, box, evenodd=unit, open=not shut))
@@ -188,7 +188,7 @@ def _layers(built: list[Built], drawn: list[Any], precision: int, request: SvgRe
     layers = []
     if compare:
         again = [(s, [d for b in bs for d in _chunks(b, precision, y_down)]) for s, bs in compared]
-        boxes = [_union([drawn_bbox(b.bbox, y_down) for b in bs]) for _, bs in compared]
+        boxes = [union([drawn_bbox(b.bbox, y_down) for b in bs]) for _, bs in compared]
         layers += compare_layers(again, size, precision, boxes)
     relaxed = [() if b.relaxed is None else b.relaxed.relaxed for b in built]
     curves = [b.curve for b in built]
@@ -221,7 +221,7 @@ def _chunks(item: Built, precision: int, y_down: bool) -> list[bytes]:
     return split_path(c.segments, c.quadratic, c.apex, c.closed, precision, y_down)
 
 
-def _union(boxes: list[Any]) -> tuple[float, float, float, float]:
+def union(boxes: list[Any]) -> tuple[float, float, float, float]:
     """The box holding every ``(xmin, ymin, xmax, ymax)`` of ``boxes``."""
     return (
         min(b[0] for b in boxes),

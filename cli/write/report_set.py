@@ -29,7 +29,7 @@ from typing import Any
 from ..names import quote
 from ..pipeline import Built, shown
 from ..read.model import EXTERIOR
-from .render import units_of
+from .render import union, units_of
 from .report_text import decimals_for, points_text
 
 
@@ -79,7 +79,9 @@ def set_reports(
         for f in found:
             a, b = built[f.first], built[f.second]
             points = [(x, y) for x, y in f.points.tolist()]
-            pairs.append(Pair(named, (a.name, b.name), points, decimals_for(_union([a, b]))))
+            pairs.append(
+                Pair(named, (a.name, b.name), points, decimals_for(union([a.bbox, b.bbox])))
+            )
             if a.source.unit is not None and a.source.unit is b.source.unit:
                 within.setdefault(id(a.source.unit), []).extend(points)
                 crossed.add(id(a.source.unit))
@@ -103,7 +105,7 @@ def set_reports(
             ok = id(unit) not in crossed and all(s for s, _ in own) and problem is None
             roles = [(r.name, r.source.role or "") for r in rings]
             polygons.append(Polygon(named, unit.name, unit.kind, roles, ok, points, problem,
-                                    decimals_for(_union(rings))))  # fmt: skip
+                                    decimals_for(union([r.bbox for r in rings]))))  # fmt: skip
     return pairs, polygons
 
 
@@ -143,13 +145,6 @@ def set_json(pairs: list[Pair], polygons: list[Polygon]) -> str:
         + ",\n".join(json.dumps(s, allow_nan=False) for s in shapes)
         + "]"
     )
-
-
-def _union(items: list[Built]) -> tuple[float, float, float, float]:
-    """The box of the curves ``items`` together."""
-    boxes = [item.bbox for item in items]
-    return (min(b[0] for b in boxes), min(b[1] for b in boxes), max(b[2] for b in boxes),
-            max(b[3] for b in boxes))  # fmt: skip
 
 
 def set_text(pairs: list[Pair], polygons: list[Polygon], sources: list[str]) -> str:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ..names import quote, shown_text
+from ..numtext.formatter import format_number
 from ..pipeline import Built, shown
 from ..read.model import InputError
 
@@ -157,19 +158,13 @@ def decimals_for(box: Sequence[float]) -> int:
     return min(default_precision(size) + PLACES, MAX_PRECISION) if math.isfinite(size) else 6
 
 
-def number(v: float, decimals: int) -> str:
-    """``v`` with ``decimals`` decimals, trailing zeros dropped (``1.5``, ``2``)."""
-    text = f"{v:.{decimals}f}"
-    if "." in text:
-        text = text.rstrip("0").rstrip(".")
-    return "0" if text == "-0" else text
-
-
 def points_text(items: Sequence[Any], count: int, decimals: int) -> str:
     """``count`` points, the first eight of them shown (``items`` holds at least those)."""
     if not count:
         return "none"
-    shown_items = [f"({number(p[0], decimals)}, {number(p[1], decimals)})" for p in items[:8]]
+    shown_items = [
+        f"({format_number(p[0], decimals)}, {format_number(p[1], decimals)})" for p in items[:8]
+    ]
     more = f" and {count - 8} more" if count > 8 else ""
     return f"{count}: " + " ".join(shown_items) + more
 
@@ -196,7 +191,7 @@ def _text(c: Checked) -> str:
         f"  cusps               {points_text(stops.point[:8].tolist(), len(stops.s), d)}",
         f"  length              {r.length:.9g}",
         f"  area                {area}",
-        "  bbox                " + " ".join(number(v, d) for v in r.bbox),
+        "  bbox                " + " ".join(format_number(v, d) for v in r.bbox),
         f"  cases               {case_text}",
     ]
     if r.curve.bound is not None:  # natural bias with a bound: what it did

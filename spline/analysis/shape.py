@@ -38,8 +38,12 @@ class Shape(NamedTuple):
 
     def part(self, a: int, b: int) -> Shape:
         """The shape of segments ``a:b`` (views: every field's last axis is the segments')."""
-        return Shape(self.x[:, a:b], self.y[:, a:b], self.ax[:, a:b], self.ay[:, a:b],
-                     self.coef[:, a:b], self.flat[a:b])  # fmt: skip
+        return self.take(slice(a, b))
+
+    def take(self, at: slice | NDArray[np.intp]) -> Shape:
+        """The shape of the segments ``at`` (a slice gives views, indices copies)."""
+        return Shape(self.x[:, at], self.y[:, at], self.ax[:, at], self.ay[:, at],
+                     self.coef[:, at], self.flat[at])  # fmt: skip
 
 
 _BLOCK = 1 << 12  # segments per block of the transposition to rows
