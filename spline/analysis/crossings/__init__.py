@@ -145,7 +145,7 @@ __all__ = [
     "regions_cover", "search", "search_again", "search_set", "self_intersections",
 ]  # fmt: skip
 
-_QUERY = 1 << 10  # boxes per query of the tree: bounded memory
+_QUERY = 1 << 12  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
 _VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
 _SLAB = 1 << 17  # pieces asked of one box tree: more go slab by slab (bounded memory)
@@ -566,7 +566,8 @@ def _slabs(
         ask = np.flatnonzero(asked[sub.i])
         lo_box, hi_box = _corners(sub, eps[sub.i], None if shift is None else shift[sub.i])
         # the tree holds the slab's own pieces; every member asks it, a block at a time
-        tree = _tree(_diagonals(lo_box[ask], hi_box[ask]))
+        boxes = _diagonals(lo_box, hi_box)
+        tree = _tree(boxes[ask])
         starts_of = np.flatnonzero(np.concatenate([[True], sub.i[1:] != sub.i[:-1]]))
         rank = np.arange(len(sub.i)) - np.repeat(starts_of, count[sub.i[starts_of]])
         place = first_piece[sub.i] + rank
@@ -575,14 +576,14 @@ def _slabs(
             found = [(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))]
             for first in range(at, min(at + _ASK, len(sub.i)), _QUERY):
                 chunk = slice(first, min(first + _QUERY, at + _ASK, len(sub.i)))
-                r, q = tree.query(_diagonals(lo_box[chunk], hi_box[chunk]))
+                r, q = tree.query(boxes[chunk])
                 r, q = r + first, ask[q]
                 keep = place[q] < place[r]  # a pair of two of the slab's pieces is seen twice
                 found.append(near_pairs(sub, q[keep], sub, r[keep], none, lay))
             q, r = np.concatenate([p[0] for p in found]), np.concatenate([p[1] for p in found])
             done = min(at + _ASK, len(sub.i)) / len(sub.i)
             yield ordered(sub, q, sub, r), (f + done * (e - f)) / len(order)
-        del tree
+        del tree, boxes
 
 
 def search_set(

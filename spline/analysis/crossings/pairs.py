@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ...gather import rows
 from ...points import Array, Index
 from .layout import Layout
 from .pieces import bounds, chord_gap, split
@@ -81,20 +82,22 @@ def near_pairs(
     """
     hi, gi = h.i[q], g.i[r]
     keep = (hi != gi) & ~skip[r] & (lay.curve[hi] == lay.curve[gi])
-    q, r = q[keep], r[keep]
-    c = lay.curve[h.i[q]]
-    ap0, ap1, ae, bp0, bp1, be = h.p0[q], h.p1[q], h.e[q], g.p0[r], g.p1[r], g.e[r]
-    apart = np.abs(h.i[q] - g.i[r])
+    q, r, hi, gi = q[keep], r[keep], hi[keep], gi[keep]
+    c = lay.curve[hi]
+    ap0, ap1, ae = rows(h.p0, q), rows(h.p1, q), h.e[q]
+    bp0, bp1, be = rows(g.p0, r), rows(g.p1, r), g.e[r]
+    apart = np.abs(hi - gi)
     wrap = lay.closed[c] & (apart == lay.k[c] - 1)
-    bar = np.where((apart == 1) | wrap, FINE, 1.0) * lay.pair_tol(h.i[q], g.i[r])
+    bar = np.where((apart == 1) | wrap, FINE, 1.0) * lay.pair_tol(hi, gi)
     finest = np.maximum(ae, be) <= GRAZE * bar  # halved no more: they start only if they meet
     eps = lay.eps[c]
     reach = np.where(finest, eps, ae + be + eps)
     at = np.flatnonzero(~_beside(ap0, ap1, bp0, bp1, reach))  # each test on what is left
-    ap0, ap1, bp0, bp1, reach = ap0[at], ap1[at], bp0[at], bp1[at], reach[at]
+    ap0, ap1, bp0, bp1, reach = (rows(x, at) for x in (ap0, ap1, bp0, bp1, reach))
     keep = ~_beside(bp0, bp1, ap0, ap1, reach)
     at = at[keep]
-    keep = chord_gap(ap0[keep], ap1[keep], bp0[keep], bp1[keep])[0] <= reach[keep]
+    ap0, ap1, bp0, bp1 = (rows(x, keep) for x in (ap0, ap1, bp0, bp1))
+    keep = chord_gap(ap0, ap1, bp0, bp1)[0] <= reach[keep]
     return q[at[keep]], r[at[keep]]
 
 

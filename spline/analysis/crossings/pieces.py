@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...bezier import horner
+from ...gather import rows
 from ...points import Array, Index
 
 FLAT = 0.01  # coarse pieces are never cut finer than within this fraction of their arc
@@ -35,7 +36,7 @@ def bounds(a: Array, i: Index, s0: Array, s1: Array, segments: Array) -> tuple[A
     >>> p1.tolist(), e.tolist()
     ([[3.0, 3.0]], [0.75])
     """
-    ai = a[i]
+    ai = rows(a, i)
     return end(ai, segments, i, s0, 0), end(ai, segments, i, s1, 1), errors(ai, s0, s1)
 
 
@@ -43,7 +44,8 @@ def end(ai: Array, segments: Array, i: Index, s: Array, side: int) -> Array:
     """The point at ``s`` of segments ``i`` (``ai`` their power coefficients) as a piece's
     first (``side`` 0) or last (1) end: a segment's own end is its control point there, as
     in the flattening."""
-    out: Array = np.where((s == float(side))[:, None], segments[i, 3 * side], horner(ai, s))
+    own = rows(segments, i)[:, 3 * side]
+    out: Array = np.where((s == float(side))[:, None], own, horner(ai, s))
     return out
 
 
@@ -137,7 +139,7 @@ def cone(a: Array, i: Index, s0: Array, s1: Array) -> tuple[Array, Array, Array]
     >>> v[0].tolist(), spread.round(6).tolist()  # V0 at atan2(1.6, 2.15) from the mean
     ([[3.0, 0.0], [3.0, 3.0], [3.0, 6.0]], [0.639267])
     """
-    v = hodograph(a[i], s0, s1)
+    v = hodograph(rows(a, i), s0, s1)
     norm = np.hypot(v[..., 0], v[..., 1])
     with np.errstate(invalid="ignore", divide="ignore"):
         unit = v / norm[..., None]

@@ -72,6 +72,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...bezier import horner
+from ...gather import rows
 from ...points import Array, Index
 from .layout import Layout
 from .pieces import chord_gap, cone, controls, end, errors, hodograph, hulls_apart
@@ -112,7 +113,9 @@ class _Pairs(NamedTuple):
 
 
 def _take(p: _Pairs, at: Index | Mask | slice) -> _Pairs:
-    return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at], p.ends[at])
+    if isinstance(at, slice):
+        return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at], p.ends[at])
+    return _Pairs(*(rows(f, at) for f in p))
 
 
 def _joined(parts: list[_Pairs]) -> _Pairs:
@@ -130,7 +133,7 @@ def _paired(
     """The pairs ``(i, a0, a1, j, b0, b1)`` at ``at`` with their chords' ends."""
     i, a0, a1 = pairs[0][at], pairs[1][at], pairs[2][at]
     j, b0, b1 = pairs[3][at], pairs[4][at], pairs[5][at]
-    ai, aj = a[i], a[j]
+    ai, aj = rows(a, i), rows(a, j)
     ends = np.stack([end(ai, seg, i, a0, 0), end(ai, seg, i, a1, 1),
                      end(aj, seg, j, b0, 0), end(aj, seg, j, b1, 1)], axis=1)  # fmt: skip
     return _Pairs(i, a0, a1, j, b0, b1, ends.reshape(-1, 4, 2))
@@ -159,12 +162,14 @@ def _monotone(a: Array, p: _Pairs, follows: Mask, around: Mask) -> Mask:
         at = np.flatnonzero(around if route else follows)
         if not len(at):
             continue
-        e, ones, zeros = p.ends[at], np.ones(len(at)), np.zeros(len(at))
+        e, ones, zeros = rows(p.ends, at), np.ones(len(at)), np.zeros(len(at))
         if route:  # B to the closed curve's end, then A from its start
-            va, vb = hodograph(a[p.i[at]], zeros, p.a1[at]), hodograph(a[p.j[at]], p.b0[at], ones)
+            va = hodograph(rows(a, p.i[at]), zeros, p.a1[at])
+            vb = hodograph(rows(a, p.j[at]), p.b0[at], ones)
             d = e[:, 1] - e[:, 2]
         else:
-            va, vb = hodograph(a[p.i[at]], p.a0[at], ones), hodograph(a[p.j[at]], zeros, p.b1[at])
+            va = hodograph(rows(a, p.i[at]), p.a0[at], ones)
+            vb = hodograph(rows(a, p.j[at]), zeros, p.b1[at])
             d = e[:, 3] - e[:, 0]
         dots = np.concatenate([np.einsum("qkd,qd->qk", v, d) for v in (va, vb)], axis=1)
         out[at] |= (dots > 0).all(axis=1)
@@ -283,7 +288,7 @@ def _cones(a: Array, p: _Pairs, need: Mask) -> tuple[tuple[Array, Array], ...]:
 
 def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_Pairs, Starts]:
     """One round of judgement (module notes): the pairs to halve again, and the starts."""
-    ai, aj = a[p.i], a[p.j]
+    ai, aj = rows(a, p.i), rows(a, p.j)
     ea, eb = errors(ai, p.a0, p.a1), errors(aj, p.b0, p.b1)
     pa0, pa1, pb0, pb1 = p.ends[:, 0], p.ends[:, 1], p.ends[:, 2], p.ends[:, 3]
     eps = lay.eps[lay.curve[p.i]]
@@ -291,16 +296,17 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     box = np.all((np.minimum(pa0, pa1) <= np.maximum(pb0, pb1) + grow)
                  & (np.minimum(pb0, pb1) <= np.maximum(pa0, pa1) + grow), axis=1)  # fmt: skip
     at = np.flatnonzero(box)
-    p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
-    eps, ai, aj = eps[at], ai[at], aj[at]
+    p, ea, eb, eps, ai, aj = _take(p, at), ea[at], eb[at], eps[at], rows(ai, at), rows(aj, at)
+    pa0, pa1, pb0, pb1 = (np.ascontiguousarray(p.ends[:, k]) for k in range(4))
     gap, lam, mu, parallel = chord_gap(pa0, pa1, pb0, pb1)
     at = np.flatnonzero(gap <= ea + eb + eps)
     # then the control polygons, which part nearly parallel pieces long before the capsules
-    ca = controls(ai[at], p.a0[at], p.a1[at], pa0[at], pa1[at])
-    cb = controls(aj[at], p.b0[at], p.b1[at], pb0[at], pb1[at])
+    ca = controls(rows(ai, at), p.a0[at], p.a1[at], rows(pa0, at), rows(pa1, at))
+    cb = controls(rows(aj, at), p.b0[at], p.b1[at], rows(pb0, at), rows(pb1, at))
     close = ~hulls_apart(ca, cb, eps[at])
-    at, ca, cb = at[close], ca[close], cb[close]
-    p, pa0, pa1, ea, pb0, pb1, eb = _take(p, at), pa0[at], pa1[at], ea[at], pb0[at], pb1[at], eb[at]
+    at, ca, cb = at[close], rows(ca, close), rows(cb, close)
+    p, ea, eb = _take(p, at), ea[at], eb[at]
+    pa0, pa1, pb0, pb1 = (np.ascontiguousarray(p.ends[:, k]) for k in range(4))
     gap, lam, mu, parallel, eps = gap[at], lam[at], mu[at], parallel[at], eps[at]
     lined = _lined(ca, cb, eps)  # a stretch traced twice on one line: an overlap, at once
     c = lay.curve[p.i]
@@ -348,14 +354,14 @@ def _round(a: Array, seg: Array, lay: Layout, p: _Pairs, last: bool) -> tuple[_P
     ma, mb = 0.5 * (q.a0 + q.a1), 0.5 * (q.b0 + q.b1)
     # the halved piece's new end: the children's one new chord end
     which, m = np.where(ha, q.i, q.j), np.where(ha, ma, mb)
-    aw = a[which]
+    aw = rows(a, which)
     inner = np.flatnonzero(ha), np.flatnonzero(~ha)
     left_ends, right_ends = q.ends.copy(), q.ends.copy()
     point = horner(aw, m)
-    for side, rows in ((0, inner[0]), (2, inner[1])):
-        w, at = which[rows], m[rows, None]
-        left_ends[rows, side + 1] = np.where(at == 1.0, seg[w, 3], point[rows])  # as end()
-        right_ends[rows, side] = np.where(at == 0.0, seg[w, 0], point[rows])
+    for side, part in ((0, inner[0]), (2, inner[1])):
+        w, at, new = which[part], m[part, None], rows(point, part)
+        left_ends[part, side + 1] = np.where(at == 1.0, rows(seg[:, 3], w), new)  # as end()
+        right_ends[part, side] = np.where(at == 0.0, rows(seg[:, 0], w), new)
     left = _Pairs(q.i, q.a0, np.where(ha, ma, q.a1), q.j, q.b0, np.where(ha, q.b1, mb),
                   left_ends)  # fmt: skip
     right = _Pairs(q.i, np.where(ha, ma, q.a0), q.a1, q.j, np.where(ha, q.b0, mb), q.b1,
