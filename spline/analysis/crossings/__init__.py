@@ -533,7 +533,8 @@ def _slabs(
     the pieces whose boxes can meet the slab's, and each member's pieces ask the tree,
     ``_QUERY`` boxes at a time.  The boxes are those one tree over all pieces would hold,
     so the pairs are its pairs, each kept once by the order of the pieces along the curve
-    (as there); only a slab's pieces exist at a time, and only its own boxes' geometry.
+    (as there); only a slab's members' pieces and their boxes' geometry exist at a time
+    (made once, for the tree and the queries).
     """
     k = len(count)
     x = relative[:, :, 0]
