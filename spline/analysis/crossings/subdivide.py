@@ -115,7 +115,8 @@ class _Pairs(NamedTuple):
 def _take(p: _Pairs, at: Index | Mask | slice) -> _Pairs:
     if isinstance(at, slice):
         return _Pairs(p.i[at], p.a0[at], p.a1[at], p.j[at], p.b0[at], p.b1[at], p.ends[at])
-    return _Pairs(*(rows(f, at) for f in p))
+    return _Pairs(rows(p.i, at), rows(p.a0, at), rows(p.a1, at), rows(p.j, at), rows(p.b0, at),
+                  rows(p.b1, at), rows(p.ends, at))  # fmt: skip
 
 
 def _joined(parts: list[_Pairs]) -> _Pairs:
