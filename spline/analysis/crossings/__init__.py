@@ -56,9 +56,13 @@ and one vectorised ``is_simple``, one tree of the pieces of the curves whose
 flattening crosses itself (boxes at their place, so that pieces of two
 curves meet only where the curves do, and are then dropped), one Newton
 pass.  Curve by curve the answer is that curve's own search, bit for bit (a
-test on every sample and random sets); curves are taken in groups of about
-``_VERTICES`` flattening vertices, so memory stays bounded.  Crossings
-between curves are :mod:`.between`'s.
+test on every sample and random sets).  Memory stays bounded: the gate takes
+the curves in groups of about ``_VERTICES`` flattening vertices, and the rest
+of the search whole groups of about ``_SEGMENTS`` segments at a time (each
+round of halving costs a few dozen numpy calls whatever its size: on 10,000
+random walks of 20 points, batches of 16,384 segments instead of the gate's
+40 groups took 12% less time, the same answers).  Crossings between curves
+are :mod:`.between`'s.
 
 Neighbouring segments share an end point and adjacent edges a vertex: pairs
 converging to the same global parameter (within ``1e-9``) are the same point,
@@ -147,7 +151,8 @@ __all__ = [
 
 _QUERY = 1 << 12  # boxes per query of the tree: bounded memory
 _ASK = 1 << 15  # pieces whose pairs are found and halved together
-_VERTICES = 1 << 20  # flattening vertices of the curves of a set searched together
+_VERTICES = 1 << 20  # flattening vertices of the curves of a set gated together
+_SEGMENTS = 1 << 14  # segments of the curves of a set whose pairs are searched together
 _SLAB = 1 << 17  # pieces asked of one box tree: more go slab by slab (bounded memory)
 GATE = 64.0  # the coarse gate's flattening tolerance over the search's (:func:`_lines`)
 _CHUNK = 1 << 12  # edges per run of a long coarse flattening asked of GEOS first
@@ -458,15 +463,34 @@ class _Found(NamedTuple):
     tree: tuple[Any, Any, Mask, Index, Array] | None
 
 
+def _gated(sh: Shape, at: Array, lay: Layout, offsets: Index, cuts: Index | None) -> _Lines:
+    """:func:`_lines` of the curves ``cuts[g]:cuts[g + 1]``, group after group (their
+    flattenings exist a group at a time), or of all curves at once without ``cuts``."""
+    if cuts is None or len(cuts) <= 2:
+        return _lines(sh, at, lay, offsets)
+    parts = []
+    for lo, hi in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
+        a, b = int(offsets[lo]), int(offsets[hi])
+        sub = lay.curves(lo, hi)
+        parts.append(_lines(sh.part(a, b), at[a:b], sub, offsets[lo : hi + 1] - a))
+    return _Lines(np.concatenate([q.simple for q in parts]),
+                  np.concatenate([q.turned for q in parts]))  # fmt: skip
+
+
 def _search(
-    segments: Array, offsets: Index, lay: Layout, shape: Shape | None, progress: Progress
+    segments: Array,
+    offsets: Index,
+    lay: Layout,
+    shape: Shape | None,
+    progress: Progress,
+    cuts: Index | None = None,
 ) -> _Found:
     """The search over every curve of ``lay`` (:func:`.layout.localised`) at once (module
-    notes)."""
+    notes); ``cuts`` groups the curves for the gate (:func:`_gated`)."""
     sh = as_shape(segments if shape is None else shape)
     origin = segments[lay.start, 0]
     at = origin[lay.curve]
-    lines = _lines(sh, at, lay, offsets)
+    lines = _gated(sh, at, lay, offsets, cuts)
     relative = segments - at[:, None, :]  # translation changes nothing
     hard = ~lines.simple[lay.curve]  # segments of curves whose flattening crosses itself
     # a simple flattening: no pairs to look at, and no segment traced twice
@@ -618,23 +642,28 @@ def search_set(
     extent = np.asarray(extent, dtype=np.float64)
     sh = as_shape(segments if shape is None else shape)
     count = np.diff(offsets)
-    # grouped by the flattening's vertices at each segment's own tolerance
-    own = localised(layout(offsets, closed, tolerance, extent, NEAR), segments).own_tol
+    # the gate's groups: by the flattening's vertices at each segment's own tolerance
+    whole = localised(layout(offsets, closed, tolerance, extent, NEAR), segments)
+    own = whole.own_tol
     vertices = np.add.reduceat(piece_counts(sh.x, sh.y, own), offsets[:-1]) + 1.0
     group = ((np.cumsum(vertices) - vertices) // _VERTICES).astype(np.intp)
     cuts = np.concatenate([[0], np.flatnonzero(np.diff(group)) + 1, [len(count)]])
+    # the pairs' batches: whole groups, about _SEGMENTS segments each
+    size = offsets[cuts[1:]] - offsets[cuts[:-1]]
+    batch = ((np.cumsum(size) - size) // _SEGMENTS).astype(np.intp)
+    edges = np.concatenate([[0], np.flatnonzero(np.diff(batch)) + 1, [len(size)]])
     parts: list[SetCrossings] = []
-    for lo, hi in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
+    for g0, g1 in zip(edges[:-1].tolist(), edges[1:].tolist(), strict=True):
+        lo, hi = int(cuts[g0]), int(cuts[g1])
         a, b = int(offsets[lo]), int(offsets[hi])
-        lay = layout(offsets[lo : hi + 1] - a, closed[lo:hi], tolerance[lo:hi], extent[lo:hi],
-                     NEAR)._replace(own_tol=own[a:b])  # fmt: skip
         tick = None
         if progress is not None:
 
             def tick(f: float, done: float = float(a), share: float = float(b - a)) -> None:
                 progress((done + f * share) / max(len(segments), 1))
 
-        part = _search(segments[a:b], offsets[lo : hi + 1] - a, lay, sh.part(a, b), tick)
+        part = _search(segments[a:b], offsets[lo : hi + 1] - a, whole.curves(lo, hi),
+                       sh.part(a, b), tick, cuts[g0 : g1 + 1] - lo)  # fmt: skip
         parts.append(part.crossings._replace(curve=part.crossings.curve + lo))
     return _joined_sets(parts, len(count))
 

@@ -53,6 +53,20 @@ class Layout(NamedTuple):
         out: Index = i - self.start[self.curve[i]]
         return out
 
+    def curves(self, lo: int, hi: int) -> Layout:
+        """The layout of curves ``lo:hi`` alone, their segments numbered from 0.
+
+        >>> lay = layout(np.array([0, 2, 5]), np.array([False, True]), np.ones(2), np.ones(2), 1.0)
+        >>> sub = lay.curves(1, 2)
+        >>> sub.curve.tolist(), sub.start.tolist(), sub.k.tolist(), sub.closed.tolist()
+        ([0, 0, 0], [0], [3], [True])
+        """
+        a = int(self.start[lo]) if lo < len(self.start) else len(self.curve)
+        b = int(self.start[hi]) if hi < len(self.start) else len(self.curve)
+        return Layout(self.curve[a:b] - lo, self.start[lo:hi] - a, self.k[lo:hi],
+                      self.closed[lo:hi], self.tol[lo:hi], self.extent[lo:hi],
+                      self.eps[lo:hi], self.own_tol[a:b])  # fmt: skip
+
     def neighbours(self, i: Index, j: Index) -> tuple[Mask, Mask]:
         """``(next_to, wrap)`` for pairs of one curve with ``i < j``: ``j`` follows ``i``, or
         ``i`` is a closed curve's first segment and ``j`` its last."""
