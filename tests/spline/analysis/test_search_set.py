@@ -133,6 +133,25 @@ def test_slab_by_slab_is_one_tree(monkeypatch, slab, ask, query):
         assert np.array_equal(a, b)
 
 
+@pytest.mark.parametrize(("vertices", "segments"), [(2000, 1 << 14), (2000, 40), (1, 1)])
+def test_gate_groups_and_pair_batches_change_nothing(monkeypatch, vertices, segments):
+    import spline.analysis.crossings as crossings
+
+    curves = list(scribbles(30, seed=17))
+    curves.append(spline.build(np.array([[0.0, 0.0], [1.0, 0.0]] * 40)))  # a stretch retraced
+    seg, offsets, closed, tol, size = _set_of(curves)
+    monkeypatch.setattr(crossings, "_VERTICES", 1 << 30)  # one group, one batch
+    monkeypatch.setattr(crossings, "_SEGMENTS", 1 << 30)
+    whole = search_set(seg, offsets, closed, tol, size)
+    # many gate groups in one batch; batches of a few groups; a curve a group and a batch
+    monkeypatch.setattr(crossings, "_VERTICES", vertices)
+    monkeypatch.setattr(crossings, "_SEGMENTS", segments)
+    parts = search_set(seg, offsets, closed, tol, size)
+    assert len(whole.point) > 20 and whole.overlap.any()
+    for a, b in zip(whole, parts, strict=True):
+        assert np.array_equal(a, b)
+
+
 def test_newton_in_blocks_is_newton_at_once(monkeypatch):
     import importlib
 
