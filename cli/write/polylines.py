@@ -4,7 +4,8 @@ A closed curve's polyline ends at its first point, and is a Polygon in GeoJSON
 and WKT; several curves in WKT are one ``GEOMETRYCOLLECTION`` (a member a
 line).  No polyline has two consecutive points with the same text: rounding
 can make neighbours equal, and the repeat is left out (GIS readers reject
-rings with repeated vertices).  ``--tolerance E`` is kept by the written
+rings with repeated vertices); a ring that rounding makes touch or cross itself
+gets more decimals (:func:`_unspoiled`).  ``--tolerance E`` is kept by the written
 polyline, rounding included (:mod:`cli.write.rounding`).  Numbers use the
 fixed-point formatter; ``s`` always has 9 decimals, ``segment`` none,
 ``curvature`` the precision of the coordinates plus the digits needed for
@@ -246,6 +247,74 @@ def _distinct(
     return table, digits
 
 
+def _unspoiled(
+    blocks: list[Any], lines: list[Any], extra: list[str], fixed: bool, said: list[str]
+) -> list[Any]:
+    """``blocks`` with more decimals for each ring that its rounding makes touch or cross
+    itself, where its polyline does not: at the hairpin tip of a narrow estuary, rounding
+    to the default decimals of a country's size wrote one vertex twice (``A, B, A``),
+    and GEOS calls such a ring invalid.  With an explicit ``--precision`` (``fixed``)
+    the rings keep it, and one warning says how many rounding spoiled."""
+    from ..numtext.formatter import MAX_PRECISION
+
+    out = list(blocks)
+    todo = [j for j, (item, _, _) in enumerate(out) if item.closed]
+    spoiled: list[int] = []
+    first = True
+    while todo:
+        bad = _spoiled([out[j][1] for j in todo], [out[j][2][0] for j in todo])
+        spoiled = [todo[k] for k in bad]
+        if first and spoiled:  # of those, the rings whose own polyline is simple
+            own = set(_spoiled([lines[j].points for j in spoiled], [None] * len(spoiled)))
+            spoiled = [j for n, j in enumerate(spoiled) if n not in own]
+        first = False
+        if fixed:
+            break
+        todo = []
+        for j in spoiled:
+            item, _, digits = out[j]
+            if digits[0] < MAX_PRECISION:
+                out[j] = (item, *_distinct(item, lines[j], extra, digits[0] + 1, fixed))
+                todo.append(j)
+    if fixed and spoiled:
+        item, _, digits = out[spoiled[0]]
+        n = len(spoiled)
+        said.append(f"warning: rounding to --precision {digits[0]} makes {n} "
+                    f"ring{'' if n == 1 else 's'} touch or cross itself (curve "
+                    f"{quote(item.name)}{' and others' if n > 1 else ''}); more decimals "
+                    f"keep {'it' if n == 1 else 'them'} simple")  # fmt: skip
+    return out
+
+
+def _spoiled(tables: list[Any], precisions: list[int | None]) -> list[int]:
+    """The positions of the rings (tables whose first two columns are ``x``, ``y``, ending at
+    their first point) that GEOS does not call simple once rounded to their precision (None:
+    as they are).  Rounded values are what the text reads back as, to the last bit but in a
+    tie.  Rings of one precision go together, about :data:`_WINDOW` vertices at a time, so
+    that the copies stay small beside the tables (a ring of 4 million points: its own)."""
+    import shapely
+
+    out: list[int] = []
+    groups: dict[int | None, list[int]] = {}
+    for k, precision in enumerate(precisions):
+        groups.setdefault(precision, []).append(k)
+    for precision, members in groups.items():
+        for run in _chunked(members, [len(tables[k]) for k in members]):
+            sizes = [len(tables[k]) for k in run]
+            xy = np.concatenate([tables[k][:, :2] for k in run])
+            if precision is not None:
+                scale = 10.0**precision
+                xy *= scale
+                np.rint(xy, out=xy)
+                xy /= scale
+            ids = np.repeat(np.arange(len(run)), sizes)
+            rings = shapely.linearrings(xy, indices=ids)
+            del xy, ids
+            simple = shapely.is_simple(rings)
+            out += [k for k, ok in zip(run, simple.tolist(), strict=True) if not ok]
+    return sorted(out)
+
+
 def _compacted(table: Any, drop: Any) -> Any:
     """``table[~drop]`` in place, block by block: no second table of its size.
 
@@ -290,7 +359,7 @@ def sample_chunks(
     fixed = request.precision is not None
     said: list[str] = []
     lines = _polylines(named, how, said)
-    blocks = _blocks(named, lines, extra, fixed)
+    blocks = _unspoiled(_blocks(named, lines, extra, fixed), lines, extra, fixed, said)
     top: dict[str, Any] = {}
     if fmt == "geojson" and inputs is not None:
         from .features import collection_members

@@ -344,3 +344,38 @@ def test_a_geometrys_foreign_members_are_written_back_and_an_empty_collection_is
         "cardinal: <stdin>: $.features[1].geometry.geometries[0].tag: a member that is not a "
         "finite number (NaN, Infinity, 1e999) cannot be written back as JSON"
     ]
+
+
+# the tip of a narrow estuary (a hairpin of the UK's outline in Natural Earth's 1:50m
+# countries): at the default 3 decimals of its size its smoothed ring wrote one vertex twice
+ESTUARY = json.dumps({"type": "Polygon", "coordinates": [[
+    [-4.8258, 55.92945], [-4.80785, 55.93987], [-4.58465, 55.93813], [-4.67105, 55.96764],
+    [-4.84385, 56.05097], [-4.5, 59], [-13, 59], [-13, 53], [-4.8258, 55.92945]]]})  # fmt: skip
+
+
+@pytest.mark.parametrize("fmt", ["geojson", "wkt", "csv"])
+def test_rounding_does_not_spoil_a_ring_whose_curve_is_simple(fmt):
+    assert "  simple              yes" in invoke(["check", "-"], ESTUARY).text
+    run = invoke(["sample", "--format", fmt, "-"], ESTUARY)
+    assert run.code == 0 and run.err == []
+    if fmt == "geojson":
+        ring = shapely.geometry.shape(json.loads(run.out)["features"][0]["geometry"])
+    elif fmt == "wkt":
+        ring = shapely.wkt.loads(run.text)
+    else:
+        rows = [line.split(",") for line in run.text.splitlines()[1:]]
+        ring = shapely.Polygon([(float(r[-2]), float(r[-1])) for r in rows])
+    assert ring.is_valid, shapely.is_valid_reason(ring)
+    coords = ring.exterior.coords[:-1]
+    assert len(set(coords)) == len(coords)  # no vertex written twice
+
+
+def test_an_explicit_precision_that_spoils_a_ring_is_kept_and_said():
+    run = invoke(["sample", "--format", "geojson", "--precision", "3", "-"], ESTUARY)
+    assert run.code == 0
+    ring = shapely.geometry.shape(json.loads(run.out)["features"][0]["geometry"])
+    assert not ring.is_valid  # the decimals asked for
+    assert run.err == [
+        "cardinal: warning: rounding to --precision 3 makes 1 ring touch or cross itself "
+        "(curve 'stdin'); more decimals keep it simple"
+    ]
