@@ -90,7 +90,7 @@ def finish(
             first = first or exc
             left_out.append(exc)
             gone.add(j)
-    _units(raws, by_raw)
+    _units(raws, by_raw, names)
     curves = [c for c in by_raw if c is not None]
     if not curves:  # nothing of the collection can be built: its first problem
         assert first is not None
@@ -98,8 +98,9 @@ def finish(
     return Curves(curves, left_out, features, by_raw)
 
 
-def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
-    """Give the rings of each unit their :class:`Unit`, and a shape's rings their roles."""
+def _units(raws: list[Raw], by_raw: list[InputCurve | None], names: list[str]) -> None:
+    """Give the rings of each unit their :class:`Unit`, and a shape's rings their roles;
+    ``names`` are every curve's, left-out ones too (a left-out curve keeps its name)."""
     units: dict[tuple[str, object], list[int]] = {}
     for j, raw in enumerate(raws):
         key = ("unit", raw.unit) if raw.unit is not None else ("shape", raw.shape)
@@ -108,7 +109,7 @@ def _units(raws: list[Raw], by_raw: list[InputCurve | None]) -> None:
         if key[1] is not None and (by_raw[j] is not None or key[0] == "shape"):
             units.setdefault(key, []).append(j)
     distinct = Unique()  # two features of one name are two shapes: X and X-2, as their rings
-    curve_names = {c.name for c in by_raw if c is not None}
+    curve_names = set(names)
     for (how, _), members in units.items():
         if how == "shape":
             _shape_roles(raws, members, by_raw)

@@ -155,16 +155,38 @@ def decimals_for(box: Sequence[float]) -> int:
     from ..numtext.formatter import MAX_PRECISION, default_precision
 
     size = math.hypot(box[2] - box[0], box[3] - box[1])
-    return min(default_precision(size) + PLACES, MAX_PRECISION) if math.isfinite(size) else 6
+    if not math.isfinite(size):
+        return 6
+    if size > _FIXED:  # fewer than none: 1e-7 of the size is a power of ten above 1
+        return PLACES + 4 - math.ceil(math.log10(size))
+    return min(default_precision(size) + PLACES, MAX_PRECISION)
+
+
+_FIXED = 1e15  # beyond this a float's fixed-point text has digits below its precision
+
+
+def place_text(x: float, decimals: int) -> str:
+    """A coordinate in the text report: :func:`format_number` at ``decimals``, or, where
+    fixed point would print digits below a float's precision (at 1e70, seventy of them),
+    the significant digits those decimals keep (a negative count: tens, hundreds, ...).
+
+    >>> place_text(2.5, 3), place_text(1e70, -63), place_text(1.2345678e70, -63)
+    ('2.5', '1e+70', '1.2345678e+70')
+    """
+    import math
+
+    if abs(x) < _FIXED and decimals >= 0 or not math.isfinite(x) or x == 0:
+        return format_number(x, max(decimals, 0))
+    digits = math.floor(math.log10(abs(x))) + 1 + decimals
+    return format(x, f".{min(max(digits, 1), 17)}g")
 
 
 def points_text(items: Sequence[Any], count: int, decimals: int) -> str:
     """``count`` points, the first eight of them shown (``items`` holds at least those)."""
     if not count:
         return "none"
-    shown_items = [
-        f"({format_number(p[0], decimals)}, {format_number(p[1], decimals)})" for p in items[:8]
-    ]
+    shown_items = [f"({place_text(p[0], decimals)}, {place_text(p[1], decimals)})"
+                   for p in items[:8]]  # fmt: skip
     more = f" and {count - 8} more" if count > 8 else ""
     return f"{count}: " + " ".join(shown_items) + more
 
@@ -191,7 +213,7 @@ def _text(c: Checked) -> str:
         f"  cusps               {points_text(stops.point[:8].tolist(), len(stops.s), d)}",
         f"  length              {r.length:.9g}",
         f"  area                {area}",
-        "  bbox                " + " ".join(format_number(v, d) for v in r.bbox),
+        "  bbox                " + " ".join(place_text(v, d) for v in r.bbox),
         f"  cases               {case_text}",
     ]
     if r.curve.bound is not None:  # natural bias with a bound: what it did

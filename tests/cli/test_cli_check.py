@@ -473,3 +473,10 @@ def test_the_text_report_locates_points_at_the_curves_own_scale(cli):
     assert abs(float(line.split("(")[1].split(",")[0]) - x) <= 1e-6
     box = next(v for v in text.splitlines() if v.startswith("  bbox")).split()[1:]
     assert box[0] == "5000000.1" and box[1] == "4000000"
+
+
+def test_the_text_report_shows_huge_places_by_their_significant_digits():
+    curve = '{"type":"LineString","coordinates":[[1e70,1e70],[2e70,3e70],[3e70,1e70]]}'
+    run = invoke(["check", "-"], curve)
+    # fixed point printed 1e70 as its 71 digits, the last 54 of them below its precision
+    assert "  bbox                1e+70 1e+70 3e+70 3e+70" in run.text.splitlines()

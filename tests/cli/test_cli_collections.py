@@ -379,3 +379,16 @@ def test_an_explicit_precision_that_spoils_a_ring_is_kept_and_said():
         "cardinal: warning: rounding to --precision 3 makes 1 ring touch or cross itself "
         "(curve 'stdin'); more decimals keep it simple"
     ]
+
+
+def test_a_polygon_is_named_as_its_ring_when_a_curve_before_it_is_left_out():
+    members = [{"type": "Point", "coordinates": [1, 2]},
+               {"type": "LineString", "coordinates": [[20, 20], [25, 25], [30, 20]]},
+               {"type": "Polygon", "coordinates": [[[60, 0], [70, 0], [65, 8], [60, 0]]]}]  # fmt: skip
+    feature = {"type": "Feature", "properties": {"name": "gc"},
+               "geometry": {"type": "GeometryCollection", "geometries": members}}  # fmt: skip
+    run = invoke(["check", "-q", "--format", "json", "-"], json.dumps(feature))
+    assert run.code == 0
+    named = [(c["name"], c.get("polygon"), c.get("ring")) for c in json.loads(run.out)["curves"]]
+    # the point left out keeps its name, gc; the polygon is its ring's, not the point's
+    assert named == [("gc-2", None, None), ("gc-3", "gc-3", "exterior")]
