@@ -382,9 +382,10 @@ def test_an_explicit_precision_that_spoils_a_ring_is_kept_and_said():
 
 
 def test_a_polygon_is_named_as_its_ring_when_a_curve_before_it_is_left_out():
+    triangle = [[[60, 0], [70, 0], [65, 8], [60, 0]]]
     members = [{"type": "Point", "coordinates": [1, 2]},
                {"type": "LineString", "coordinates": [[20, 20], [25, 25], [30, 20]]},
-               {"type": "Polygon", "coordinates": [[[60, 0], [70, 0], [65, 8], [60, 0]]]}]  # fmt: skip
+               {"type": "Polygon", "coordinates": triangle}]  # fmt: skip
     feature = {"type": "Feature", "properties": {"name": "gc"},
                "geometry": {"type": "GeometryCollection", "geometries": members}}  # fmt: skip
     run = invoke(["check", "-q", "--format", "json", "-"], json.dumps(feature))
