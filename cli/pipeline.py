@@ -272,17 +272,23 @@ def curves_of(source: str, options: CurveOptions) -> Input:
         left_out = list(items.left_out)
         several = sum(c.role != INTERIOR for c in items) + len(left_out) > 1
         several = several and not options.read.strict
-        built = _built_together(items, options) or []
+        together = _built_together(items, options)
+    slots: list[Built | None] = [None] * len(items) if together is None else list(together)
+    if together is not None and options.keep_simple:
+        slots = _settled(together, options)
     failed: set[tuple[int, int]] = set()  # (unit, part) whose exterior ring is left out
-    for item in items if not built else []:
+    for k, item in enumerate(items):
+        if slots[k] is not None:
+            continue
         try:
-            built.append(build_curve(item, options))
+            slots[k] = build_curve(item, options)
         except InputError as exc:
             if not several:
                 raise
             left_out.append(exc.with_traceback(None))  # kept: not its frames (a cycle)
             if item.role == EXTERIOR:
                 failed.add((id(item.unit), item.part))
+    built = [b for b in slots if b is not None]
     if failed:
         built = [b for b in built if (id(b.source.unit), b.source.part) not in failed]
     if not built:
@@ -333,9 +339,9 @@ def _made_at_once(large: bool) -> Iterator[None]:
 def _built_together(items: list[InputCurve], options: CurveOptions) -> list[Built] | None:
     """Every curve of a collection built as one set (:func:`spline.build_set`, the same
     curves as one by one), with their boxes; None when a curve is refused (then each is
-    built alone, so that each refusal names its curve) or for ``--simplify`` and
-    ``--keep-simple``, which work curve by curve."""
-    if len(items) < 2 or options.simplify is not None or options.keep_simple:
+    built alone, so that each refusal names its curve) or for ``--simplify``, which works
+    curve by curve."""
+    if len(items) < 2 or options.simplify is not None:
         return None
     import numpy as np
 
@@ -362,6 +368,21 @@ def _built_together(items: list[InputCurve], options: CurveOptions) -> list[Buil
 
 
 _PER_CURVE = ("closed", "tension", "bias_value", "given_tangents")
+
+
+def _settled(built: list[Built], options: CurveOptions) -> list[Built | None]:
+    """``--keep-simple`` on a collection built as one set: the curves with nothing to relax
+    (:func:`spline.relax.settled`, over the whole set at once) keep their build; the
+    others are None, to be relaxed one by one (:func:`build_curve`)."""
+    from spline.relax import settled
+
+    out: list[Built | None] = []
+    for b, relaxed in zip(built, settled([b.curve for b in built]), strict=True):
+        if relaxed is not None:
+            b.relaxed = relaxed
+            _warn_not_simple(b.source, relaxed, options.warn)
+        out.append(b if relaxed is not None else None)
+    return out
 
 
 def _kept_apart(built: list[Built], options: CurveOptions) -> list[Built]:

@@ -25,6 +25,7 @@ the requested tension exactly.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -99,6 +100,52 @@ def _per_input(curve: Curve, t: Array, n_input: int) -> Array:
     if curve.closed:  # the closing run after the last kept point copies point 0
         owner[np.arange(n_input) > curve.index[-1]] = 0
     out: Array = t[np.maximum(owner, 0)]
+    return out
+
+
+def settled(curves: Sequence[Curve]) -> list[Relaxed | None]:
+    """For each curve built as requested, :func:`keep_simple`'s result when it has nothing
+    to relax (its polygon is not simple, or the curve is simple as it is), else None: for a
+    set, in one polygon test and one crossing search over all of them
+    (:func:`spline.analysis.crossings.search_set`, with the tolerance
+    :func:`keep_simple` takes, :func:`spline.report.report`'s), so that only the curves
+    that cross themselves are relaxed one by one.  A layer of 10,000 polygons, all but
+    a few simple once smoothed, cost 10,000 searches of their own.  A curve that
+    :func:`spline.report.reports` reports alone (no extent: a point) gets None.
+
+    >>> c = [[1, 0.1], [-0.53, 0.85], [-0.53, -0.85], [1, -0.1],  # keep_simple's thin C
+    ...      [0.7, -0.07], [-0.37, -0.59], [-0.37, 0.59], [0.7, 0.07]]
+    >>> done = settled([build([[0, 0], [2, 0], [2, 2], [0, 2]], closed=True),
+    ...                 build(c, closed=True, bound=None)])
+    >>> done[0].simple, done[0].rounds, done[1]
+    (True, 0, None)
+    """
+    from .analysis.crossings import polygons_simple, search_set
+    from .report import set_frame
+
+    out: list[Relaxed | None] = [None] * len(curves)
+    if not curves:
+        return out
+    shut = [c.closed for c in curves]
+    plain = polygons_simple([c.points for c in curves], shut)
+    frame = set_frame(curves)
+    asked = np.flatnonzero(plain & ~frame.alone)
+    simple = np.zeros(len(curves), dtype=bool)
+    if len(asked):
+        sub = [curves[c] for c in asked.tolist()]
+        sizes = np.array([len(c.segments) for c in sub])
+        offsets = np.concatenate([[0], np.cumsum(sizes)])
+        segments = np.concatenate([c.segments for c in sub])
+        found = search_set(segments, offsets, np.array(shut)[asked], frame.tolerance[asked],
+                           frame.extent[asked])  # fmt: skip
+        counts = np.diff(found.offsets)
+        simple[asked] = (counts == 0) & ~found.overlap
+    for c, curve in enumerate(curves):
+        if frame.alone[c] or (plain[c] and not simple[c]):
+            continue
+        requested = _per_input(curve, curve.tension, len(curve.index) + len(curve.dropped))
+        none = np.zeros(0, np.intp)
+        out[c] = Relaxed(curve, requested, requested, none, 0, bool(plain[c]), bool(simple[c]))
     return out
 
 

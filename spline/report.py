@@ -284,6 +284,46 @@ def report(curve: Curve, *, tolerance: float | None = None) -> Report:
     )
 
 
+class SetFrame(NamedTuple):
+    """What :func:`reports` needs of a set of curves before it looks at them: all their
+    ``segments`` and ``offsets``, their shape, boxes and extents, each curve's crossing
+    tolerance, and which curves are reported ``alone`` (no extent, or too small or large
+    to square)."""
+
+    segments: Array
+    offsets: Index
+    shape: Shape
+    boxes: Array
+    extent: Array
+    tolerance: Array
+    alone: NDArray[np.bool_]
+
+
+def set_frame(curves: Sequence[Curve], tolerance: float | None = None) -> SetFrame:
+    """The :class:`SetFrame` of ``curves`` (at least one): each curve's tolerance is
+    :func:`report`'s for it alone (``tolerance``, else its own default)."""
+    from .analysis.bounds import bboxes
+    from .sample import piece_counts
+
+    m = len(curves)
+    tol_given = None if tolerance is None else positive(tolerance, "tolerance")
+    offsets = offsets_of([len(c.segments) for c in curves])
+    seg = np.concatenate([c.segments for c in curves])
+    sh = shape_of(seg)
+    boxes = bboxes(seg, offsets)
+    extent = np.hypot(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])
+    alone = (extent <= 0) | ~((extent >= _UNIT_RANGE[0]) & (extent <= _UNIT_RANGE[1]))
+    if tol_given is not None:
+        tol = np.full(m, tol_given)
+    else:
+        tol = DEFAULT_TOLERANCE * extent
+        each = piece_counts(seg, np.repeat(tol, np.diff(offsets)))
+        flat = np.add.reduceat(each, offsets[:-1]) + 1.0
+        for c in np.flatnonzero(~alone & ~(flat <= FLAT_BUDGET)).tolist():
+            tol[c] = crossing_tolerance(curves[c].segments, float(extent[c]))
+    return SetFrame(seg, offsets, sh, boxes, extent, tol, alone)
+
+
 def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[Report]:
     """The :func:`report` of each of ``curves``, computed over the whole set at once.
 
@@ -303,10 +343,8 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     >>> [(r.simple, len(r.self_intersections)) for r in both]
     [(True, 0), (False, 1)]
     """
-    from .analysis.bounds import bboxes
     from .analysis.crossings import search_set
     from .length import shape_lengths
-    from .sample import piece_counts
 
     for given in curves:
         if not isinstance(given, Curve):
@@ -316,22 +354,7 @@ def reports(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
     m = len(curves)
     if m == 0:
         return []
-    tol_given = None if tolerance is None else positive(tolerance, "tolerance")
-    sizes = [len(c.segments) for c in curves]
-    offsets = offsets_of(sizes)
-    seg = np.concatenate([c.segments for c in curves])
-    sh = shape_of(seg)
-    boxes = bboxes(seg, offsets)
-    extent = np.hypot(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])
-    alone = (extent <= 0) | ~((extent >= _UNIT_RANGE[0]) & (extent <= _UNIT_RANGE[1]))
-    if tol_given is not None:
-        tol = np.full(m, tol_given)
-    else:
-        tol = DEFAULT_TOLERANCE * extent
-        each = piece_counts(seg, np.repeat(tol, np.diff(offsets)))
-        flat = np.add.reduceat(each, offsets[:-1]) + 1.0
-        for c in np.flatnonzero(~alone & ~(flat <= FLAT_BUDGET)).tolist():
-            tol[c] = crossing_tolerance(curves[c].segments, float(extent[c]))
+    seg, offsets, sh, boxes, extent, tol, alone = set_frame(curves, tolerance)
     together = np.flatnonzero(~alone)
     out: list[Report | None] = [None] * m
     for c in np.flatnonzero(alone).tolist():

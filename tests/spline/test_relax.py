@@ -306,3 +306,37 @@ def test_same_relief_as_whole_former_searches_on_hard_shapes(monkeypatch, name):
         now, before = _relaxed_both_ways(monkeypatch, SHAPES[name], closed=True, tension=2.9,
                                          bias=bias, bias_value=b)  # fmt: skip
         _assert_same(now, before)
+
+
+def _walks(seed, m):
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(m):
+        n = int(rng.integers(3, 14))
+        p = np.cumsum(rng.normal(size=(n, 2)), axis=0) + rng.uniform(-30, 30, 2)
+        if len(np.unique(p, axis=0)) >= 3:
+            out.append((p, bool(k % 2)))
+    return out
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_settled_is_keep_simple_of_each_curve_that_has_nothing_to_relax(seed):
+    from spline.relax import settled
+
+    items = _walks(seed, 60)
+    items.append((np.array([[0, 0], [1, 1], [1, 0], [0, 1]], dtype=float), True))  # a bowtie
+    items.append((np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float) * 5, True))
+    curves = [spline.build(p, closed=c) for p, c in items]
+    done = settled(curves)
+    # some curves keep their request, some have a polygon that crosses itself, some relax
+    kinds = {(r.polygon_simple, r.simple) if r is not None else None for r in done}
+    assert kinds == {(True, True), (False, False), None}
+    for (p, closed), r in zip(items, done, strict=True):
+        alone = keep_simple(p, closed=closed)
+        if r is None:
+            assert alone.rounds > 0 or not alone.simple  # there was something to relax
+            continue
+        assert (r.rounds, r.polygon_simple, r.simple) == (0, alone.polygon_simple, alone.simple)
+        assert np.array_equal(r.curve.segments, alone.curve.segments)
+        for field in ("tension", "requested", "relaxed"):
+            assert np.array_equal(getattr(r, field), getattr(alone, field))

@@ -122,7 +122,7 @@ itself there.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -145,8 +145,8 @@ from .subdivide import Starts, curled, joined, starts
 from .turning import turned as turns_back_where
 
 __all__ = [
-    "Crossings", "Search", "SetCrossings", "loops", "polygon_simple", "refine", "region_covers",
-    "regions_cover", "search", "search_again", "search_set", "self_intersections",
+    "Crossings", "Search", "SetCrossings", "loops", "polygon_simple", "polygons_simple", "refine",
+    "region_covers", "regions_cover", "search", "search_again", "search_set", "self_intersections",
 ]  # fmt: skip
 
 _QUERY = 1 << 12  # boxes per query of the tree: bounded memory
@@ -830,15 +830,34 @@ def polygon_simple(points: Array, closed: bool) -> bool:
     >>> polygon_simple(square, True), polygon_simple(square[[0, 2, 1, 3]], True)
     (True, False)
     """
+    return bool(polygons_simple([points], [closed])[0])
+
+
+def polygons_simple(points: Sequence[Array], closed: Sequence[bool]) -> Mask:
+    """:func:`polygon_simple` of each polygon or polyline, in one GEOS call.
+
+    >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    >>> polygons_simple([square, square[[0, 2, 1, 3]], square[:2]], [True, True, False]).tolist()
+    [True, False, True]
+    """
     import shapely
 
-    ring = np.concatenate([points, points[:1]]) if closed else points
-    fresh = np.ones(len(ring), dtype=bool)
-    fresh[1:] = np.any(ring[1:] != ring[:-1], axis=1)
-    ring = ring[fresh]
-    if len(ring) < (4 if closed else 2) or (not closed and np.all(ring[0] == ring[-1])):
-        return False
-    return bool(shapely.LineString(ring).is_simple)
+    out: Mask = np.zeros(len(points), dtype=bool)
+    rings, asked = [], []
+    for k, (p, shut) in enumerate(zip(points, closed, strict=True)):
+        ring = np.concatenate([p, p[:1]]) if shut else p
+        fresh = np.ones(len(ring), dtype=bool)
+        fresh[1:] = np.any(ring[1:] != ring[:-1], axis=1)
+        ring = ring[fresh]
+        if len(ring) < (4 if shut else 2) or (not shut and np.all(ring[0] == ring[-1])):
+            continue
+        rings.append(ring)
+        asked.append(k)
+    if rings:
+        owner = np.repeat(np.arange(len(rings)), [len(r) for r in rings])
+        lines = shapely.linestrings(np.concatenate(rings), indices=owner)
+        out[asked] = shapely.is_simple(lines)
+    return out
 
 
 def crossing_edges(points: Array, closed: bool) -> NDArray[np.intp]:
