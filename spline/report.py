@@ -446,13 +446,13 @@ def set_tolerance(curves: Sequence[Curve]) -> float:
     """The default flattening tolerance of a set's searches: ``1e-6`` of the diagonal of the
     union of the curves' boxes, coarser when that flattening would pass :data:`FLAT_BUDGET`
     vertices (a set of one point: 1)."""
-    size = _set_extent(curves)
+    size = set_extent(curves)
     if size <= 0:
         return 1.0
     return crossing_tolerance(np.concatenate([c.segments for c in curves]), size)
 
 
-def _set_extent(curves: Sequence[Curve]) -> float:
+def set_extent(curves: Sequence[Curve]) -> float:
     """The diagonal of the union of the curves' exact boxes (one pass over the set)."""
     from .analysis.bounds import bboxes
 
@@ -484,7 +484,7 @@ def between(curves: Sequence[Curve], *, tolerance: float | None = None) -> list[
             raise SplineError(f"`curves` must hold spline.Curve objects, got {type(c).__name__}")
     if len(curves) < 2:
         return []
-    size = _set_extent(curves)
+    size = set_extent(curves)
     tol = set_tolerance(curves) if tolerance is None else positive(tolerance, "tolerance")
     return search([c.segments for c in curves], tol, size)
 

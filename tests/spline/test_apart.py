@@ -107,3 +107,38 @@ def test_an_island_in_a_notch_is_not_swallowed_by_the_bulge_beside_it():
             if a != b:
                 assert not smooth[a].boundary.intersects(smooth[b].boundary), (a, b)
                 assert not smooth[a].contains(smooth[b]), (a, b)
+
+
+def _coast_and_islands(seed: int) -> list[np.ndarray]:
+    """A noisy coast with islands close to it and to each other, some far away."""
+    rng = np.random.default_rng(seed)
+    x = np.linspace(0, 20, 60)
+    coast = np.column_stack([x, 1.0 + 0.3 * rng.normal(size=60)])
+    coast = np.concatenate([coast, [[20, -3], [0, -3]]])
+    rings = [coast]
+    while len(rings) < 25:
+        cx, r = rng.uniform(0.5, 19.5), rng.uniform(0.15, 0.4)
+        cy = np.interp(cx, x, coast[:60, 1]) + 1.3 * r + rng.uniform(0.0, 0.2)
+        if len(rings) >= 20:  # far away
+            cx, cy = cx + 40, 30.0
+        ring = star(cx, cy, r, int(rng.integers(3, 8)))
+        if all(shapely.Polygon(ring).distance(shapely.Polygon(r)) > 1e-3 for r in rings):
+            rings.append(ring)
+    return rings
+
+
+def test_rounds_that_search_only_about_the_changed_curves_are_whole_rounds(monkeypatch):
+    import spline.apart as apart
+
+    whole_met, whole_held = apart._met, apart._held
+    for seed in (1, 2, 3):
+        rings = _coast_and_islands(seed)
+        fast = keep_apart(rings, closed=True)
+        monkeypatch.setattr(apart, "_met", lambda c, t, d, b, s: whole_met(c, t, None, b, s))
+        monkeypatch.setattr(apart, "_held", lambda c, t, p, d, b: whole_held(c, t, p, None, b))
+        slow = keep_apart(rings, closed=True)
+        monkeypatch.setattr(apart, "_met", whole_met)
+        monkeypatch.setattr(apart, "_held", whole_held)
+        assert sum(r.rounds for r in slow) > 3  # the set had rounds to do
+        for a, b in zip(fast, slow, strict=True):
+            assert a.rounds == b.rounds and np.array_equal(a.curve.segments, b.curve.segments)
