@@ -42,6 +42,8 @@ polygon that crosses itself gets points back in the crossing spans first.
 
 from __future__ import annotations
 
+import sys
+import types
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
@@ -275,3 +277,16 @@ def _relaxed_per_input(relaxed: Any, kept: Index, n_input: int) -> Any:
         requested=requested,
         relaxed=kept[relaxed.relaxed],
     )
+
+
+class _CallableModule(types.ModuleType):
+    """This package, callable: ``spline.simplify(points, tolerance, ...)`` is
+    :func:`simplify` (the call the library's users are given), and the package
+    keeps its members (``spline.simplify.simplify``, ``spline.simplify.Simplified``, its
+    modules)."""
+
+    def __call__(self, points: ArrayLike, tolerance: float, **kwargs: Any) -> Simplified:
+        return simplify(points, tolerance, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

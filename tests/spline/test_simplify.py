@@ -322,3 +322,13 @@ def test_a_distance_where_newton_stalls_on_a_concave_stretch():
     assert truth[1] == pytest.approx(0.00044257, rel=1e-4)
     assert r.max_deviation == pytest.approx(truth.max(), rel=1e-9)
     np.testing.assert_allclose(r.deviation, truth, rtol=1e-9, atol=1e-15)
+
+
+def test_the_package_is_the_function_too():
+    import spline
+
+    a = np.linspace(0, np.pi, 200)
+    points = np.c_[np.cos(a), np.sin(a)]
+    called = spline.simplify(points, 1e-3, closed=False)  # the call the issue gives
+    assert np.array_equal(called.kept, spline.simplify.simplify(points, 1e-3).kept)
+    assert called.max_deviation <= 1e-3 and isinstance(called, spline.simplify.Simplified)
