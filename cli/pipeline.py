@@ -121,10 +121,15 @@ def read_bytes(source: str, hint: bool = False) -> bytes:
     ``hint``, a terminal on stdin gets one line saying what it waits for.
     """
     if source == "-":
-        if hint and sys.stdin.isatty():
-            from .errors import say
+        if sys.stdin.isatty():  # points typed at the terminal: no progress line over them
+            from . import progress
 
-            say("reading points from stdin; Ctrl-D to end")
+            if hint:
+                from .errors import say
+
+                say("reading points from stdin; Ctrl-D to end")
+            with progress.held():
+                return _bounded(cast(io.BufferedIOBase, sys.stdin.buffer), shown(source))
         return _bounded(cast(io.BufferedIOBase, sys.stdin.buffer), shown(source))
     try:
         with open(source, "rb") as handle:

@@ -44,6 +44,7 @@ class Progress:
         stream = sys.stderr
         self.enabled = not quiet and stream is not None and stream.isatty()
         self.drawn = False
+        self.held = False  # not drawn while the user types (points from a terminal)
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread: threading.Thread | None = None
@@ -71,12 +72,13 @@ class Progress:
             with self._lock:
                 if self._stop.is_set():
                     return
-                try:
-                    sys.stderr.write("\r" + self.line()[:width] + "\033[K")
-                    sys.stderr.flush()
-                except (OSError, ValueError):  # the terminal went away
-                    return
-                self.drawn = True
+                if not self.held:
+                    try:
+                        sys.stderr.write("\r" + self.line()[:width] + "\033[K")
+                        sys.stderr.flush()
+                    except (OSError, ValueError):  # the terminal went away
+                        return
+                    self.drawn = True
             if self._stop.wait(PERIOD):
                 return
 
@@ -137,14 +139,38 @@ def wiped() -> Iterator[None]:
         yield
 
 
+@contextmanager
+def held() -> Iterator[None]:
+    """No line while the block runs (reading points typed at the terminal: the line would
+    be drawn over what the user types); it is drawn again after."""
+    line = _current
+    if line is None or not line.enabled:
+        yield
+        return
+    with line._lock:
+        line.wipe()
+        line.held = True
+    try:
+        yield
+    finally:
+        line.held = False
+
+
 def writing() -> None:
-    """The output is being written: on a terminal's stdout the line ends first."""
+    """The output is being written: the line ends first unless stdout is a regular file.
+
+    On a terminal the output would follow the line; on a pipe it goes on to a
+    reader that may print it on this terminal (``| head``), where the next redraw
+    would land in the middle of it, and the first line of it after the stale one.
+    """
+    import stat
+
     now("writing")
     try:
-        terminal = sys.stdout is not None and sys.stdout.isatty()
-    except (OSError, ValueError):
-        terminal = False
-    if terminal:
+        to_file = sys.stdout is not None and stat.S_ISREG(os.fstat(sys.stdout.fileno()).st_mode)
+    except (OSError, ValueError, AttributeError):  # no descriptor (a test's stream): a pipe
+        to_file = False
+    if not to_file:
         finish()
 
 

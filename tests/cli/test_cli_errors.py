@@ -685,14 +685,16 @@ def test_a_closed_fifo_named_by_o_stops_quietly_too(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("command", "allowed"),
-    [("path", set()), ("sample", set()), ("svg", {"svgwrite"}), ("check", {"shapely"})],
-)
-def test_a_command_imports_only_what_it_uses(tmp_path, command, allowed):
+    ("command", "sample", "allowed"),
+    [("path", "hexagon.csv", set()), ("sample", "zigzag.csv", set()),
+     ("sample", "hexagon.csv", {"shapely"}),  # GEOS: is each written ring still simple?
+     ("svg", "hexagon.csv", {"svgwrite"}), ("check", "hexagon.csv", {"shapely"})],
+)  # fmt: skip
+def test_a_command_imports_only_what_it_uses(tmp_path, command, sample, allowed):
     code = (
         "import sys\n"
         "from cli.main import cardinal\n"
-        f"args = [{command!r}, {str(SAMPLES / 'hexagon.csv')!r}, '-o', 'out']\n"
+        f"args = [{command!r}, {str(SAMPLES / sample)!r}, '-o', 'out']\n"
         "try:\n    cardinal(args, prog_name='cardinal')\n"
         "except SystemExit as exc:\n    assert exc.code == 0, exc.code\n"
         "print(' '.join(m for m in ('svgwrite', 'shapely', 'scipy') if m in sys.modules))\n"

@@ -10,6 +10,7 @@ import struct
 import subprocess
 import sys
 import termios
+import time
 from pathlib import Path
 
 import numpy as np
@@ -143,3 +144,66 @@ def test_the_line_fits_a_narrow_terminal_when_stdout_is_a_file(scribble, tmp_pat
     assert code == 0
     drawn = [part.split(b"\x1b[K")[0] for part in seen.split(b"\r") if part]
     assert drawn and max(len(d) for d in drawn) <= 39  # never wraps, so \r redraws it in place
+
+
+def test_the_line_is_wiped_before_the_output_goes_down_a_pipe(scribble):
+    """``cardinal check x | head`` on a terminal: the pipe's reader prints on the terminal
+    too, so the line goes before the first byte of the output and is not drawn again.
+    The pipe is not read until the terminal falls silent: the output, larger than a pipe
+    holds, waits for it, and a line still up would be redrawn (``writing (3 s)``)."""
+    master, slave = pty.openpty()
+    env = {**os.environ, "CARDINAL_PROGRESS_DELAY": "0"}
+    proc = subprocess.Popen([CARDINAL, "check", "--format", "json", "--closed", str(scribble)],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=slave,
+                            env=env)  # fmt: skip
+    os.close(slave)
+    assert proc.stdout is not None
+    seen, deadline = b"", time.monotonic() + 30
+    while time.monotonic() < deadline:
+        ready, _, _ = select.select([master], [], [], 1.5)
+        if not ready:
+            break  # silent for three redraws
+        try:
+            seen += os.read(master, 65536)
+        except OSError:
+            break
+    output = proc.stdout.read()
+    os.close(master)
+    assert proc.wait(timeout=60) == 0 and len(output) > 1 << 16
+    assert b"cardinal: checking" in seen  # the line was drawn while checking
+    assert seen.endswith(b"\r\x1b[K") and b"writing" not in seen  # and wiped, not redrawn
+
+
+def test_no_line_is_drawn_over_points_typed_at_the_terminal():
+    master, slave = pty.openpty()
+    env = {**os.environ, "CARDINAL_PROGRESS_DELAY": "0"}
+    proc = subprocess.Popen([CARDINAL, "path"], stdin=slave, stdout=subprocess.DEVNULL,
+                            stderr=slave, env=env)  # fmt: skip
+    os.close(slave)
+
+    def read_for(seconds: float) -> bytes:
+        seen = b""
+        while True:
+            ready, _, _ = select.select([master], [], [], seconds)
+            if not ready:
+                return seen
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:
+                return seen
+            if not chunk:
+                return seen
+            seen += chunk
+
+    typed = read_for(0.5)
+    os.write(master, b"0,0\n1,")  # half a line typed, then a pause of several redraws
+    typed += read_for(1.5)
+    os.write(master, b"1\n2,0\n\x04")
+    read_for(3)
+    os.close(master)
+    assert proc.wait(timeout=60) == 0
+    hint = b"reading points from stdin; Ctrl-D to end"
+    assert hint in typed
+    # no "cardinal: <stdin>: reading (1 s)" drawn over the typing (at no delay the line may
+    # be drawn once before the reading starts, and wiped for the hint)
+    assert b" s)" not in typed.split(hint)[1]
