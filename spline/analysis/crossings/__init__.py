@@ -557,8 +557,10 @@ def _slabs(
     the pieces whose boxes can meet the slab's, and each member's pieces ask the tree,
     ``_QUERY`` boxes at a time.  The boxes are those one tree over all pieces would hold,
     so the pairs are its pairs, each kept once by the order of the pieces along the curve
-    (as there); only a slab's members' pieces and their boxes' geometry exist at a time
-    (made once, for the tree and the queries).
+    (as there); only a slab's members' pieces exist at a time, and the geometry of its
+    own boxes (made once, for the tree and the queries) and of one query's others (the
+    noisy circle of 1e6 points: 1.33 GB at most, 1.49 GB with every member's boxes made
+    at once).
     """
     k = len(count)
     x = relative[:, :, 0]
@@ -591,8 +593,10 @@ def _slabs(
         ask = np.flatnonzero(asked[sub.i])
         lo_box, hi_box = _corners(sub, eps[sub.i], None if shift is None else shift[sub.i])
         # the tree holds the slab's own pieces; every member asks it, a block at a time
-        boxes = _diagonals(lo_box, hi_box)
-        tree = _tree(boxes[ask])
+        own = _diagonals(lo_box[ask], hi_box[ask])  # the tree's, and the queries' where theirs
+        tree = _tree(own)
+        mine = np.full(len(sub.i), -1, dtype=np.intp)
+        mine[ask] = np.arange(len(ask))
         starts_of = np.flatnonzero(np.concatenate([[True], sub.i[1:] != sub.i[:-1]]))
         rank = np.arange(len(sub.i)) - np.repeat(starts_of, count[sub.i[starts_of]])
         place = first_piece[sub.i] + rank
@@ -601,14 +605,26 @@ def _slabs(
             found = [(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))]
             for first in range(at, min(at + _ASK, len(sub.i)), _QUERY):
                 chunk = slice(first, min(first + _QUERY, at + _ASK, len(sub.i)))
-                r, q = tree.query(boxes[chunk])
+                r, q = tree.query(_boxes_at(own, mine[chunk], lo_box[chunk], hi_box[chunk]))
                 r, q = r + first, ask[q]
                 keep = place[q] < place[r]  # a pair of two of the slab's pieces is seen twice
                 found.append(near_pairs(sub, q[keep], sub, r[keep], none, lay))
             q, r = np.concatenate([p[0] for p in found]), np.concatenate([p[1] for p in found])
             done = min(at + _ASK, len(sub.i)) / len(sub.i)
             yield ordered(sub, q, sub, r), (f + done * (e - f)) / len(order)
-        del tree, boxes
+        del tree, own
+
+
+def _boxes_at(own: Any, mine: Index, lo: Array, hi: Array) -> Any:
+    """The box geometries of some pieces: ``own[mine]`` where ``mine >= 0`` (made for the
+    tree already), new ones from the corners ``lo``, ``hi`` elsewhere."""
+    out = np.empty(len(mine), dtype=object)
+    have = mine >= 0
+    out[have] = own[mine[have]]
+    new = ~have
+    if new.any():
+        out[new] = _diagonals(lo[new], hi[new])
+    return out
 
 
 def search_set(
