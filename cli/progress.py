@@ -127,11 +127,17 @@ def now(label: str, counted: bool = True) -> None:
         _current.counted = counted
 
 
+def _shown() -> Progress | None:
+    """The run's line, if it is drawn at all."""
+    line = _current
+    return line if line is not None and line.enabled else None
+
+
 @contextmanager
 def wiped() -> Iterator[None]:
     """Write to stderr with the line out of the way (it is drawn again on the next tick)."""
-    line = _current
-    if line is None or not line.enabled:
+    line = _shown()
+    if line is None:
         yield
         return
     with line._lock:
@@ -143,8 +149,8 @@ def wiped() -> Iterator[None]:
 def held() -> Iterator[None]:
     """No line while the block runs (reading points typed at the terminal: the line would
     be drawn over what the user types); it is drawn again after."""
-    line = _current
-    if line is None or not line.enabled:
+    line = _shown()
+    if line is None:
         yield
         return
     with line._lock:

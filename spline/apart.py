@@ -45,7 +45,7 @@ from numpy.typing import ArrayLike
 from .analysis.crossings.between import Between, inside, lunes_holding, meeting
 from .builder.curve import Curve, build
 from .errors import SplineError
-from .points import Array, offsets_of
+from .points import Array
 from .relax import Relaxed, _check_settings, _per_input, keep_simple
 from .report import set_tolerance
 
@@ -72,18 +72,16 @@ def _met(curves: Sequence[Curve], tol: float, dirty: set[int] | None, before: Pa
     pairs with a changed curve taken: a pair's answer depends on its two curves, the
     tolerance and the set's extent alone, so the rest is ``before``'s (10,000 polygons:
     a round searched them all for a few that changed)."""
-    from .analysis.bounds import bboxes
     from .analysis.crossings.between import between as search
-    from .report import set_extent
+    from .report import curve_boxes, union_extent
 
-    size = set_extent(curves)
+    boxes = curve_boxes(curves)
+    size = union_extent(boxes)
     if dirty is None or size != size_before:
         found = search([c.segments for c in curves], tol, size)
         return {(f.first, f.second): f for f in found}, size
     if not dirty:
         return before, size
-    offsets = offsets_of([len(c.segments) for c in curves])
-    boxes = bboxes(np.concatenate([c.segments for c in curves]), offsets)
     grow = 16.0 * tol  # beyond the reach of any pair (at most 2 tol) and the flattenings'
     lo, hi = boxes[:, :2] - grow, boxes[:, 2:] + grow
     changed = np.array(sorted(dirty), dtype=np.intp)

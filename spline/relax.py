@@ -36,7 +36,7 @@ from .analysis.crossings import Search, polygon_simple, search, search_again
 from .analysis.inflection import reversals
 from .builder.curve import Curve, build
 from .errors import SplineError
-from .points import Array, Index, positive
+from .points import Array, Index, offsets_of, positive
 from .report import crossing_tolerance, frame
 
 
@@ -133,8 +133,7 @@ def settled(curves: Sequence[Curve]) -> list[Relaxed | None]:
     simple = np.zeros(len(curves), dtype=bool)
     if len(asked):
         sub = [curves[c] for c in asked.tolist()]
-        sizes = np.array([len(c.segments) for c in sub])
-        offsets = np.concatenate([[0], np.cumsum(sizes)])
+        offsets = offsets_of([len(c.segments) for c in sub])
         segments = np.concatenate([c.segments for c in sub])
         found = search_set(segments, offsets, np.array(shut)[asked], frame.tolerance[asked],
                            frame.extent[asked])  # fmt: skip

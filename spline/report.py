@@ -454,11 +454,20 @@ def set_tolerance(curves: Sequence[Curve]) -> float:
 
 def set_extent(curves: Sequence[Curve]) -> float:
     """The diagonal of the union of the curves' exact boxes (one pass over the set)."""
+    return union_extent(curve_boxes(curves))
+
+
+def curve_boxes(curves: Sequence[Curve]) -> Array:
+    """Each curve's exact box ``(m, 4)``, in one pass over the set."""
     from .analysis.bounds import bboxes
 
-    sizes = [len(c.segments) for c in curves]
-    offsets = offsets_of(sizes)
-    boxes = bboxes(np.concatenate([c.segments for c in curves]), offsets)
+    offsets = offsets_of([len(c.segments) for c in curves])
+    out: Array = bboxes(np.concatenate([c.segments for c in curves]), offsets)
+    return out
+
+
+def union_extent(boxes: Array) -> float:
+    """The diagonal of the union of boxes ``(m, 4)``."""
     lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
     return float(np.hypot(*(hi - lo)))
 
